@@ -1,0 +1,77 @@
+# rotor_vib: one-command set-up, demo and tests. `make help` lists the targets.
+#
+# Every target that needs the environment depends on `setup`, which is idempotent: each stage
+# leaves a stamp in .venv/ and is redone only when its inputs change.
+
+PYTHON ?= python3
+VENV   := .venv
+PY     := $(VENV)/bin/python
+PIP    := $(VENV)/bin/pip
+BUILD  := build/msg_defs
+# Time-consuming stages leave stamps so a second `make setup` does nothing slow.
+STAMP_DEPS := $(VENV)/.stamp-deps
+STAMP_MSGS := $(VENV)/.stamp-msgs
+STAMP_PKG  := $(VENV)/.stamp-pkg
+MSG_SOURCES := msg_defs/CMakeLists.txt msg_defs/package.xml $(wildcard msg_defs/msg/*.msg)
+
+.PHONY: help setup demo test clean distclean
+
+help:
+	@echo "make demo   set up, then run the main job (see README)"
+	@echo "make test   set up, then run the test suite"
+	@echo "make setup  create .venv with ROS 2 Jazzy wheels, build rotor_vib_msgs, install rotor_vib_node"
+	@echo "make clean  remove build products (keeps .venv)"
+
+setup: $(STAMP_PKG)
+
+$(PY):
+	$(PYTHON) -m venv $(VENV)
+	$(PIP) install --quiet --upgrade "pip>=24"
+
+$(STAMP_DEPS): requirements.txt tools/fix_cmake_exports.py | $(PY)
+	$(PIP) install --quiet --disable-pip-version-check -r requirements.txt
+	$(PY) tools/fix_cmake_exports.py $(VENV)
+	touch $@
+
+# rotor_vib_msgs: generated, compiled and installed into the venv prefix, which is an ament prefix.
+# CMAKE_PREFIX_PATH and AMENT_PREFIX_PATH must both name the venv (rosidl_typesupport_c lookup).
+$(STAMP_MSGS): $(STAMP_DEPS) $(MSG_SOURCES)
+	rm -rf $(BUILD) && mkdir -p build
+	CMAKE_PREFIX_PATH=$(abspath $(VENV)) AMENT_PREFIX_PATH=$(abspath $(VENV)) \
+	  cmake -S msg_defs -B $(BUILD) -DCMAKE_INSTALL_PREFIX=$(abspath $(VENV)) \
+	    -DPython3_EXECUTABLE=$(abspath $(PY)) -DBUILD_TESTING=OFF -DCMAKE_BUILD_TYPE=Release > $(BUILD).log 2>&1 \
+	  || { tail -40 $(BUILD).log; exit 1; }
+	CMAKE_PREFIX_PATH=$(abspath $(VENV)) AMENT_PREFIX_PATH=$(abspath $(VENV)) \
+	  cmake --build $(BUILD) -j2 >> $(BUILD).log 2>&1 || { tail -40 $(BUILD).log; exit 1; }
+	cmake --install $(BUILD) >> $(BUILD).log 2>&1 || { tail -40 $(BUILD).log; exit 1; }
+	$(PY) -c "import rotor_vib_msgs.msg"
+	touch $@
+
+# rotor_vib_node, editable, so .venv/bin/rotor-vib and .venv/bin/rotor_vib_node run the working tree.
+# The ament index marker and the executable under lib/<pkg>/ make the venv resolve the package the
+# way `ros2 run` does on a colcon install.
+$(STAMP_PKG): $(STAMP_MSGS) setup.py setup.cfg package.xml resource/rotor_vib_node tools/venv_ament_prefix.py
+	$(PIP) install --quiet --disable-pip-version-check --no-deps --no-build-isolation -e .
+	mkdir -p $(VENV)/share/ament_index/resource_index/packages $(VENV)/share/rotor_vib_node $(VENV)/lib/rotor_vib_node
+	cp resource/rotor_vib_node $(VENV)/share/ament_index/resource_index/packages/rotor_vib_node
+	ln -sfn $(abspath package.xml) $(VENV)/share/rotor_vib_node/package.xml
+	ln -sfn $(abspath config) $(VENV)/share/rotor_vib_node/config
+	ln -sfn $(abspath launch) $(VENV)/share/rotor_vib_node/launch
+	ln -sfn ../../bin/rotor_vib_node $(VENV)/lib/rotor_vib_node/rotor_vib_node
+	$(PY) tools/venv_ament_prefix.py
+	$(PY) -c "import rclpy, rotor_vib_msgs.msg, rotor_vib_node"
+	touch $@
+
+demo: setup
+	$(PY) -m rotor_vib_node.demo --out demo_output
+
+# pytest exits 5 when it collected no test: an empty suite is a defect, say so instead of passing.
+test: setup
+	@$(PY) -m pytest -q tests; status=$$?; \
+	  if [ $$status -eq 5 ]; then echo "make test: pytest collected no tests" >&2; fi; exit $$status
+
+clean:
+	rm -rf build install log demo_output .pytest_cache
+
+distclean: clean
+	rm -rf $(VENV)

@@ -1,0 +1,19 @@
+# Parameters of rotor_vib_node (ros2 run rotor_vib_node rotor_vib_node --ros-args --params-file THIS).
+# Every entry is validated at start-up; a bad value stops the node with a message naming it.
+rotor_vib_node:
+  ros__parameters:
+    rotor_config: ""                  # rotor YAML path; "" = the packaged config/gas_generator.yaml
+    output_sample_rate_hz: 25000.0    # published sample rate (anti-aliased), Hz
+    publish_period_s: 0.02            # one batch message per output topic every 20 ms
+    status_rate_hz: 2.0               # rotor/status rate, Hz
+    twist_topic: aircraft/twist       # geometry_msgs/TwistStamped, REP-103 body frame
+    spool_speed_topic: engine/spool_speed
+    spool_speed_source: float64       # float64 (std_msgs/Float64) or joint_state (sensor_msgs/JointState)
+    spool_speed_unit: rpm             # unit of the Float64 input: rpm, rad_s or percent (of rated_speed_rpm)
+    spool_joint_name: gas_generator   # JointState joint whose velocity (rad/s) is the spool speed
+    rated_speed_rpm: 45000.0          # 100 % spool speed
+    initial_speed_rpm: 0.0            # speed until the first spool-speed message
+    stale_timeout_s: 0.5              # inputs older than this are reported stale
+    maneuver_model: consistent        # consistent (derived from eqs. 1-3) or paper (eqs. 5-9 as printed)
+    rotor_frame_id: rotor
+    body_frame_id: base_link

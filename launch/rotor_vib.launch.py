@@ -1,0 +1,34 @@
+"""Start rotor_vib_node with the packaged parameters: ``ros2 launch rotor_vib_node rotor_vib.launch.py``.
+
+Arguments:
+  params_file:=PATH   node parameters (default: <share>/config/rotor_vib_node.yaml)
+  use_sim_time:=true  follow /clock (a flight simulator running faster or slower than real time)
+"""
+import os
+
+from ament_index_python.packages import get_package_share_directory
+from launch import LaunchDescription
+from launch.actions import DeclareLaunchArgument
+from launch.substitutions import LaunchConfiguration
+from launch_ros.actions import Node
+
+PACKAGE = "rotor_vib_node"
+
+
+def generate_launch_description():
+    share = get_package_share_directory(PACKAGE)
+    params_file = LaunchConfiguration("params_file")
+    use_sim_time = LaunchConfiguration("use_sim_time")
+    return LaunchDescription([
+        DeclareLaunchArgument("params_file", default_value=os.path.join(share, "config", "rotor_vib_node.yaml"),
+                              description="node parameters (YAML, ros__parameters)"),
+        DeclareLaunchArgument("use_sim_time", default_value="false",
+                              description="follow /clock instead of wall time"),
+        Node(
+            package=PACKAGE,
+            executable="rotor_vib_node",
+            name="rotor_vib_node",
+            output="screen",
+            parameters=[params_file, {"use_sim_time": use_sim_time}],
+        ),
+    ])

@@ -1,0 +1,107 @@
+"""``make demo``: the main job, as far as the product goes today.
+
+1. The node executable is started as ``ros2 run`` starts it (from ``<prefix>/lib/rotor_vib_node/``)
+   with the packaged parameter file, and a flight-simulator stand-in publishes a spool-speed ramp and
+   body rates to it over real DDS; the node's ``rotor/status`` stream is received and summarised,
+   then the node is stopped with SIGINT.
+
+Results go to ``--out`` (``summary.json``). Everything printed is measured in this run.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+
+def node_executable() -> str:
+    from ament_index_python.packages import get_package_prefix
+
+    return os.path.join(get_package_prefix("rotor_vib_node"), "lib", "rotor_vib_node", "rotor_vib_node")
+
+
+def params_file() -> str:
+    from ament_index_python.packages import get_package_share_directory
+
+    return os.path.join(get_package_share_directory("rotor_vib_node"), "config", "rotor_vib_node.yaml")
+
+
+def dds_round_trip(duration_s: float = 4.0) -> dict:
+    """Play a spool-up into the running node over DDS and collect its status stream."""
+    import rclpy
+    from geometry_msgs.msg import TwistStamped
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.qos import qos_profile_sensor_data
+    from rotor_vib_msgs.msg import RotorStatus
+    from std_msgs.msg import Float64
+
+    proc = subprocess.Popen([node_executable(), "--ros-args", "--params-file", params_file(),
+                             "-p", "status_rate_hz:=5.0"], stderr=subprocess.PIPE, text=True)
+    rclpy.init()
+    node = rclpy.create_node("rotor_vib_demo_flight")
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    speed_pub = node.create_publisher(Float64, "engine/spool_speed", qos_profile_sensor_data)
+    twist_pub = node.create_publisher(TwistStamped, "aircraft/twist", qos_profile_sensor_data)
+    statuses: list[RotorStatus] = []
+    node.create_subscription(RotorStatus, "rotor/status", statuses.append, 10)
+    try:
+        deadline = time.monotonic() + 30.0
+        while "rotor_vib_node" not in node.get_node_names() and time.monotonic() < deadline:
+            executor.spin_once(timeout_sec=0.1)
+        if "rotor_vib_node" not in node.get_node_names():
+            raise RuntimeError("the node did not join the ROS graph within 30 s")
+        t0 = time.monotonic()
+        while (t := time.monotonic() - t0) < duration_s:
+            rpm = 45000.0 * min(1.0, t / (0.75 * duration_s))  # spool-up, then hold
+            speed_pub.publish(Float64(data=rpm))
+            twist = TwistStamped()
+            twist.header.stamp = node.get_clock().now().to_msg()
+            twist.header.frame_id = "base_link"
+            twist.twist.linear.x = 50.0
+            twist_pub.publish(twist)
+            executor.spin_once(timeout_sec=0.01)
+    finally:
+        executor.shutdown()
+        node.destroy_node()
+        rclpy.try_shutdown()
+        proc.send_signal(signal.SIGINT)
+        _, err = proc.communicate(timeout=20)
+    fresh = [s for s in statuses if not s.inputs_stale]
+    return {
+        "node_exit_code": proc.returncode,
+        "node_log_tail": err.strip().splitlines()[-3:],
+        "status_messages": len(statuses),
+        "status_with_fresh_inputs": len(fresh),
+        "speeds_rpm_reported": [round(s.spool_speed_rpm, 1) for s in statuses],
+    }
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", default="demo_output", help="output folder")
+    args = parser.parse_args(argv)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+
+    print("[1/1] node over DDS: spool-up 0 -> 45000 rpm played into rotor_vib_node ...", flush=True)
+    summary = {"dds": dds_round_trip()}
+    dds = summary["dds"]
+    print(f"      {dds['status_messages']} rotor/status messages received "
+          f"({dds['status_with_fresh_inputs']} with fresh inputs); speeds reported (rpm): "
+          f"{dds['speeds_rpm_reported']}")
+    print(f"      node stopped with SIGINT, exit code {dds['node_exit_code']}")
+    (out / "summary.json").write_text(json.dumps(summary, indent=2))
+    print(f"summary written to {out / 'summary.json'}")
+    ok = dds["node_exit_code"] == 0 and dds["status_with_fresh_inputs"] > 0
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

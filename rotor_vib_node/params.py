@@ -1,0 +1,112 @@
+"""Parameters of the ROS node, as plain validated data (no rclpy here).
+
+The node declares every entry of :data:`DEFAULTS` as a ROS parameter, reads them (from
+``--ros-args --params-file config/rotor_vib_node.yaml`` or the command line) and passes the dict to
+:func:`validate_node_params`, which raises :class:`~rotor_vib_node.errors.ConfigError` naming the bad
+parameter. Units are in the names: ``_hz``, ``_s``, ``_rpm``.
+"""
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass, fields
+from typing import Any, Mapping
+
+from .errors import ConfigError
+
+SPOOL_SPEED_UNITS = ("rpm", "rad_s", "percent")
+SPOOL_SPEED_SOURCES = ("float64", "joint_state")
+MANEUVER_MODELS = ("consistent", "paper")
+
+
+@dataclass(frozen=True)
+class NodeParams:
+    """Validated node parameters (SI inside; rpm only where the name says so)."""
+
+    rotor_config: str = ""                    # path of the rotor YAML; "" = the packaged paper rotor
+    output_sample_rate_hz: float = 25000.0    # rate of the published (anti-aliased) samples
+    publish_period_s: float = 0.02            # one batch message per topic per period
+    status_rate_hz: float = 2.0               # RotorStatus rate
+    twist_topic: str = "aircraft/twist"
+    spool_speed_topic: str = "engine/spool_speed"
+    spool_speed_source: str = "float64"       # "float64" (std_msgs/Float64) or "joint_state"
+    spool_speed_unit: str = "rpm"             # unit of the Float64 input: rpm, rad_s or percent
+    spool_joint_name: str = "gas_generator"   # JointState joint whose velocity (rad/s) is the spool speed
+    rated_speed_rpm: float = 45000.0          # 100 % spool speed
+    initial_speed_rpm: float = 0.0            # speed used until the first spool-speed message
+    stale_timeout_s: float = 0.5              # inputs older than this are stale
+    maneuver_model: str = "consistent"        # "consistent" (derived) or "paper" (eqs. 5-9 as printed)
+    rotor_frame_id: str = "rotor"
+    body_frame_id: str = "base_link"
+
+    @property
+    def rated_speed_rad_s(self) -> float:
+        return self.rated_speed_rpm * 2.0 * math.pi / 60.0
+
+
+DEFAULTS: dict[str, Any] = {f.name: f.default for f in fields(NodeParams)}
+
+SOURCE = "node parameters"
+
+
+def _number(name: str, value: Any, *, positive: bool = False, minimum: float | None = None,
+            maximum: float | None = None) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ConfigError(SOURCE, name, f"expected a number, got {value!r}")
+    value = float(value)
+    if not math.isfinite(value):
+        raise ConfigError(SOURCE, name, f"expected a finite number, got {value!r}")
+    if positive and value <= 0.0:
+        raise ConfigError(SOURCE, name, f"expected a number > 0, got {value!r}")
+    if minimum is not None and value < minimum:
+        raise ConfigError(SOURCE, name, f"expected a number >= {minimum:g}, got {value!r}")
+    if maximum is not None and value > maximum:
+        raise ConfigError(SOURCE, name, f"expected a number <= {maximum:g}, got {value!r}")
+    return value
+
+
+def _text(name: str, value: Any, *, choices: tuple[str, ...] | None = None, empty_ok: bool = False) -> str:
+    if not isinstance(value, str):
+        raise ConfigError(SOURCE, name, f"expected a string, got {value!r}")
+    if not value and not empty_ok:
+        raise ConfigError(SOURCE, name, "must not be empty")
+    if choices is not None and value not in choices:
+        raise ConfigError(SOURCE, name, f"expected one of {', '.join(choices)}, got {value!r}")
+    return value
+
+
+def validate_node_params(raw: Mapping[str, Any]) -> NodeParams:
+    """Check every node parameter and return them as :class:`NodeParams`.
+
+    Unknown keys are rejected (a typo in a params file would otherwise be silently ignored).
+    """
+    unknown = sorted(set(raw) - set(DEFAULTS))
+    if unknown:
+        raise ConfigError(SOURCE, unknown[0], f"unknown parameter (known: {', '.join(sorted(DEFAULTS))})")
+    p = {**DEFAULTS, **raw}
+    out = NodeParams(
+        rotor_config=_text("rotor_config", p["rotor_config"], empty_ok=True),
+        output_sample_rate_hz=_number("output_sample_rate_hz", p["output_sample_rate_hz"], minimum=100.0,
+                                      maximum=1.0e6),
+        publish_period_s=_number("publish_period_s", p["publish_period_s"], minimum=1e-3, maximum=1.0),
+        status_rate_hz=_number("status_rate_hz", p["status_rate_hz"], minimum=0.1, maximum=100.0),
+        twist_topic=_text("twist_topic", p["twist_topic"]),
+        spool_speed_topic=_text("spool_speed_topic", p["spool_speed_topic"]),
+        spool_speed_source=_text("spool_speed_source", p["spool_speed_source"], choices=SPOOL_SPEED_SOURCES),
+        spool_speed_unit=_text("spool_speed_unit", p["spool_speed_unit"], choices=SPOOL_SPEED_UNITS),
+        spool_joint_name=_text("spool_joint_name", p["spool_joint_name"]),
+        rated_speed_rpm=_number("rated_speed_rpm", p["rated_speed_rpm"], positive=True, maximum=2.0e5),
+        initial_speed_rpm=_number("initial_speed_rpm", p["initial_speed_rpm"], minimum=0.0, maximum=2.0e5),
+        stale_timeout_s=_number("stale_timeout_s", p["stale_timeout_s"], positive=True),
+        maneuver_model=_text("maneuver_model", p["maneuver_model"], choices=MANEUVER_MODELS),
+        rotor_frame_id=_text("rotor_frame_id", p["rotor_frame_id"]),
+        body_frame_id=_text("body_frame_id", p["body_frame_id"]),
+    )
+    if out.rotor_config and not os.path.isfile(out.rotor_config):
+        raise ConfigError(SOURCE, "rotor_config", f"no such file: {out.rotor_config}")
+    samples_per_batch = out.output_sample_rate_hz * out.publish_period_s
+    if samples_per_batch < 1.0:
+        raise ConfigError(SOURCE, "publish_period_s",
+                          f"a batch must hold at least one sample (output_sample_rate_hz * publish_period_s "
+                          f"= {samples_per_batch:g})")
+    return out

@@ -1,0 +1,118 @@
+"""numpy batches <-> rotor_vib_msgs messages, without per-element Python loops.
+
+rclpy represents ``float64[]`` fields as ``array.array('d')``; assigning one built with
+``frombytes`` from a contiguous float64 buffer is about 100x faster than assigning an ndarray
+(which rclpy converts element by element). Reading back, ``np.frombuffer`` views the array.
+
+Array layout in the messages is row-major ``[sample][bearing]`` (``[sample][disk]``), documented in
+the .msg files: element ``k * n_bearings + b`` is bearing ``b`` at sample ``k``.
+"""
+from __future__ import annotations
+
+import array
+import math
+
+import numpy as np
+from builtin_interfaces.msg import Time
+from rotor_vib_msgs.msg import BearingDisplacement, DiskOrbit
+
+from ..batches import BearingBatch, DiskBatch
+
+
+def float64_array(values) -> array.array:
+    """A contiguous float64 copy of ``values`` (any shape, flattened row-major) as ``array.array('d')``."""
+    out = array.array("d")
+    out.frombytes(np.ascontiguousarray(values, dtype=np.float64).tobytes())
+    return out
+
+
+def uint32_array(values) -> array.array:
+    """``values`` as ``array.array('I')`` (uint32), for ``uint32[]`` fields."""
+    out = array.array("I")
+    out.frombytes(np.ascontiguousarray(values, dtype=np.uint32).tobytes())
+    return out
+
+
+def time_msg(seconds: float) -> Time:
+    """``builtin_interfaces/Time`` for a time in seconds (>= 0)."""
+    sec = math.floor(seconds)
+    nanosec = int(round((seconds - sec) * 1e9))
+    if nanosec >= 1_000_000_000:
+        sec, nanosec = sec + 1, nanosec - 1_000_000_000
+    return Time(sec=int(sec), nanosec=nanosec)
+
+
+def time_from_msg(stamp: Time) -> float:
+    return stamp.sec + 1e-9 * stamp.nanosec
+
+
+def bearing_msg(batch: BearingBatch, frame_id: str) -> BearingDisplacement:
+    """The ``BearingDisplacement`` message of one batch."""
+    msg = BearingDisplacement()
+    msg.header.stamp = time_msg(batch.start_time_s)
+    msg.header.frame_id = frame_id
+    msg.sample_period = float(batch.sample_period_s)
+    msg.first_sample_index = int(batch.first_sample_index)
+    msg.n_samples = batch.n_samples
+    msg.spool_speed = float64_array(batch.spool_speed_rad_s)
+    msg.shaft_angle = float64_array(batch.shaft_angle_rad)
+    msg.bearing_names = list(batch.bearing_names)
+    msg.journal_x = float64_array(batch.journal_xy_m[:, :, 0])
+    msg.journal_y = float64_array(batch.journal_xy_m[:, :, 1])
+    msg.ring_x = float64_array(batch.ring_xy_m[:, :, 0])
+    msg.ring_y = float64_array(batch.ring_xy_m[:, :, 1])
+    return msg
+
+
+def _as_matrix(field, n: int, m: int, name: str) -> np.ndarray:
+    values = np.frombuffer(field, dtype=np.float64) if len(field) else np.zeros(0)
+    if values.size != n * m:
+        raise ValueError(f"{name}: expected {n}x{m} = {n * m} values, got {values.size}")
+    return values.reshape(n, m)
+
+
+def bearing_batch(msg: BearingDisplacement) -> BearingBatch:
+    """Inverse of :func:`bearing_msg`; raises ValueError if the array sizes disagree with the header."""
+    n, b = int(msg.n_samples), len(msg.bearing_names)
+    journal = np.stack([_as_matrix(msg.journal_x, n, b, "journal_x"),
+                        _as_matrix(msg.journal_y, n, b, "journal_y")], axis=-1)
+    ring = np.stack([_as_matrix(msg.ring_x, n, b, "ring_x"), _as_matrix(msg.ring_y, n, b, "ring_y")], axis=-1)
+    return BearingBatch(
+        start_time_s=time_from_msg(msg.header.stamp),
+        sample_period_s=msg.sample_period,
+        first_sample_index=int(msg.first_sample_index),
+        bearing_names=list(msg.bearing_names),
+        spool_speed_rad_s=_as_matrix(msg.spool_speed, n, 1, "spool_speed")[:, 0].copy(),
+        shaft_angle_rad=_as_matrix(msg.shaft_angle, n, 1, "shaft_angle")[:, 0].copy(),
+        journal_xy_m=journal,
+        ring_xy_m=ring,
+    )
+
+
+def disk_msg(batch: DiskBatch, frame_id: str) -> DiskOrbit:
+    """The ``DiskOrbit`` message of one batch."""
+    msg = DiskOrbit()
+    msg.header.stamp = time_msg(batch.start_time_s)
+    msg.header.frame_id = frame_id
+    msg.sample_period = float(batch.sample_period_s)
+    msg.first_sample_index = int(batch.first_sample_index)
+    msg.n_samples = batch.n_samples
+    msg.disk_names = list(batch.disk_names)
+    msg.node_indices = uint32_array(batch.node_indices)
+    msg.x = float64_array(batch.xy_m[:, :, 0])
+    msg.y = float64_array(batch.xy_m[:, :, 1])
+    return msg
+
+
+def disk_batch(msg: DiskOrbit) -> DiskBatch:
+    """Inverse of :func:`disk_msg`."""
+    n, d = int(msg.n_samples), len(msg.disk_names)
+    xy = np.stack([_as_matrix(msg.x, n, d, "x"), _as_matrix(msg.y, n, d, "y")], axis=-1)
+    return DiskBatch(
+        start_time_s=time_from_msg(msg.header.stamp),
+        sample_period_s=msg.sample_period,
+        first_sample_index=int(msg.first_sample_index),
+        disk_names=list(msg.disk_names),
+        node_indices=[int(i) for i in msg.node_indices],
+        xy_m=xy,
+    )

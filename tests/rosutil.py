@@ -1,0 +1,81 @@
+"""Helpers for tests that talk to ROS over real DDS."""
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import time
+from typing import Callable
+
+from rclpy.executors import SingleThreadedExecutor
+
+
+def spin_until(executor: SingleThreadedExecutor, done: Callable[[], bool], timeout_s: float) -> bool:
+    """Spin ``executor`` until ``done()`` is true or ``timeout_s`` passes; return ``done()``."""
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        if done():
+            return True
+        executor.spin_once(timeout_sec=0.05)
+    return done()
+
+
+def wait_for_node(node, name: str, executor, timeout_s: float = 20.0) -> bool:
+    """True once a node called ``name`` is in ``node``'s view of the ROS graph."""
+    return spin_until(executor, lambda: name in node.get_node_names(), timeout_s)
+
+
+def start_process(cmd: list[str], **kwargs) -> subprocess.Popen:
+    """Start ``cmd`` in its own process group with captured text output."""
+    return subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            start_new_session=True, env=kwargs.pop("env", os.environ.copy()), **kwargs)
+
+
+def stop_process(proc: subprocess.Popen, sig: int = signal.SIGINT, timeout_s: float = 15.0):
+    """Send ``sig``, wait for the exit; return (returncode, stdout, stderr). Kills on timeout."""
+    if proc.poll() is None:
+        proc.send_signal(sig)
+    try:
+        out, err = proc.communicate(timeout=timeout_s)
+    except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGKILL)
+        out, err = proc.communicate()
+        raise AssertionError(f"process did not stop within {timeout_s} s after signal {sig}:\n{err}")
+    return proc.returncode, out, err
+
+
+def check_node_runs(context, cmd: list[str], expected_params: dict, env=None, sig: int = signal.SIGINT,
+                    node_name: str = "rotor_vib_node", timeout_s: float = 30.0) -> str:
+    """Start the node executable ``cmd``; assert it joins the graph, holds ``expected_params`` (read back
+    over its parameter service), publishes rotor/status, and exits 0 without a traceback on ``sig``.
+    Returns the node's stderr (its log)."""
+    from rclpy.node import Node
+    from rclpy.parameter_client import AsyncParameterClient
+    from rclpy.qos import QoSProfile
+    from rotor_vib_msgs.msg import RotorStatus
+
+    proc = start_process(cmd, env=env or os.environ.copy())
+    probe = Node("test_probe", context=context)
+    executor = SingleThreadedExecutor(context=context)
+    executor.add_node(probe)
+    statuses = []
+    probe.create_subscription(RotorStatus, "rotor/status", statuses.append, QoSProfile(depth=10))
+    try:
+        joined = wait_for_node(probe, node_name, executor, timeout_s)
+        assert joined, f"{node_name} did not join the graph; exit={proc.poll()} stderr={proc.stderr.read() if proc.poll() is not None else ''}"
+        client = AsyncParameterClient(probe, node_name)
+        assert spin_until(executor, lambda: client.services_are_ready(), timeout_s), "no parameter service"
+        future = client.get_parameters(list(expected_params))
+        assert spin_until(executor, future.done, timeout_s), "get_parameters timed out"
+        values = [v for v in future.result().values]
+        from rclpy.parameter import parameter_value_to_python
+        got = dict(zip(expected_params, (parameter_value_to_python(v) for v in values)))
+        assert got == expected_params
+        assert spin_until(executor, lambda: bool(statuses), timeout_s), "no rotor/status received"
+    finally:
+        executor.shutdown()
+        probe.destroy_node()
+        code, out, err = stop_process(proc, sig)
+    assert code == 0, f"exit code {code}\n{err}"
+    assert "Traceback" not in err and "Traceback" not in out, err
+    return err

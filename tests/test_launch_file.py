@@ -1,0 +1,67 @@
+"""launch/rotor_vib.launch.py parses and starts what exists.
+
+`launch` and `launch_ros` are not installable here, so the file is executed against minimal stand-ins
+that record what it asks for; the test then checks that contract against the package: the package
+and executable names resolve to a console script of setup.py, and the default parameter file is
+the packaged one.
+"""
+import ast
+import importlib.util
+import os
+import sys
+import types
+
+import pytest
+
+from conftest import REPO
+
+LAUNCH_FILE = REPO / "launch" / "rotor_vib.launch.py"
+
+
+class Recorded:
+    def __init__(self, *args, **kwargs):
+        self.args, self.kwargs = args, kwargs
+
+
+def stand_in_modules():
+    launch = types.ModuleType("launch")
+    launch.LaunchDescription = type("LaunchDescription", (Recorded,), {})
+    actions = types.ModuleType("launch.actions")
+    actions.DeclareLaunchArgument = type("DeclareLaunchArgument", (Recorded,), {})
+    substitutions = types.ModuleType("launch.substitutions")
+    substitutions.LaunchConfiguration = type("LaunchConfiguration", (Recorded,), {})
+    launch_ros = types.ModuleType("launch_ros")
+    ros_actions = types.ModuleType("launch_ros.actions")
+    ros_actions.Node = type("Node", (Recorded,), {})
+    return {"launch": launch, "launch.actions": actions, "launch.substitutions": substitutions,
+            "launch_ros": launch_ros, "launch_ros.actions": ros_actions}
+
+
+@pytest.fixture
+def description(monkeypatch):
+    for name, module in stand_in_modules().items():
+        monkeypatch.setitem(sys.modules, name, module)
+    spec = importlib.util.spec_from_file_location("rotor_vib_launch", LAUNCH_FILE)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module.generate_launch_description()
+
+
+def console_scripts():
+    tree = ast.parse((REPO / "setup.py").read_text())
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Constant) and isinstance(node.value, str) and " = " in node.value:
+            yield node.value.split(" = ")[0].strip()
+
+
+def test_launch_file_starts_the_packaged_node(description):
+    entities = description.args[0]
+    nodes = [e for e in entities if type(e).__name__ == "Node"]
+    assert len(nodes) == 1
+    kwargs = nodes[0].kwargs
+    assert kwargs["package"] == "rotor_vib_node"
+    assert kwargs["executable"] in set(console_scripts())
+    arguments = {e.args[0]: e.kwargs for e in entities if type(e).__name__ == "DeclareLaunchArgument"}
+    default_params = arguments["params_file"]["default_value"]
+    assert os.path.isfile(default_params) and default_params.endswith("config/rotor_vib_node.yaml")
+    assert arguments["use_sim_time"]["default_value"] in ("true", "false")
