@@ -25,6 +25,209 @@ def command(name: str, help_text: str, add_arguments: Callable[[argparse.Argumen
     return register
 
 
+def _speed_list(text: str) -> list[float]:
+    try:
+        values = [float(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected comma-separated speeds in rpm, got {text!r}") from None
+    if not values or any(v < 0 or v != v for v in values):
+        raise argparse.ArgumentTypeError(f"speeds must be numbers >= 0, got {text!r}")
+    return values
+
+
+def _nonnegative(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not value >= 0:
+        raise argparse.ArgumentTypeError(f"expected a number >= 0, got {text!r}")
+    return value
+
+
+def _count(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected a whole number >= 1, got {text!r}")
+    return value
+
+
+def _common(p: argparse.ArgumentParser, plot_default: str | None) -> None:
+    p.add_argument("config", help="rotor YAML (e.g. config/gas_generator.yaml)")
+    p.add_argument("--json", action="store_true", help="print machine-readable JSON on stdout")
+    if plot_default:
+        p.add_argument("--plot", default=plot_default, help=f"PNG to write (default: {plot_default})")
+        p.add_argument("--no-plot", action="store_true", help="write no figure")
+
+
+def _load(args):
+    from .model.assembly import load_model
+
+    return load_model(args.config)
+
+
+def _emit(args, payload: dict, lines: list[str]) -> None:
+    import json
+
+    if args.json:
+        print(json.dumps(payload, indent=2))
+    else:
+        print("\n".join(lines))
+
+
+def _note(args, text: str) -> None:
+    """Human-readable side information: stdout normally, stderr under --json (stdout stays pure JSON)."""
+    print(text, file=sys.stderr if args.json else sys.stdout)
+
+
+def _plot_path(args) -> str | None:
+    return None if getattr(args, "no_plot", True) else args.plot
+
+
+def _resolve_nodes(model, text: str | None) -> tuple[list[int], list[str]]:
+    from .model.definition import Location
+
+    if text:
+        locs = [Location(node=int(t)) if t.strip().isdigit() else Location(station=t.strip(), field="--nodes")
+                for t in text.split(",") if t.strip()]
+    else:
+        locs = list(model.definition.response) or [model.definition.disks[0].at] if model.definition.disks else []
+    if not locs:
+        raise RotorVibError("no nodes given (--nodes) and the rotor defines no response nodes")
+    nodes = [model.resolve(loc) for loc in locs]
+    labels = [(loc.station or f"node {n}") + f" (node {n}, z = {model.z_nodes_m[n] * 1e3:.2f} mm)"
+              for loc, n in zip(locs, nodes)]
+    return nodes, labels
+
+
+def _add_modal(p):
+    _common(p, "modes.png")
+    p.add_argument("--speeds-rpm", type=_speed_list, default=[0.0, 10000.0, 20000.0, 30000.0, 45000.0],
+                   help="comma-separated speeds (rpm), default 0,10000,20000,30000,45000")
+    p.add_argument("--n-modes", type=_count, default=8, help="modes per speed (default 8)")
+
+
+@command("modal", "damped natural frequencies, damping ratios and whirl per speed; mode shapes (plot)", _add_modal)
+def _modal(args) -> int:
+    from .analysis import linear
+
+    model = _load(args)
+    per_speed = [linear.modes(model, s * linear.RAD_S_PER_RPM, n_modes=args.n_modes) for s in args.speeds_rpm]
+    lines = [f"{model.definition.name}: {model.n_nodes} nodes, {model.n_dof} DOF, {model.mass_kg:.2f} kg"]
+    for s, ms in zip(args.speeds_rpm, per_speed):
+        lines.append(f"  {s:8.0f} rpm: " + ", ".join(f"{m.frequency_hz:.1f} Hz {m.whirl[0].upper()} "
+                                                     f"(zeta {m.damping_ratio:.3f})" for m in ms))
+    _emit(args, {"speeds_rpm": args.speeds_rpm, "modes": [[m.as_dict() for m in ms] for ms in per_speed]}, lines)
+    path = _plot_path(args)
+    if path:
+        from .analysis.plots import plot_mode_shapes
+
+        _note(args, f"mode shapes at {args.speeds_rpm[0]:.0f} rpm: {plot_mode_shapes(model, per_speed[0], args.speeds_rpm[0], path)}")
+    return 0
+
+
+def _add_campbell(p):
+    _common(p, "campbell.png")
+    p.add_argument("--max-rpm", type=_nonnegative, default=50000.0, help="highest speed (default 50000)")
+    p.add_argument("--min-rpm", type=_nonnegative, default=0.0, help="lowest speed (default 0)")
+    p.add_argument("--n-speeds", type=_count, default=41, help="speeds on the grid (default 41)")
+    p.add_argument("--n-modes", type=_count, default=8, help="modes per speed (default 8)")
+
+
+@command("campbell", "Campbell diagram with the 1x line and the critical speeds at its crossings", _add_campbell)
+def _campbell(args) -> int:
+    import numpy as np
+
+    from .analysis import linear
+    from .progress import Progress
+
+    if args.max_rpm <= args.min_rpm:
+        raise RotorVibError(f"--max-rpm ({args.max_rpm:g}) must exceed --min-rpm ({args.min_rpm:g})")
+    model = _load(args)
+    speeds = np.linspace(args.min_rpm, args.max_rpm, args.n_speeds)
+    with Progress("campbell", len(speeds)) as progress:
+        cb = linear.campbell(model, speeds, n_modes=args.n_modes, progress=progress)
+    critical = linear.critical_speeds(model, args.min_rpm, args.max_rpm, n_modes=args.n_modes)
+    payload = cb.as_dict()
+    payload["critical_speeds_rpm"] = critical
+    lines = [f"{model.definition.name}: Campbell diagram {args.min_rpm:.0f}-{args.max_rpm:.0f} rpm",
+             "forward critical speeds (1x crossings): " + (", ".join(f"{c:.0f} rpm" for c in critical) or "none")]
+    _emit(args, payload, lines)
+    path = _plot_path(args)
+    if path:
+        from .analysis.plots import plot_campbell
+
+        _note(args, f"Campbell diagram: {plot_campbell(cb, critical, path, f'{model.definition.name}: Campbell diagram')}")
+    return 0
+
+
+def _add_critical(p):
+    _common(p, None)
+    p.add_argument("--min-rpm", type=_nonnegative, default=3000.0, help="lowest speed (default 3000)")
+    p.add_argument("--max-rpm", type=_nonnegative, default=45000.0, help="highest speed (default 45000)")
+
+
+@command("critical-speeds", "forward critical speeds (rpm) in a speed range", _add_critical)
+def _critical(args) -> int:
+    from .analysis import linear
+
+    if args.max_rpm <= args.min_rpm:
+        raise RotorVibError(f"--max-rpm ({args.max_rpm:g}) must exceed --min-rpm ({args.min_rpm:g})")
+    model = _load(args)
+    critical = linear.critical_speeds(model, args.min_rpm, args.max_rpm)
+    lines = [f"{model.definition.name}: forward critical speeds in {args.min_rpm:.0f}-{args.max_rpm:.0f} rpm:"]
+    lines += [f"  {i + 1}: {c:8.0f} rpm ({c / 60:.1f} Hz)" for i, c in enumerate(critical)] or ["  none"]
+    _emit(args, {"critical_speeds_rpm": critical}, lines)
+    return 0
+
+
+def _add_unbalance(p):
+    _common(p, "unbalance_response.png")
+    p.add_argument("--min-rpm", type=_nonnegative, default=1000.0, help="lowest speed (default 1000)")
+    p.add_argument("--max-rpm", type=_nonnegative, default=50000.0, help="highest speed (default 50000)")
+    p.add_argument("--n-speeds", type=_count, default=400, help="speeds (default 400)")
+    p.add_argument("--nodes", default=None,
+                   help="comma-separated stations or node indices (default: the rotor's response nodes)")
+
+
+@command("unbalance-response", "steady linear unbalance response (amplitude and phase vs speed)", _add_unbalance)
+def _unbalance(args) -> int:
+    import numpy as np
+
+    from .analysis import linear
+    from .progress import Progress
+
+    if args.max_rpm <= args.min_rpm:
+        raise RotorVibError(f"--max-rpm ({args.max_rpm:g}) must exceed --min-rpm ({args.min_rpm:g})")
+    model = _load(args)
+    nodes, labels = _resolve_nodes(model, args.nodes)
+    speeds = np.linspace(args.min_rpm, args.max_rpm, args.n_speeds)
+    try:
+        with Progress("unbalance response", len(speeds)) as progress:
+            resp = linear.unbalance_response(model, speeds, nodes, progress=progress)
+    except ValueError as err:
+        raise RotorVibError(f"{args.config}: {err}") from None
+    amp = resp.amplitude_m()
+    payload = resp.as_dict()
+    payload["labels"] = labels
+    lines = [f"{model.definition.name}: unbalance response {args.min_rpm:.0f}-{args.max_rpm:.0f} rpm"]
+    for j, label in enumerate(labels):
+        k = int(np.argmax(amp[:, j]))
+        lines.append(f"  {label}: peak {amp[k, j] * 1e6:.2f} um at {speeds[k]:.0f} rpm")
+    _emit(args, payload, lines)
+    path = _plot_path(args)
+    if path:
+        from .analysis.plots import plot_unbalance_response
+
+        total = sum(u.magnitude_kg_m for u in model.definition.unbalance)
+        title = f"{model.definition.name}: linear unbalance response ({total:g} kg m)"
+        _note(args, f"unbalance response: {plot_unbalance_response(resp, labels, path, title)}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="rotor-vib", description=__doc__.splitlines()[0])
     parser.add_argument("--version", action="version", version=f"rotor-vib {__version__}")
@@ -44,7 +247,7 @@ def main(argv: list[str] | None = None) -> int:
         return 1
     try:
         return int(args.run(args) or 0)
-    except (RotorVibError, FileNotFoundError, IsADirectoryError, PermissionError) as err:
+    except (RotorVibError, OSError) as err:
         print(f"rotor-vib {args.command}: error: {err}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:

@@ -1,11 +1,13 @@
 """``make demo``: the main job, as far as the product goes today.
 
-1. The node executable is started as ``ros2 run`` starts it (from ``<prefix>/lib/rotor_vib_node/``)
+1. Linear rotordynamics of the paper's rotor (``config/gas_generator.yaml``): Campbell diagram with the
+   forward critical speeds, mode shapes, and the linear unbalance response, as PNG and JSON.
+2. The node executable is started as ``ros2 run`` starts it (from ``<prefix>/lib/rotor_vib_node/``)
    with the packaged parameter file, and a flight-simulator stand-in publishes a spool-speed ramp and
    body rates to it over real DDS; the node's ``rotor/status`` stream is received and summarised,
    then the node is stopped with SIGINT.
 
-Results go to ``--out`` (``summary.json``). Everything printed is measured in this run.
+Results go to ``--out`` (``summary.json`` and the figures). Everything printed is computed in this run.
 """
 from __future__ import annotations
 
@@ -82,6 +84,32 @@ def dds_round_trip(duration_s: float = 4.0) -> dict:
     }
 
 
+def linear_analyses(out: Path) -> dict:
+    """Campbell diagram, critical speeds, mode shapes and unbalance response of the packaged rotor."""
+    import numpy as np
+    from ament_index_python.packages import get_package_share_directory
+
+    from .analysis import linear
+    from .analysis.plots import plot_campbell, plot_mode_shapes, plot_unbalance_response
+    from .model.assembly import load_model
+
+    config = os.path.join(get_package_share_directory("rotor_vib_node"), "config", "gas_generator.yaml")
+    model = load_model(config)
+    speeds = np.linspace(0.0, 50000.0, 41)
+    cb = linear.campbell(model, speeds)
+    critical = linear.critical_speeds(model, 3000.0, 45000.0)
+    plot_campbell(cb, [c for c in critical], str(out / "campbell.png"), f"{model.definition.name}: Campbell diagram")
+    plot_mode_shapes(model, linear.modes(model, 0.0, n_modes=6), 0.0, str(out / "mode_shapes.png"))
+    nodes = [model.resolve(loc) for loc in model.definition.response]
+    labels = [loc.station for loc in model.definition.response]
+    resp = linear.unbalance_response(model, np.linspace(1000.0, 50000.0, 491), nodes)
+    plot_unbalance_response(resp, labels, str(out / "unbalance_response.png"))
+    (out / "campbell.json").write_text(json.dumps({**cb.as_dict(), "critical_speeds_rpm": critical}))
+    return {"rotor": config, "nodes": model.n_nodes, "dof": model.n_dof, "mass_kg": model.mass_kg,
+            "critical_speeds_rpm": critical,
+            "modes_at_0_rpm_hz": [m.frequency_hz for m in linear.modes(model, 0.0, n_modes=6)]}
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", default="demo_output", help="output folder")
@@ -90,8 +118,13 @@ def main(argv: list[str] | None = None) -> int:
     out.mkdir(parents=True, exist_ok=True)
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
 
-    print("[1/1] node over DDS: spool-up 0 -> 45000 rpm played into rotor_vib_node ...", flush=True)
-    summary = {"dds": dds_round_trip()}
+    print("[1/2] linear rotordynamics of the paper's rotor ...", flush=True)
+    lin = linear_analyses(out)
+    print(f"      {lin['nodes']} nodes, {lin['dof']} DOF, {lin['mass_kg']:.2f} kg; forward critical speeds in "
+          f"3000-45000 rpm: " + ", ".join(f"{c:.0f} rpm" for c in lin["critical_speeds_rpm"]))
+    print(f"      figures: {out / 'campbell.png'}, {out / 'mode_shapes.png'}, {out / 'unbalance_response.png'}")
+    print("[2/2] node over DDS: spool-up 0 -> 45000 rpm played into rotor_vib_node ...", flush=True)
+    summary = {"linear": lin, "dds": dds_round_trip()}
     dds = summary["dds"]
     print(f"      {dds['status_messages']} rotor/status messages received "
           f"({dds['status_with_fresh_inputs']} with fresh inputs); speeds reported (rpm): "
@@ -99,7 +132,7 @@ def main(argv: list[str] | None = None) -> int:
     print(f"      node stopped with SIGINT, exit code {dds['node_exit_code']}")
     (out / "summary.json").write_text(json.dumps(summary, indent=2))
     print(f"summary written to {out / 'summary.json'}")
-    ok = dds["node_exit_code"] == 0 and dds["status_with_fresh_inputs"] > 0
+    ok = dds["node_exit_code"] == 0 and dds["status_with_fresh_inputs"] > 0 and len(lin["critical_speeds_rpm"]) == 2
     return 0 if ok else 1
 
 

@@ -13,6 +13,7 @@ from dataclasses import dataclass, fields
 from typing import Any, Mapping
 
 from .errors import ConfigError
+from .validation import check_number, check_text
 
 SPOOL_SPEED_UNITS = ("rpm", "rad_s", "percent")
 SPOOL_SPEED_SOURCES = ("float64", "joint_state")
@@ -49,32 +50,6 @@ DEFAULTS: dict[str, Any] = {f.name: f.default for f in fields(NodeParams)}
 SOURCE = "node parameters"
 
 
-def _number(name: str, value: Any, *, positive: bool = False, minimum: float | None = None,
-            maximum: float | None = None) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ConfigError(SOURCE, name, f"expected a number, got {value!r}")
-    value = float(value)
-    if not math.isfinite(value):
-        raise ConfigError(SOURCE, name, f"expected a finite number, got {value!r}")
-    if positive and value <= 0.0:
-        raise ConfigError(SOURCE, name, f"expected a number > 0, got {value!r}")
-    if minimum is not None and value < minimum:
-        raise ConfigError(SOURCE, name, f"expected a number >= {minimum:g}, got {value!r}")
-    if maximum is not None and value > maximum:
-        raise ConfigError(SOURCE, name, f"expected a number <= {maximum:g}, got {value!r}")
-    return value
-
-
-def _text(name: str, value: Any, *, choices: tuple[str, ...] | None = None, empty_ok: bool = False) -> str:
-    if not isinstance(value, str):
-        raise ConfigError(SOURCE, name, f"expected a string, got {value!r}")
-    if not value and not empty_ok:
-        raise ConfigError(SOURCE, name, "must not be empty")
-    if choices is not None and value not in choices:
-        raise ConfigError(SOURCE, name, f"expected one of {', '.join(choices)}, got {value!r}")
-    return value
-
-
 def validate_node_params(raw: Mapping[str, Any]) -> NodeParams:
     """Check every node parameter and return them as :class:`NodeParams`.
 
@@ -84,23 +59,30 @@ def validate_node_params(raw: Mapping[str, Any]) -> NodeParams:
     if unknown:
         raise ConfigError(SOURCE, unknown[0], f"unknown parameter (known: {', '.join(sorted(DEFAULTS))})")
     p = {**DEFAULTS, **raw}
+
+    def _num(name, value, **bounds):
+        return check_number(SOURCE, name, value, **bounds)
+
+    def _txt(name, value, **options):
+        return check_text(SOURCE, name, value, **options)
+
     out = NodeParams(
-        rotor_config=_text("rotor_config", p["rotor_config"], empty_ok=True),
-        output_sample_rate_hz=_number("output_sample_rate_hz", p["output_sample_rate_hz"], minimum=100.0,
+        rotor_config=_txt("rotor_config", p["rotor_config"], empty_ok=True),
+        output_sample_rate_hz=_num("output_sample_rate_hz", p["output_sample_rate_hz"], minimum=100.0,
                                       maximum=1.0e6),
-        publish_period_s=_number("publish_period_s", p["publish_period_s"], minimum=1e-3, maximum=1.0),
-        status_rate_hz=_number("status_rate_hz", p["status_rate_hz"], minimum=0.1, maximum=100.0),
-        twist_topic=_text("twist_topic", p["twist_topic"]),
-        spool_speed_topic=_text("spool_speed_topic", p["spool_speed_topic"]),
-        spool_speed_source=_text("spool_speed_source", p["spool_speed_source"], choices=SPOOL_SPEED_SOURCES),
-        spool_speed_unit=_text("spool_speed_unit", p["spool_speed_unit"], choices=SPOOL_SPEED_UNITS),
-        spool_joint_name=_text("spool_joint_name", p["spool_joint_name"]),
-        rated_speed_rpm=_number("rated_speed_rpm", p["rated_speed_rpm"], positive=True, maximum=2.0e5),
-        initial_speed_rpm=_number("initial_speed_rpm", p["initial_speed_rpm"], minimum=0.0, maximum=2.0e5),
-        stale_timeout_s=_number("stale_timeout_s", p["stale_timeout_s"], positive=True),
-        maneuver_model=_text("maneuver_model", p["maneuver_model"], choices=MANEUVER_MODELS),
-        rotor_frame_id=_text("rotor_frame_id", p["rotor_frame_id"]),
-        body_frame_id=_text("body_frame_id", p["body_frame_id"]),
+        publish_period_s=_num("publish_period_s", p["publish_period_s"], minimum=1e-3, maximum=1.0),
+        status_rate_hz=_num("status_rate_hz", p["status_rate_hz"], minimum=0.1, maximum=100.0),
+        twist_topic=_txt("twist_topic", p["twist_topic"]),
+        spool_speed_topic=_txt("spool_speed_topic", p["spool_speed_topic"]),
+        spool_speed_source=_txt("spool_speed_source", p["spool_speed_source"], choices=SPOOL_SPEED_SOURCES),
+        spool_speed_unit=_txt("spool_speed_unit", p["spool_speed_unit"], choices=SPOOL_SPEED_UNITS),
+        spool_joint_name=_txt("spool_joint_name", p["spool_joint_name"]),
+        rated_speed_rpm=_num("rated_speed_rpm", p["rated_speed_rpm"], positive=True, maximum=2.0e5),
+        initial_speed_rpm=_num("initial_speed_rpm", p["initial_speed_rpm"], minimum=0.0, maximum=2.0e5),
+        stale_timeout_s=_num("stale_timeout_s", p["stale_timeout_s"], positive=True),
+        maneuver_model=_txt("maneuver_model", p["maneuver_model"], choices=MANEUVER_MODELS),
+        rotor_frame_id=_txt("rotor_frame_id", p["rotor_frame_id"]),
+        body_frame_id=_txt("body_frame_id", p["body_frame_id"]),
     )
     if out.rotor_config and not os.path.isfile(out.rotor_config):
         raise ConfigError(SOURCE, "rotor_config", f"no such file: {out.rotor_config}")

@@ -1,0 +1,1 @@
+"""The rotor model: definition (YAML), finite elements, assembly. No ROS here."""

@@ -1,0 +1,315 @@
+"""Assembly of a :class:`~rotor_vib_node.model.definition.RotorDefinition` into global matrices.
+
+DOF layout (eq. 11): the 4 DOF of every shaft node first, node by node,
+``q[4 i : 4 i + 4] = (x_i, y_i, theta_x_i, theta_y_i)``, then ``(x, y)`` of each support's damper ring,
+in the order of the supports. Coaxial layers (the disc-drum and the tie rod) share the nodes of the
+common grid, so their elements add up node by node.
+
+Matrices (dense; the largest rotors here have a few hundred DOF)::
+
+    M        mass: shaft elements, disks, damper rings (eq. 10)
+    K        stiffness: shaft elements, centering springs ring-to-ground (eq. 10), linear bearings
+    G        gyroscopic, multiplied by Omega (rad/s) in  M q'' + (C + Omega G) q' + K q = F
+    Kst      angular-acceleration term, multiplied by dOmega/dt
+    K_bearing  the ball bearings linearised between journal and ring (linear analyses only; the
+             transient model replaces it by the Hertz forces of eq. 15)
+    C_support  the supports' linear damping ring-to-ground (linear analyses; the transient model
+             replaces it by the squeeze-film forces of eqs. 16-17 where a damper is defined)
+    C_bearing  damping of the linear bearings
+    C_rayleigh alpha M + beta (K + K_bearing), eqs. 13-14, from two modes of the linearised,
+             non-rotating, undamped rotor
+
+``K_linear = K + K_bearing`` and ``C_linear = C_rayleigh + C_support + C_bearing`` describe the rotor
+for the linear analyses (modal, Campbell, critical speeds, unbalance response).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.linalg
+
+from ..errors import ConfigError
+from .definition import Location, RotorDefinition
+from .elements import disk_matrices, timoshenko_shaft_element
+
+NODE_DOF = 4
+GRID_TOLERANCE_M = 1e-9
+
+
+def node_grid(defn: RotorDefinition) -> np.ndarray:
+    """Axial positions (m) of the nodes, ascending: the union of section ends and stations.
+
+    Points closer than ``defn.grid_merge_tolerance_m`` are merged into one node, keeping a station
+    (or a position given by ``{z_mm: ...}``) over a section end, and an end of an earlier layer over
+    one of a later layer; sections then snap to the nearest node. Intervals longer than
+    ``defn.max_element_length_m`` (if set) are split into equal elements.
+    """
+    candidates = [(z, 0) for z in defn.stations.values()]
+    candidates += [(loc.z_m, 0) for loc in _all_locations(defn) if loc.z_m is not None]
+    layer_rank = {}
+    for sec in defn.sections:
+        rank = layer_rank.setdefault(sec.layer, len(layer_rank) + 1)
+        candidates += [(sec.z_start_m, rank), (sec.z_end_m, rank)]
+    candidates.sort()
+    tol = max(defn.grid_merge_tolerance_m, GRID_TOLERANCE_M)
+    clusters: list[list[tuple[float, int]]] = []
+    for z, rank in candidates:
+        if clusters and z - clusters[-1][0][0] <= tol:
+            clusters[-1].append((z, rank))
+        else:
+            clusters.append([(z, rank)])
+    points = np.array([min(c, key=lambda p: (p[1], p[0]))[0] for c in clusters])
+    if defn.max_element_length_m is not None:
+        refined = [points[:1]]
+        for a, b in zip(points[:-1], points[1:]):
+            parts = max(1, int(np.ceil((b - a) / defn.max_element_length_m - 1e-9)))
+            refined.append(np.linspace(a, b, parts + 1)[1:])
+        points = np.concatenate(refined)
+    return points
+
+
+def _all_locations(defn: RotorDefinition):
+    for item in [*defn.disks, *defn.supports, *defn.linear_bearings, *defn.unbalance]:
+        yield item.at
+    yield from defn.response
+
+
+def rayleigh_coefficients(w1: float, w2: float, xi1: float, xi2: float) -> tuple[float, float]:
+    """alpha, beta of C = alpha M + beta K giving damping ratios xi1, xi2 at w1, w2 (rad/s), eq. (14).
+
+    From xi_i = alpha / (2 w_i) + beta w_i / 2 for i = 1, 2. The paper's form
+    ``alpha = 2 (xi2/w2 - xi1/w1) / (1/w2^2 - 1/w1^2)``, ``beta = 2 (xi2 w2 - xi1 w1) / (w2^2 - w1^2)``
+    is this solution (multiply alpha's numerator and denominator by w1^2 w2^2).
+    """
+    if w1 <= 0 or w2 <= 0 or w1 == w2:
+        raise ValueError("Rayleigh damping needs two distinct positive frequencies")
+    alpha = 2.0 * (xi2 / w2 - xi1 / w1) / (1.0 / w2 ** 2 - 1.0 / w1 ** 2)
+    beta = 2.0 * (xi2 * w2 - xi1 * w1) / (w2 ** 2 - w1 ** 2)
+    return alpha, beta
+
+
+def distinct_frequencies(omegas: np.ndarray, rel_tol: float = 1e-2) -> np.ndarray:
+    """Ascending frequencies with near-equal values (the x/y pairs of an isotropic rotor) merged."""
+    out: list[float] = []
+    for w in np.sort(omegas):
+        if not out or w > out[-1] * (1.0 + rel_tol):
+            out.append(float(w))
+    return np.asarray(out)
+
+
+@dataclass
+class RotorModel:
+    """Global matrices and DOF bookkeeping of one rotor (see module docstring)."""
+
+    definition: RotorDefinition
+    z_nodes_m: np.ndarray
+    M: np.ndarray
+    K: np.ndarray
+    G: np.ndarray
+    Kst: np.ndarray
+    K_bearing: np.ndarray
+    C_support: np.ndarray
+    C_bearing: np.ndarray
+    C_rayleigh: np.ndarray
+    rayleigh_alpha: float = 0.0
+    rayleigh_beta: float = 0.0
+    rayleigh_frequencies_rad_s: tuple[float, float] | None = None
+    support_nodes: list[int] = field(default_factory=list)
+    disk_nodes: list[int] = field(default_factory=list)
+
+    @property
+    def n_nodes(self) -> int:
+        return len(self.z_nodes_m)
+
+    @property
+    def n_dof(self) -> int:
+        return self.M.shape[0]
+
+    @property
+    def K_linear(self) -> np.ndarray:
+        return self.K + self.K_bearing
+
+    @property
+    def C_linear(self) -> np.ndarray:
+        return self.C_rayleigh + self.C_support + self.C_bearing
+
+    @property
+    def mass_kg(self) -> float:
+        """Total mass: sum of the x-translation row of M against a unit x translation."""
+        ux = np.zeros(self.n_dof)
+        ux[0:NODE_DOF * self.n_nodes:NODE_DOF] = 1.0
+        ux[NODE_DOF * self.n_nodes::2] = 1.0
+        return float(ux @ self.M @ ux)
+
+    def node_dof(self, node: int, which: int = 0) -> int:
+        """Global index of DOF ``which`` (0 x, 1 y, 2 theta_x, 3 theta_y) of shaft node ``node``."""
+        return NODE_DOF * node + which
+
+    def ring_dof(self, support: int, which: int = 0) -> int:
+        """Global index of the ring x (0) or y (1) DOF of support ``support``."""
+        return NODE_DOF * self.n_nodes + 2 * support + which
+
+    @property
+    def journal_dofs(self) -> np.ndarray:
+        """(n_supports, 2) global x/y DOF of the shaft journal at each support (nonlinear DOF)."""
+        return np.array([[self.node_dof(n, 0), self.node_dof(n, 1)] for n in self.support_nodes], dtype=int)
+
+    @property
+    def ring_dofs(self) -> np.ndarray:
+        """(n_supports, 2) global x/y DOF of each damper ring (nonlinear DOF)."""
+        return np.array([[self.ring_dof(i, 0), self.ring_dof(i, 1)] for i in range(len(self.support_nodes))],
+                        dtype=int)
+
+    @property
+    def nonlinear_dofs(self) -> np.ndarray:
+        return np.concatenate([self.journal_dofs.ravel(), self.ring_dofs.ravel()])
+
+    def resolve(self, loc: Location) -> int:
+        return resolve_location(self.definition, self.z_nodes_m, loc)
+
+    def unbalance_vector(self) -> tuple[np.ndarray, np.ndarray]:
+        """Unbalance as (cos, sin) force shape vectors per unit Omega^2.
+
+        The force of unbalance ``m e`` at phase ``phi`` and shaft angle ``psi`` is
+        ``m e Omega^2 (cos(psi + phi), sin(psi + phi))``; so ``F = Omega^2 (a cos psi + b sin psi)`` with
+        ``a = m e (cos phi, sin phi)`` and ``b = m e (-sin phi, cos phi)`` on the node's (x, y).
+        """
+        a = np.zeros(self.n_dof)
+        b = np.zeros(self.n_dof)
+        for u in self.definition.unbalance:
+            n = self.resolve(u.at)
+            ix, iy = self.node_dof(n, 0), self.node_dof(n, 1)
+            me, ph = u.magnitude_kg_m, u.phase_rad
+            a[ix] += me * np.cos(ph)
+            a[iy] += me * np.sin(ph)
+            b[ix] += -me * np.sin(ph)
+            b[iy] += me * np.cos(ph)
+        return a, b
+
+
+def resolve_location(defn: RotorDefinition, z_nodes: np.ndarray, loc: Location) -> int:
+    """Node index of a location (station name, node index or axial position)."""
+    if loc.node is not None:
+        if loc.node >= len(z_nodes):
+            raise ConfigError(defn.source, loc.field, f"node {loc.node} does not exist (nodes 0..{len(z_nodes) - 1})")
+        return loc.node
+    if loc.station is not None:
+        if loc.station not in defn.stations:
+            raise ConfigError(defn.source, loc.field, f"unknown station {loc.station!r} "
+                                                      f"(defined: {', '.join(sorted(defn.stations)) or 'none'})")
+        z = defn.stations[loc.station]
+    else:
+        z = loc.z_m
+    i = int(np.argmin(np.abs(z_nodes - z)))
+    if abs(z_nodes[i] - z) > GRID_TOLERANCE_M:
+        raise ConfigError(defn.source, loc.field, f"z = {z * 1e3:g} mm is not on the rotor")
+    return i
+
+
+def _on_shaft(defn: RotorDefinition, z: np.ndarray, node: int, field_name: str) -> None:
+    zn = z[node]
+    tol = max(defn.grid_merge_tolerance_m, GRID_TOLERANCE_M)
+    if not any(s.z_start_m - tol <= zn <= s.z_end_m + tol for s in defn.sections):
+        raise ConfigError(defn.source, field_name, f"node {node} (z = {zn * 1e3:g} mm) is not on any shaft section")
+
+
+def assemble(defn: RotorDefinition) -> RotorModel:
+    """Global matrices of the rotor (module docstring), with Rayleigh damping if the definition asks for it."""
+    z = node_grid(defn)
+    n_nodes = len(z)
+    n_sup = len(defn.supports)
+    n = NODE_DOF * n_nodes + 2 * n_sup
+    M = np.zeros((n, n))
+    K = np.zeros((n, n))
+    G = np.zeros((n, n))
+    Kst = np.zeros((n, n))
+
+    for sec in defn.sections:
+        first, last = int(np.argmin(np.abs(z - sec.z_start_m))), int(np.argmin(np.abs(z - sec.z_end_m)))
+        for a, b in zip(range(first, last), range(first + 1, last + 1)):
+            Me, Ke, Ge = timoshenko_shaft_element(z[b] - z[a], sec.outer_diameter_m, sec.inner_diameter_m,
+                                                  sec.material.E_Pa, sec.material.nu, sec.material.rho_kg_m3,
+                                                  sec.material.G_Pa, defn.shear, defn.rotary_inertia)
+            dofs = np.r_[NODE_DOF * a:NODE_DOF * a + 4, NODE_DOF * b:NODE_DOF * b + 4]
+            ix = np.ix_(dofs, dofs)
+            M[ix] += Me
+            K[ix] += Ke
+            G[ix] += Ge
+
+    disk_nodes = []
+    for disk in defn.disks:
+        node = resolve_location(defn, z, disk.at)
+        _on_shaft(defn, z, node, disk.at.field)
+        Md, Gd, Kd = disk_matrices(disk.mass_kg, disk.Jd_kg_m2, disk.Jp_kg_m2)
+        ix = np.ix_(range(NODE_DOF * node, NODE_DOF * node + 4), range(NODE_DOF * node, NODE_DOF * node + 4))
+        M[ix] += Md
+        G[ix] += Gd
+        Kst[ix] += Kd
+        disk_nodes.append(node)
+
+    K_bearing = np.zeros((n, n))
+    C_support = np.zeros((n, n))
+    C_bearing = np.zeros((n, n))
+    support_nodes = []
+    for i, sup in enumerate(defn.supports):
+        node = resolve_location(defn, z, sup.at)
+        _on_shaft(defn, z, node, sup.at.field)
+        support_nodes.append(node)
+        for axis in (0, 1):
+            r = NODE_DOF * n_nodes + 2 * i + axis
+            j = NODE_DOF * node + axis
+            M[r, r] += sup.ring_mass_kg
+            K[r, r] += sup.centering_stiffness_N_m[axis]
+            C_support[r, r] += sup.damping_N_s_m[axis]
+            kb = sup.ball_bearing.linearised_stiffness_N_m
+            K_bearing[np.ix_([j, r], [j, r])] += kb * np.array([[1.0, -1.0], [-1.0, 1.0]])
+    if len(set(support_nodes)) != len(support_nodes):
+        raise ConfigError(defn.source, "supports", "two supports at the same node")
+
+    for brg in defn.linear_bearings:
+        node = resolve_location(defn, z, brg.at)
+        _on_shaft(defn, z, node, brg.at.field)
+        jx, jy = NODE_DOF * node, NODE_DOF * node + 1
+        K[jx, jx] += brg.kxx_N_m
+        K[jy, jy] += brg.kyy_N_m
+        K[jx, jy] += brg.kxy_N_m
+        K[jy, jx] += brg.kyx_N_m
+        C_bearing[jx, jx] += brg.cxx_N_s_m
+        C_bearing[jy, jy] += brg.cyy_N_s_m
+
+    for loc in [u.at for u in defn.unbalance] + list(defn.response):
+        _on_shaft(defn, z, resolve_location(defn, z, loc), loc.field)
+
+    model = RotorModel(defn, z, M, K, G, Kst, K_bearing, C_support, C_bearing, np.zeros((n, n)),
+                       support_nodes=support_nodes, disk_nodes=disk_nodes)
+    if defn.rayleigh is not None:
+        _apply_rayleigh(model)
+    return model
+
+
+def undamped_frequencies_rad_s(M: np.ndarray, K: np.ndarray) -> np.ndarray:
+    """Natural frequencies (rad/s, ascending) of the undamped, non-rotating system (K, M)."""
+    w2 = scipy.linalg.eigh(K, M, eigvals_only=True)
+    return np.sqrt(np.clip(w2, 0.0, None))
+
+
+def _apply_rayleigh(model: RotorModel) -> None:
+    r = model.definition.rayleigh
+    omegas = distinct_frequencies(undamped_frequencies_rad_s(model.M, model.K_linear))
+    omegas = omegas[omegas > 1e-6 * max(omegas.max(), 1.0)]  # rigid-body modes carry no Rayleigh damping
+    if max(r.modes) > len(omegas):
+        raise ConfigError(model.definition.source, "damping.rayleigh.modes",
+                          f"the rotor has only {len(omegas)} distinct non-zero modes")
+    w1, w2 = omegas[r.modes[0] - 1], omegas[r.modes[1] - 1]
+    alpha, beta = rayleigh_coefficients(w1, w2, r.ratios[0], r.ratios[1])
+    model.rayleigh_alpha, model.rayleigh_beta = alpha, beta
+    model.rayleigh_frequencies_rad_s = (float(w1), float(w2))
+    model.C_rayleigh = alpha * model.M + beta * model.K_linear
+
+
+def load_model(path) -> RotorModel:
+    """Load, validate and assemble a rotor YAML file."""
+    from .definition import load_rotor
+
+    return assemble(load_rotor(path))

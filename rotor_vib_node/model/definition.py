@@ -1,0 +1,376 @@
+"""Rotor description: YAML in, validated plain data (SI units) out.
+
+The YAML schema (lengths in mm at this edge; everything else SI, units in the key names) can describe
+any axisymmetric rotor. See ``config/gas_generator.yaml`` for a commented example and the README
+for the full schema. Errors name the file and the field::
+
+    config/x.yaml: layers[0].sections[3].outer_diameter_mm: expected a number > 0, got -1
+
+Positions (``at:``) are a named station (``stations: {name: z_mm}``), a 0-based node index, or
+``{z_mm: value}``. The node grid is the union of all section boundaries and stations.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Union
+
+from ..errors import ConfigError
+from ..validation import Fields, load_yaml
+
+MM = 1e-3
+STEEL = {"E_Pa": 2.06e11, "nu": 0.3, "rho_kg_m3": 7850.0}
+
+
+@dataclass(frozen=True)
+class Material:
+    name: str
+    E_Pa: float
+    nu: float
+    rho_kg_m3: float
+    G_Pa: float  # shear modulus; E / (2 (1 + nu)) unless given
+
+
+@dataclass(frozen=True)
+class ShaftSection:
+    """One uniform hollow section of a layer, between axial stations z_start_m and z_end_m."""
+
+    layer: str
+    z_start_m: float
+    z_end_m: float
+    inner_diameter_m: float
+    outer_diameter_m: float
+    material: Material
+
+
+# where something sits: a station name, a node index, or an axial position in m
+Position = Union[str, int, float]
+
+
+@dataclass(frozen=True)
+class Location:
+    """A resolved-on-assembly position: exactly one of station, node, z_m is set."""
+
+    station: str | None = None
+    node: int | None = None
+    z_m: float | None = None
+    field: str = ""
+
+
+@dataclass(frozen=True)
+class Disk:
+    name: str
+    at: Location
+    mass_kg: float
+    Jd_kg_m2: float
+    Jp_kg_m2: float
+
+
+@dataclass(frozen=True)
+class BallBearing:
+    """Ball bearing between journal and damper ring (eq. 15; forces in the transient model)."""
+
+    n_balls: int
+    radial_clearance_m: float
+    inner_race_diameter_m: float
+    outer_race_diameter_m: float
+    linearised_stiffness_N_m: float            # used by the linear analyses and Rayleigh damping
+    contact_stiffness_N_m1_5: float | None     # Hertz C_b; None: computed from the race geometry
+
+
+@dataclass(frozen=True)
+class SqueezeFilmDamper:
+    """Short-bearing squeeze-film damper around the damper ring (eqs. 16-17)."""
+
+    radial_clearance_m: float
+    diameter_m: float
+    length_m: float
+    viscosity_Pa_s: float
+    cavitation: str                            # "pi" (half film) or "full" (2 pi film)
+
+
+@dataclass(frozen=True)
+class Support:
+    """Elastic support with a damper ring (eqs. 10-11): journal -- bearing -- ring -- spring/SFD -- ground."""
+
+    name: str
+    at: Location
+    ring_mass_kg: float
+    centering_stiffness_N_m: tuple[float, float]   # (kx, ky), ring to ground
+    damping_N_s_m: tuple[float, float]             # (cx, cy), ring to ground, linear analyses
+    ball_bearing: BallBearing
+    squeeze_film_damper: SqueezeFilmDamper | None
+
+
+@dataclass(frozen=True)
+class LinearBearing:
+    """Linear bearing between a shaft node and ground."""
+
+    name: str
+    at: Location
+    kxx_N_m: float
+    kyy_N_m: float
+    kxy_N_m: float
+    kyx_N_m: float
+    cxx_N_s_m: float
+    cyy_N_s_m: float
+
+
+@dataclass(frozen=True)
+class Unbalance:
+    at: Location
+    magnitude_kg_m: float
+    phase_rad: float
+
+
+@dataclass(frozen=True)
+class RayleighDamping:
+    """C = alpha M + beta K with modal damping ratios at two modes (eqs. 13-14)."""
+
+    modes: tuple[int, int]      # 1-based indices of the modes (undamped, non-rotating, linearised supports)
+    ratios: tuple[float, float]
+
+
+@dataclass(frozen=True)
+class RotorDefinition:
+    name: str
+    source: str
+    sections: list[ShaftSection]
+    stations: dict[str, float]
+    disks: list[Disk]
+    supports: list[Support]
+    linear_bearings: list[LinearBearing]
+    unbalance: list[Unbalance]
+    rayleigh: RayleighDamping | None
+    response: list[Location] = field(default_factory=list)
+    shear: bool = True
+    rotary_inertia: bool = True
+    max_element_length_m: float | None = None   # subdivide longer elements (mesh refinement)
+    grid_merge_tolerance_m: float = 0.0          # merge section ends closer than this into one node
+
+
+def _material(value: Any, materials: dict[str, Material], source: str, path: str) -> Material:
+    if isinstance(value, str):
+        if value not in materials:
+            raise ConfigError(source, path, f"unknown material {value!r} (defined: {', '.join(sorted(materials))})")
+        return materials[value]
+    return _read_material(Fields(value, source, path), "(inline)")
+
+
+def _read_material(f: Fields, name: str) -> Material:
+    E = f.number("E_Pa", positive=True)
+    rho = f.number("rho_kg_m3", positive=True)
+    if f.has("G_Pa"):
+        G = f.number("G_Pa", positive=True)
+        nu = f.number("nu", E / (2.0 * G) - 1.0, minimum=-0.99, maximum=0.5)
+    else:
+        nu = f.number("nu", minimum=-0.99, maximum=0.5)
+        G = E / (2.0 * (1.0 + nu))
+    f.done()
+    return Material(name, E, nu, rho, G)
+
+
+def _location(value: Any, source: str, path: str) -> Location:
+    if isinstance(value, bool):
+        raise ConfigError(source, path, f"expected a station name, node index or {{z_mm: ...}}, got {value!r}")
+    if isinstance(value, str):
+        return Location(station=value, field=path)
+    if isinstance(value, int):
+        if value < 0:
+            raise ConfigError(source, path, f"node index must be >= 0, got {value}")
+        return Location(node=value, field=path)
+    if isinstance(value, dict):
+        f = Fields(value, source, path)
+        z = f.number("z_mm") * MM
+        f.done()
+        return Location(z_m=z, field=path)
+    raise ConfigError(source, path, f"expected a station name, node index or {{z_mm: ...}}, got {value!r}")
+
+
+def _pair(f: Fields, key: str, **bounds) -> tuple[float, float]:
+    """A value for x and y: one number (isotropic) or [x, y]."""
+    value = f.raw(key)
+    if isinstance(value, (list, tuple)):
+        a, b = f.numbers(key, length=2, **bounds)
+        return (a, b)
+    v = f.number(key, **bounds)
+    return (v, v)
+
+
+def _ball_bearing(f: Fields) -> BallBearing:
+    out = BallBearing(
+        n_balls=f.integer("n_balls", minimum=3, maximum=200),
+        radial_clearance_m=f.number("radial_clearance_mm", nonnegative=True) * MM,
+        inner_race_diameter_m=f.number("inner_race_diameter_mm", positive=True) * MM,
+        outer_race_diameter_m=f.number("outer_race_diameter_mm", positive=True) * MM,
+        linearised_stiffness_N_m=f.number("linearised_stiffness_N_m", positive=True),
+        contact_stiffness_N_m1_5=(f.number("contact_stiffness_N_m1_5", positive=True)
+                                  if f.has("contact_stiffness_N_m1_5") else None),
+    )
+    if out.outer_race_diameter_m <= out.inner_race_diameter_m:
+        raise ConfigError(f.source, f.field("outer_race_diameter_mm"),
+                          "must be larger than inner_race_diameter_mm")
+    f.raw("contact_stiffness_N_m1_5", None)
+    f.done()
+    return out
+
+
+def _sfd(f: Fields) -> SqueezeFilmDamper:
+    out = SqueezeFilmDamper(
+        radial_clearance_m=f.number("radial_clearance_mm", positive=True) * MM,
+        diameter_m=f.number("diameter_mm", positive=True) * MM,
+        length_m=f.number("length_mm", positive=True) * MM,
+        viscosity_Pa_s=f.number("viscosity_Pa_s", positive=True),
+        cavitation=f.text("cavitation", "pi", choices=("pi", "full")),
+    )
+    f.done()
+    return out
+
+
+def parse_rotor(data: Any, source: str = "<rotor>") -> RotorDefinition:
+    """Validate a rotor description (already parsed YAML) and return it in SI units."""
+    top = Fields(data, source)
+    name = top.text("name")
+
+    materials = {"steel": Material("steel", STEEL["E_Pa"], STEEL["nu"], STEEL["rho_kg_m3"],
+                                   STEEL["E_Pa"] / (2 * (1 + STEEL["nu"])))}
+    if top.has("materials"):
+        mats = top.sub("materials")
+        for key in list(mats.data):
+            materials[str(key)] = _read_material(mats.sub(str(key)), str(key))
+        mats.done()
+
+    stations: dict[str, float] = {}
+    if top.has("stations"):
+        st = top.sub("stations")
+        for key in list(st.data):
+            stations[str(key)] = st.number(str(key)) * MM
+        st.done()
+
+    sections: list[ShaftSection] = []
+    layer_names = set()
+    for layer in top.subs("layers", allow_empty=False):
+        lname = layer.text("name")
+        if lname in layer_names:
+            raise ConfigError(source, layer.field("name"), f"duplicate layer name {lname!r}")
+        layer_names.add(lname)
+        default_material = layer.raw("material", "steel")
+        z = layer.number("start_z_mm", 0.0) * MM
+        for sec in layer.subs("sections", allow_empty=False):
+            length = sec.number("length_mm", positive=True) * MM
+            di = sec.number("inner_diameter_mm", 0.0, nonnegative=True) * MM
+            do = sec.number("outer_diameter_mm", positive=True) * MM
+            if di >= do:
+                raise ConfigError(source, sec.field("inner_diameter_mm"),
+                                  f"must be smaller than outer_diameter_mm ({do / MM:g}), got {di / MM:g}")
+            mat = _material(sec.raw("material", default_material), materials, source, sec.field("material"))
+            sec.done()
+            sections.append(ShaftSection(lname, z, z + length, di, do, mat))
+            z += length
+        layer.done()
+
+    disks = []
+    for d in top.subs("disks", []):
+        dname = d.text("name")
+        at = _location(d.raw("at"), source, d.field("at"))
+        if d.has("geometry"):
+            from .elements import disk_from_geometry
+
+            g = d.sub("geometry")
+            di = g.number("inner_diameter_mm", 0.0, nonnegative=True) * MM
+            do = g.number("outer_diameter_mm", positive=True) * MM
+            w = g.number("width_mm", positive=True) * MM
+            if di >= do:
+                raise ConfigError(source, g.field("inner_diameter_mm"), "must be smaller than outer_diameter_mm")
+            mat = _material(g.raw("material", "steel"), materials, source, g.field("material"))
+            g.done()
+            m, jd, jp = disk_from_geometry(di, do, w, mat.rho_kg_m3)
+        else:
+            m = d.number("mass_kg", positive=True)
+            jp = d.number("Jp_kg_m2", nonnegative=True)
+            jd = d.number("Jd_kg_m2", nonnegative=True)
+        d.done()
+        disks.append(Disk(dname, at, m, jd, jp))
+
+    supports = []
+    for s in top.subs("supports", []):
+        sfd = _sfd(s.sub("squeeze_film_damper")) if s.has("squeeze_film_damper") else None
+        s.raw("squeeze_film_damper", None)
+        supports.append(Support(
+            name=s.text("name"),
+            at=_location(s.raw("at"), source, s.field("at")),
+            ring_mass_kg=s.number("ring_mass_kg", positive=True),
+            centering_stiffness_N_m=_pair(s, "centering_stiffness_N_m", positive=True),
+            damping_N_s_m=_pair(s, "damping_N_s_m", nonnegative=True) if s.has("damping_N_s_m") else (0.0, 0.0),
+            ball_bearing=_ball_bearing(s.sub("ball_bearing")),
+            squeeze_film_damper=sfd,
+        ))
+        s.raw("damping_N_s_m", None)
+        s.done()
+
+    bearings = []
+    for b in top.subs("linear_bearings", []):
+        bearings.append(LinearBearing(
+            name=b.text("name"), at=_location(b.raw("at"), source, b.field("at")),
+            kxx_N_m=b.number("kxx_N_m", nonnegative=True), kyy_N_m=b.number("kyy_N_m", nonnegative=True),
+            kxy_N_m=b.number("kxy_N_m", 0.0), kyx_N_m=b.number("kyx_N_m", 0.0),
+            cxx_N_s_m=b.number("cxx_N_s_m", 0.0, nonnegative=True),
+            cyy_N_s_m=b.number("cyy_N_s_m", 0.0, nonnegative=True)))
+        b.done()
+
+    unbalance = []
+    for u in top.subs("unbalance", []):
+        unbalance.append(Unbalance(at=_location(u.raw("at"), source, u.field("at")),
+                                   magnitude_kg_m=u.number("magnitude_kg_m", nonnegative=True),
+                                   phase_rad=math.radians(u.number("phase_deg", 0.0))))
+        u.done()
+
+    rayleigh = None
+    if top.has("damping"):
+        dmp = top.sub("damping")
+        if dmp.has("rayleigh"):
+            r = dmp.sub("rayleigh")
+            modes = r.numbers("modes", length=2, integer=True, minimum=1)
+            ratios = r.numbers("ratios", length=2, nonnegative=True, maximum=1.0)
+            if modes[0] == modes[1]:
+                raise ConfigError(source, r.field("modes"), "the two modes must differ")
+            r.done()
+            rayleigh = RayleighDamping((int(modes[0]), int(modes[1])), (ratios[0], ratios[1]))
+        dmp.raw("rayleigh", None)
+        dmp.done()
+
+    response = [_location(v, source, p) for p, v in top.items("response", [])]
+    options = top.sub("element_options", {}) if top.has("element_options") else None
+    shear = rotary = True
+    max_len = None
+    merge = 0.0
+    if options is not None:
+        shear = options.boolean("shear", True)
+        rotary = options.boolean("rotary_inertia", True)
+        if options.has("max_element_length_mm"):
+            max_len = options.number("max_element_length_mm", positive=True) * MM
+        options.raw("max_element_length_mm", None)
+        merge = options.number("grid_merge_tolerance_mm", 0.0, nonnegative=True, maximum=10.0) * MM
+        options.done()
+    top.raw("element_options", None)
+    top.raw("materials", None)
+    top.raw("stations", None)
+    top.raw("damping", None)
+    top.done()
+
+    if not supports and not bearings:
+        raise ConfigError(source, "supports", "the rotor needs at least one support or linear bearing")
+    names = [x.name for x in disks] + [x.name for x in supports] + [x.name for x in bearings]
+    dup = sorted({n for n in names if names.count(n) > 1})
+    if dup:
+        raise ConfigError(source, "disks/supports/linear_bearings", f"duplicate name {dup[0]!r}")
+    return RotorDefinition(name, source, sections, stations, disks, supports, bearings, unbalance, rayleigh,
+                           response, shear, rotary, max_len, merge)
+
+
+def load_rotor(path: str | Path) -> RotorDefinition:
+    """Read and validate a rotor YAML file."""
+    return parse_rotor(load_yaml(str(path)), str(path))
+
+
