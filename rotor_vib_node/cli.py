@@ -228,6 +228,36 @@ def _unbalance(args) -> int:
     return 0
 
 
+def _add_simulate(p):
+    p.add_argument("scenario", help="scenario YAML (e.g. config/scenarios/rundown_1s.yaml)")
+    p.add_argument("--out", required=True, help="bag folder to create (rosbag2, MCAP storage)")
+    p.add_argument("--duration", type=_nonnegative, default=None, help="simulated seconds (default: the scenario's)")
+    p.add_argument("--json", action="store_true", help="print the run summary as JSON")
+
+
+@command("simulate", "run a scenario offline and write a rosbag2 MCAP bag of the node's topics", _add_simulate)
+def _simulate(args) -> int:
+    from .offline import build_simulation, simulate_to_bag, summary_text
+    from .progress import Progress
+    from .scenario import load_scenario
+
+    sc = load_scenario(args.scenario)
+    duration = sc.duration_s if args.duration is None else args.duration
+    if duration <= 0:
+        raise RotorVibError("--duration must be > 0")
+    steps = build_simulation(sc).steps_for(duration)
+    with Progress(f"simulate {sc.name}", steps) as progress:
+        summary = simulate_to_bag(sc, args.out, duration, progress=progress.advance)
+    if args.json:
+        print(summary_text(summary))
+    else:
+        print(f"{sc.name}: {summary['simulated_s']:.4f} s simulated in {summary['wall_s']:.1f} s "
+              f"(real-time factor {summary['real_time_factor']:.3f}), {summary['steps']} steps of "
+              f"{summary['internal_step_s'] * 1e6:.2f} us, {summary['output_samples']} output samples")
+        print(f"bag: {summary['bag']} ({', '.join(f'{t} {n}' for t, n in summary['messages'].items())})")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="rotor-vib", description=__doc__.splitlines()[0])
     parser.add_argument("--version", action="version", version=f"rotor-vib {__version__}")

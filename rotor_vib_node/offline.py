@@ -1,0 +1,132 @@
+"""``rotor-vib simulate``: run a scenario as fast as the machine allows and write it to a bag.
+
+The bag has the node's topics and message types (see :data:`rotor_vib_node.ros.bag.TOPICS`): the
+output batches as the node publishes them, a RotorStatus every ``STATUS_PERIOD_S`` of simulated time,
+and the inputs (``/aircraft/twist``, ``/engine/spool_speed`` in rpm) at 100 Hz. Stamps are simulated
+time from 0 (as with ``use_sim_time``). The scenario and rotor files and the software version are in
+the bag's ``custom_data``, so the bag explains itself.
+"""
+from __future__ import annotations
+
+import json
+import math
+import time
+from pathlib import Path
+
+import numpy as np
+
+from . import __version__
+from .errors import RotorVibError
+from .model.assembly import load_model
+from .scenario import RAD_S_PER_RPM, PiecewiseLinear, Scenario
+from .solver.newmark import SolverFailure
+from .solver.simulation import Simulation
+from .status import bearing_summary
+
+STATUS_PERIOD_S = 0.25
+INPUT_PERIOD_S = 0.01
+
+
+def build_simulation(sc: Scenario) -> Simulation:
+    model = load_model(sc.rotor_path)
+    from .model.maneuver import body_to_rotor
+
+    return Simulation(model, sc.inputs(), sc.output_sample_rate_hz, sc.time_step_s, sc.maneuver_model,
+                      body_to_rotor(sc.origin_offset_body_m), sc.solver, sc.unbalance_scale)
+
+
+def simulate_to_bag(sc: Scenario, out: str | Path, duration_s: float | None = None, progress=None,
+                    frame_id: str = "rotor") -> dict:
+    """Simulate ``sc`` (``duration_s`` overrides its length) into the bag folder ``out``; returns a summary."""
+    from geometry_msgs.msg import TwistStamped
+    from rotor_vib_msgs.msg import RotorStatus
+    from std_msgs.msg import Float64
+
+    from .ros import conversions as conv
+    from .ros.bag import BagWriter
+
+    duration = sc.duration_s if duration_s is None else duration_s
+    if not duration > 0:
+        raise RotorVibError(f"duration must be > 0 s, got {duration}")
+    sim = build_simulation(sc)
+    custom = {"rotor_vib_version": __version__, "scenario_file": str(Path(sc.source).resolve()),
+              "scenario_yaml": Path(sc.source).read_text() if Path(sc.source).is_file() else "",
+              "rotor_file": sc.rotor_path, "rotor_yaml": Path(sc.rotor_path).read_text(),
+              "internal_step_s": repr(sim.h), "output_sample_rate_hz": repr(sc.output_sample_rate_hz)}
+    speed = PiecewiseLinear(sc.speed_times_s, sc.speeds_rpm)
+    omega = PiecewiseLinear(sc.maneuver_times_s, sc.angular_velocity_body) if sc.maneuver_times_s else None
+    vel = PiecewiseLinear(sc.maneuver_times_s, sc.velocity_body) if sc.maneuver_times_s else None
+    wall0 = time.monotonic()
+    next_input = 0.0
+    next_status = STATUS_PERIOD_S
+    window = []
+    failure = None
+    n_out = 0
+    last_wall, last_t = wall0, 0.0
+    with BagWriter(out, custom_data=custom) as bag:
+        try:
+            for bb, db in sim.run(duration, progress=progress):
+                t_end = bb.start_time_s + bb.n_samples * bb.sample_period_s
+                while next_input <= min(t_end, duration) + 1e-12:
+                    ns = int(round(next_input * 1e9))
+                    tw = TwistStamped()
+                    tw.header.stamp = conv.time_msg(next_input)
+                    tw.header.frame_id = "base_link"
+                    if omega is not None:
+                        w, v = omega(next_input), vel(next_input)
+                        tw.twist.angular.x, tw.twist.angular.y, tw.twist.angular.z = map(float, w)
+                        tw.twist.linear.x, tw.twist.linear.y, tw.twist.linear.z = map(float, v)
+                    bag.write("/aircraft/twist", tw, ns)
+                    bag.write("/engine/spool_speed", Float64(data=float(speed(next_input)[0])), ns)
+                    next_input += INPUT_PERIOD_S
+                ns = int(round(bb.start_time_s * 1e9))
+                bag.write("/rotor/bearing_displacement", conv.bearing_msg(bb, frame_id), ns)
+                bag.write("/rotor/disk_orbit", conv.disk_msg(db, frame_id), ns)
+                n_out += bb.n_samples
+                window.append(bb)
+                if t_end >= next_status - 1e-12:
+                    now = time.monotonic()
+                    bag.write("/rotor/status", _status(sim, window, t_end, (t_end - last_t) / max(now - last_wall, 1e-9),
+                                                       frame_id, RotorStatus, conv), int(round(t_end * 1e9)))
+                    last_wall, last_t = now, t_end
+                    window = []
+                    next_status += STATUS_PERIOD_S
+            if window:
+                bag.write("/rotor/status", _status(sim, window, t_end, (t_end - last_t) / max(time.monotonic() - last_wall,
+                                                                                         1e-9), frame_id, RotorStatus, conv),
+                          int(round(t_end * 1e9)))
+        except SolverFailure as err:
+            failure = str(err)
+    wall = time.monotonic() - wall0
+    summary = {"bag": str(out), "scenario": sc.name, "simulated_s": min(sim.state.t, duration), "wall_s": wall,
+               "real_time_factor": sim.state.t / wall if wall > 0 else math.inf, "internal_step_s": sim.h,
+               "steps": sim.state.steps, "output_samples": n_out, "messages": bag.counts,
+               "newton_iterations": sim.solver.stats.iterations, "halvings": sim.solver.stats.halvings,
+               "solver_failure": failure}
+    if failure:
+        raise RotorVibError(f"{failure}; the bag {out} holds everything up to t = {sim.state.t:.6f} s")
+    return summary
+
+
+def _status(sim, window, t_end, rtf, frame_id, RotorStatus, conv):
+    rms, amp, phase = bearing_summary(window)
+    msg = RotorStatus()
+    msg.header.stamp = conv.time_msg(t_end)
+    msg.header.frame_id = frame_id
+    msg.spool_speed = float(sim.state.speed_rad_s)
+    msg.spool_speed_rpm = float(sim.state.speed_rad_s / RAD_S_PER_RPM)
+    msg.simulated_time = float(t_end)
+    msg.real_time_factor = float(rtf)
+    msg.steps_total = int(sim.state.steps)
+    msg.newton_iterations_max = int(sim.state.iterations_last)
+    msg.newton_iterations_mean = float(sim.solver.stats.iterations / max(sim.state.steps, 1))
+    msg.solver_failures = int(sim.state.failures)
+    msg.bearing_names = list(sim.layout.bearing_names)
+    msg.bearing_rms = conv.float64_array(rms)
+    msg.once_per_rev_amplitude = conv.float64_array(amp)
+    msg.once_per_rev_phase = conv.float64_array(phase)
+    return msg
+
+
+def summary_text(summary: dict) -> str:
+    return json.dumps(summary, indent=2, default=lambda o: o.tolist() if isinstance(o, np.ndarray) else str(o))

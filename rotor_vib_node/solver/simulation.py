@@ -1,0 +1,145 @@
+"""A running simulation: solver + state + decimation into output batches (shared by the offline
+``simulate`` command and the live node, so both produce the same streams)."""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Callable, Iterator
+
+import numpy as np
+
+from ..batches import BearingBatch, DiskBatch
+from ..model.assembly import NODE_DOF, RotorModel
+from .decimate import Decimator
+from .newmark import InputFn, NewmarkSolver, RotorState, SolverSettings
+from .system import RotorSystem
+
+
+def internal_step(output_rate_hz: float, requested_step_s: float) -> tuple[float, int]:
+    """Internal step (s) that divides the output period, no longer than ``requested_step_s``; and the factor."""
+    period = 1.0 / output_rate_hz
+    factor = max(1, math.ceil(period / requested_step_s - 1e-9))
+    return period / factor, factor
+
+
+@dataclass
+class OutputLayout:
+    """Which state entries go into which output channel (filtered channels in this order)."""
+
+    bearing_names: list[str]
+    disk_names: list[str]
+    disk_nodes: list[int]
+    journal_dofs: np.ndarray   # (n_bearings, 2)
+    ring_dofs: np.ndarray      # (n_bearings, 2)
+    disk_dofs: np.ndarray      # (n_disks, 2)
+
+    @property
+    def index(self) -> np.ndarray:
+        """State indices of the displacement channels: journals, rings, disks (x, y each)."""
+        return np.concatenate([self.journal_dofs.ravel(), self.ring_dofs.ravel(), self.disk_dofs.ravel()])
+
+    @property
+    def n_filtered(self) -> int:
+        return len(self.index) + 1   # + spool speed
+
+    @staticmethod
+    def of(model: RotorModel) -> "OutputLayout":
+        d = model.definition
+        disk_dofs = np.array([[NODE_DOF * n, NODE_DOF * n + 1] for n in model.disk_nodes], dtype=int).reshape(-1, 2)
+        return OutputLayout([s.name for s in d.supports], [x.name for x in d.disks], list(model.disk_nodes),
+                            model.journal_dofs.reshape(-1, 2), model.ring_dofs.reshape(-1, 2), disk_dofs)
+
+
+class Simulation:
+    """Steps the rotor in fixed internal steps and yields anti-aliased output batches."""
+
+    def __init__(self, model: RotorModel, inputs: InputFn, output_rate_hz: float, requested_step_s: float,
+                 maneuver_model: str = "consistent", origin_offset_m=(0.0, 0.0, 0.0),
+                 settings: SolverSettings | None = None, unbalance_scale: float = 1.0, t0: float = 0.0):
+        self.model = model
+        self.system = RotorSystem(model, maneuver_model, origin_offset_m)
+        self.system.unb_a = self.system.unb_a * unbalance_scale
+        self.system.unb_b = self.system.unb_b * unbalance_scale
+        self.solver = NewmarkSolver(self.system, settings)
+        self.inputs = inputs
+        self.h, self.factor = internal_step(output_rate_hz, requested_step_s)
+        self.output_rate_hz = output_rate_hz
+        self.layout = OutputLayout.of(model)
+        self.decimator = Decimator(self.factor, self.layout.n_filtered, 1)
+        self.state: RotorState = self.solver.initial_state(inputs(t0), t0)
+        self.t0 = t0
+
+    def _sample(self, st: RotorState, out_f: np.ndarray, out_r: np.ndarray, row: int) -> None:
+        out_f[row, :-1] = st.q[self.layout.index]
+        out_f[row, -1] = st.speed_rad_s
+        out_r[row, 0] = st.spin_angle_rad
+
+    def run_steps(self, n_steps: int, progress: Callable[[int], None] | None = None):
+        """Advance ``n_steps`` internal steps; returns (BearingBatch, DiskBatch) of the completed outputs
+        (possibly empty). The state's first sample (t0) is output index 0."""
+        f = np.empty((n_steps, self.layout.n_filtered))
+        r = np.empty((n_steps, 1))
+        st = self.state
+        start = 0
+        if st.steps == 0 and self.decimator._hist_f is None:
+            # the initial state is sample 0
+            f0 = np.empty((1, self.layout.n_filtered))
+            r0 = np.empty((1, 1))
+            self._sample(st, f0, r0, 0)
+            f = np.concatenate([f0, f])
+            r = np.concatenate([r0, r])
+            start = 1
+        for k in range(n_steps):
+            st = self.solver.step(st, self.h, self.inputs)
+            self._sample(st, f, r, start + k)
+            if progress is not None:
+                progress(1)
+        self.state = st
+        out_f, out_r, first = self.decimator.push(f, r)
+        return self._batches(out_f, out_r, first)
+
+    def _batches(self, out_f: np.ndarray, out_r: np.ndarray, first: int):
+        n = len(out_f)
+        nb, nd = len(self.layout.bearing_names), len(self.layout.disk_names)
+        period = 1.0 / self.output_rate_hz
+        disp = out_f[:, :-1]
+        j = disp[:, :2 * nb].reshape(n, nb, 2)
+        rg = disp[:, 2 * nb:4 * nb].reshape(n, nb, 2)
+        dk = disp[:, 4 * nb:4 * nb + 2 * nd].reshape(n, nd, 2)
+        t_first = self.t0 + first * period
+        bearing = BearingBatch(t_first, period, first, self.layout.bearing_names, out_f[:, -1].copy(),
+                               np.mod(out_r[:, 0], 2 * math.pi), j, rg)
+        disk = DiskBatch(t_first, period, first, self.layout.disk_names, self.layout.disk_nodes, dk)
+        return bearing, disk
+
+    def steps_for(self, duration_s: float, flush: bool = True) -> int:
+        """Internal steps that :meth:`run` takes for ``duration_s`` (with the filter's flush)."""
+        return int(round(duration_s / self.h)) + (self.decimator.half if flush else 0)
+
+    def run(self, duration_s: float, batch_s: float = 0.02, progress: Callable[[int], None] | None = None,
+            flush: bool = True) -> Iterator[tuple[BearingBatch, DiskBatch]]:
+        """Simulate ``duration_s`` and yield batches of about ``batch_s`` of output. With ``flush``, the
+        filter's delay (K output samples) is simulated past the end so every sample up to the end is output."""
+        total = self.steps_for(duration_s, flush)
+        per_batch = max(self.factor, int(round(batch_s / self.h)))
+        done = 0
+        emitted_until = int(round(duration_s * self.output_rate_hz))  # last output index to emit
+        while done < total:
+            n = min(per_batch, total - done)
+            b, d = self.run_steps(n, progress)
+            done += n
+            if b.n_samples:
+                keep = max(0, min(b.n_samples, emitted_until + 1 - b.first_sample_index))
+                if keep < b.n_samples:
+                    b, d = _head(b, keep), _head_d(d, keep)
+                if b.n_samples:
+                    yield b, d
+
+
+def _head(b: BearingBatch, n: int) -> BearingBatch:
+    return BearingBatch(b.start_time_s, b.sample_period_s, b.first_sample_index, b.bearing_names,
+                        b.spool_speed_rad_s[:n], b.shaft_angle_rad[:n], b.journal_xy_m[:n], b.ring_xy_m[:n])
+
+
+def _head_d(d: DiskBatch, n: int) -> DiskBatch:
+    return DiskBatch(d.start_time_s, d.sample_period_s, d.first_sample_index, d.disk_names, d.node_indices, d.xy_m[:n])
