@@ -41,3 +41,21 @@ def friswell_5_9_1() -> dict:
     data["linear_bearings"] = [{"name": "b0", "at": "n0", "kxx_N_m": 1e6, "kyy_N_m": 1e6},
                                {"name": "b6", "at": "n6", "kxx_N_m": 1e6, "kyy_N_m": 1e6}]
     return data
+
+
+def small_nonlinear(unbalance_kg_m: float = 2e-5) -> dict:
+    """A 0.3 m, 20 mm shaft (3 elements) with a 1.5 kg disk at the middle, on two ball bearings in
+    squeeze-film dampers: 20 DOF, every nonlinear force of the paper's rotor."""
+    data = uniform_shaft(300.0, 20.0, 4, material={"E_Pa": 2.06e11, "nu": 0.3, "rho_kg_m3": 7850.0})
+    support = {
+        "ring_mass_kg": 0.1, "centering_stiffness_N_m": 5e6, "damping_N_s_m": 30.0,
+        "ball_bearing": {"n_balls": 9, "radial_clearance_mm": 0.01, "inner_race_diameter_mm": 20.0,
+                         "outer_race_diameter_mm": 32.0, "linearised_stiffness_N_m": 5e7},
+        "squeeze_film_damper": {"radial_clearance_mm": 0.1, "diameter_mm": 40.0, "length_mm": 10.0,
+                                "viscosity_Pa_s": 0.015},
+    }
+    data["supports"] = [{"name": "left", "at": "n0", **support}, {"name": "right", "at": "n4", **support}]
+    data["disks"] = [{"name": "disk", "at": "n2", "mass_kg": 1.5, "Jp_kg_m2": 2e-3, "Jd_kg_m2": 1e-3}]
+    data["unbalance"] = [{"at": "n2", "magnitude_kg_m": unbalance_kg_m}]
+    data["damping"] = {"rayleigh": {"modes": [1, 2], "ratios": [0.01, 0.01]}}
+    return data
