@@ -2,7 +2,10 @@
 
 1. Linear rotordynamics of the paper's rotor (``config/gas_generator.yaml``): Campbell diagram with the
    forward critical speeds, mode shapes, and the linear unbalance response, as PNG and JSON.
-2. The node executable is started as ``ros2 run`` starts it (from ``<prefix>/lib/rotor_vib_node/``)
+2. A short nonlinear transient (the packaged ``smoke`` scenario: 20000 rpm under a 1 rad/s roll at
+   50 m/s, both Hertz bearings and squeeze-film dampers) simulated offline into a rosbag2 MCAP bag,
+   which is read back with rosbags and summarised.
+3. The node executable is started as ``ros2 run`` starts it (from ``<prefix>/lib/rotor_vib_node/``)
    with the packaged parameter file, and a flight-simulator stand-in publishes a spool-speed ramp and
    body rates to it over real DDS; the node's ``rotor/status`` stream is received and summarised,
    then the node is stopped with SIGINT.
@@ -110,6 +113,35 @@ def linear_analyses(out: Path) -> dict:
             "modes_at_0_rpm_hz": [m.frequency_hz for m in linear.modes(model, 0.0, n_modes=6)]}
 
 
+def transient(out: Path) -> dict:
+    """Simulate the packaged smoke scenario into ``out/smoke_bag`` and read the bag back."""
+    import shutil
+
+    import numpy as np
+    from ament_index_python.packages import get_package_share_directory
+    from rosbags.rosbag2 import Reader
+
+    from .offline import simulate_to_bag
+    from .ros.bag import typestore
+    from .scenario import load_scenario
+
+    scenario = os.path.join(get_package_share_directory("rotor_vib_node"), "config", "scenarios", "smoke.yaml")
+    bag = out / "smoke_bag"
+    shutil.rmtree(bag, ignore_errors=True)
+    summary = simulate_to_bag(load_scenario(scenario), bag)
+    store = typestore()
+    journal = []
+    with Reader(bag) as reader:
+        conns = [c for c in reader.connections if c.topic == "/rotor/bearing_displacement"]
+        for conn, _, raw in reader.messages(connections=conns):
+            msg = store.deserialize_cdr(raw, conn.msgtype)
+            journal.append(np.asarray(msg.journal_x).reshape(msg.n_samples, -1))
+    jx = np.concatenate(journal)
+    tail = jx[len(jx) // 2:]
+    summary["journal_x_peak_to_peak_um_last_half"] = dict(zip(["left", "right"], (np.ptp(tail, axis=0) * 1e6).tolist()))
+    return summary
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", default="demo_output", help="output folder")
@@ -118,13 +150,18 @@ def main(argv: list[str] | None = None) -> int:
     out.mkdir(parents=True, exist_ok=True)
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
 
-    print("[1/2] linear rotordynamics of the paper's rotor ...", flush=True)
+    print("[1/3] linear rotordynamics of the paper's rotor ...", flush=True)
     lin = linear_analyses(out)
     print(f"      {lin['nodes']} nodes, {lin['dof']} DOF, {lin['mass_kg']:.2f} kg; forward critical speeds in "
           f"3000-45000 rpm: " + ", ".join(f"{c:.0f} rpm" for c in lin["critical_speeds_rpm"]))
     print(f"      figures: {out / 'campbell.png'}, {out / 'mode_shapes.png'}, {out / 'unbalance_response.png'}")
-    print("[2/2] node over DDS: spool-up 0 -> 45000 rpm played into rotor_vib_node ...", flush=True)
-    summary = {"linear": lin, "dds": dds_round_trip()}
+    print("[2/3] nonlinear transient: 20 ms at 20000 rpm under a 1 rad/s roll -> MCAP bag ...", flush=True)
+    tr = transient(out)
+    print(f"      {tr['steps']} Newmark-NR steps of {tr['internal_step_s'] * 1e6:.0f} us in {tr['wall_s']:.1f} s; "
+          f"{tr['output_samples']} samples at 25 kHz in {tr['bag']}; journal x peak-to-peak (um): "
+          + ", ".join(f"{k} {v:.1f}" for k, v in tr["journal_x_peak_to_peak_um_last_half"].items()))
+    print("[3/3] node over DDS: spool-up 0 -> 45000 rpm played into rotor_vib_node ...", flush=True)
+    summary = {"linear": lin, "transient": tr, "dds": dds_round_trip()}
     dds = summary["dds"]
     print(f"      {dds['status_messages']} rotor/status messages received "
           f"({dds['status_with_fresh_inputs']} with fresh inputs); speeds reported (rpm): "
@@ -132,7 +169,8 @@ def main(argv: list[str] | None = None) -> int:
     print(f"      node stopped with SIGINT, exit code {dds['node_exit_code']}")
     (out / "summary.json").write_text(json.dumps(summary, indent=2))
     print(f"summary written to {out / 'summary.json'}")
-    ok = dds["node_exit_code"] == 0 and dds["status_with_fresh_inputs"] > 0 and len(lin["critical_speeds_rpm"]) == 2
+    ok = (dds["node_exit_code"] == 0 and dds["status_with_fresh_inputs"] > 0 and len(lin["critical_speeds_rpm"]) == 2
+          and tr["output_samples"] > 0)
     return 0 if ok else 1
 
 
