@@ -18,6 +18,13 @@ def _check(name: str, array: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
     return array
 
 
+def _check_timing(batch) -> None:
+    if batch.first_sample_index < 0:
+        raise ValueError("first_sample_index must be >= 0")
+    if not batch.sample_period_s > 0.0:
+        raise ValueError("sample_period_s must be > 0")
+
+
 @dataclass
 class BearingBatch:
     """``n`` consecutive samples of every bearing.
@@ -44,10 +51,7 @@ class BearingBatch:
         self.shaft_angle_rad = _check("shaft_angle_rad", self.shaft_angle_rad, (n,))
         self.journal_xy_m = _check("journal_xy_m", self.journal_xy_m, shape)
         self.ring_xy_m = _check("ring_xy_m", self.ring_xy_m, shape)
-        if self.first_sample_index < 0:
-            raise ValueError("first_sample_index must be >= 0")
-        if not self.sample_period_s > 0.0:
-            raise ValueError("sample_period_s must be > 0")
+        _check_timing(self)
 
     @property
     def n_samples(self) -> int:
@@ -74,10 +78,7 @@ class DiskBatch:
             raise ValueError("node_indices and disk_names differ in length")
         n = int(np.shape(self.xy_m)[0])
         self.xy_m = _check("xy_m", self.xy_m, (n, len(self.disk_names), 2))
-        if self.first_sample_index < 0:
-            raise ValueError("first_sample_index must be >= 0")
-        if not self.sample_period_s > 0.0:
-            raise ValueError("sample_period_s must be > 0")
+        _check_timing(self)
 
     @property
     def n_samples(self) -> int:

@@ -83,6 +83,16 @@ def _note(args, text: str) -> None:
     print(text, file=sys.stderr if args.json else sys.stdout)
 
 
+def _speed_range(p: argparse.ArgumentParser, low: float, high: float) -> None:
+    p.add_argument("--min-rpm", type=_nonnegative, default=low, help=f"lowest speed (default {low:g})")
+    p.add_argument("--max-rpm", type=_nonnegative, default=high, help=f"highest speed (default {high:g})")
+
+
+def _check_range(args) -> None:
+    if args.max_rpm <= args.min_rpm:
+        raise RotorVibError(f"--max-rpm ({args.max_rpm:g}) must exceed --min-rpm ({args.min_rpm:g})")
+
+
 def _plot_path(args) -> str | None:
     return None if getattr(args, "no_plot", True) else args.plot
 
@@ -131,8 +141,7 @@ def _modal(args) -> int:
 
 def _add_campbell(p):
     _common(p, "campbell.png")
-    p.add_argument("--max-rpm", type=_nonnegative, default=50000.0, help="highest speed (default 50000)")
-    p.add_argument("--min-rpm", type=_nonnegative, default=0.0, help="lowest speed (default 0)")
+    _speed_range(p, 0.0, 50000.0)
     p.add_argument("--n-speeds", type=_count, default=41, help="speeds on the grid (default 41)")
     p.add_argument("--n-modes", type=_count, default=8, help="modes per speed (default 8)")
 
@@ -144,8 +153,7 @@ def _campbell(args) -> int:
     from .analysis import linear
     from .progress import Progress
 
-    if args.max_rpm <= args.min_rpm:
-        raise RotorVibError(f"--max-rpm ({args.max_rpm:g}) must exceed --min-rpm ({args.min_rpm:g})")
+    _check_range(args)
     model = _load(args)
     speeds = np.linspace(args.min_rpm, args.max_rpm, args.n_speeds)
     with Progress("campbell", len(speeds)) as progress:
@@ -166,16 +174,14 @@ def _campbell(args) -> int:
 
 def _add_critical(p):
     _common(p, None)
-    p.add_argument("--min-rpm", type=_nonnegative, default=3000.0, help="lowest speed (default 3000)")
-    p.add_argument("--max-rpm", type=_nonnegative, default=45000.0, help="highest speed (default 45000)")
+    _speed_range(p, 3000.0, 45000.0)
 
 
 @command("critical-speeds", "forward critical speeds (rpm) in a speed range", _add_critical)
 def _critical(args) -> int:
     from .analysis import linear
 
-    if args.max_rpm <= args.min_rpm:
-        raise RotorVibError(f"--max-rpm ({args.max_rpm:g}) must exceed --min-rpm ({args.min_rpm:g})")
+    _check_range(args)
     model = _load(args)
     critical = linear.critical_speeds(model, args.min_rpm, args.max_rpm)
     lines = [f"{model.definition.name}: forward critical speeds in {args.min_rpm:.0f}-{args.max_rpm:.0f} rpm:"]
@@ -186,8 +192,7 @@ def _critical(args) -> int:
 
 def _add_unbalance(p):
     _common(p, "unbalance_response.png")
-    p.add_argument("--min-rpm", type=_nonnegative, default=1000.0, help="lowest speed (default 1000)")
-    p.add_argument("--max-rpm", type=_nonnegative, default=50000.0, help="highest speed (default 50000)")
+    _speed_range(p, 1000.0, 50000.0)
     p.add_argument("--n-speeds", type=_count, default=400, help="speeds (default 400)")
     p.add_argument("--nodes", default=None,
                    help="comma-separated stations or node indices (default: the rotor's response nodes)")
@@ -200,8 +205,7 @@ def _unbalance(args) -> int:
     from .analysis import linear
     from .progress import Progress
 
-    if args.max_rpm <= args.min_rpm:
-        raise RotorVibError(f"--max-rpm ({args.max_rpm:g}) must exceed --min-rpm ({args.min_rpm:g})")
+    _check_range(args)
     model = _load(args)
     nodes, labels = _resolve_nodes(model, args.nodes)
     speeds = np.linspace(args.min_rpm, args.max_rpm, args.n_speeds)

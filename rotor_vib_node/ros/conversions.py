@@ -46,14 +46,19 @@ def time_from_msg(stamp: Time) -> float:
     return stamp.sec + 1e-9 * stamp.nanosec
 
 
-def bearing_msg(batch: BearingBatch, frame_id: str) -> BearingDisplacement:
-    """The ``BearingDisplacement`` message of one batch."""
-    msg = BearingDisplacement()
+def _fill_timing(msg, batch, frame_id: str):
+    """The timing fields shared by BearingDisplacement and DiskOrbit."""
     msg.header.stamp = time_msg(batch.start_time_s)
     msg.header.frame_id = frame_id
     msg.sample_period = float(batch.sample_period_s)
     msg.first_sample_index = int(batch.first_sample_index)
     msg.n_samples = batch.n_samples
+    return msg
+
+
+def bearing_msg(batch: BearingBatch, frame_id: str) -> BearingDisplacement:
+    """The ``BearingDisplacement`` message of one batch."""
+    msg = _fill_timing(BearingDisplacement(), batch, frame_id)
     msg.spool_speed = float64_array(batch.spool_speed_rad_s)
     msg.shaft_angle = float64_array(batch.shaft_angle_rad)
     msg.bearing_names = list(batch.bearing_names)
@@ -91,12 +96,7 @@ def bearing_batch(msg: BearingDisplacement) -> BearingBatch:
 
 def disk_msg(batch: DiskBatch, frame_id: str) -> DiskOrbit:
     """The ``DiskOrbit`` message of one batch."""
-    msg = DiskOrbit()
-    msg.header.stamp = time_msg(batch.start_time_s)
-    msg.header.frame_id = frame_id
-    msg.sample_period = float(batch.sample_period_s)
-    msg.first_sample_index = int(batch.first_sample_index)
-    msg.n_samples = batch.n_samples
+    msg = _fill_timing(DiskOrbit(), batch, frame_id)
     msg.disk_names = list(batch.disk_names)
     msg.node_indices = uint32_array(batch.node_indices)
     msg.x = float64_array(batch.xy_m[:, :, 0])
