@@ -143,3 +143,17 @@ def test_simulate_refuses_an_existing_folder(tmp_path):
                         str(REPO / "config" / "scenarios" / "smoke.yaml"), "--out", str(tmp_path)],
                        capture_output=True, text=True, timeout=120)
     assert r.returncode == 2 and "already exists" in r.stderr and "Traceback" not in r.stderr
+
+
+@pytest.mark.parametrize("path", SCENARIOS, ids=[p.stem for p in SCENARIOS])
+def test_every_scenario_simulates_into_a_readable_bag(path, tmp_path):
+    """Each packaged scenario, shortened to 2 ms (the full runs are scripts/paper_experiments.py)."""
+    from rosbags.rosbag2 import Reader
+
+    from rotor_vib_node.offline import simulate_to_bag
+
+    summary = simulate_to_bag(load_scenario(path), tmp_path / "bag", duration_s=0.002)
+    assert summary["solver_failure"] is None and summary["output_samples"] > 0
+    with Reader(tmp_path / "bag") as reader:
+        counts = {c.topic: c.msgcount for c in reader.connections}
+    assert counts["/rotor/bearing_displacement"] >= 1 and counts["/aircraft/twist"] >= 1
