@@ -262,6 +262,29 @@ def _simulate(args) -> int:
     return 0
 
 
+def _add_bench(p):
+    p.add_argument("config", nargs="?", default=None, help="rotor YAML (default: the packaged paper rotor)")
+    p.add_argument("--speed-rpm", type=_nonnegative, default=45000.0, help="spin speed (default 45000)")
+    p.add_argument("--dt", type=_nonnegative, default=1e-5, help="internal step, s (default 1e-5)")
+    p.add_argument("--steps", type=_count, default=20000, help="steps per compiled variant (default 20000)")
+    p.add_argument("--quick", action="store_true", help="a short run (numbers noisier)")
+    p.add_argument("--json", action="store_true", help="print machine-readable JSON")
+
+
+@command("bench", "steps per second and real-time factor of the naive, full and reduced engines", _add_bench)
+def _bench(args) -> int:
+    import json
+
+    from .scenario import default_rotor_path
+    from .solver.bench import run_bench, table
+
+    if not args.dt > 0:
+        raise RotorVibError("--dt must be > 0")
+    result = run_bench(args.config or default_rotor_path(), args.speed_rpm, args.dt, args.steps, quick=args.quick)
+    print(json.dumps(result, indent=2) if args.json else table(result))
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="rotor-vib", description=__doc__.splitlines()[0])
     parser.add_argument("--version", action="version", version=f"rotor-vib {__version__}")

@@ -32,7 +32,7 @@ def build_simulation(sc: Scenario) -> Simulation:
     from .model.maneuver import body_to_rotor
 
     return Simulation(model, sc.inputs(), sc.output_sample_rate_hz, sc.time_step_s, sc.maneuver_model,
-                      body_to_rotor(sc.origin_offset_body_m), sc.solver, sc.unbalance_scale)
+                      body_to_rotor(sc.origin_offset_body_m), sc.solver, sc.unbalance_scale, engine=sc.engine)
 
 
 def simulate_to_bag(sc: Scenario, out: str | Path, duration_s: float | None = None, progress=None,
@@ -101,7 +101,7 @@ def simulate_to_bag(sc: Scenario, out: str | Path, duration_s: float | None = No
     summary = {"bag": str(out), "scenario": sc.name, "simulated_s": min(sim.state.t, duration), "wall_s": wall,
                "real_time_factor": sim.state.t / wall if wall > 0 else math.inf, "internal_step_s": sim.h,
                "steps": sim.state.steps, "output_samples": n_out, "messages": bag.counts,
-               "newton_iterations": sim.solver.stats.iterations, "halvings": sim.solver.stats.halvings,
+               "newton_iterations": sim.iterations, "halvings": sim.halvings, "engine": sim.engine_kind,
                "solver_failure": failure}
     if failure:
         raise RotorVibError(f"{failure}; the bag {out} holds everything up to t = {sim.state.t:.6f} s")
@@ -119,7 +119,7 @@ def _status(sim, window, t_end, rtf, frame_id, RotorStatus, conv):
     msg.real_time_factor = float(rtf)
     msg.steps_total = int(sim.state.steps)
     msg.newton_iterations_max = int(sim.state.iterations_last)
-    msg.newton_iterations_mean = float(sim.solver.stats.iterations / max(sim.state.steps, 1))
+    msg.newton_iterations_mean = float(sim.iterations / max(sim.state.steps, 1))
     msg.solver_failures = int(sim.state.failures)
     msg.bearing_names = list(sim.layout.bearing_names)
     msg.bearing_rms = conv.float64_array(rms)

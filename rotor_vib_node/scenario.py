@@ -14,7 +14,7 @@ Schema (times in s, speeds in rpm at this edge; body-frame vectors in REP-103 ax
         - {t_s: 0.0, angular_velocity_rad_s: [1.0, 0, 0], velocity_m_s: [50, 0, 0]}
       gravity: false                      # true: gravity along -z of the body (level attitude)
       origin_offset_m: [0, 0, 0]          # rotor-frame origin relative to the centre of rotation, body frame
-    solver: {gamma: 0.5, beta: 0.25, max_iterations: 12, max_halvings: 4}
+    solver: {gamma: 0.5, beta: 0.25, max_iterations: 12, max_halvings: 4, engine: reduced}
     unbalance_scale: 1.0                  # multiplies the rotor's unbalance (0: a balanced rotor)
 
 Rates (the angular acceleration of the spool and of the aircraft, dv/dt) are the slopes of the
@@ -77,6 +77,7 @@ class Scenario:
     origin_offset_body_m: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])
     solver: SolverSettings = field(default_factory=SolverSettings)
     unbalance_scale: float = 1.0
+    engine: str = "reduced"          # reduced | full | reference (solver/simulation.py)
 
     def inputs(self):
         """A function t -> :class:`Inputs` (speed, its rate, maneuver state in the rotor frame)."""
@@ -169,6 +170,7 @@ def parse_scenario(data: Any, source: str = "<scenario>") -> Scenario:
             beta=s.number("beta", 0.25, minimum=0.0, maximum=0.5),
             max_iterations=s.integer("max_iterations", 12, minimum=2, maximum=100),
             max_halvings=s.integer("max_halvings", 4, minimum=0, maximum=10))
+        sc.engine = s.text("engine", "reduced", choices=("reduced", "full", "reference"))
         s.done()
         try:
             sc.solver.validate()

@@ -40,6 +40,7 @@ def run_case(args):
 
     sc = load_scenario(path)
     sc.output_sample_rate_hz = 10000.0
+    sc.engine = "reference"   # the validated full-order solver (the reduced engine agrees to 1 %: tests/test_engine.py)
     if model_kind:
         sc.maneuver_model = model_kind
     if drop_maneuver:

@@ -39,7 +39,7 @@ def test_agrees_with_scipy_lsoda_on_a_small_nonlinear_rotor():
     reference force functions, against Newmark-NR at 2 us."""
     model = assemble(parse_rotor(small_nonlinear(), "small"))
     speed = 6000 * RPM
-    sim = Simulation(model, lambda t: Inputs(speed), 50000.0, 2e-6)
+    sim = Simulation(model, lambda t: Inputs(speed), 50000.0, 2e-6, engine="reference")
     system = sim.system
     n = model.n_dof
     Minv = np.linalg.inv(system.M)
@@ -104,7 +104,7 @@ def test_energy_is_conserved_by_average_acceleration_on_the_undamped_linear_roto
 
 def _disk1_history(dt, duration, speed_rpm):
     model = load_model(REPO / "config" / "gas_generator.yaml")
-    sim = Simulation(model, lambda t: Inputs(speed_rpm * RPM), 20000.0, dt)
+    sim = Simulation(model, lambda t: Inputs(speed_rpm * RPM), 20000.0, dt, engine="reference")
     out = np.concatenate([d.xy_m[:, 0, :] for _, d in sim.run(duration)])
     return out, sim
 
@@ -151,7 +151,7 @@ def test_unbalance_phase_is_the_integral_of_speed_during_a_ramp():
     """During a linear run-up, psi = integral(Omega dt) = Omega0 t + alpha t^2 / 2, not Omega(t) t."""
     model = assemble(parse_rotor(small_nonlinear(), "small"))
     alpha = 2000.0
-    sim = Simulation(model, lambda t: Inputs(100.0 + alpha * t, alpha), 20000.0, 5e-6)
+    sim = Simulation(model, lambda t: Inputs(100.0 + alpha * t, alpha), 20000.0, 5e-6, engine="reference")
     batches = [b for b, _ in sim.run(0.01)]
     t = np.concatenate([b.start_time_s + np.arange(b.n_samples) * b.sample_period_s for b in batches])
     psi = np.concatenate([b.shaft_angle_rad for b in batches])

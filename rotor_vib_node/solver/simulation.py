@@ -50,27 +50,61 @@ class OutputLayout:
                             model.journal_dofs.reshape(-1, 2), model.ring_dofs.reshape(-1, 2), disk_dofs)
 
 
+ENGINES = ("reduced", "full", "reference")
+FRAME_S = 1e-3   # the compiled engines hold the maneuver and interpolate the speed over frames this long
+
+
 class Simulation:
-    """Steps the rotor in fixed internal steps and yields anti-aliased output batches."""
+    """Steps the rotor in fixed internal steps and yields anti-aliased output batches.
+
+    ``engine``: "reduced" (Craig-Bampton model, compiled kernel: the real-time engine, default),
+    "full" (full-order model, compiled kernel) or "reference" (full-order, :class:`NewmarkSolver` step by
+    step, inputs evaluated at every step: the validated reference the others are tested against).
+    """
 
     def __init__(self, model: RotorModel, inputs: InputFn, output_rate_hz: float, requested_step_s: float,
                  maneuver_model: str = "consistent", origin_offset_m=(0.0, 0.0, 0.0),
-                 settings: SolverSettings | None = None, unbalance_scale: float = 1.0, t0: float = 0.0):
+                 settings: SolverSettings | None = None, unbalance_scale: float = 1.0, t0: float = 0.0,
+                 engine: str = "reduced", cutoff_hz: float | None = None):
+        if engine not in ENGINES:
+            raise ValueError(f"engine must be one of {', '.join(ENGINES)}, got {engine!r}")
         self.model = model
-        self.system = RotorSystem(model, maneuver_model, origin_offset_m)
-        self.system.unb_a = self.system.unb_a * unbalance_scale
-        self.system.unb_b = self.system.unb_b * unbalance_scale
-        self.solver = NewmarkSolver(self.system, settings)
+        self.engine_kind = engine
         self.inputs = inputs
         self.h, self.factor = internal_step(output_rate_hz, requested_step_s)
         self.output_rate_hz = output_rate_hz
         self.layout = OutputLayout.of(model)
         self.decimator = Decimator(self.factor, self.layout.n_filtered, 1)
-        self.state: RotorState = self.solver.initial_state(inputs(t0), t0)
+        if engine == "reference":
+            self.system = RotorSystem(model, maneuver_model, origin_offset_m)
+            self.system.unb_a = self.system.unb_a * unbalance_scale
+            self.system.unb_b = self.system.unb_b * unbalance_scale
+            self.solver = NewmarkSolver(self.system, settings)
+            self.engine = None
+            self.state: RotorState = self.solver.initial_state(inputs(t0), t0)
+        else:
+            from .engine import Engine
+            from .reduced import DEFAULT_CUTOFF_HZ
+
+            self.engine = Engine(model, self.h, maneuver_model, origin_offset_m, settings, reduced=engine == "reduced",
+                                 cutoff_hz=cutoff_hz or DEFAULT_CUTOFF_HZ, unbalance_scale=unbalance_scale,
+                                 output_index=self.layout.index)
+            self.system = self.engine.system
+            self.solver = None
+            self.state = self.engine.initial_state(inputs(t0), t0)
         self.t0 = t0
 
+    @property
+    def iterations(self) -> int:
+        return self.engine.iterations if self.engine is not None else self.solver.stats.iterations
+
+    @property
+    def halvings(self) -> int:
+        return self.engine.halvings if self.engine is not None else self.solver.stats.halvings
+
     def _sample(self, st: RotorState, out_f: np.ndarray, out_r: np.ndarray, row: int) -> None:
-        out_f[row, :-1] = st.q[self.layout.index]
+        q = st.q if self.engine is None else self.engine.T @ st.q
+        out_f[row, :-1] = q[self.layout.index]
         out_f[row, -1] = st.speed_rad_s
         out_r[row, 0] = st.spin_angle_rad
 
@@ -89,11 +123,23 @@ class Simulation:
             f = np.concatenate([f0, f])
             r = np.concatenate([r0, r])
             start = 1
-        for k in range(n_steps):
-            st = self.solver.step(st, self.h, self.inputs)
-            self._sample(st, f, r, start + k)
-            if progress is not None:
-                progress(1)
+        if self.engine is None:
+            for k in range(n_steps):
+                st = self.solver.step(st, self.h, self.inputs)
+                self._sample(st, f, r, start + k)
+                if progress is not None:
+                    progress(1)
+        else:
+            frame = max(1, int(round(FRAME_S / self.h)))
+            k = 0
+            while k < n_steps:
+                m = min(frame, n_steps - k)
+                out = self.engine.advance(st, m, self.inputs)
+                f[start + k:start + k + m] = out[:, :-1]
+                r[start + k:start + k + m, 0] = out[:, -1]
+                k += m
+                if progress is not None:
+                    progress(m)
         self.state = st
         out_f, out_r, first = self.decimator.push(f, r)
         return self._batches(out_f, out_r, first)

@@ -1,0 +1,240 @@
+"""``rotor-vib bench``: speed of the stepping variants measured in one process, on one scenario.
+
+Variants, all on the same rotor, speed and step:
+
+* ``naive``: the full-order Newmark-NR a researcher would write in numpy: the Jacobian assembled and
+  solved densely (``numpy.linalg.solve``) at every Newton iteration. The baseline.
+* ``full``: the full-order model with the compiled kernel (factorisations reused, Woodbury update).
+* ``reduced``: the Craig-Bampton model with the compiled kernel: the real-time engine.
+
+Reported per variant: steps per second, real-time factor at the step (simulated s per wall s),
+ratio to the baseline, peak resident memory of the process so far. Also: the per-frame cost
+distribution of the reduced engine in 1 ms frames during a speed ramp (median, p99, max against the
+1 ms deadline), how the cost grows with mesh refinement and ball count, and batched stepping of many
+rotors with 1 and 2 threads.
+"""
+from __future__ import annotations
+
+import math
+import resource
+import time
+
+import numpy as np
+
+from ..model.assembly import assemble
+from ..model.definition import RotorDefinition, load_rotor
+from .engine import Engine
+from .newmark import Inputs, NewmarkSolver
+from .system import RotorSystem
+
+RPM = 2 * math.pi / 60
+
+
+def peak_rss_mb() -> float:
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+
+
+def naive_steps(model, speed_rad_s: float, h: float, n_steps: int) -> float:
+    """Wall time of ``n_steps`` naive dense Newmark-NR steps (module docstring)."""
+    system = RotorSystem(model)
+    solver = NewmarkSolver(system)
+    st = solver.initial_state(Inputs(speed_rad_s))
+    s = solver.settings
+    M = system.M
+    D = system.C + speed_rad_s * system.G
+    K = system.K
+    nl = system.nl_dofs
+    c_a, c_v = 1.0 / (s.beta * h * h), s.gamma / (s.beta * h)
+    q, v, a = st.q.copy(), st.v.copy(), st.a.copy()
+    psi, cages = 0.0, np.zeros(len(system.bearings))
+    ratios = system.cage_ratios()
+    t0 = time.perf_counter()
+    for _ in range(n_steps):
+        psi_new = psi + speed_rad_s * h
+        cages_new = cages + ratios * speed_rad_s * h
+        F = system.external_force(speed_rad_s, 0.0, psi_new, st_maneuver := Inputs(speed_rad_s).maneuver)
+        q_pred = q + h * v + h * h * (0.5 - s.beta) * a
+        v_pred = v + h * (1 - s.gamma) * a
+        x = q + h * v + 0.5 * h * h * a
+        for _it in range(s.max_iterations):
+            aa = (x - q_pred) * c_a
+            vv = v_pred + s.gamma * h * aa
+            f, T = system.nonlinear(x, vv, cages_new, c_v)
+            R = M @ aa + D @ vv + K @ x + f - F
+            J = c_a * M + c_v * D + K
+            J[np.ix_(nl, nl)] += T
+            dq = np.linalg.solve(J, -R)
+            x = x + dq
+            if np.max(np.abs(dq)) <= s.qtol * max(np.max(np.abs(x)), s.q_ref_m):
+                break
+        a = (x - q_pred) * c_a
+        v = v_pred + s.gamma * h * a
+        q = x
+        psi, cages = psi_new, cages_new
+    del st_maneuver
+    return time.perf_counter() - t0
+
+
+def engine_steps(engine: Engine, speed_rad_s: float, n_steps: int, frame: int = 100) -> float:
+    st = engine.initial_state(Inputs(speed_rad_s))
+    engine.advance(st, frame, lambda t: Inputs(speed_rad_s))       # warm-up: compile, caches
+    t0 = time.perf_counter()
+    done = 0
+    while done < n_steps:
+        engine.advance(st, frame, lambda t: Inputs(speed_rad_s))
+        done += frame
+    return time.perf_counter() - t0
+
+
+def frame_costs(model, h: float, frame_s: float = 1e-3, ramp_s: float = 0.2) -> dict:
+    """Per-frame wall cost of the reduced engine during a 45000 -> 3000 rpm ramp over ``ramp_s``."""
+    e = Engine(model, h, reduced=True, output_index=np.arange(8), max_speed_rad_s=46000 * RPM)
+    rate = (3000 - 45000) * RPM / ramp_s
+
+    def inputs(t):
+        return Inputs(max(3000 * RPM, 45000 * RPM + rate * t), rate)
+
+    st = e.initial_state(inputs(0.0))
+    n = max(1, int(round(frame_s / h)))
+    e.advance(st, n, inputs)
+    costs = []
+    while st.t < ramp_s:
+        t0 = time.perf_counter()
+        e.advance(st, n, inputs)
+        costs.append(time.perf_counter() - t0)
+    c = np.array(costs) * 1e3
+    return {"frame_ms": frame_s * 1e3, "frames": len(c), "median_ms": float(np.median(c)),
+            "p99_ms": float(np.percentile(c, 99)), "max_ms": float(c.max()),
+            "late_frames": int(np.sum(c > frame_s * 1e3)), "factorisations_prepared": len(e._factors)}
+
+
+def _refined(defn: RotorDefinition, factor: int) -> RotorDefinition:
+    from dataclasses import replace
+
+    z = assemble(defn).z_nodes_m
+    return replace(defn, max_element_length_m=float(np.diff(z).min()) if factor == 0 else
+                   float(np.diff(z).max()) / factor)
+
+
+def scaling(defn: RotorDefinition, speed: float, h: float, n_steps: int) -> list[dict]:
+    from dataclasses import replace
+
+    rows = []
+    base = assemble(defn)
+    for label, d in (("paper mesh", defn), ("mesh 2x", _refine_nodes(defn, base, 2)),
+                     ("mesh 4x", _refine_nodes(defn, base, 4)),
+                     ("2x balls", replace(defn, supports=[replace(s, ball_bearing=replace(
+                         s.ball_bearing, n_balls=2 * s.ball_bearing.n_balls)) for s in defn.supports]))):
+        m = assemble(d)
+        row = {"case": label, "nodes": m.n_nodes, "dof": m.n_dof}
+        for red in (False, True):
+            e = Engine(m, h, reduced=red, output_index=np.arange(8))
+            wall = engine_steps(e, speed, n_steps)
+            row["reduced_us_per_step" if red else "full_us_per_step"] = wall / n_steps * 1e6
+            if red:
+                row["reduced_dof"] = e.n
+        rows.append(row)
+    return rows
+
+
+def _refine_nodes(defn, base, factor):
+    """The definition with about ``factor`` times the nodes (every element split in ``factor``)."""
+    from dataclasses import replace
+
+    # split each element into `factor` by adding stations at the element interior points
+    z = base.z_nodes_m
+    extra = {}
+    for a, b in zip(z[:-1], z[1:]):
+        for k in range(1, factor):
+            extra[f"_refine_{len(extra)}"] = a + (b - a) * k / factor
+    return replace(defn, stations={**defn.stations, **extra})
+
+
+def batched(model, h: float, n_rotors: int, n_steps: int, threads: int) -> float:
+    """Rotor-steps per second stepping ``n_rotors`` reduced rotors at spread speeds together."""
+    import numba
+
+    from .fastkernel import run_batch
+
+    e = Engine(model, h, reduced=True, output_index=np.arange(8))
+    speeds = np.linspace(10000, 45000, n_rotors) * RPM
+    states = [e.initial_state(Inputs(s)) for s in speeds]
+    facs = [e.factors(s) for s in speeds]
+    Q = np.array([s.q for s in states])
+    V = np.array([s.v for s in states])
+    A = np.array([s.a for s in states])
+    ANG = np.zeros((n_rotors, 1 + len(e.cage_ratios)))
+    LU = np.array([f[0] for f in facs])
+    PIV = np.array([f[1] for f in facs])
+    Z = np.array([f[2] for f in facs])
+    ZP = np.array([f[3] for f in facs])
+    UA = np.tile(e.unb_a, (n_rotors, 1))
+    UB = np.tile(e.unb_b, (n_rotors, 1))
+    OUT = np.empty((n_rotors, n_steps, e.out_rows.shape[0] + 2))
+    STATS = np.zeros((n_rotors, 2), dtype=np.int64)
+    CODES = np.zeros(n_rotors, dtype=np.int64)
+    s = e.settings
+    args = (h, s.gamma, s.beta, Q, V, A, ANG, e.cage_ratios, speeds, speeds, e.M, e.K, e.C, e.G, e.Kst,
+            e._DB, e._KB, e._F0, e._F1, UA, UB, LU, PIV, Z, ZP, e.nl, *e.kargs, s.rtol, s.qtol, s.q_ref_m,
+            s.max_iterations, e.out_rows)
+    old = numba.get_num_threads()
+    numba.set_num_threads(threads)
+    try:
+        run_batch(10, *args, OUT[:, :10], STATS, CODES)   # compile / warm up
+        t0 = time.perf_counter()
+        run_batch(n_steps, *args, OUT, STATS, CODES)
+        wall = time.perf_counter() - t0
+    finally:
+        numba.set_num_threads(old)
+    if np.any(CODES):
+        raise RuntimeError("a batched rotor did not converge")
+    return n_rotors * n_steps / wall
+
+
+def run_bench(rotor_path: str, speed_rpm: float = 45000.0, h: float = 1e-5, n_steps: int = 20000,
+              naive_steps_n: int = 300, quick: bool = False) -> dict:
+    defn = load_rotor(rotor_path)
+    model = assemble(defn)
+    speed = speed_rpm * RPM
+    if quick:
+        n_steps, naive_steps_n = 2000, 50
+    variants = []
+    wall = naive_steps(model, speed, h, naive_steps_n)
+    variants.append({"name": "naive", "steps_per_s": naive_steps_n / wall, "peak_rss_mb": peak_rss_mb()})
+    for name, red in (("full", False), ("reduced", True)):
+        e = Engine(model, h, reduced=red, output_index=np.arange(8))
+        wall = engine_steps(e, speed, n_steps)
+        variants.append({"name": name, "steps_per_s": n_steps / wall, "peak_rss_mb": peak_rss_mb(),
+                         "dof": e.n})
+    variants[0]["dof"] = model.n_dof
+    base = variants[0]["steps_per_s"]
+    for v in variants:
+        v["rtf"] = v["steps_per_s"] * h
+        v["ratio_to_baseline"] = v["steps_per_s"] / base
+    out = {"dt_s": h, "speed_rpm": speed_rpm, "variants": variants}
+    out["frames"] = frame_costs(model, h)
+    out["scaling"] = scaling(defn, speed, h, n_steps // 4)
+    try:
+        out["batched"] = [{"threads": t, "rotors": 16,
+                           "rotor_steps_per_s": batched(model, h, 16, max(200, n_steps // 10), t)} for t in (1, 2)]
+    except ImportError:
+        out["batched"] = "numba not available"
+    return out
+
+
+def table(result: dict) -> str:
+    lines = [f"dt = {result['dt_s'] * 1e6:g} us, {result['speed_rpm']:.0f} rpm, paper rotor",
+             f"{'variant':<10}{'DOF':>6}{'steps/s':>12}{'RTF':>9}{'x baseline':>12}{'peak RSS MB':>13}"]
+    for v in result["variants"]:
+        lines.append(f"{v['name']:<10}{v['dof']:>6}{v['steps_per_s']:>12.0f}{v['rtf']:>9.3f}{v['ratio_to_baseline']:>12.1f}"
+                     f"{v['peak_rss_mb']:>13.0f}")
+    f = result["frames"]
+    lines.append(f"frames of {f['frame_ms']:g} ms during a 45000->3000 rpm ramp: median {f['median_ms']:.3f} ms, "
+                 f"p99 {f['p99_ms']:.3f} ms, max {f['max_ms']:.3f} ms, late {f['late_frames']}/{f['frames']}")
+    lines.append("scaling (us/step): " + "; ".join(
+        f"{r['case']} ({r['dof']} DOF): full {r['full_us_per_step']:.1f}, reduced {r['reduced_us_per_step']:.1f}"
+        f" ({r['reduced_dof']} DOF)" for r in result["scaling"]))
+    if isinstance(result["batched"], list):
+        lines.append("batched, 16 reduced rotors: " + ", ".join(
+            f"{b['threads']} thread(s) {b['rotor_steps_per_s']:.0f} rotor-steps/s" for b in result["batched"]))
+    return "\n".join(lines)

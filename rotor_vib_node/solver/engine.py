@@ -1,0 +1,200 @@
+"""The real-time engine: the compiled stepping kernel on a full-order or reduced-order model.
+
+:class:`Engine` owns the operators (projected by Craig-Bampton when ``reduced``), the Jacobian
+factorisations on a speed grid (prepared ahead of need, so a speed change never stalls a frame) and
+the state, and advances in frames: ``advance(n_steps, inputs)`` evaluates the inputs at the frame's
+start and end (speed linear in between, maneuver held at the frame's end value) and runs the kernel.
+A step the kernel cannot converge is retried with halved steps (2, 4, ... sub-steps, their own
+factorisations); a step that still fails raises :class:`SolverFailure` with the state unchanged.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import scipy.linalg
+
+from ..model.assembly import RotorModel
+from . import kernel as nlk
+from .fastkernel import run_steps
+from .newmark import InputFn, Inputs, RotorState, SolverFailure, SolverSettings
+from .reduced import DEFAULT_CUTOFF_HZ, craig_bampton
+from .system import RotorSystem
+
+SPEED_GRID_STEP_REL = 0.005     # Jacobian speed grid: 0.5 % steps (refactor tolerance of the reference solver: 0.2 %)
+
+
+class Engine:
+    def __init__(self, model: RotorModel, h: float, maneuver_model: str = "consistent",
+                 origin_offset_m=(0.0, 0.0, 0.0), settings: SolverSettings | None = None, reduced: bool = True,
+                 cutoff_hz: float = DEFAULT_CUTOFF_HZ, unbalance_scale: float = 1.0, max_speed_rad_s: float | None = None,
+                 output_index: np.ndarray | None = None):
+        self.model = model
+        self.h = float(h)
+        self.settings = settings or SolverSettings()
+        self.settings.validate()
+        self.system = RotorSystem(model, maneuver_model, origin_offset_m)
+        sys_ = self.system
+        unb_a, unb_b = sys_.unb_a * unbalance_scale, sys_.unb_b * unbalance_scale
+        self.reduced = reduced
+        if reduced:
+            rm = craig_bampton(model, sys_.nl_dofs, sys_.C, unb_a, unb_b, cutoff_hz)
+            self.rom = rm
+            T = rm.T
+            self.M, self.K, self.C, self.G, self.Kst = rm.M, rm.K, rm.C, rm.G, rm.Kst
+            self.unb_a, self.unb_b = rm.unb_a, rm.unb_b
+            nl_pos = rm.n_modes + np.arange(len(sys_.nl_dofs))
+        else:
+            self.rom = None
+            T = np.eye(model.n_dof)
+            self.M, self.K, self.C, self.G, self.Kst = sys_.M, sys_.K, sys_.C, sys_.G, sys_.Kst
+            self.unb_a, self.unb_b = unb_a, unb_b
+            nl_pos = sys_.nl_dofs.copy()
+        self.T = T
+        self.n = T.shape[1]
+        self.nl = np.ascontiguousarray(nl_pos, dtype=np.int64)
+        # kernel parameter arrays address the compact nonlinear vector, in the order of sys_.nl_dofs
+        self.kargs = nlk.pack(sys_.bearings, sys_.dampers, sys_.nl_dofs)
+        self.cage_ratios = sys_.cage_ratios()
+        idx = np.arange(model.n_dof) if output_index is None else np.asarray(output_index, dtype=int)
+        self.out_rows = np.ascontiguousarray(T[idx, :])
+        self.P = np.zeros((self.n, len(self.nl)))
+        self.P[self.nl, np.arange(len(self.nl))] = 1.0
+        self._factors: dict[tuple[int, int], tuple] = {}
+        self._maneuver_key = None
+        self._DB = np.zeros((self.n, self.n))
+        self._KB = np.zeros((self.n, self.n))
+        self._F0 = np.zeros(self.n)
+        self._F1 = np.zeros(self.n)
+        self.iterations = 0
+        self.max_iterations_seen = 0
+        self.halvings = 0
+        if max_speed_rad_s:
+            self.prepare(max_speed_rad_s)
+
+    # ---------------------------------------------------------------- Jacobians on a speed grid
+    def grid_index(self, speed_rad_s: float) -> int:
+        """Grid point of a speed: 0 below 10 rad/s, then geometric steps of SPEED_GRID_STEP_REL."""
+        if speed_rad_s < 10.0:
+            return 0
+        return 1 + int(round(math.log(speed_rad_s / 10.0) / math.log1p(SPEED_GRID_STEP_REL)))
+
+    def grid_speed(self, index: int) -> float:
+        return 0.0 if index == 0 else 10.0 * (1.0 + SPEED_GRID_STEP_REL) ** (index - 1)
+
+    def factors(self, speed_rad_s: float, level: int = 0):
+        """(lu, piv, Z, ZP) of the Jacobian for the grid speed nearest ``speed_rad_s``, step h / 2^level."""
+        key = (self.grid_index(speed_rad_s), level)
+        f = self._factors.get(key)
+        if f is None:
+            s = self.settings
+            h = self.h / 2 ** level
+            A = self.M / (s.beta * h * h) + (s.gamma / (s.beta * h)) * (self.C + self.grid_speed(key[0]) * self.G) + self.K
+            lu, piv = scipy.linalg.lu_factor(A, check_finite=False)
+            Z = scipy.linalg.lu_solve((lu, piv), self.P, check_finite=False)
+            f = (np.ascontiguousarray(lu), np.ascontiguousarray(piv, dtype=np.int64), np.ascontiguousarray(Z),
+                 np.ascontiguousarray(Z[self.nl, :]))
+            self._factors[key] = f
+        return f
+
+    def prepare(self, max_speed_rad_s: float) -> int:
+        """Factorise the whole speed grid up to ``max_speed_rad_s`` now (off the real-time path)."""
+        for i in range(self.grid_index(max_speed_rad_s) + 2):
+            self.factors(self.grid_speed(i))
+        return len(self._factors)
+
+    # ---------------------------------------------------------------- maneuver operators
+    def _maneuver(self, inp: Inputs) -> None:
+        m = inp.maneuver
+        key = (tuple(m.omega_rad_s), tuple(m.omega_dot_rad_s2), tuple(m.velocity_m_s), tuple(m.accel_m_s2),
+               tuple(m.gravity_m_s2))
+        if key == self._maneuver_key:
+            return
+        self._maneuver_key = key
+        if m.is_zero:
+            self._DB[:] = 0.0
+            self._KB[:] = 0.0
+            self._F0[:] = 0.0
+            self._F1[:] = 0.0
+            return
+        loads = self.system.maneuver
+        C_B, K_B = loads.matrices(m)
+        f0 = loads.force(m, 0.0)
+        f1 = loads.force(m, 1.0) - f0
+        T = self.T
+        self._DB = T.T @ C_B @ T
+        self._KB = T.T @ K_B @ T
+        self._F0 = T.T @ f0
+        self._F1 = T.T @ f1
+
+    # ---------------------------------------------------------------- state and stepping
+    def initial_state(self, inputs: Inputs, t0: float = 0.0) -> RotorState:
+        n = self.n
+        st = RotorState(t0, np.zeros(n), np.zeros(n), np.zeros(n), 0.0, np.zeros(len(self.cage_ratios)),
+                        inputs.speed_rad_s)
+        self._maneuver(inputs)
+        F = inputs.speed_rad_s ** 2 * self.unb_a - inputs.accel_rad_s2 * self.unb_b + self._F0 + inputs.speed_rad_s * self._F1
+        st.a = scipy.linalg.solve(self.M, F, assume_a="pos")
+        return st
+
+    def _kernel(self, st: RotorState, n_steps: int, h: float, level: int, speed0: float, speed1: float,
+                out: np.ndarray, stats: np.ndarray) -> int:
+        s = self.settings
+        lu, piv, Z, ZP = self.factors(0.5 * (speed0 + speed1), level)
+        ang = np.concatenate([[st.spin_angle_rad], st.cage_angles_rad])
+        code = run_steps(n_steps, h, s.gamma, s.beta, st.q, st.v, st.a, ang, self.cage_ratios, speed0, speed1,
+                         self.M, self.K, self.C, self.G, self.Kst, self._DB, self._KB, self._F0, self._F1,
+                         self.unb_a, self.unb_b, lu, piv, Z, ZP, self.nl, *self.kargs,
+                         s.rtol, s.qtol, s.q_ref_m, s.max_iterations, self.out_rows, out, stats)
+        done = n_steps if code == 0 else code - 1
+        st.spin_angle_rad = float(ang[0])
+        st.cage_angles_rad = ang[1:].copy()
+        st.t += done * h
+        st.speed_rad_s = speed0 + (speed1 - speed0) * done / n_steps
+        return code
+
+    def advance(self, st: RotorState, n_steps: int, inputs: InputFn) -> np.ndarray:
+        """Advance ``st`` (in place) by ``n_steps`` steps; returns (n_steps, n_out + 2): outputs, speed, angle."""
+        t_end = st.t + n_steps * self.h
+        end = inputs(t_end)
+        self._maneuver(end)
+        out = np.empty((n_steps, self.out_rows.shape[0] + 2))
+        stats = np.zeros(2, dtype=np.int64)
+        speed_start = st.speed_rad_s
+        done = 0
+        while done < n_steps:
+            s0 = speed_start + (end.speed_rad_s - speed_start) * done / n_steps
+            s1 = end.speed_rad_s
+            backup = (st.q.copy(), st.v.copy(), st.a.copy(), st.spin_angle_rad, st.cage_angles_rad.copy(), st.t,
+                      st.speed_rad_s)
+            code = self._kernel(st, n_steps - done, self.h, 0, s0, s1, out[done:], stats)
+            if code == 0:
+                done = n_steps
+                break
+            done += code - 1
+            # retry the failed step with halved steps
+            s_a = speed_start + (end.speed_rad_s - speed_start) * done / n_steps
+            s_b = speed_start + (end.speed_rad_s - speed_start) * (done + 1) / n_steps
+            ok = False
+            for level in range(1, self.settings.max_halvings + 1):
+                trial = st.copy()
+                sub = np.empty((2 ** level, out.shape[1]))
+                if self._kernel(trial, 2 ** level, self.h / 2 ** level, level, s_a, s_b, sub, stats) == 0:
+                    st.q, st.v, st.a = trial.q, trial.v, trial.a
+                    st.spin_angle_rad, st.cage_angles_rad, st.t, st.speed_rad_s = (
+                        trial.spin_angle_rad, trial.cage_angles_rad, trial.t, trial.speed_rad_s)
+                    out[done] = sub[-1]
+                    self.halvings += level
+                    done += 1
+                    ok = True
+                    break
+            if not ok:
+                st.q, st.v, st.a, st.spin_angle_rad, st.cage_angles_rad, st.t, st.speed_rad_s = backup
+                st.failures += 1
+                raise SolverFailure(f"the compiled step did not converge at t = {st.t:.6f} s even with the step "
+                                    f"halved {self.settings.max_halvings} times")
+        st.steps += n_steps
+        st.iterations_last = int(stats[1])
+        self.iterations += int(stats[0])
+        self.max_iterations_seen = max(self.max_iterations_seen, int(stats[1]))
+        return out

@@ -1,0 +1,252 @@
+"""The compiled Newmark-NR stepping kernel: many steps per call, no Python and no allocation per step.
+
+:func:`run_steps` advances a linear system with nonlinear supports (``n`` DOF, the nonlinear DOFs at
+the compact positions ``nl``) by ``n_steps`` steps of length ``h``. It is the algorithm of
+:mod:`rotor_vib_node.solver.newmark` (same predictor, residual, convergence test), specialised:
+
+* the Jacobian's linear part ``A = M/(beta h^2) + gamma/(beta h)(C + Omega_ref G) + K`` is factorised
+  outside (on a speed grid, ahead of need) and passed in as LAPACK ``getrf`` factors; maneuver and
+  angular-acceleration terms, ten orders of magnitude below ``M/(beta h^2)``, stay out of the Jacobian
+  (modified Newton) but are in the residual, which is exact;
+* the nonlinear tangent enters through the push-through identity with ``Z = A^-1 P`` precomputed;
+* the spin speed varies linearly over the call (``speed0`` at its start, ``speed1`` at its end), the
+  maneuver terms are held (``D_B``, ``K_B``, ``F0 + Omega F1``).
+
+It returns 0, or the 1-based number of the step that did not converge (the state arrays then hold the
+last converged step; the caller retries that step with halved steps). Run without numba it is the same
+Python code (tests compare the two).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .kernel import njit, support_forces
+
+TWO_PI = 2.0 * math.pi
+
+
+@njit(cache=True)
+def _lu_solve(lu, piv, b, out):
+    n = lu.shape[0]
+    for i in range(n):
+        out[i] = b[i]
+    for i in range(n):
+        p = piv[i]
+        if p != i:
+            tmp = out[i]
+            out[i] = out[p]
+            out[p] = tmp
+    for i in range(n):
+        s = out[i]
+        for j in range(i):
+            s -= lu[i, j] * out[j]
+        out[i] = s
+    for i in range(n - 1, -1, -1):
+        s = out[i]
+        for j in range(i + 1, n):
+            s -= lu[i, j] * out[j]
+        out[i] = s / lu[i, i]
+
+
+@njit(cache=True)
+def _small_solve(A, b, x):
+    """Solve A x = b in place (A and b are overwritten) by Gaussian elimination with partial pivoting."""
+    m = A.shape[0]
+    for k in range(m):
+        p = k
+        best = abs(A[k, k])
+        for i in range(k + 1, m):
+            if abs(A[i, k]) > best:
+                best = abs(A[i, k])
+                p = i
+        if p != k:
+            for j in range(m):
+                tmp = A[k, j]
+                A[k, j] = A[p, j]
+                A[p, j] = tmp
+            tmp = b[k]
+            b[k] = b[p]
+            b[p] = tmp
+        for i in range(k + 1, m):
+            f = A[i, k] / A[k, k]
+            if f != 0.0:
+                for j in range(k, m):
+                    A[i, j] -= f * A[k, j]
+                b[i] -= f * b[k]
+    for i in range(m - 1, -1, -1):
+        s = b[i]
+        for j in range(i + 1, m):
+            s -= A[i, j] * x[j]
+        x[i] = s / A[i, i]
+
+
+@njit(cache=True)
+def _matvec_add(A, x, y, scale):
+    n, m = A.shape
+    for i in range(n):
+        s = 0.0
+        for j in range(m):
+            s += A[i, j] * x[j]
+        y[i] += scale * s
+
+
+@njit(cache=True)
+def run_steps(n_steps, h, gamma, beta, q, v, a, ang, cage_ratios, speed0, speed1,
+              M, K, C, G, Kst, D_B, K_B, F0, F1, unb_a, unb_b,
+              lu, piv, Z, ZP, nl, bj, br, bp, dr, dp,
+              rtol, qtol, qref, max_iter, out_rows, out, stats):
+    """See the module docstring. ``ang`` = [spin angle, cage angles...] (updated); ``out`` (n_steps,
+    n_out + 2) receives ``out_rows @ q``, the speed and the spin angle after each step; ``stats`` =
+    [iterations total, max iterations of a step]."""
+    n = q.shape[0]
+    m = nl.shape[0]
+    nb = cage_ratios.shape[0]
+    q_pred = np.empty(n)
+    v_pred = np.empty(n)
+    qk = np.empty(n)
+    ak = np.empty(n)
+    vk = np.empty(n)
+    R = np.empty(n)
+    y = np.empty(n)
+    F = np.empty(n)
+    qn = np.empty(m)
+    vn = np.empty(m)
+    fn = np.empty(m)
+    Tn = np.empty((m, m))
+    S = np.empty((m, m))
+    rhs = np.empty(m)
+    corr = np.empty(m)
+    cages = np.empty(nb)
+    c_a = 1.0 / (beta * h * h)
+    c_v = gamma / (beta * h)
+    accel = (speed1 - speed0) / (n_steps * h)
+    speed_prev = speed0
+    for step in range(n_steps):
+        speed = speed0 + (speed1 - speed0) * (step + 1) / n_steps
+        dpsi = 0.5 * (speed_prev + speed) * h
+        psi = ang[0] + dpsi
+        for k in range(nb):
+            cages[k] = ang[1 + k] + cage_ratios[k] * dpsi
+        cps, sps = math.cos(psi), math.sin(psi)
+        for i in range(n):
+            F[i] = (speed * speed * (unb_a[i] * cps + unb_b[i] * sps) + accel * (unb_a[i] * sps - unb_b[i] * cps)
+                    + F0[i] + speed * F1[i])
+            q_pred[i] = q[i] + h * v[i] + h * h * (0.5 - beta) * a[i]
+            v_pred[i] = v[i] + h * (1.0 - gamma) * a[i]
+            qk[i] = q[i] + h * v[i] + 0.5 * h * h * a[i]
+        converged = False
+        it = 0
+        while it < max_iter:
+            it += 1
+            for i in range(n):
+                ak[i] = (qk[i] - q_pred[i]) * c_a
+                vk[i] = v_pred[i] + gamma * h * ak[i]
+            for j in range(m):
+                qn[j] = qk[nl[j]]
+                vn[j] = vk[nl[j]]
+            support_forces(qn, vn, cages, bj, br, bp, dr, dp, c_v, fn, Tn)
+            # R = M a + (C + speed G + D_B) v + (K + accel Kst + K_B) q + f - F, with the term scale
+            scale = 1e-12
+            for i in range(n):
+                ma = 0.0
+                dv = 0.0
+                kq = 0.0
+                for j in range(n):
+                    ma += M[i, j] * ak[j]
+                    dv += (C[i, j] + speed * G[i, j] + D_B[i, j]) * vk[j]
+                    kq += (K[i, j] + accel * Kst[i, j] + K_B[i, j]) * qk[j]
+                R[i] = ma + dv + kq - F[i]
+                scale = max(scale, abs(ma), abs(dv), abs(kq), abs(F[i]))
+            for j in range(m):
+                R[nl[j]] += fn[j]
+                scale = max(scale, abs(fn[j]))
+            rmax = 0.0
+            for i in range(n):
+                rmax = max(rmax, abs(R[i]))
+            _lu_solve(lu, piv, R, y)
+            any_t = False
+            for r in range(m):
+                for c in range(m):
+                    if Tn[r, c] != 0.0:
+                        any_t = True
+            if any_t:
+                # corr = (I + Tn ZP)^-1 Tn y[nl];  dq = -(y - Z corr)
+                for r in range(m):
+                    s2 = 0.0
+                    for c in range(m):
+                        s2 += Tn[r, c] * y[nl[c]]
+                        acc = 0.0
+                        for k2 in range(m):
+                            acc += Tn[r, k2] * ZP[k2, c]
+                        S[r, c] = acc + (1.0 if r == c else 0.0)
+                    rhs[r] = s2
+                _small_solve(S, rhs, corr)
+                for i in range(n):
+                    s3 = 0.0
+                    for c in range(m):
+                        s3 += Z[i, c] * corr[c]
+                    y[i] -= s3
+            dqmax = 0.0
+            qmax = 0.0
+            for i in range(n):
+                qk[i] -= y[i]
+                dqmax = max(dqmax, abs(y[i]))
+                qmax = max(qmax, abs(qk[i]))
+            if not (rmax == rmax) or not (dqmax == dqmax):
+                break   # NaN: give up on this step
+            if rmax <= rtol * scale and dqmax <= qtol * max(qmax, qref):
+                converged = True
+                break
+        if not converged:
+            return step + 1
+        for i in range(n):
+            a[i] = (qk[i] - q_pred[i]) * c_a
+            v[i] = v_pred[i] + gamma * h * a[i]
+            q[i] = qk[i]
+        ang[0] = psi % TWO_PI
+        for k in range(nb):
+            ang[1 + k] = cages[k] % TWO_PI
+        speed_prev = speed
+        stats[0] += it
+        if it > stats[1]:
+            stats[1] = it
+        n_out = out_rows.shape[0]
+        for r in range(n_out):
+            s4 = 0.0
+            for j in range(n):
+                s4 += out_rows[r, j] * q[j]
+            out[step, r] = s4
+        out[step, n_out] = speed
+        out[step, n_out + 1] = ang[0]
+    return 0
+
+
+try:  # pragma: no cover
+    from numba import prange
+    from .kernel import HAVE_NUMBA
+    if not HAVE_NUMBA:
+        raise ImportError
+    from numba import njit as _njit_parallel
+
+    def _parallel(f):
+        return _njit_parallel(parallel=True, cache=True)(f)
+except ImportError:  # pragma: no cover
+    prange = range
+
+    def _parallel(f):
+        return f
+
+
+@_parallel
+def run_batch(n_steps, h, gamma, beta, Q, V, A, ANG, cage_ratios, SPEED0, SPEED1,
+              M, K, C, G, Kst, D_B, K_B, F0, F1, UNB_A, UNB_B,
+              LU, PIV, Z, ZP, nl, bj, br, bp, dr, dp, rtol, qtol, qref, max_iter, out_rows, OUT, STATS, CODES):
+    """:func:`run_steps` for many independent rotors of one model (different speeds and unbalance),
+    in parallel threads: row r of every capitalised array belongs to rotor r."""
+    for r in prange(Q.shape[0]):
+        CODES[r] = run_steps(n_steps, h, gamma, beta, Q[r], V[r], A[r], ANG[r], cage_ratios, SPEED0[r], SPEED1[r],
+                             M, K, C, G, Kst, D_B, K_B, F0, F1, UNB_A[r], UNB_B[r],
+                             LU[r], PIV[r], Z[r], ZP[r], nl, bj, br, bp, dr, dp, rtol, qtol, qref, max_iter,
+                             out_rows, OUT[r], STATS[r])

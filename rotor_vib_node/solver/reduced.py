@@ -1,0 +1,93 @@
+"""Reduced-order model: Craig-Bampton with the nonlinear DOFs as the boundary.
+
+The bearing journals' and damper rings' x/y (the only DOFs the nonlinear forces act on) are kept
+exactly as physical coordinates ``q_b``; the rest of the rotor, ``q_i``, is represented by its static
+response to the boundary (constraint modes ``Psi = -K_ii^-1 K_ib``) plus the fixed-interface normal
+modes ``Phi`` of ``(K_ii, M_ii)`` below a frequency cut-off::
+
+    q = T [eta; q_b],   T = [[Phi, Psi], [0, I]]   (in interior/boundary order)
+
+Every linear operator of the full model is projected, ``X_r = T^T X T`` (M, K, C, G, Kst, and the
+maneuver operators, which are linear in the body rates), and every load vector ``f_r = T^T f``
+(unbalance, maneuver loads). The nonlinear forces are evaluated on ``q_b`` directly, so the contact
+and film nonlinearities are as in the full model. Outputs at other nodes (the disks) are recovered
+as ``q = T q_r`` rows. Why Craig-Bampton rather than a free-interface modal basis: the boundary
+forces are large, local and nonlinear (Hertz contact); keeping those DOFs physical makes the
+reduction exact for any boundary motion in the quasi-static range, and the modes above the cut-off
+only matter dynamically above it. The cut-off is stated by the caller (default 10 kHz: above the
+highest bearing frequency, about 5.5 kHz at 45000 rpm, and twice the 25 kHz output's pass band).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg
+
+from ..model.assembly import RotorModel
+from ..model.maneuver import J_PLANE, lift
+
+DEFAULT_CUTOFF_HZ = 10000.0
+
+
+@dataclass
+class ReducedModel:
+    """Projected operators (see module docstring); ``T`` maps reduced to full coordinates."""
+
+    T: np.ndarray
+    n_modes: int
+    cutoff_hz: float
+    boundary_dofs: np.ndarray       # full-model indices of q_b, in the order they sit at the end of q_r
+    M: np.ndarray
+    K: np.ndarray
+    C: np.ndarray
+    G: np.ndarray
+    Kst: np.ndarray
+    MJ: np.ndarray                  # T^T M T_J T (Coriolis, omega_z' terms)
+    ML: tuple                       # T^T M lift(E_ij) T for the four unit 2x2 maps (centripetal)
+    unb_a: np.ndarray
+    unb_b: np.ndarray
+    frequencies_hz: np.ndarray      # the retained fixed-interface modes
+
+    @property
+    def n(self) -> int:
+        return self.T.shape[1]
+
+    def project(self, X: np.ndarray) -> np.ndarray:
+        return self.T.T @ X @ self.T
+
+    def load(self, f: np.ndarray) -> np.ndarray:
+        return self.T.T @ f
+
+
+def craig_bampton(model: RotorModel, boundary_dofs: np.ndarray, C_full: np.ndarray, unb_a: np.ndarray,
+                  unb_b: np.ndarray, cutoff_hz: float = DEFAULT_CUTOFF_HZ,
+                  min_modes: int = 4) -> ReducedModel:
+    """Reduce ``model`` keeping ``boundary_dofs`` (see module docstring)."""
+    n = model.n_dof
+    b = np.asarray(boundary_dofs, dtype=int)
+    i = np.setdiff1d(np.arange(n), b)
+    M, K = model.M, model.K
+    Kii = K[np.ix_(i, i)]
+    Kib = K[np.ix_(i, b)]
+    Psi = -scipy.linalg.solve(Kii, Kib, assume_a="sym")
+    w2, Phi = scipy.linalg.eigh(Kii, M[np.ix_(i, i)])
+    f = np.sqrt(np.clip(w2, 0, None)) / (2 * np.pi)
+    keep = max(min_modes, int(np.sum(f <= cutoff_hz)))
+    keep = min(keep, len(i))
+    T = np.zeros((n, keep + len(b)))
+    T[np.ix_(i, np.arange(keep))] = Phi[:, :keep]
+    T[np.ix_(i, np.arange(keep, keep + len(b)))] = Psi
+    T[b, keep + np.arange(len(b))] = 1.0
+
+    def proj(X):
+        return T.T @ X @ T
+
+    units = []
+    for r in range(2):
+        for c in range(2):
+            E = np.zeros((2, 2))
+            E[r, c] = 1.0
+            units.append(proj(M @ lift(model, E)))
+    return ReducedModel(T, keep, cutoff_hz, b, proj(M), proj(K), proj(C_full), proj(model.G), proj(model.Kst),
+                        proj(M @ lift(model, J_PLANE)), tuple(units), T.T @ unb_a, T.T @ unb_b, f[:keep])

@@ -1,0 +1,126 @@
+"""The real-time engine: the compiled kernel against the reference solver, the reduced model against
+the full-order model on the paper's operating points, and the engine's bookkeeping."""
+import math
+
+import numpy as np
+import pytest
+
+from conftest import REPO
+from rotor_vib_node.model.assembly import load_model
+from rotor_vib_node.model.maneuver import ManeuverState
+from rotor_vib_node.solver.engine import Engine
+from rotor_vib_node.solver.newmark import Inputs
+from rotor_vib_node.solver.simulation import Simulation
+
+RPM = 2 * math.pi / 60
+
+
+@pytest.fixture(scope="module")
+def paper():
+    return load_model(REPO / "config" / "gas_generator.yaml")
+
+
+def histories(model, inputs, duration, engine, rate=25000.0, dt=1e-5):
+    sim = Simulation(model, inputs, rate, dt, engine=engine)
+    parts = [(b.journal_xy_m, d.xy_m[:, 0, :]) for b, d in sim.run(duration)]
+    journal = np.concatenate([p[0] for p in parts])
+    disk = np.concatenate([p[1] for p in parts])
+    # response node (disk 1) x, y and both journals x, y: (n, 6)
+    return np.column_stack([disk, journal.reshape(len(journal), -1)[:, :4]]), sim
+
+
+def steady(speed_rpm, maneuver=None):
+    w = speed_rpm * RPM
+    m = maneuver or ManeuverState()
+    return lambda t: Inputs(w, 0.0, m)
+
+
+def test_full_order_kernel_equals_the_reference_solver(paper):
+    """Same model, same algorithm: the compiled full-order kernel reproduces NewmarkSolver during a
+    speed ramp under a steady maneuver (speed linear per frame, as the reference sees it)."""
+    m = ManeuverState.from_body([0.0, -3.0, 0.0], [50.0, 0, 0])
+    rate = -2e4
+
+    def inputs(t):
+        return Inputs(30000 * RPM + rate * t, rate, m)
+
+    ref, _ = histories(paper, inputs, 0.006, "reference")
+    fast, _ = histories(paper, inputs, 0.006, "full")
+    np.testing.assert_allclose(fast, ref, rtol=0, atol=1e-6 * np.abs(ref).max())
+
+
+def spectrum_peak(x, rate):
+    x = (x - x.mean()) * np.hanning(len(x))
+    spec = np.abs(np.fft.rfft(x))
+    return np.fft.rfftfreq(len(x), 1 / rate)[np.argmax(spec[1:]) + 1]
+
+
+CASES = {
+    "20000 rpm": (steady(20000), 0.04),
+    "27000 rpm": (steady(27000), 0.04),
+    "45000 rpm": (steady(45000), 0.03),
+    "45000 rpm pitch 5 rad/s": (steady(45000, ManeuverState.from_body([0, -5.0, 0], [50.0, 0, 0])), 0.03),
+    "run-down 30000->24000 rpm": (lambda t: Inputs(30000 * RPM - 6000 * RPM / 0.04 * t, -6000 * RPM / 0.04), 0.04),
+}
+
+
+@pytest.mark.parametrize("case", list(CASES))
+def test_reduced_model_matches_the_full_order_model(paper, case):
+    """Peak-to-peak and RMS (about the mean) at the response node and both bearings within 1 %, and
+    the dominant spectral peak at the same frequency, over the second half of the run."""
+    inputs, duration = CASES[case]
+    full, _ = histories(paper, inputs, duration, "full")
+    red, sim = histories(paper, inputs, duration, "reduced")
+    assert sim.engine.n < 40
+    half = len(full) // 2
+    for k in range(full.shape[1]):
+        f, r = full[half:, k], red[half:, k]
+        assert np.ptp(r) == pytest.approx(np.ptp(f), rel=0.01), k
+        assert np.std(r) == pytest.approx(np.std(f), rel=0.01), k
+        assert spectrum_peak(r, 25000.0) == pytest.approx(spectrum_peak(f, 25000.0), abs=25000.0 / (len(f) - half))
+
+
+def test_reduced_model_size_and_cutoff(paper):
+    e = Engine(paper, 1e-5, reduced=True)
+    rom = e.rom
+    assert e.n == rom.n_modes + 8                    # modes + the 8 nonlinear DOFs kept exactly
+    assert rom.frequencies_hz.max() <= rom.cutoff_hz
+    assert e.n <= 30
+    # the nonlinear DOFs are physical coordinates of the reduced model
+    np.testing.assert_array_equal(rom.T[rom.boundary_dofs][:, rom.n_modes:], np.eye(8))
+    np.testing.assert_array_equal(rom.T[rom.boundary_dofs][:, :rom.n_modes], 0.0)
+
+
+def test_speed_grid_is_prepared_ahead_and_shared(paper):
+    e = Engine(paper, 1e-5, reduced=True, max_speed_rad_s=46000 * RPM)
+    prepared = len(e._factors)
+    assert prepared > 100
+    e.factors(30000 * RPM)
+    e.factors(12345 * RPM)
+    assert len(e._factors) == prepared               # nothing factorised on the hot path
+    assert abs(e.grid_speed(e.grid_index(20000 * RPM)) / (20000 * RPM) - 1) < 0.003
+
+
+def test_python_fallback_gives_the_same_numbers(paper, tmp_path):
+    """The kernel without numba (same code, interpreted) against the compiled one, a few steps."""
+    import subprocess
+    import sys
+
+    code = ("import numpy as np, math\n"
+            "from rotor_vib_node.model.assembly import load_model\n"
+            "from rotor_vib_node.solver.engine import Engine\n"
+            "from rotor_vib_node.solver.newmark import Inputs\n"
+            f"m = load_model(r'{REPO / 'config' / 'gas_generator.yaml'}')\n"
+            "e = Engine(m, 1e-5, reduced=True, output_index=np.arange(8))\n"
+            "w = 27000 * 2 * math.pi / 60\n"
+            "st = e.initial_state(Inputs(w))\n"
+            "out = e.advance(st, 30, lambda t: Inputs(w))\n"
+            "np.save(r'%s', out)\n")
+    results = []
+    for flag in ("0", "1"):
+        path = tmp_path / f"out{flag}.npy"
+        env = {**__import__("os").environ, "ROTOR_VIB_NO_NUMBA": flag}
+        r = subprocess.run([sys.executable, "-c", code % path], env=env, capture_output=True, text=True, timeout=300)
+        assert r.returncode == 0, r.stderr
+        results.append(np.load(path))
+    np.testing.assert_allclose(results[0], results[1], rtol=1e-9, atol=1e-15)
