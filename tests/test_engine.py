@@ -20,8 +20,8 @@ def paper():
     return load_model(REPO / "config" / "gas_generator.yaml")
 
 
-def histories(model, inputs, duration, engine, rate=25000.0, dt=1e-5):
-    sim = Simulation(model, inputs, rate, dt, engine=engine)
+def histories(model, inputs, duration, engine, rate=25000.0, dt=1e-5, settings=None):
+    sim = Simulation(model, inputs, rate, dt, engine=engine, settings=settings)
     parts = [(b.journal_xy_m, d.xy_m[:, 0, :]) for b, d in sim.run(duration)]
     journal = np.concatenate([p[0] for p in parts])
     disk = np.concatenate([p[1] for p in parts])
@@ -36,17 +36,21 @@ def steady(speed_rpm, maneuver=None):
 
 
 def test_full_order_kernel_equals_the_reference_solver(paper):
-    """Same model, same algorithm: the compiled full-order kernel reproduces NewmarkSolver during a
-    speed ramp under a steady maneuver (speed linear per frame, as the reference sees it)."""
+    """Same model, same scheme: the compiled full-order kernel reproduces NewmarkSolver during a speed
+    ramp under a steady maneuver (speed linear per frame, as the reference sees it). The iterates differ
+    (stale damper tangents within a step, grid Jacobians), so agreement is to the solver tolerance
+    accumulated over the run, not to the last bit."""
     m = ManeuverState.from_body([0.0, -3.0, 0.0], [50.0, 0, 0])
     rate = -2e4
 
     def inputs(t):
         return Inputs(30000 * RPM + rate * t, rate, m)
 
+    from rotor_vib_node.solver.newmark import SolverSettings
+
     ref, _ = histories(paper, inputs, 0.006, "reference")
-    fast, _ = histories(paper, inputs, 0.006, "full")
-    np.testing.assert_allclose(fast, ref, rtol=0, atol=1e-6 * np.abs(ref).max())
+    fast, _ = histories(paper, inputs, 0.006, "full", settings=SolverSettings())   # the reference's tolerances
+    np.testing.assert_allclose(fast, ref, rtol=0, atol=2e-5 * np.abs(ref).max())
 
 
 def spectrum_peak(x, rate):
@@ -69,9 +73,13 @@ def test_reduced_model_matches_the_full_order_model(paper, case):
     """Peak-to-peak and RMS (about the mean) at the response node and both bearings within 1 %, and
     the dominant spectral peak at the same frequency, over the second half of the run."""
     inputs, duration = CASES[case]
-    full, _ = histories(paper, inputs, duration, "full")
-    red, sim = histories(paper, inputs, duration, "reduced")
+    # at the real-time step (20 us, which passes the time-step convergence test at 45000 rpm)
+    full, _ = histories(paper, inputs, duration, "full", dt=2e-5)
+    red, sim = histories(paper, inputs, duration, "reduced", dt=2e-5)
     assert sim.engine.n < 40
+    # the modified Newton iteration (grid Jacobians, no film position derivative) stays fast: about 2
+    # per step in steady operation, up to 3.6 in these start-up transients
+    assert sim.iterations / sim.state.steps < 4.0
     half = len(full) // 2
     for k in range(full.shape[1]):
         f, r = full[half:, k], red[half:, k]

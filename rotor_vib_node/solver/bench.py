@@ -164,10 +164,9 @@ def batched(model, h: float, n_rotors: int, n_steps: int, threads: int) -> float
     V = np.array([s.v for s in states])
     A = np.array([s.a for s in states])
     ANG = np.zeros((n_rotors, 1 + len(e.cage_ratios)))
-    LU = np.array([f[0] for f in facs])
-    PIV = np.array([f[1] for f in facs])
-    Z = np.array([f[2] for f in facs])
-    ZP = np.array([f[3] for f in facs])
+    AINV = np.array([f[0] for f in facs])
+    Z = np.array([f[1] for f in facs])
+    ZP = np.array([f[2] for f in facs])
     UA = np.tile(e.unb_a, (n_rotors, 1))
     UB = np.tile(e.unb_b, (n_rotors, 1))
     OUT = np.empty((n_rotors, n_steps, e.out_rows.shape[0] + 2))
@@ -175,7 +174,7 @@ def batched(model, h: float, n_rotors: int, n_steps: int, threads: int) -> float
     CODES = np.zeros(n_rotors, dtype=np.int64)
     s = e.settings
     args = (h, s.gamma, s.beta, Q, V, A, ANG, e.cage_ratios, speeds, speeds, e.M, e.K, e.C, e.G, e.Kst,
-            e._DB, e._KB, e._F0, e._F1, UA, UB, LU, PIV, Z, ZP, e.nl, *e.kargs, s.rtol, s.qtol, s.q_ref_m,
+            e._DB, e._KB, e._F0, e._F1, UA, UB, AINV, Z, ZP, e.nl, *e.kargs, s.rtol, s.qtol, s.q_ref_m,
             s.max_iterations, e.out_rows)
     old = numba.get_num_threads()
     numba.set_num_threads(threads)

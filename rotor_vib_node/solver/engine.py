@@ -31,7 +31,9 @@ class Engine:
                  output_index: np.ndarray | None = None):
         self.model = model
         self.h = float(h)
-        self.settings = settings or SolverSettings()
+        # the engine's default tolerances: 1e-6 on the residual, 1e-7 on the increment (the reference solver
+        # uses 1e-8 / 1e-9); the reduced model's agreement with the full-order one (1 %) is tested with them
+        self.settings = settings or SolverSettings(rtol=1e-6, qtol=1e-7)
         self.settings.validate()
         self.system = RotorSystem(model, maneuver_model, origin_offset_m)
         sys_ = self.system
@@ -83,17 +85,16 @@ class Engine:
         return 0.0 if index == 0 else 10.0 * (1.0 + SPEED_GRID_STEP_REL) ** (index - 1)
 
     def factors(self, speed_rad_s: float, level: int = 0):
-        """(lu, piv, Z, ZP) of the Jacobian for the grid speed nearest ``speed_rad_s``, step h / 2^level."""
+        """(A^-1, Z, ZP) of the Jacobian for the grid speed nearest ``speed_rad_s``, step h / 2^level."""
         key = (self.grid_index(speed_rad_s), level)
         f = self._factors.get(key)
         if f is None:
             s = self.settings
             h = self.h / 2 ** level
             A = self.M / (s.beta * h * h) + (s.gamma / (s.beta * h)) * (self.C + self.grid_speed(key[0]) * self.G) + self.K
-            lu, piv = scipy.linalg.lu_factor(A, check_finite=False)
-            Z = scipy.linalg.lu_solve((lu, piv), self.P, check_finite=False)
-            f = (np.ascontiguousarray(lu), np.ascontiguousarray(piv, dtype=np.int64), np.ascontiguousarray(Z),
-                 np.ascontiguousarray(Z[self.nl, :]))
+            Ainv = scipy.linalg.inv(A, check_finite=False)
+            Z = Ainv @ self.P
+            f = (np.ascontiguousarray(Ainv), np.ascontiguousarray(Z), np.ascontiguousarray(Z[self.nl, :]))
             self._factors[key] = f
         return f
 
@@ -140,11 +141,11 @@ class Engine:
     def _kernel(self, st: RotorState, n_steps: int, h: float, level: int, speed0: float, speed1: float,
                 out: np.ndarray, stats: np.ndarray) -> int:
         s = self.settings
-        lu, piv, Z, ZP = self.factors(0.5 * (speed0 + speed1), level)
+        Ainv, Z, ZP = self.factors(0.5 * (speed0 + speed1), level)
         ang = np.concatenate([[st.spin_angle_rad], st.cage_angles_rad])
         code = run_steps(n_steps, h, s.gamma, s.beta, st.q, st.v, st.a, ang, self.cage_ratios, speed0, speed1,
                          self.M, self.K, self.C, self.G, self.Kst, self._DB, self._KB, self._F0, self._F1,
-                         self.unb_a, self.unb_b, lu, piv, Z, ZP, self.nl, *self.kargs,
+                         self.unb_a, self.unb_b, Ainv, Z, ZP, self.nl, *self.kargs,
                          s.rtol, s.qtol, s.q_ref_m, s.max_iterations, self.out_rows, out, stats)
         done = n_steps if code == 0 else code - 1
         st.spin_angle_rad = float(ang[0])

@@ -4,8 +4,8 @@
 the compact positions ``nl``) by ``n_steps`` steps of length ``h``. It is the algorithm of
 :mod:`rotor_vib_node.solver.newmark` (same predictor, residual, convergence test), specialised:
 
-* the Jacobian's linear part ``A = M/(beta h^2) + gamma/(beta h)(C + Omega_ref G) + K`` is factorised
-  outside (on a speed grid, ahead of need) and passed in as LAPACK ``getrf`` factors; maneuver and
+* the Jacobian's linear part ``A = M/(beta h^2) + gamma/(beta h)(C + Omega_ref G) + K`` is inverted
+  outside (on a speed grid, ahead of need) and passed in as a dense inverse; maneuver and
   angular-acceleration terms, ten orders of magnitude below ``M/(beta h^2)``, stay out of the Jacobian
   (modified Newton) but are in the residual, which is exact;
 * the nonlinear tangent enters through the push-through identity with ``Z = A^-1 P`` precomputed;
@@ -22,7 +22,7 @@ import math
 
 import numpy as np
 
-from .kernel import njit, support_forces
+from .kernel import ball_trig, njit, support_forces_core
 
 TWO_PI = 2.0 * math.pi
 
@@ -95,9 +95,10 @@ def _matvec_add(A, x, y, scale):
 @njit(cache=True)
 def run_steps(n_steps, h, gamma, beta, q, v, a, ang, cage_ratios, speed0, speed1,
               M, K, C, G, Kst, D_B, K_B, F0, F1, unb_a, unb_b,
-              lu, piv, Z, ZP, nl, bj, br, bp, dr, dp,
+              Ainv, Z, ZP, nl, bj, br, bp, dr, dp,
               rtol, qtol, qref, max_iter, out_rows, out, stats):
-    """See the module docstring. ``ang`` = [spin angle, cage angles...] (updated); ``out`` (n_steps,
+    """See the module docstring. ``Ainv`` is the inverse of the Jacobian's linear part (a dense matvec is
+    cheaper than triangular solves at these sizes; A is dominated by M / (beta h^2), well conditioned). ``ang`` = [spin angle, cage angles...] (updated); ``out`` (n_steps,
     n_out + 2) receives ``out_rows @ q``, the speed and the spin angle after each step; ``stats`` =
     [iterations total, max iterations of a step]."""
     n = q.shape[0]
@@ -106,66 +107,102 @@ def run_steps(n_steps, h, gamma, beta, q, v, a, ang, cage_ratios, speed0, speed1
     q_pred = np.empty(n)
     v_pred = np.empty(n)
     qk = np.empty(n)
-    ak = np.empty(n)
-    vk = np.empty(n)
     R = np.empty(n)
     y = np.empty(n)
     F = np.empty(n)
     qn = np.empty(m)
     vn = np.empty(m)
     fn = np.empty(m)
-    Tn = np.empty((m, m))
+    Tn = np.zeros((m, m))
     S = np.empty((m, m))
     rhs = np.empty(m)
     corr = np.empty(m)
     cages = np.empty(nb)
+    nmax = 1
+    for k in range(nb):
+        nmax = max(nmax, int(bp[k, 2]))
+    trig = np.empty((nb, 2, nmax))
+    Td = np.zeros((dr.shape[0], 2, 2))
     c_a = 1.0 / (beta * h * h)
     c_v = gamma / (beta * h)
     accel = (speed1 - speed0) / (n_steps * h)
+    # frame constants: D0 = C + D_B, K0 = K + accel Kst + K_B, and A0 = c_a M + c_v D0 + K0, so that
+    # with a = c_a (q - q_pred), v = v_pred + c_v (q - q_pred) the residual of a step is
+    # R(q) = A0 q + speed c_v G q + r0 + f(q),  r0 = -c_a M q_pred + (D0 + speed G)(v_pred - c_v q_pred) - F
+    A0 = np.empty((n, n))
+    D0 = np.empty((n, n))
+    for i in range(n):
+        for j in range(n):
+            D0[i, j] = C[i, j] + D_B[i, j]
+            A0[i, j] = c_a * M[i, j] + c_v * D0[i, j] + K[i, j] + accel * Kst[i, j] + K_B[i, j]
+    r0 = np.empty(n)
+    w = np.empty(n)
+    a_prev = a.copy()
     speed_prev = speed0
+    scale = 1e-12
     for step in range(n_steps):
         speed = speed0 + (speed1 - speed0) * (step + 1) / n_steps
         dpsi = 0.5 * (speed_prev + speed) * h
         psi = ang[0] + dpsi
         for k in range(nb):
             cages[k] = ang[1 + k] + cage_ratios[k] * dpsi
+        ball_trig(cages, bp, trig)
         cps, sps = math.cos(psi), math.sin(psi)
         for i in range(n):
             F[i] = (speed * speed * (unb_a[i] * cps + unb_b[i] * sps) + accel * (unb_a[i] * sps - unb_b[i] * cps)
                     + F0[i] + speed * F1[i])
             q_pred[i] = q[i] + h * v[i] + h * h * (0.5 - beta) * a[i]
             v_pred[i] = v[i] + h * (1.0 - gamma) * a[i]
-            qk[i] = q[i] + h * v[i] + 0.5 * h * h * a[i]
-        converged = False
-        it = 0
-        while it < max_iter:
-            it += 1
-            for i in range(n):
-                ak[i] = (qk[i] - q_pred[i]) * c_a
-                vk[i] = v_pred[i] + gamma * h * ak[i]
-            for j in range(m):
-                qn[j] = qk[nl[j]]
-                vn[j] = vk[nl[j]]
-            support_forces(qn, vn, cages, bj, br, bp, dr, dp, c_v, fn, Tn)
-            # R = M a + (C + speed G + D_B) v + (K + accel Kst + K_B) q + f - F, with the term scale
+            # first guess: Taylor to the third order, the jerk from the last two accelerations
+            qk[i] = q[i] + h * v[i] + h * h * (0.5 * a[i] + (a[i] - a_prev[i]) / 6.0)
+            w[i] = v_pred[i] - c_v * q_pred[i]
+        # r0; and the scale of the residual's physical terms (the convergence test is relative to the
+        # largest of M a, D v, K q, F, f as in the reference solver), evaluated in full at the first step
+        # of the call and then updated from F and f only (the physical force level changes slowly)
+        for i in range(n):
+            s0 = 0.0
+            for j in range(n):
+                s0 += -c_a * M[i, j] * q_pred[j] + (D0[i, j] + speed * G[i, j]) * w[j]
+            r0[i] = s0 - F[i]
+        if step == 0:
             scale = 1e-12
             for i in range(n):
                 ma = 0.0
                 dv = 0.0
                 kq = 0.0
                 for j in range(n):
-                    ma += M[i, j] * ak[j]
-                    dv += (C[i, j] + speed * G[i, j] + D_B[i, j]) * vk[j]
+                    ma += M[i, j] * (qk[j] - q_pred[j])
+                    dv += (D0[i, j] + speed * G[i, j]) * (w[j] + c_v * qk[j])
                     kq += (K[i, j] + accel * Kst[i, j] + K_B[i, j]) * qk[j]
-                R[i] = ma + dv + kq - F[i]
-                scale = max(scale, abs(ma), abs(dv), abs(kq), abs(F[i]))
+                scale = max(scale, abs(c_a * ma), abs(dv), abs(kq))
+        for i in range(n):
+            scale = max(scale, abs(F[i]))
+        converged = False
+        it = 0
+        while it < max_iter:
+            it += 1
+            for j in range(m):
+                qn[j] = qk[nl[j]]
+                vn[j] = v_pred[nl[j]] + c_v * (qk[nl[j]] - q_pred[nl[j]])
+            support_forces_core(qn, vn, trig, bj, br, bp, dr, dp, c_v, fn, Tn, Td)
+            for i in range(n):
+                acc = r0[i]
+                sg = 0.0
+                for j in range(n):
+                    acc += A0[i, j] * qk[j]
+                    sg += G[i, j] * qk[j]
+                R[i] = acc + speed * c_v * sg
             for j in range(m):
                 R[nl[j]] += fn[j]
                 scale = max(scale, abs(fn[j]))
             rmax = 0.0
             for i in range(n):
                 rmax = max(rmax, abs(R[i]))
-            _lu_solve(lu, piv, R, y)
+            for i in range(n):
+                acc = 0.0
+                for j in range(n):
+                    acc += Ainv[i, j] * R[j]
+                y[i] = acc
             any_t = False
             for r in range(m):
                 for c in range(m):
@@ -202,6 +239,7 @@ def run_steps(n_steps, h, gamma, beta, q, v, a, ang, cage_ratios, speed0, speed1
         if not converged:
             return step + 1
         for i in range(n):
+            a_prev[i] = a[i]
             a[i] = (qk[i] - q_pred[i]) * c_a
             v[i] = v_pred[i] + gamma * h * a[i]
             q[i] = qk[i]
@@ -242,11 +280,11 @@ except ImportError:  # pragma: no cover
 @_parallel
 def run_batch(n_steps, h, gamma, beta, Q, V, A, ANG, cage_ratios, SPEED0, SPEED1,
               M, K, C, G, Kst, D_B, K_B, F0, F1, UNB_A, UNB_B,
-              LU, PIV, Z, ZP, nl, bj, br, bp, dr, dp, rtol, qtol, qref, max_iter, out_rows, OUT, STATS, CODES):
+              AINV, Z, ZP, nl, bj, br, bp, dr, dp, rtol, qtol, qref, max_iter, out_rows, OUT, STATS, CODES):
     """:func:`run_steps` for many independent rotors of one model (different speeds and unbalance),
     in parallel threads: row r of every capitalised array belongs to rotor r."""
     for r in prange(Q.shape[0]):
         CODES[r] = run_steps(n_steps, h, gamma, beta, Q[r], V[r], A[r], ANG[r], cage_ratios, SPEED0[r], SPEED1[r],
                              M, K, C, G, Kst, D_B, K_B, F0, F1, UNB_A[r], UNB_B[r],
-                             LU[r], PIV[r], Z[r], ZP[r], nl, bj, br, bp, dr, dp, rtol, qtol, qref, max_iter,
+                             AINV[r], Z[r], ZP[r], nl, bj, br, bp, dr, dp, rtol, qtol, qref, max_iter,
                              out_rows, OUT[r], STATS[r])

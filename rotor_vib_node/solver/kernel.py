@@ -39,15 +39,34 @@ TWO_PI = 2.0 * math.pi
 
 
 @njit(cache=True)
-def _psi(theta, eps):
+def _sommerfeld_end(theta, eps, a):
+    """(f1, f2, f3) antiderivatives of the Sommerfeld integrals at the arc end theta (model/sfd.py)."""
     k = math.floor(theta / TWO_PI + 0.5)
     tr = theta - TWO_PI * k
-    a = math.sqrt((1.0 - eps) / (1.0 + eps))
-    return 2.0 * math.atan2(a * math.sin(0.5 * tr), math.cos(0.5 * tr)) + TWO_PI * k
+    p = 2.0 * math.atan2(a * math.sin(0.5 * tr), math.cos(0.5 * tr)) + TWO_PI * k
+    sp = math.sin(p)
+    cp = math.cos(p)
+    s2 = 2.0 * sp * cp
+    return (p / 2.0 + s2 / 4.0 - 2.0 * eps * sp + eps * eps * p, sp * sp / 2.0 + eps * cp, p / 2.0 - s2 / 4.0)
 
 
 @njit(cache=True)
 def _sfd(x, y, vx, vy, R, L, C, mu, full, kc):
+    """Damper force (model/sfd.py: sfd_force) in scalar form; the same formulas, fewer transcendental calls."""
+    fx, fy, _, _, _, _, _, _, _ = _sfd_tangent(x, y, vx, vy, R, L, C, mu, full, kc)
+    return fx, fy
+
+
+@njit(cache=True)
+def _sfd_tangent(x, y, vx, vy, R, L, C, mu, full, kc):
+    """Damper force and its derivatives: (fx, fy, dvxx, dvxy, dvyx, dvyy, kpxx, kpxy, kpyy).
+
+    Velocity derivative, exact: in the frame along the eccentricity F = -s [[I1, I2], [I2, I3]] v, and
+    the film's ends move with v but the pressure vanishes there (the integrand carries the factor
+    ``v_r cos + v_t sin``, zero at the ends), so by Leibniz' rule dF/dv = -s U [[I1, I2], [I2, I3]] U^T
+    (U = [u_r u_t]). Position derivative: only the contact penalty's, ``-1.5 k_c sqrt(e - C) u_r u_r^T``;
+    the film's (about s I' v / C, 1e-3 of the mass term of the ring's Newton matrix at whirl speeds of
+    this rotor) is left out of the tangent, which only slows Newton a little: the residual is exact."""
     e = math.hypot(x, y)
     if e > 1e-15 * C:
         urx, ury = x / e, y / e
@@ -65,24 +84,62 @@ def _sfd(x, y, vx, vy, R, L, C, mu, full, kc):
     else:
         t1 = math.atan2(vt, vr) + 0.5 * math.pi
         t2 = t1 + math.pi
-    p1 = _psi(t1, eps)
-    p2 = _psi(t2, eps)
+    a = math.sqrt((1.0 - eps) / (1.0 + eps))
+    a1, a2, a3 = _sommerfeld_end(t1, eps, a)
+    b1, b2, b3 = _sommerfeld_end(t2, eps, a)
     w = 1.0 - eps * eps
-    i1 = ((p2 / 2.0 + math.sin(2.0 * p2) / 4.0 - 2.0 * eps * math.sin(p2) + eps * eps * p2)
-          - (p1 / 2.0 + math.sin(2.0 * p1) / 4.0 - 2.0 * eps * math.sin(p1) + eps * eps * p1)) / w ** 2.5
-    i2 = ((math.sin(p2) ** 2 / 2.0 + eps * math.cos(p2)) - (math.sin(p1) ** 2 / 2.0 + eps * math.cos(p1))) / w ** 2
-    i3 = ((p2 / 2.0 - math.sin(2.0 * p2) / 4.0) - (p1 / 2.0 - math.sin(2.0 * p1) / 4.0)) / w ** 1.5
-    scale = mu * R * L ** 3 / C ** 3
+    sw = math.sqrt(w)
+    i1 = (b1 - a1) / (w * w * sw)
+    i2 = (b2 - a2) / (w * w)
+    i3 = (b3 - a3) / (w * sw)
+    scale = mu * R * (L / C) ** 3
     fr = -scale * (i1 * vr + i2 * vt)
     ft = -scale * (i2 * vr + i3 * vt)
+    kp = 0.0
     if e > C:
-        fr -= kc * (e - C) ** 1.5
-    return fr * urx + ft * utx, fr * ury + ft * uty
+        d = e - C
+        sd = math.sqrt(d)
+        fr -= kc * d * sd
+        kp = 1.5 * kc * sd
+    # dF/dv = -scale U I U^T, U = [[urx, utx], [ury, uty]]
+    m11 = i1 * urx + i2 * utx
+    m12 = i1 * ury + i2 * uty
+    m21 = i2 * urx + i3 * utx
+    m22 = i2 * ury + i3 * uty
+    dvxx = -scale * (urx * m11 + utx * m21)
+    dvxy = -scale * (urx * m12 + utx * m22)
+    dvyx = -scale * (ury * m11 + uty * m21)
+    dvyy = -scale * (ury * m12 + uty * m22)
+    return (fr * urx + ft * utx, fr * ury + ft * uty, dvxx, dvxy, dvyx, dvyy,
+            -kp * urx * urx, -kp * urx * ury, -kp * ury * ury)
 
 
 @njit(cache=True)
-def support_forces(qn, vn, cages, bj, br, bp, dr, dp, vel_weight, f, T):
-    """Fill f (m,) and T (m, m) (zeroed here) for the compact nonlinear state (qn, vn); module docstring."""
+def ball_trig(cages, bp, trig):
+    """cos and sin of every ball's angle, trig[k, 0, i] and trig[k, 1, i] for bearing k (once per step):
+    one cos/sin pair of the cage angle, rotated by the balls' fixed pitch angles (angle addition)."""
+    for k in range(bp.shape[0]):
+        nballs = int(bp[k, 2])
+        cc = math.cos(cages[k])
+        sc = math.sin(cages[k])
+        step_c = math.cos(TWO_PI / nballs)
+        step_s = math.sin(TWO_PI / nballs)
+        c, s = cc, sc
+        for i in range(nballs):
+            if i % 8 == 0:   # re-anchor every 8 balls so rounding does not accumulate
+                th = cages[k] + TWO_PI * i / nballs
+                c = math.cos(th)
+                s = math.sin(th)
+            trig[k, 0, i] = c
+            trig[k, 1, i] = s
+            c, s = c * step_c - s * step_s, s * step_c + c * step_s
+
+
+@njit(cache=True)
+def support_forces_core(qn, vn, trig, bj, br, bp, dr, dp, vel_weight, f, T, Td):
+    """Forces f and tangent T (rebuilt) on the compact nonlinear vector, ball angles given by ``trig``
+    (:func:`ball_trig`). Bearing tangents exact; damper tangents analytic in velocity and contact
+    (:func:`_sfd_tangent`), also written to ``Td`` (nd, 2, 2)."""
     m = qn.shape[0]
     for i in range(m):
         f[i] = 0.0
@@ -97,9 +154,8 @@ def support_forces(qn, vn, cages, bj, br, bp, dr, dp, vel_weight, f, T):
         fx = fy = 0.0
         kxx = kxy = kyy = 0.0
         for i in range(nballs):
-            th = cages[k] + TWO_PI * i / nballs
-            c = math.cos(th)
-            s = math.sin(th)
+            c = trig[k, 0, i]
+            s = trig[k, 1, i]
             d = dx * c + dy * s - gap
             if d > 0.0:
                 sd = math.sqrt(d)
@@ -135,23 +191,30 @@ def support_forces(qn, vn, cages, bj, br, bp, dr, dp, vel_weight, f, T):
         rx, ry = dr[k, 0], dr[k, 1]
         R, L, C, mu, full, kc = dp[k, 0], dp[k, 1], dp[k, 2], dp[k, 3], dp[k, 4], dp[k, 5]
         x, y, vx, vy = qn[rx], qn[ry], vn[rx], vn[ry]
-        fx, fy = _sfd(x, y, vx, vy, R, L, C, mu, full, kc)
+        fx, fy, dxx, dxy, dyx, dyy, pxx, pxy, pyy = _sfd_tangent(x, y, vx, vy, R, L, C, mu, full, kc)
         f[rx] -= fx
         f[ry] -= fy
-        hq = 1e-7 * C
-        hv = max(1e-7 * C * 1000.0, 1e-7 * (abs(vx) + abs(vy)))
-        gx, gy = _sfd(x + hq, y, vx, vy, R, L, C, mu, full, kc)
-        T[rx, rx] -= (gx - fx) / hq
-        T[ry, rx] -= (gy - fy) / hq
-        gx, gy = _sfd(x, y + hq, vx, vy, R, L, C, mu, full, kc)
-        T[rx, ry] -= (gx - fx) / hq
-        T[ry, ry] -= (gy - fy) / hq
-        gx, gy = _sfd(x, y, vx + hv, vy, R, L, C, mu, full, kc)
-        T[rx, rx] -= vel_weight * (gx - fx) / hv
-        T[ry, rx] -= vel_weight * (gy - fy) / hv
-        gx, gy = _sfd(x, y, vx, vy + hv, R, L, C, mu, full, kc)
-        T[rx, ry] -= vel_weight * (gx - fx) / hv
-        T[ry, ry] -= vel_weight * (gy - fy) / hv
+        # internal force -F: tangent -(dF/dq + vel_weight dF/dv)
+        Td[k, 0, 0] = -(pxx + vel_weight * dxx)
+        Td[k, 0, 1] = -(pxy + vel_weight * dxy)
+        Td[k, 1, 0] = -(pxy + vel_weight * dyx)
+        Td[k, 1, 1] = -(pyy + vel_weight * dyy)
+        T[rx, rx] += Td[k, 0, 0]
+        T[rx, ry] += Td[k, 0, 1]
+        T[ry, rx] += Td[k, 1, 0]
+        T[ry, ry] += Td[k, 1, 1]
+
+
+@njit(cache=True)
+def support_forces(qn, vn, cages, bj, br, bp, dr, dp, vel_weight, f, T):
+    """Fill f (m,) and T (m, m) for the compact nonlinear state (qn, vn) and cage angles; module docstring."""
+    nmax = 1
+    for k in range(bp.shape[0]):
+        nmax = max(nmax, int(bp[k, 2]))
+    trig = np.empty((bp.shape[0], 2, nmax))
+    ball_trig(cages, bp, trig)
+    Td = np.empty((dr.shape[0], 2, 2))
+    support_forces_core(qn, vn, trig, bj, br, bp, dr, dp, vel_weight, f, T, Td)
 
 
 def pack(bearings, dampers, nl_dofs):

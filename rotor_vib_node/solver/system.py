@@ -122,7 +122,8 @@ class RotorSystem:
         f[self.nl_dofs] = fn
         return f, Tn.copy()
 
-    def nonlinear_reference(self, q: np.ndarray, v: np.ndarray, cage_angles: np.ndarray, velocity_weight: float):
+    def nonlinear_reference(self, q: np.ndarray, v: np.ndarray, cage_angles: np.ndarray, velocity_weight: float,
+                            damper_position_tangent: bool = True):
         """The same as :meth:`nonlinear`, from the documented model functions (bearings.py, sfd.py):
         the reference the compiled kernel is tested against."""
         f = np.zeros(self.n_dof)
@@ -151,16 +152,18 @@ class RotorSystem:
             fx, fy = sfd_force(x, y, vx, vy, *args)
             f[rx] -= fx
             f[ry] -= fy
-            # tangent by forward differences (4 extra evaluations): position and velocity steps scaled
-            # to the clearance and to the velocity of a whirl at 1000 rad/s
+            # tangent by central differences: position and velocity steps scaled to the clearance and to
+            # the velocity of a whirl at 1000 rad/s
             hq = 1e-7 * d.clearance_m
             hv = max(1e-7 * d.clearance_m * 1000.0, 1e-7 * (abs(vx) + abs(vy)))
             ir = [pos[rx], pos[ry]]
-            for col, (dx, dy, dvx, dvy, w) in enumerate([(hq, 0, 0, 0, 1.0), (0, hq, 0, 0, 1.0),
-                                                         (0, 0, hv, 0, velocity_weight),
-                                                         (0, 0, 0, hv, velocity_weight)]):
+            steps = [(hq, 0, 0, 0, 1.0), (0, hq, 0, 0, 1.0)] if damper_position_tangent else []
+            for col, (dx, dy, dvx, dvy, w) in enumerate(steps + [(0, 0, hv, 0, velocity_weight),
+                                                                 (0, 0, 0, hv, velocity_weight)],
+                                                        start=0 if damper_position_tangent else 2):
                 gx, gy = sfd_force(x + dx, y + dy, vx + dvx, vy + dvy, *args)
+                mx, my = sfd_force(x - dx, y - dy, vx - dvx, vy - dvy, *args)
                 h = hq if col < 2 else hv
-                T[ir[0], ir[col % 2]] -= w * (gx - fx) / h
-                T[ir[1], ir[col % 2]] -= w * (gy - fy) / h
+                T[ir[0], ir[col % 2]] -= w * (gx - mx) / (2 * h)
+                T[ir[1], ir[col % 2]] -= w * (gy - my) / (2 * h)
         return f, T
