@@ -265,7 +265,8 @@ def _simulate(args) -> int:
 def _add_bench(p):
     p.add_argument("config", nargs="?", default=None, help="rotor YAML (default: the packaged paper rotor)")
     p.add_argument("--speed-rpm", type=_nonnegative, default=45000.0, help="spin speed (default 45000)")
-    p.add_argument("--dt", type=_nonnegative, default=1e-5, help="internal step, s (default 1e-5)")
+    p.add_argument("--dt", type=_nonnegative, default=2e-5,
+                   help="internal step, s (default 2e-5: passes the time-step convergence test at 45000 rpm)")
     p.add_argument("--steps", type=_count, default=20000, help="steps per compiled variant (default 20000)")
     p.add_argument("--quick", action="store_true", help="a short run (numbers noisier)")
     p.add_argument("--json", action="store_true", help="print machine-readable JSON")

@@ -179,7 +179,8 @@ def batched(model, h: float, n_rotors: int, n_steps: int, threads: int) -> float
     old = numba.get_num_threads()
     numba.set_num_threads(threads)
     try:
-        run_batch(10, *args, OUT[:, :10], STATS, CODES)   # compile / warm up
+        warm = np.ascontiguousarray(OUT[:, :10])   # same array layout as the timed call: one compilation
+        run_batch(10, *args, warm, STATS, CODES)   # compile / warm up
         t0 = time.perf_counter()
         run_batch(n_steps, *args, OUT, STATS, CODES)
         wall = time.perf_counter() - t0
@@ -190,7 +191,7 @@ def batched(model, h: float, n_rotors: int, n_steps: int, threads: int) -> float
     return n_rotors * n_steps / wall
 
 
-def run_bench(rotor_path: str, speed_rpm: float = 45000.0, h: float = 1e-5, n_steps: int = 20000,
+def run_bench(rotor_path: str, speed_rpm: float = 45000.0, h: float = 2e-5, n_steps: int = 20000,
               naive_steps_n: int = 300, quick: bool = False) -> dict:
     defn = load_rotor(rotor_path)
     model = assemble(defn)
