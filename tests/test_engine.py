@@ -132,3 +132,41 @@ def test_python_fallback_gives_the_same_numbers(paper, tmp_path):
         assert r.returncode == 0, r.stderr
         results.append(np.load(path))
     np.testing.assert_allclose(results[0], results[1], rtol=1e-9, atol=1e-15)
+
+
+def test_state_saved_and_restored_continues_identically(paper, tmp_path):
+    """Stepping in increments of any length, with a save/restore in between, continues the same motion
+    (to the solver tolerance: each call restarts the first-guess extrapolation and the residual scale)."""
+    from rotor_vib_node.solver.newmark import RotorState
+
+    w = 27000 * RPM
+    a = Engine(paper, 2e-5, reduced=True, output_index=np.arange(8))
+    st = a.initial_state(Inputs(w))
+    a.advance(st, 37, lambda t: Inputs(w))
+    st.save(tmp_path / "state.npz")
+    straight = a.advance(st, 63, lambda t: Inputs(w))
+    b = Engine(paper, 2e-5, reduced=True, output_index=np.arange(8))
+    restored = RotorState.load(tmp_path / "state.npz")
+    parts = [b.advance(restored, n, lambda t: Inputs(w)) for n in (1, 20, 42)]
+    np.testing.assert_allclose(np.concatenate(parts), straight, rtol=0, atol=1e-6 * np.abs(straight).max())
+    assert restored.steps == st.steps and restored.t == pytest.approx(st.t)
+
+
+def test_bench_command_prints_the_documented_json():
+    import json
+    import subprocess
+    import sys
+
+    r = subprocess.run([sys.executable, "-m", "rotor_vib_node.cli", "bench", "--quick", "--json"],
+                       capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    data = json.loads(r.stdout)
+    assert data["dt_s"] == 2e-5
+    assert [v["name"] for v in data["variants"]] == ["naive", "full", "reduced"]
+    for v in data["variants"]:
+        assert set(v) >= {"name", "steps_per_s", "rtf", "ratio_to_baseline", "peak_rss_mb"}
+        assert v["steps_per_s"] > 0 and v["rtf"] == pytest.approx(v["steps_per_s"] * 2e-5)
+    assert data["variants"][0]["ratio_to_baseline"] == 1.0
+    assert {"median_ms", "p99_ms", "max_ms"} <= set(data["frames"])
+    assert [r["case"] for r in data["scaling"]] == ["paper mesh", "mesh 2x", "mesh 4x", "2x balls"]
+    assert data["scaling"][1]["dof"] > data["scaling"][0]["dof"]

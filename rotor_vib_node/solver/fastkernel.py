@@ -83,13 +83,36 @@ def _small_solve(A, b, x):
 
 
 @njit(cache=True)
-def _matvec_add(A, x, y, scale):
-    n, m = A.shape
+def _csr(A):
+    """Compressed-sparse-row copy of the dense square matrix A (exact zeros dropped): the finite-element
+    operators of a full-order model are banded, so their products cost O(n) instead of O(n^2)."""
+    n = A.shape[0]
+    nnz = 0
     for i in range(n):
-        s = 0.0
-        for j in range(m):
-            s += A[i, j] * x[j]
-        y[i] += scale * s
+        for j in range(n):
+            if A[i, j] != 0.0:
+                nnz += 1
+    data = np.empty(nnz)
+    idx = np.empty(nnz, dtype=np.int64)
+    ptr = np.empty(n + 1, dtype=np.int64)
+    k = 0
+    for i in range(n):
+        ptr[i] = k
+        for j in range(n):
+            if A[i, j] != 0.0:
+                data[k] = A[i, j]
+                idx[k] = j
+                k += 1
+    ptr[n] = k
+    return data, idx, ptr
+
+
+@njit(cache=True)
+def _csr_dot_row(data, idx, ptr, i, x):
+    s = 0.0
+    for k in range(ptr[i], ptr[i + 1]):
+        s += data[k] * x[idx[k]]
+    return s
 
 
 @njit(cache=True)
@@ -138,6 +161,11 @@ def run_steps(n_steps, h, gamma, beta, q, v, a, ang, cage_ratios, speed0, speed1
     r0 = np.empty(n)
     w = np.empty(n)
     a_prev = a.copy()
+    Md, Mi, Mp = _csr(M)
+    Dd, Di, Dp = _csr(D0)
+    Gd, Gi, Gp = _csr(G)
+    Ad, Ai, Ap = _csr(A0)
+    use_csr = Ad.shape[0] < 0.3 * n * n    # sparse products only where they pay (full-order, banded)
     speed_prev = speed0
     scale = 1e-12
     for step in range(n_steps):
@@ -159,11 +187,16 @@ def run_steps(n_steps, h, gamma, beta, q, v, a, ang, cage_ratios, speed0, speed1
         # r0; and the scale of the residual's physical terms (the convergence test is relative to the
         # largest of M a, D v, K q, F, f as in the reference solver), evaluated in full at the first step
         # of the call and then updated from F and f only (the physical force level changes slowly)
-        for i in range(n):
-            s0 = 0.0
-            for j in range(n):
-                s0 += -c_a * M[i, j] * q_pred[j] + (D0[i, j] + speed * G[i, j]) * w[j]
-            r0[i] = s0 - F[i]
+        if use_csr:
+            for i in range(n):
+                r0[i] = (-c_a * _csr_dot_row(Md, Mi, Mp, i, q_pred) + _csr_dot_row(Dd, Di, Dp, i, w)
+                         + speed * _csr_dot_row(Gd, Gi, Gp, i, w) - F[i])
+        else:
+            for i in range(n):
+                s0 = 0.0
+                for j in range(n):
+                    s0 += -c_a * M[i, j] * q_pred[j] + (D0[i, j] + speed * G[i, j]) * w[j]
+                r0[i] = s0 - F[i]
         if step == 0:
             scale = 1e-12
             for i in range(n):
@@ -185,13 +218,18 @@ def run_steps(n_steps, h, gamma, beta, q, v, a, ang, cage_ratios, speed0, speed1
                 qn[j] = qk[nl[j]]
                 vn[j] = v_pred[nl[j]] + c_v * (qk[nl[j]] - q_pred[nl[j]])
             support_forces_core(qn, vn, trig, bj, br, bp, dr, dp, c_v, fn, Tn, Td)
-            for i in range(n):
-                acc = r0[i]
-                sg = 0.0
-                for j in range(n):
-                    acc += A0[i, j] * qk[j]
-                    sg += G[i, j] * qk[j]
-                R[i] = acc + speed * c_v * sg
+            if use_csr:
+                for i in range(n):
+                    R[i] = (r0[i] + _csr_dot_row(Ad, Ai, Ap, i, qk)
+                            + speed * c_v * _csr_dot_row(Gd, Gi, Gp, i, qk))
+            else:
+                for i in range(n):
+                    acc = r0[i]
+                    sg = 0.0
+                    for j in range(n):
+                        acc += A0[i, j] * qk[j]
+                        sg += G[i, j] * qk[j]
+                    R[i] = acc + speed * c_v * sg
             for j in range(m):
                 R[nl[j]] += fn[j]
                 scale = max(scale, abs(fn[j]))

@@ -89,6 +89,19 @@ class RotorState:
     def copy(self) -> "RotorState":
         return copy.deepcopy(self)
 
+    def save(self, path) -> None:
+        """Write the state to an ``.npz`` file (restore it with :meth:`load`)."""
+        np.savez(path, t=self.t, q=self.q, v=self.v, a=self.a, spin_angle_rad=self.spin_angle_rad,
+                 cage_angles_rad=self.cage_angles_rad, speed_rad_s=self.speed_rad_s,
+                 counters=np.array([self.steps, self.failures, self.iterations_last]))
+
+    @staticmethod
+    def load(path) -> "RotorState":
+        with np.load(path) as d:
+            steps, failures, its = (int(x) for x in d["counters"])
+            return RotorState(float(d["t"]), d["q"].copy(), d["v"].copy(), d["a"].copy(), float(d["spin_angle_rad"]),
+                              d["cage_angles_rad"].copy(), float(d["speed_rad_s"]), steps, failures, its)
+
 
 @dataclass
 class StepStats:
