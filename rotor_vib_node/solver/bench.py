@@ -165,6 +165,7 @@ def batched(model, h: float, n_rotors: int, n_steps: int, threads: int) -> float
     A = np.array([s.a for s in states])
     ANG = np.zeros((n_rotors, 1 + len(e.cage_ratios)))
     AINV = np.array([f[0] for f in facs])
+    SPEED_REF = np.array([e.grid_speed(e.grid_index(s)) for s in speeds])
     Z = np.array([f[1] for f in facs])
     ZP = np.array([f[2] for f in facs])
     UA = np.tile(e.unb_a, (n_rotors, 1))
@@ -174,7 +175,7 @@ def batched(model, h: float, n_rotors: int, n_steps: int, threads: int) -> float
     CODES = np.zeros(n_rotors, dtype=np.int64)
     s = e.settings
     args = (h, s.gamma, s.beta, Q, V, A, ANG, e.cage_ratios, speeds, speeds, e.M, e.K, e.C, e.G, e.Kst,
-            e._DB, e._KB, e._F0, e._F1, UA, UB, AINV, Z, ZP, e.nl, *e.kargs, s.rtol, s.qtol, s.q_ref_m,
+            e._DB, e._KB, e._F0, e._F1, UA, UB, AINV, SPEED_REF, Z, ZP, e.nl, *e.kargs, s.rtol, s.qtol, s.q_ref_m,
             s.max_iterations, e.out_rows)
     old = numba.get_num_threads()
     numba.set_num_threads(threads)

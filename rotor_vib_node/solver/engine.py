@@ -141,11 +141,13 @@ class Engine:
     def _kernel(self, st: RotorState, n_steps: int, h: float, level: int, speed0: float, speed1: float,
                 out: np.ndarray, stats: np.ndarray) -> int:
         s = self.settings
-        Ainv, Z, ZP = self.factors(0.5 * (speed0 + speed1), level)
+        mid = 0.5 * (speed0 + speed1)
+        Ainv, Z, ZP = self.factors(mid, level)
+        speed_ref = self.grid_speed(self.grid_index(mid))
         ang = np.concatenate([[st.spin_angle_rad], st.cage_angles_rad])
         code = run_steps(n_steps, h, s.gamma, s.beta, st.q, st.v, st.a, ang, self.cage_ratios, speed0, speed1,
                          self.M, self.K, self.C, self.G, self.Kst, self._DB, self._KB, self._F0, self._F1,
-                         self.unb_a, self.unb_b, Ainv, Z, ZP, self.nl, *self.kargs,
+                         self.unb_a, self.unb_b, Ainv, speed_ref, Z, ZP, self.nl, *self.kargs,
                          s.rtol, s.qtol, s.q_ref_m, s.max_iterations, self.out_rows, out, stats)
         done = n_steps if code == 0 else code - 1
         st.spin_angle_rad = float(ang[0])

@@ -8,11 +8,15 @@ the compact positions ``nl``) by ``n_steps`` steps of length ``h``. It is the al
   outside (on a speed grid, ahead of need) and passed in as a dense inverse; maneuver and
   angular-acceleration terms, ten orders of magnitude below ``M/(beta h^2)``, stay out of the Jacobian
   (modified Newton) but are in the residual, which is exact;
-* the nonlinear tangent enters through the push-through identity with ``Z = A^-1 P`` precomputed;
+* Newton runs condensed on the nonlinear DOFs: with ``Z = A^-1 P`` precomputed, the linear DOFs follow
+  from the nonlinear ones, ``q = y - Z f``, so an iteration costs one force evaluation and an 8 x 8
+  solve; one dense ``A^-1`` product per step and sparse products for the banded full-order operators;
 * the spin speed varies linearly over the call (``speed0`` at its start, ``speed1`` at its end), the
   maneuver terms are held (``D_B``, ``K_B``, ``F0 + Omega F1``).
 
-It returns 0, or the 1-based number of the step that did not converge (the state arrays then hold the
+The step is accepted when the condensed Newton increment is below ``qtol`` (relative) and the full
+residual, with the forces updated by the tangent over that last increment, below ``rtol`` times the
+largest of its terms. It returns 0, or the 1-based number of the step that did not converge (the state arrays then hold the
 last converged step; the caller retries that step with halved steps). Run without numba it is the same
 Python code (tests compare the two).
 """
@@ -118,10 +122,11 @@ def _csr_dot_row(data, idx, ptr, i, x):
 @njit(cache=True)
 def run_steps(n_steps, h, gamma, beta, q, v, a, ang, cage_ratios, speed0, speed1,
               M, K, C, G, Kst, D_B, K_B, F0, F1, unb_a, unb_b,
-              Ainv, Z, ZP, nl, bj, br, bp, dr, dp,
+              Ainv, speed_ref, Z, ZP, nl, bj, br, bp, dr, dp,
               rtol, qtol, qref, max_iter, out_rows, out, stats):
-    """See the module docstring. ``Ainv`` is the inverse of the Jacobian's linear part (a dense matvec is
-    cheaper than triangular solves at these sizes; A is dominated by M / (beta h^2), well conditioned). ``ang`` = [spin angle, cage angles...] (updated); ``out`` (n_steps,
+    """See the module docstring. ``Ainv`` is the inverse of the Jacobian's linear part at ``speed_ref``
+    (a dense product is cheaper than triangular solves at these sizes; A is dominated by M / (beta h^2),
+    well conditioned). ``ang`` = [spin angle, cage angles...] (updated); ``out`` (n_steps,
     n_out + 2) receives ``out_rows @ q``, the speed and the spin angle after each step; ``stats`` =
     [iterations total, max iterations of a step]."""
     n = q.shape[0]
@@ -140,6 +145,7 @@ def run_steps(n_steps, h, gamma, beta, q, v, a, ang, cage_ratios, speed0, speed1
     S = np.empty((m, m))
     rhs = np.empty(m)
     corr = np.empty(m)
+    fn_lin = np.empty(m)
     cages = np.empty(nb)
     nmax = 1
     for k in range(nb):
@@ -166,6 +172,13 @@ def run_steps(n_steps, h, gamma, beta, q, v, a, ang, cage_ratios, speed0, speed1
     Gd, Gi, Gp = _csr(G)
     Ad, Ai, Ap = _csr(A0)
     use_csr = Ad.shape[0] < 0.3 * n * n    # sparse products only where they pay (full-order, banded)
+    # E0 = A_ex - A - (speed - ...) : the parts of the exact linear operator the prepared Jacobian lacks,
+    # less the speed term (added per step): c_v D_B + Omega' Kst + K_B - speed_ref c_v G
+    E0 = np.empty((n, n))
+    for i in range(n):
+        for j in range(n):
+            E0[i, j] = c_v * D_B[i, j] + accel * Kst[i, j] + K_B[i, j] - speed_ref * c_v * G[i, j]
+    Ed, Ei, Ep = _csr(E0)
     speed_prev = speed0
     scale = 1e-12
     for step in range(n_steps):
@@ -210,14 +223,82 @@ def run_steps(n_steps, h, gamma, beta, q, v, a, ang, cage_ratios, speed0, speed1
                 scale = max(scale, abs(c_a * ma), abs(dv), abs(kq))
         for i in range(n):
             scale = max(scale, abs(F[i]))
+        # Condensed Newton. The step's equations are A_ex q + r0 + P f(P^T q) = 0 with the exact linear
+        # operator A_ex = A + E (A: the prepared Jacobian at the grid speed; E: the speed offset from the
+        # grid, maneuver and Omega' terms, tiny). For a given q_guess in E q, the linear DOFs follow
+        # from the nonlinear ones: q = y - Z f, y = -A^-1 (r0 + E q_guess); so Newton runs on the 8
+        # nonlinear DOFs only, qn = y_n - ZP f(qn). The exact full residual is then checked; if E's
+        # lag matters, q_guess is updated and the condensed solve repeated (a contraction of order
+        # |A^-1 E|, about 1e-5).
         converged = False
         it = 0
-        while it < max_iter:
-            it += 1
+        outer = 0
+        for j in range(m):
+            qn[j] = qk[nl[j]]
+        while outer < 3 and not converged:
+            outer += 1
+            for i in range(n):
+                b = r0[i]
+                if use_csr:
+                    b += _csr_dot_row(Ed, Ei, Ep, i, qk) + speed * c_v * _csr_dot_row(Gd, Gi, Gp, i, qk)
+                else:
+                    acc = 0.0
+                    for j in range(n):
+                        acc += (E0[i, j] + speed * c_v * G[i, j]) * qk[j]
+                    b += acc
+                R[i] = b
+            for i in range(n):
+                acc = 0.0
+                for j in range(n):
+                    acc += Ainv[i, j] * R[j]
+                y[i] = -acc
+            inner_ok = False
+            while it < max_iter:
+                it += 1
+                for j in range(m):
+                    vn[j] = v_pred[nl[j]] + c_v * (qn[j] - q_pred[nl[j]])
+                support_forces_core(qn, vn, trig, bj, br, bp, dr, dp, c_v, fn, Tn, Td)
+                # g = qn - y_n + ZP f;  (I + ZP Tn) dqn = -g
+                for r in range(m):
+                    acc = qn[r] - y[nl[r]]
+                    for c in range(m):
+                        acc += ZP[r, c] * fn[c]
+                    rhs[r] = -acc
+                    for c in range(m):
+                        acc2 = 0.0
+                        for k2 in range(m):
+                            acc2 += ZP[r, k2] * Tn[k2, c]
+                        S[r, c] = acc2 + (1.0 if r == c else 0.0)
+                _small_solve(S, rhs, corr)
+                dqmax = 0.0
+                qmax = 0.0
+                for r in range(m):
+                    qn[r] += corr[r]
+                    dqmax = max(dqmax, abs(corr[r]))
+                    qmax = max(qmax, abs(qn[r]))
+                if not (dqmax == dqmax):
+                    break
+                if dqmax <= qtol * max(qmax, qref):
+                    inner_ok = True
+                    break
+            if not inner_ok:
+                break
+            # forces at the converged nonlinear DOFs by the tangent (the last increment is below qtol, so
+            # the linearisation error is of its square), the full q, and the full residual
+            for r in range(m):
+                acc = 0.0
+                for c in range(m):
+                    acc += Tn[r, c] * corr[c]
+                fn_lin[r] = fn[r] + acc
+            for r in range(m):
+                fn[r] = fn_lin[r]
+            for i in range(n):
+                acc = y[i]
+                for c in range(m):
+                    acc -= Z[i, c] * fn[c]
+                qk[i] = acc
             for j in range(m):
-                qn[j] = qk[nl[j]]
-                vn[j] = v_pred[nl[j]] + c_v * (qk[nl[j]] - q_pred[nl[j]])
-            support_forces_core(qn, vn, trig, bj, br, bp, dr, dp, c_v, fn, Tn, Td)
+                scale = max(scale, abs(fn[j]))
             if use_csr:
                 for i in range(n):
                     R[i] = (r0[i] + _csr_dot_row(Ad, Ai, Ap, i, qk)
@@ -232,48 +313,16 @@ def run_steps(n_steps, h, gamma, beta, q, v, a, ang, cage_ratios, speed0, speed1
                     R[i] = acc + speed * c_v * sg
             for j in range(m):
                 R[nl[j]] += fn[j]
-                scale = max(scale, abs(fn[j]))
             rmax = 0.0
             for i in range(n):
                 rmax = max(rmax, abs(R[i]))
-            for i in range(n):
-                acc = 0.0
-                for j in range(n):
-                    acc += Ainv[i, j] * R[j]
-                y[i] = acc
-            any_t = False
-            for r in range(m):
-                for c in range(m):
-                    if Tn[r, c] != 0.0:
-                        any_t = True
-            if any_t:
-                # corr = (I + Tn ZP)^-1 Tn y[nl];  dq = -(y - Z corr)
-                for r in range(m):
-                    s2 = 0.0
-                    for c in range(m):
-                        s2 += Tn[r, c] * y[nl[c]]
-                        acc = 0.0
-                        for k2 in range(m):
-                            acc += Tn[r, k2] * ZP[k2, c]
-                        S[r, c] = acc + (1.0 if r == c else 0.0)
-                    rhs[r] = s2
-                _small_solve(S, rhs, corr)
-                for i in range(n):
-                    s3 = 0.0
-                    for c in range(m):
-                        s3 += Z[i, c] * corr[c]
-                    y[i] -= s3
-            dqmax = 0.0
-            qmax = 0.0
-            for i in range(n):
-                qk[i] -= y[i]
-                dqmax = max(dqmax, abs(y[i]))
-                qmax = max(qmax, abs(qk[i]))
-            if not (rmax == rmax) or not (dqmax == dqmax):
-                break   # NaN: give up on this step
-            if rmax <= rtol * scale and dqmax <= qtol * max(qmax, qref):
-                converged = True
+            if not (rmax == rmax):
                 break
+            if rmax <= rtol * scale:
+                converged = True
+            else:
+                for j in range(m):
+                    qn[j] = qk[nl[j]]
         if not converged:
             return step + 1
         for i in range(n):
@@ -318,11 +367,12 @@ except ImportError:  # pragma: no cover
 @_parallel
 def run_batch(n_steps, h, gamma, beta, Q, V, A, ANG, cage_ratios, SPEED0, SPEED1,
               M, K, C, G, Kst, D_B, K_B, F0, F1, UNB_A, UNB_B,
-              AINV, Z, ZP, nl, bj, br, bp, dr, dp, rtol, qtol, qref, max_iter, out_rows, OUT, STATS, CODES):
+              AINV, SPEED_REF, Z, ZP, nl, bj, br, bp, dr, dp, rtol, qtol, qref, max_iter, out_rows, OUT, STATS,
+              CODES):
     """:func:`run_steps` for many independent rotors of one model (different speeds and unbalance),
     in parallel threads: row r of every capitalised array belongs to rotor r."""
     for r in prange(Q.shape[0]):
         CODES[r] = run_steps(n_steps, h, gamma, beta, Q[r], V[r], A[r], ANG[r], cage_ratios, SPEED0[r], SPEED1[r],
                              M, K, C, G, Kst, D_B, K_B, F0, F1, UNB_A[r], UNB_B[r],
-                             AINV[r], Z[r], ZP[r], nl, bj, br, bp, dr, dp, rtol, qtol, qref, max_iter,
+                             AINV[r], SPEED_REF[r], Z[r], ZP[r], nl, bj, br, bp, dr, dp, rtol, qtol, qref, max_iter,
                              out_rows, OUT[r], STATS[r])
