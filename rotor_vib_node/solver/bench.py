@@ -98,10 +98,19 @@ def frame_costs(model, h: float, frame_s: float = 1e-3, ramp_s: float = 0.2) -> 
     n = max(1, int(round(frame_s / h)))
     e.advance(st, n, inputs)
     costs = []
-    while st.t < ramp_s:
-        t0 = time.perf_counter()
-        e.advance(st, n, inputs)
-        costs.append(time.perf_counter() - t0)
+    # as a real-time loop should: collect once, then keep the cyclic garbage collector out of the frames
+    # (a collection of this process's heap, grown by the other variants, takes several ms)
+    import gc
+
+    gc.collect()
+    gc.disable()
+    try:
+        while st.t < ramp_s:
+            t0 = time.perf_counter()
+            e.advance(st, n, inputs)
+            costs.append(time.perf_counter() - t0)
+    finally:
+        gc.enable()
     c = np.array(costs) * 1e3
     return {"frame_ms": frame_s * 1e3, "frames": len(c), "median_ms": float(np.median(c)),
             "p99_ms": float(np.percentile(c, 99)), "max_ms": float(c.max()),
