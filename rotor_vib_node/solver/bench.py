@@ -117,14 +117,6 @@ def frame_costs(model, h: float, frame_s: float = 1e-3, ramp_s: float = 0.2) -> 
             "late_frames": int(np.sum(c > frame_s * 1e3)), "factorisations_prepared": len(e._factors)}
 
 
-def _refined(defn: RotorDefinition, factor: int) -> RotorDefinition:
-    from dataclasses import replace
-
-    z = assemble(defn).z_nodes_m
-    return replace(defn, max_element_length_m=float(np.diff(z).min()) if factor == 0 else
-                   float(np.diff(z).max()) / factor)
-
-
 def scaling(defn: RotorDefinition, speed: float, h: float, n_steps: int) -> list[dict]:
     from dataclasses import replace
 

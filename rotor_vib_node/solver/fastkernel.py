@@ -32,29 +32,6 @@ TWO_PI = 2.0 * math.pi
 
 
 @njit(cache=True)
-def _lu_solve(lu, piv, b, out):
-    n = lu.shape[0]
-    for i in range(n):
-        out[i] = b[i]
-    for i in range(n):
-        p = piv[i]
-        if p != i:
-            tmp = out[i]
-            out[i] = out[p]
-            out[p] = tmp
-    for i in range(n):
-        s = out[i]
-        for j in range(i):
-            s -= lu[i, j] * out[j]
-        out[i] = s
-    for i in range(n - 1, -1, -1):
-        s = out[i]
-        for j in range(i + 1, n):
-            s -= lu[i, j] * out[j]
-        out[i] = s / lu[i, i]
-
-
-@njit(cache=True)
 def _small_solve(A, b, x):
     """Solve A x = b in place (A and b are overwritten) by Gaussian elimination with partial pivoting."""
     m = A.shape[0]
