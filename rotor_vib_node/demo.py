@@ -36,55 +36,43 @@ def params_file() -> str:
     return os.path.join(get_package_share_directory("rotor_vib_node"), "config", "rotor_vib_node.yaml")
 
 
-def dds_round_trip(duration_s: float = 4.0) -> dict:
-    """Play a spool-up into the running node over DDS and collect its status stream."""
+def scripted_flight() -> dict:
+    """Start the node as ``ros2 run`` does, fly a scripted flight into it over DDS, summarise its streams."""
+    import numpy as np
     import rclpy
-    from geometry_msgs.msg import TwistStamped
-    from rclpy.executors import SingleThreadedExecutor
-    from rclpy.qos import qos_profile_sensor_data
-    from rotor_vib_msgs.msg import RotorStatus
-    from std_msgs.msg import Float64
+
+    from .ros.scripted_flight import Phase, play, stitched
 
     proc = subprocess.Popen([node_executable(), "--ros-args", "--params-file", params_file(),
-                             "-p", "status_rate_hz:=5.0"], stderr=subprocess.PIPE, text=True)
+                             "-p", "status_rate_hz:=4.0"], stderr=subprocess.PIPE, text=True)
+    phases = [Phase("start at 20000 rpm", 1.0, 20000.0), Phase("steady", 1.5, 20000.0),
+              Phase("pull-up, q = -3 rad/s", 1.5, 20000.0, rates_body=(0.0, -3.0, 0.0)),
+              Phase("roll, p = 3 rad/s, 27000 rpm", 1.5, 27000.0, rates_body=(3.0, 0.0, 0.0))]
     rclpy.init()
-    node = rclpy.create_node("rotor_vib_demo_flight")
-    executor = SingleThreadedExecutor()
-    executor.add_node(node)
-    speed_pub = node.create_publisher(Float64, "engine/spool_speed", qos_profile_sensor_data)
-    twist_pub = node.create_publisher(TwistStamped, "aircraft/twist", qos_profile_sensor_data)
-    statuses: list[RotorStatus] = []
-    node.create_subscription(RotorStatus, "rotor/status", statuses.append, 10)
     try:
-        deadline = time.monotonic() + 30.0
-        while "rotor_vib_node" not in node.get_node_names() and time.monotonic() < deadline:
-            executor.spin_once(timeout_sec=0.1)
-        if "rotor_vib_node" not in node.get_node_names():
-            raise RuntimeError("the node did not join the ROS graph within 30 s")
-        t0 = time.monotonic()
-        while (t := time.monotonic() - t0) < duration_s:
-            rpm = 45000.0 * min(1.0, t / (0.75 * duration_s))  # spool-up, then hold
-            speed_pub.publish(Float64(data=rpm))
-            twist = TwistStamped()
-            twist.header.stamp = node.get_clock().now().to_msg()
-            twist.header.frame_id = "base_link"
-            twist.twist.linear.x = 50.0
-            twist_pub.publish(twist)
-            executor.spin_once(timeout_sec=0.01)
+        rec = play(rclpy.get_default_context(), phases)
     finally:
-        executor.shutdown()
-        node.destroy_node()
         rclpy.try_shutdown()
         proc.send_signal(signal.SIGINT)
-        _, err = proc.communicate(timeout=20)
-    fresh = [s for s in statuses if not s.inputs_stale]
-    return {
-        "node_exit_code": proc.returncode,
-        "node_log_tail": err.strip().splitlines()[-3:],
-        "status_messages": len(statuses),
-        "status_with_fresh_inputs": len(fresh),
-        "speeds_rpm_reported": [round(s.spool_speed_rpm, 1) for s in statuses],
-    }
+        _, err = proc.communicate(timeout=30)
+    (idx, journal, speed), (d_idx, disk) = stitched(rec)
+    batches = [b for _, b in rec.bearings]
+    gaps = sum(1 for a, b in zip(batches, batches[1:]) if b.first_sample_index != a.first_sample_index + a.n_samples)
+    marks = [m[1] for m in rec.phase_marks] + [int(idx.max()) + 1]
+    per_phase = []
+    for (name, start), end in zip(rec.phase_marks, marks[1:]):
+        sel = (d_idx >= start + (end - start) // 2) & (d_idx < end)   # the settled second half
+        jsel = (idx >= start + (end - start) // 2) & (idx < end)
+        per_phase.append({"phase": name, "disk1_mean_xy_um": (disk[sel, 0, :].mean(axis=0) * 1e6).round(1).tolist(),
+                          "disk1_pp_x_um": float(np.ptp(disk[sel, 0, 0]) * 1e6),
+                          "speed_rpm": float(np.median(speed[jsel]) * 60 / (2 * np.pi))})
+    rtf = [s.real_time_factor for s in rec.statuses if s.simulated_time > 1.0]
+    return {"node_exit_code": proc.returncode, "node_log_tail": err.strip().splitlines()[-2:],
+            "batches": len(batches), "samples": int(len(idx)), "gaps": gaps,
+            "sample_rate_hz": 1.0 / batches[0].sample_period_s if batches else None,
+            "median_real_time_factor": float(np.median(rtf)) if rtf else None,
+            "dropped_steps": int(rec.statuses[-1].dropped_steps) if rec.statuses else None,
+            "phases": per_phase}
 
 
 def linear_analyses(out: Path) -> dict:
@@ -160,16 +148,18 @@ def main(argv: list[str] | None = None) -> int:
     print(f"      {tr['steps']} Newmark-NR steps of {tr['internal_step_s'] * 1e6:.0f} us in {tr['wall_s']:.1f} s; "
           f"{tr['output_samples']} samples at 25 kHz in {tr['bag']}; journal x peak-to-peak (um): "
           + ", ".join(f"{k} {v:.1f}" for k, v in tr["journal_x_peak_to_peak_um_last_half"].items()))
-    print("[3/3] node over DDS: spool-up 0 -> 45000 rpm played into rotor_vib_node ...", flush=True)
-    summary = {"linear": lin, "transient": tr, "dds": dds_round_trip()}
-    dds = summary["dds"]
-    print(f"      {dds['status_messages']} rotor/status messages received "
-          f"({dds['status_with_fresh_inputs']} with fresh inputs); speeds reported (rpm): "
-          f"{dds['speeds_rpm_reported']}")
-    print(f"      node stopped with SIGINT, exit code {dds['node_exit_code']}")
+    print("[3/3] a scripted flight played into rotor_vib_node over DDS (5.5 s, real time) ...", flush=True)
+    summary = {"linear": lin, "transient": tr, "flight": scripted_flight()}
+    fl = summary["flight"]
+    print(f"      {fl['batches']} batches, {fl['samples']} samples at {fl['sample_rate_hz']:.0f} Hz, {fl['gaps']} gaps, "
+          f"median real-time factor {fl['median_real_time_factor']:.3f}, dropped steps {fl['dropped_steps']}")
+    for ph in fl["phases"]:
+        print(f"      {ph['phase']:<30} {ph['speed_rpm']:8.0f} rpm  disk 1 orbit centre (x, y) "
+              f"{ph['disk1_mean_xy_um']} um, peak-to-peak x {ph['disk1_pp_x_um']:.1f} um")
+    print(f"      node stopped with SIGINT, exit code {fl['node_exit_code']}")
     (out / "summary.json").write_text(json.dumps(summary, indent=2))
     print(f"summary written to {out / 'summary.json'}")
-    ok = (dds["node_exit_code"] == 0 and dds["status_with_fresh_inputs"] > 0 and len(lin["critical_speeds_rpm"]) == 2
+    ok = (fl["node_exit_code"] == 0 and fl["samples"] > 0 and len(lin["critical_speeds_rpm"]) == 2
           and tr["output_samples"] > 0)
     return 0 if ok else 1
 

@@ -41,3 +41,47 @@ def test_bad_parameter_exits_nonzero_naming_it(node_exe, tmp_path):
     assert result.returncode == 2
     assert "spool_speed_unit" in result.stderr and "furlongs" in result.stderr
     assert "Traceback" not in result.stderr
+
+
+def test_run_time_parameters_are_validated(ros_context, node_exe):
+    """output_sample_rate_hz can change at run time (the streams restart at the new rate); a bad value
+    and a start-up-only parameter are rejected with a reason, over the parameter service."""
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.node import Node
+    from rclpy.parameter import Parameter
+    from rclpy.parameter_client import AsyncParameterClient
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
+
+    from rotor_vib_msgs.msg import BearingDisplacement
+    from rosutil import spin_until, start_process, stop_process
+
+    proc = start_process([node_exe, "--ros-args", "--params-file", str(REPO / "config" / "rotor_vib_node.yaml")])
+    probe = Node("test_params", context=ros_context)
+    ex = SingleThreadedExecutor(context=ros_context)
+    ex.add_node(probe)
+    periods = []
+    probe.create_subscription(BearingDisplacement, "rotor/bearing_displacement", lambda m: periods.append(m.sample_period),
+                              QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE))
+    try:
+        client = AsyncParameterClient(probe, "rotor_vib_node")
+        assert spin_until(ex, client.services_are_ready, 30.0)
+        assert spin_until(ex, lambda: bool(periods), 30.0)
+        assert periods[-1] == pytest.approx(1 / 25000.0)
+
+        def set_(name, value):
+            fut = client.set_parameters([Parameter(name, value=value)])
+            assert spin_until(ex, fut.done, 20.0)
+            return fut.result().results[0]
+
+        r = set_("rotor_config", "/tmp/other.yaml")
+        assert not r.successful and "start-up" in r.reason
+        r = set_("output_sample_rate_hz", -5.0)
+        assert not r.successful and "output_sample_rate_hz" in r.reason
+        r = set_("output_sample_rate_hz", 10000.0)
+        assert r.successful
+        assert spin_until(ex, lambda: periods[-1] == pytest.approx(1e-4), 20.0)
+    finally:
+        ex.shutdown()
+        probe.destroy_node()
+        code, _, err = stop_process(proc)
+    assert code == 0 and "Traceback" not in err, err

@@ -1,31 +1,56 @@
-"""The ``rotor_vib_node`` executable: the rclpy adapter around the rotor simulation.
+"""The ``rotor_vib_node`` executable: flight-simulator inputs in, real-time-paced simulation, streams out.
 
-Started by ``ros2 run rotor_vib_node rotor_vib_node --ros-args --params-file <file>``. It declares the
-parameters of :mod:`rotor_vib_node.params`, validates them (a bad value ends the node with exit code 2
-and one line naming the parameter), subscribes to the flight-simulator inputs with sensor-data QoS,
-and publishes ``rotor/status``. SIGINT and SIGTERM end it cleanly (exit code 0, no traceback).
+Started by ``ros2 run rotor_vib_node rotor_vib_node --ros-args --params-file <file>``. The node is a thin
+adapter: the physics is :class:`~rotor_vib_node.solver.simulation.Simulation` with the real-time
+engine (reduced model, compiled kernel); the input policy is :mod:`rotor_vib_node.live_inputs`;
+messages come from :mod:`rotor_vib_node.ros.conversions`.
+
+Pacing. A timer every ``publish_period_s`` (ROS clock: wall time, or ``/clock`` with use_sim_time)
+integrates exactly the simulated time that has elapsed since the last tick, in fixed internal steps,
+and publishes the completed output samples as one BearingDisplacement and one DiskOrbit batch. If the
+computation falls behind, a tick computes at most ``max_catchup_s`` of backlog (those steps are late:
+computed after their deadline, counted in RotorStatus.late_steps); a backlog beyond that is skipped:
+the state is carried over, the output stream restarts with a jump in ``first_sample_index``, and the
+skipped steps are counted in RotorStatus.dropped_steps. The executor is never blocked for long.
+A clock that jumps backwards (a simulator restarted or rewound) resets the state, says so, and
+counts it in RotorStatus.state_resets.
+
+Parameters (:mod:`rotor_vib_node.params`) are validated at start-up (exit code 2 and one line naming
+the parameter). At run time ``stale_timeout_s``, ``maneuver_model`` and ``output_sample_rate_hz`` can
+be changed through the parameter service (the last two restart the streams); other changes are
+rejected with a reason. SIGINT and SIGTERM end the node with exit code 0 after a last status.
 """
 from __future__ import annotations
 
+import gc
 import math
+import os
 import sys
 import time
 
+import numpy as np
 import rclpy
 from geometry_msgs.msg import TwistStamped
-from rcl_interfaces.msg import ParameterDescriptor
+from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
-from rclpy.qos import qos_profile_sensor_data
-from rotor_vib_msgs.msg import RotorStatus
+from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
+from rotor_vib_msgs.msg import BearingDisplacement, DiskOrbit, RotorStatus
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
 
 from ..errors import RotorVibError
+from ..live_inputs import LiveInputs
 from ..params import DEFAULTS, NodeParams, validate_node_params
+from ..status import bearing_summary
+from . import conversions as conv
 
 NODE_NAME = "rotor_vib_node"
 RPM_PER_RAD_S = 60.0 / (2.0 * math.pi)
+RUNTIME_PARAMETERS = {"stale_timeout_s", "maneuver_model", "output_sample_rate_hz"}
+OUTPUT_QOS = QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE)
+MAX_CATCHUP_S = 0.1          # backlog computed late in one tick; beyond it, skipped
+INTERNAL_STEP_S = 2e-5       # the real-time engine's step (passes the time-step convergence test)
 
 
 def spool_speed_rad_s(value: float, unit: str, rated_speed_rad_s: float) -> float:
@@ -39,8 +64,14 @@ def spool_speed_rad_s(value: float, unit: str, rated_speed_rad_s: float) -> floa
     raise ValueError(f"unknown spool speed unit {unit!r}")
 
 
+def packaged_rotor() -> str:
+    from ament_index_python.packages import get_package_share_directory
+
+    return os.path.join(get_package_share_directory("rotor_vib_node"), "config", "gas_generator.yaml")
+
+
 class RotorVibNode(Node):
-    """Reads parameters and inputs; publishes the rotor status."""
+    """Reads parameters and inputs; steps the rotor in real time; publishes its streams and status."""
 
     def __init__(self, **kwargs):
         super().__init__(NODE_NAME, **kwargs)
@@ -50,9 +81,23 @@ class RotorVibNode(Node):
         raw = {name: self.get_parameter(name).value for name in DEFAULTS}
         self.params: NodeParams = validate_node_params(raw)
         p = self.params
-        self.speed_rad_s = spool_speed_rad_s(p.initial_speed_rpm, "rpm", p.rated_speed_rad_s)
-        self.last_input_wall_s: float | None = None
+        from ..model.assembly import load_model
 
+        self.model = load_model(p.rotor_config or packaged_rotor())
+        self.inputs = LiveInputs(p.rated_speed_rad_s, p.stale_timeout_s,
+                                 speed_rad_s=spool_speed_rad_s(p.initial_speed_rpm, "rpm", p.rated_speed_rad_s))
+        self.counters = {"late_steps": 0, "dropped_steps": 0, "state_resets": 0, "solver_failures": 0}
+        self.events: list[str] = []      # what happened since the last status (its message)
+        self._build_simulation()
+        self._origin = None          # ROS time (s) of simulated time 0
+        self._last_now = None
+        self._window = []            # bearing batches since the last status
+        self._status_wall = time.monotonic()
+        self._status_sim_t = 0.0
+        self._iter_mark = (0, 0)
+
+        self.bearing_pub = self.create_publisher(BearingDisplacement, "rotor/bearing_displacement", OUTPUT_QOS)
+        self.disk_pub = self.create_publisher(DiskOrbit, "rotor/disk_orbit", OUTPUT_QOS)
         self.status_pub = self.create_publisher(RotorStatus, "rotor/status", 10)
         self.create_subscription(TwistStamped, p.twist_topic, self._on_twist, qos_profile_sensor_data)
         if p.spool_speed_source == "float64":
@@ -60,44 +105,175 @@ class RotorVibNode(Node):
         else:
             self.create_subscription(JointState, p.spool_speed_topic, self._on_joint_state,
                                      qos_profile_sensor_data)
-        self.create_timer(1.0 / p.status_rate_hz, self._publish_status)
+        self.step_timer = self.create_timer(p.publish_period_s, self._tick)
+        self.status_timer = self.create_timer(1.0 / p.status_rate_hz, self._publish_status)
+        self.add_on_set_parameters_callback(self._on_set_parameters)
+        gc.collect()
+        gc.freeze()     # keep the start-up objects out of later collections (shorter pauses in the loop)
         self.get_logger().info(
-            f"started: rotor_config={p.rotor_config or '(packaged)'} output {p.output_sample_rate_hz:g} Hz, "
-            f"batches of {p.publish_period_s * 1e3:g} ms, inputs {p.twist_topic} and {p.spool_speed_topic} "
-            f"({p.spool_speed_source}, {p.spool_speed_unit})")
+            f"started: rotor {self.model.definition.name} ({self.sim.engine.n} DOF reduced from "
+            f"{self.model.n_dof}), output {p.output_sample_rate_hz:g} Hz in batches of "
+            f"{p.publish_period_s * 1e3:g} ms, internal step {self.sim.h * 1e6:g} us; inputs {p.twist_topic} "
+            f"and {p.spool_speed_topic} ({p.spool_speed_source}, {p.spool_speed_unit})")
 
-    def _mark_input(self) -> None:
-        self.last_input_wall_s = time.monotonic()
+    # ------------------------------------------------------------------ simulation
+    def _build_simulation(self) -> None:
+        from ..solver.simulation import Simulation
+
+        p = self.params
+        self.sim = Simulation(self.model, self._engine_inputs, p.output_sample_rate_hz, INTERNAL_STEP_S,
+                              p.maneuver_model, engine="reduced")
+        self.sim.engine.prepare(1.1 * max(p.rated_speed_rad_s, self.inputs.speed_rad_s))
+        # load the compiled kernel now (from numba's cache, or compile it), on a copy of the state, so
+        # that the first real frame does not pay for it
+        self.sim.engine.advance(self.sim.state.copy(), 10, self._engine_inputs)
+
+    def _engine_inputs(self, t_sim: float):
+        return self.inputs.at(self._now_s())
+
+    def _now_s(self) -> float:
+        return self.get_clock().now().nanoseconds * 1e-9
+
+    def _event(self, text: str) -> None:
+        if text not in self.events:
+            self.events.append(text)
+
+    def _reset(self, why: str, rebuild: bool = False) -> None:
+        self.counters["state_resets"] += 1
+        self._event(why)
+        self.get_logger().warning(why)
+        if rebuild:
+            self._build_simulation()
+        else:
+            self.sim.reset()
+        self._origin = None
+        self._window = []
+
+    def _tick(self) -> None:
+        now = self._now_s()
+        if self._last_now is not None and now < self._last_now - 1e-9:
+            self._reset(f"clock jumped back by {self._last_now - now:.3f} s: state reset")
+        self._last_now = now
+        if self._origin is None:
+            self._origin = now
+            return
+        sim = self.sim
+        backlog = (now - self._origin) - sim.state.t
+        if backlog <= 0:
+            return
+        n = int(backlog / sim.h + 1e-9)
+        max_n = int(MAX_CATCHUP_S / sim.h)
+        period_n = max(1, int(round(self.params.publish_period_s / sim.h)))
+        if n > max_n:
+            skipped = sim.skip(n - max_n)
+            self.counters["dropped_steps"] += skipped
+            self._event(f"fell behind by {backlog:.3f} s: skipped {skipped * sim.h:.3f} s of simulation")
+            n = int(((now - self._origin) - sim.state.t) / sim.h + 1e-9)
+        if n <= 0:
+            return
+        if n > period_n:
+            self.counters["late_steps"] += n - period_n
+        try:
+            bb, db = sim.run_steps(n)
+        except RotorVibError as err:
+            self.counters["solver_failures"] += 1
+            self._reset(f"solver failure ({err}): state reset")
+            return
+        if bb.n_samples == 0:
+            return
+        stamp_offset = self._origin
+        bb.start_time_s += stamp_offset
+        db.start_time_s += stamp_offset
+        frame = self.params.rotor_frame_id
+        self.bearing_pub.publish(conv.bearing_msg(bb, frame))
+        self.disk_pub.publish(conv.disk_msg(db, frame))
+        self._window.append(bb)
+
+    # ------------------------------------------------------------------ inputs
+    def _note_problem(self, problem: str | None) -> None:
+        if problem:
+            self._event(problem)
+
+    @staticmethod
+    def _stamp_s(header) -> float:
+        return header.stamp.sec + 1e-9 * header.stamp.nanosec
 
     def _on_twist(self, msg: TwistStamped) -> None:
-        self._mark_input()
-
-    def _set_speed(self, value_rad_s: float) -> None:
-        if math.isfinite(value_rad_s) and value_rad_s >= 0.0:
-            self.speed_rad_s = value_rad_s
-            self._mark_input()
+        a, v = msg.twist.angular, msg.twist.linear
+        self._note_problem(self.inputs.set_twist((a.x, a.y, a.z), (v.x, v.y, v.z), self._now_s(),
+                                                 self._stamp_s(msg.header)))
 
     def _on_speed(self, msg: Float64) -> None:
         p = self.params
-        self._set_speed(spool_speed_rad_s(msg.data, p.spool_speed_unit, p.rated_speed_rad_s))
+        self._note_problem(self.inputs.set_speed(spool_speed_rad_s(msg.data, p.spool_speed_unit, p.rated_speed_rad_s),
+                                                 self._now_s()))
 
     def _on_joint_state(self, msg: JointState) -> None:
-        if self.params.spool_joint_name in msg.name:
-            i = list(msg.name).index(self.params.spool_joint_name)
+        names = list(msg.name)
+        if self.params.spool_joint_name in names:
+            i = names.index(self.params.spool_joint_name)
             if i < len(msg.velocity):
-                self._set_speed(float(msg.velocity[i]))
+                self._note_problem(self.inputs.set_speed(float(msg.velocity[i]), self._now_s(),
+                                                         self._stamp_s(msg.header)))
 
+    # ------------------------------------------------------------------ status
     def _publish_status(self) -> None:
+        now_wall = time.monotonic()
+        sim = self.sim
+        st = sim.state
         status = RotorStatus()
         status.header.stamp = self.get_clock().now().to_msg()
         status.header.frame_id = self.params.rotor_frame_id
-        status.spool_speed = self.speed_rad_s
-        status.spool_speed_rpm = self.speed_rad_s * RPM_PER_RAD_S
-        stale = (self.last_input_wall_s is None
-                 or time.monotonic() - self.last_input_wall_s > self.params.stale_timeout_s)
-        status.inputs_stale = stale
-        status.message = "no recent input" if stale else ""
+        status.spool_speed = float(st.speed_rad_s)
+        status.spool_speed_rpm = float(st.speed_rad_s * RPM_PER_RAD_S)
+        status.simulated_time = float(st.t)
+        status.real_time_factor = float((st.t - self._status_sim_t) / max(now_wall - self._status_wall, 1e-9))
+        status.steps_total = int(st.steps)
+        its, steps = sim.iterations - self._iter_mark[0], st.steps - self._iter_mark[1]
+        status.newton_iterations_mean = float(its / steps) if steps > 0 else 0.0
+        status.newton_iterations_max = int(sim.engine.max_iterations_seen)
+        status.solver_failures = self.counters["solver_failures"]
+        status.late_steps = self.counters["late_steps"]
+        status.dropped_steps = self.counters["dropped_steps"]
+        status.state_resets = self.counters["state_resets"]
+        now = self._now_s()
+        status.inputs_stale = self.inputs.twist_stale(now) or self.inputs.speed_stale(now)
+        events = list(self.events)
+        if status.inputs_stale:
+            events.append("inputs stale: holding the spool speed, body rates zero")
+        status.message = "; ".join(events)
+        rms, amp, phase = bearing_summary(self._window)
+        status.bearing_names = list(sim.layout.bearing_names)
+        status.bearing_rms = conv.float64_array(rms)
+        status.once_per_rev_amplitude = conv.float64_array(amp)
+        status.once_per_rev_phase = conv.float64_array(phase)
         self.status_pub.publish(status)
+        self._window = []
+        self._status_wall, self._status_sim_t = now_wall, st.t
+        self._iter_mark = (sim.iterations, st.steps)
+        self.events = []
+
+    # ------------------------------------------------------------------ parameters at run time
+    def _on_set_parameters(self, parameters) -> SetParametersResult:
+        changes = {p.name: p.value for p in parameters}
+        fixed = sorted(set(changes) - RUNTIME_PARAMETERS)
+        if fixed:
+            return SetParametersResult(successful=False, reason=f"{', '.join(fixed)} can only be set at start-up "
+                                                                f"(run-time: {', '.join(sorted(RUNTIME_PARAMETERS))})")
+        merged = {**{f: getattr(self.params, f) for f in DEFAULTS}, **changes}
+        try:
+            new = validate_node_params(merged)
+        except RotorVibError as err:
+            return SetParametersResult(successful=False, reason=str(err))
+        restart = (new.maneuver_model != self.params.maneuver_model
+                   or new.output_sample_rate_hz != self.params.output_sample_rate_hz)
+        if new.output_sample_rate_hz * new.publish_period_s < 1.0:
+            return SetParametersResult(successful=False, reason="a batch must hold at least one sample")
+        self.params = new
+        self.inputs.stale_timeout_s = new.stale_timeout_s
+        if restart:
+            self._reset(f"parameters changed ({', '.join(sorted(changes))}): streams restarted", rebuild=True)
+        return SetParametersResult(successful=True)
 
 
 def main(args: list[str] | None = None) -> int:
@@ -115,6 +291,11 @@ def main(args: list[str] | None = None) -> int:
         code = 2
     finally:
         if node is not None:
+            try:
+                if rclpy.ok():
+                    node._publish_status()     # a last status with the final counters
+            except Exception:  # noqa: BLE001 - shutting down: never a traceback
+                pass
             node.destroy_node()
         rclpy.try_shutdown()
     return code

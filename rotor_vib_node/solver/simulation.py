@@ -92,7 +92,43 @@ class Simulation:
             self.system = self.engine.system
             self.solver = None
             self.state = self.engine.initial_state(inputs(t0), t0)
-        self.t0 = t0
+        self.t0 = t0              # time of output index `index_offset` (the current stream's origin)
+        self.t_origin = t0        # time of output index 0
+        self.index_offset = 0     # output index of the current stream's first sample (jumps after a skip)
+        self._fresh = True        # the next push starts a stream with the current state as its sample 0
+        self._stream_steps = 0    # internal steps pushed into the current stream
+
+    def reset(self, t0: float = 0.0) -> None:
+        """Start again from rest at ``t0`` with output index 0, keeping the prepared engine."""
+        inp = self.inputs(t0)
+        self.state = (self.solver.initial_state(inp, t0) if self.engine is None
+                      else self.engine.initial_state(inp, t0))
+        self.decimator = Decimator(self.factor, self.layout.n_filtered, 1)
+        self.t0 = self.t_origin = t0
+        self.index_offset = 0
+        self._fresh = True
+        self._stream_steps = 0
+
+    def skip(self, n_steps: int) -> int:
+        """Advance the clock by about ``n_steps`` internal steps without computing them (the live node's
+        policy when it cannot catch up): the rotor's state is carried over as it is, the angles advance
+        with the speed, the output stream restarts at the next output instant and its index jumps, so
+        subscribers see the gap in ``first_sample_index``. Returns the internal steps skipped (rounded so
+        the stream restarts on the output grid)."""
+        st = self.state
+        total = self._stream_steps + n_steps
+        n_steps += (-total) % self.factor              # land on the output grid
+        dt = n_steps * self.h
+        st.t += dt
+        st.spin_angle_rad = (st.spin_angle_rad + st.speed_rad_s * dt) % (2 * math.pi)
+        st.cage_angles_rad = (st.cage_angles_rad + self.system.cage_ratios() * st.speed_rad_s * dt) % (2 * math.pi)
+        period = 1.0 / self.output_rate_hz
+        self.index_offset = int(round((st.t - self.t_origin) / period))
+        self.t0 = self.t_origin + self.index_offset * period
+        self.decimator = Decimator(self.factor, self.layout.n_filtered, 1)   # the filter restarts after the gap
+        self._fresh = True
+        self._stream_steps = 0
+        return n_steps
 
     @property
     def iterations(self) -> int:
@@ -115,7 +151,7 @@ class Simulation:
         r = np.empty((n_steps, 1))
         st = self.state
         start = 0
-        if st.steps == 0 and self.decimator._hist_f is None:
+        if self._fresh:
             # the initial state is sample 0
             f0 = np.empty((1, self.layout.n_filtered))
             r0 = np.empty((1, 1))
@@ -123,6 +159,7 @@ class Simulation:
             f = np.concatenate([f0, f])
             r = np.concatenate([r0, r])
             start = 1
+            self._fresh = False
         if self.engine is None:
             for k in range(n_steps):
                 st = self.solver.step(st, self.h, self.inputs)
@@ -141,6 +178,7 @@ class Simulation:
                 if progress is not None:
                     progress(m)
         self.state = st
+        self._stream_steps += n_steps
         out_f, out_r, first = self.decimator.push(f, r)
         return self._batches(out_f, out_r, first)
 
@@ -153,6 +191,7 @@ class Simulation:
         rg = disp[:, 2 * nb:4 * nb].reshape(n, nb, 2)
         dk = disp[:, 4 * nb:4 * nb + 2 * nd].reshape(n, nd, 2)
         t_first = self.t0 + first * period
+        first += self.index_offset
         bearing = BearingBatch(t_first, period, first, self.layout.bearing_names, out_f[:, -1].copy(),
                                np.mod(out_r[:, 0], 2 * math.pi), j, rg)
         disk = DiskBatch(t_first, period, first, self.layout.disk_names, self.layout.disk_nodes, dk)

@@ -1,0 +1,101 @@
+"""The latest flight-simulator inputs, validated, with the staleness policy (no ROS here).
+
+Policy (documented in the README):
+
+* Between messages the node holds the latest value (zero-order hold); the engine ramps the spool
+  speed linearly from one frame to the next, so a step in the commanded speed becomes a ramp over one
+  publish period.
+* A value that is not finite, a negative spool speed, or one above ``MAX_SPEED_FACTOR`` x the rated
+  speed is rejected (the previous value is kept) and counted; so is a message stamped before the
+  previous one (out of order). Stamps are otherwise not used for timing: a message from the future
+  takes effect on arrival.
+* Inputs older than ``stale_timeout_s`` are stale: the spool speed is held, the body rates go to
+  zero and the flight velocity is held (a stale twist must not keep the aircraft turning), and the
+  status says so. Body angular accelerations are not estimated from the messages (taken as zero).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .model.maneuver import GRAVITY_M_S2, ManeuverState
+from .solver.newmark import Inputs
+
+MAX_SPEED_FACTOR = 1.5
+
+
+@dataclass
+class InputEvents:
+    rejected: int = 0
+    out_of_order: int = 0
+    last_problem: str = ""
+
+
+@dataclass
+class LiveInputs:
+    rated_speed_rad_s: float
+    stale_timeout_s: float
+    speed_rad_s: float = 0.0
+    omega_body: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    velocity_body: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    gravity: bool = False
+    speed_time_s: float | None = None      # arrival time (node clock) of the latest accepted message
+    twist_time_s: float | None = None
+    speed_stamp_s: float | None = None     # header stamp of the latest accepted message (order check)
+    twist_stamp_s: float | None = None
+    events: InputEvents = field(default_factory=InputEvents)
+
+    def _reject(self, why: str) -> str:
+        self.events.rejected += 1
+        self.events.last_problem = why
+        return why
+
+    def set_speed(self, speed_rad_s: float, now_s: float, stamp_s: float | None = None) -> str | None:
+        """Accept a spool speed (rad/s); returns the reason if rejected."""
+        if not math.isfinite(speed_rad_s):
+            return self._reject(f"spool speed {speed_rad_s!r} is not finite")
+        if speed_rad_s < 0.0:
+            return self._reject(f"negative spool speed {speed_rad_s:.1f} rad/s")
+        if speed_rad_s > MAX_SPEED_FACTOR * self.rated_speed_rad_s:
+            return self._reject(f"spool speed {speed_rad_s:.1f} rad/s above {MAX_SPEED_FACTOR} x rated")
+        if stamp_s is not None and self.speed_stamp_s is not None and stamp_s < self.speed_stamp_s:
+            self.events.out_of_order += 1
+            self.events.last_problem = "spool speed message out of order (ignored)"
+            return self.events.last_problem
+        self.speed_rad_s = float(speed_rad_s)
+        self.speed_time_s = now_s
+        self.speed_stamp_s = stamp_s
+        return None
+
+    def set_twist(self, omega_body, velocity_body, now_s: float, stamp_s: float | None = None) -> str | None:
+        """Accept body rates (rad/s) and velocity (m/s), REP-103 body frame; returns the reason if rejected."""
+        w = np.asarray(omega_body, dtype=float)
+        v = np.asarray(velocity_body, dtype=float)
+        if not (np.all(np.isfinite(w)) and np.all(np.isfinite(v))):
+            return self._reject("twist has a non-finite field")
+        if np.max(np.abs(w)) > 20.0 or np.max(np.abs(v)) > 1000.0:
+            return self._reject("twist out of range (|rate| > 20 rad/s or |velocity| > 1000 m/s)")
+        if stamp_s is not None and self.twist_stamp_s is not None and stamp_s < self.twist_stamp_s:
+            self.events.out_of_order += 1
+            self.events.last_problem = "twist message out of order (ignored)"
+            return self.events.last_problem
+        self.omega_body = w
+        self.velocity_body = v
+        self.twist_time_s = now_s
+        self.twist_stamp_s = stamp_s
+        return None
+
+    def twist_stale(self, now_s: float) -> bool:
+        return self.twist_time_s is None or now_s - self.twist_time_s > self.stale_timeout_s
+
+    def speed_stale(self, now_s: float) -> bool:
+        return self.speed_time_s is None or now_s - self.speed_time_s > self.stale_timeout_s
+
+    def at(self, now_s: float) -> Inputs:
+        """The inputs the engine uses now, after the staleness policy."""
+        omega = np.zeros(3) if self.twist_stale(now_s) else self.omega_body
+        gravity = np.array([0.0, 0.0, -GRAVITY_M_S2]) if self.gravity else np.zeros(3)
+        m = ManeuverState.from_body(omega, self.velocity_body, gravity_body=gravity)
+        return Inputs(self.speed_rad_s, 0.0, m)

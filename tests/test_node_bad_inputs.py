@@ -1,0 +1,180 @@
+"""Bad input never crashes the node or poisons its state: each case is sent over DDS to the running
+executable, which must keep publishing finite values and report the event."""
+import math
+import os
+import time
+
+import numpy as np
+import pytest
+from ament_index_python.packages import get_package_prefix
+from builtin_interfaces.msg import Time
+from geometry_msgs.msg import TwistStamped
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
+from rosgraph_msgs.msg import Clock
+from std_msgs.msg import Float64
+
+from conftest import REPO
+from rotor_vib_msgs.msg import BearingDisplacement, RotorStatus
+from rotor_vib_node.ros import conversions as conv
+from rosutil import spin_until, start_process, stop_process
+
+
+def node_cmd(*extra):
+    exe = os.path.join(get_package_prefix("rotor_vib_node"), "lib", "rotor_vib_node", "rotor_vib_node")
+    return [exe, "--ros-args", "--params-file", str(REPO / "config" / "rotor_vib_node.yaml"),
+            "-p", "status_rate_hz:=10.0", *extra]
+
+
+class Probe:
+    def __init__(self, context):
+        self.node = Node("test_bad_inputs", context=context)
+        self.ex = SingleThreadedExecutor(context=context)
+        self.ex.add_node(self.node)
+        self.batches, self.statuses = [], []
+        qos = QoSProfile(depth=200, reliability=ReliabilityPolicy.RELIABLE)
+        self.node.create_subscription(BearingDisplacement, "rotor/bearing_displacement",
+                                      lambda m: self.batches.append(conv.bearing_batch(m)), qos)
+        self.node.create_subscription(RotorStatus, "rotor/status", self.statuses.append, 10)
+        self.speed = self.node.create_publisher(Float64, "engine/spool_speed", qos_profile_sensor_data)
+        self.twist = self.node.create_publisher(TwistStamped, "aircraft/twist", qos_profile_sensor_data)
+        self.clock = self.node.create_publisher(Clock, "/clock", 10)
+
+    def spin(self, seconds):
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            self.ex.spin_once(timeout_sec=0.005)
+
+    def send_twist(self, rates, velocity=(50.0, 0.0, 0.0), stamp=None):
+        msg = TwistStamped()
+        msg.header.stamp = stamp or self.node.get_clock().now().to_msg()
+        msg.twist.angular.x, msg.twist.angular.y, msg.twist.angular.z = rates
+        msg.twist.linear.x, msg.twist.linear.y, msg.twist.linear.z = velocity
+        self.twist.publish(msg)
+
+    def messages(self):
+        return " | ".join(s.message for s in self.statuses if s.message)
+
+    def close(self):
+        self.ex.shutdown()
+        self.node.destroy_node()
+
+
+def assert_finite_and_flowing(probe, since):
+    new = [b for b in probe.batches if b.first_sample_index >= since]
+    assert new, "the node stopped publishing"
+    for b in new:
+        assert np.all(np.isfinite(b.journal_xy_m)) and np.all(np.isfinite(b.ring_xy_m))
+        assert np.all(np.isfinite(b.spool_speed_rad_s))
+
+
+def last_index(probe):
+    return probe.batches[-1].first_sample_index + probe.batches[-1].n_samples if probe.batches else 0
+
+
+def test_bad_messages_are_rejected_and_reported(ros_context):
+    proc = start_process(node_cmd())
+    probe = Probe(ros_context)
+    try:
+        assert spin_until(probe.ex, lambda: len(probe.statuses) > 2, 30.0)
+        for _ in range(20):
+            probe.speed.publish(Float64(data=15000.0))
+            probe.send_twist((0.0, -1.0, 0.0))
+            probe.spin(0.02)
+        cases = [
+            ("nan twist", lambda: probe.send_twist((math.nan, 0.0, 0.0)), "non-finite"),
+            ("inf velocity", lambda: probe.send_twist((0.0, 0.0, 0.0), (math.inf, 0.0, 0.0)), "non-finite"),
+            ("negative speed", lambda: probe.speed.publish(Float64(data=-500.0)), "negative spool speed"),
+            ("absurd speed", lambda: probe.speed.publish(Float64(data=1e9)), "above"),
+            ("nan speed", lambda: probe.speed.publish(Float64(data=math.nan)), "not finite"),
+            ("out of order", lambda: probe.send_twist((0.0, -1.0, 0.0), stamp=Time(sec=1, nanosec=0)), "out of order"),
+        ]
+        for name, send, phrase in cases:
+            probe.statuses.clear()
+            mark = last_index(probe)
+            send()
+            probe.spin(0.4)
+            assert phrase in probe.messages(), (name, probe.messages())
+            assert_finite_and_flowing(probe, mark)
+        # a message stamped in the future takes effect on arrival; a burst of thousands is absorbed
+        mark = last_index(probe)
+        future = probe.node.get_clock().now().to_msg()
+        future.sec += 3600
+        probe.send_twist((0.0, -1.0, 0.0), stamp=future)
+        for _ in range(5000):
+            probe.speed.publish(Float64(data=16000.0))
+        probe.spin(1.0)
+        assert_finite_and_flowing(probe, mark)
+        assert probe.statuses[-1].spool_speed_rpm == pytest.approx(16000.0, rel=1e-6)
+        # the speed was never poisoned: it stayed within the range the inputs allowed
+        assert all(0.0 <= b.spool_speed_rad_s.max() < 2000.0 for b in probe.batches)
+    finally:
+        probe.close()
+        code, _, err = stop_process(proc)
+    assert code == 0 and "Traceback" not in err, err
+
+
+def test_stale_inputs_are_reported(ros_context):
+    proc = start_process(node_cmd("-p", "stale_timeout_s:=0.3"))
+    probe = Probe(ros_context)
+    try:
+        assert spin_until(probe.ex, lambda: len(probe.statuses) > 2, 30.0)
+        for _ in range(25):
+            probe.speed.publish(Float64(data=10000.0))
+            probe.send_twist((0.0, -2.0, 0.0))
+            probe.spin(0.02)
+        assert not probe.statuses[-1].inputs_stale
+        probe.statuses.clear()
+        probe.spin(1.0)                           # the simulator goes quiet
+        assert probe.statuses and probe.statuses[-1].inputs_stale
+        assert "stale" in probe.statuses[-1].message
+        assert probe.statuses[-1].spool_speed_rpm == pytest.approx(10000.0)   # speed held
+    finally:
+        probe.close()
+        code, _, err = stop_process(proc)
+    assert code == 0, err
+
+
+def test_clock_jumping_back_resets_the_state(ros_context):
+    proc = start_process(node_cmd("-p", "use_sim_time:=true"))
+    probe = Probe(ros_context)
+    t = [100.0]
+
+    def advance(seconds, step=0.005):
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            t[0] += step
+            sec = int(t[0])
+            probe.clock.publish(Clock(clock=Time(sec=sec, nanosec=int((t[0] - sec) * 1e9))))
+            probe.speed.publish(Float64(data=12000.0))
+            probe.spin(step)
+
+    try:
+        assert spin_until(probe.ex, lambda: "rotor_vib_node" in probe.node.get_node_names(), 30.0)
+        advance(2.0)
+        assert probe.batches, "no output under sim time"
+        stamp = probe.batches[-1].start_time_s
+        assert 100.0 < stamp < 103.0                      # stamps follow /clock
+        t[0] -= 1.0                                       # the simulator rewinds
+        probe.statuses.clear()
+        advance(1.5)
+        assert any(s.state_resets >= 1 for s in probe.statuses)
+        assert "clock jumped back" in probe.messages()
+        # a simulator that runs far ahead (2 s in one /clock step): the node computes at most 0.1 s of
+        # backlog, skips the rest, counts it and leaves a gap in first_sample_index
+        advance(0.5)
+        before = last_index(probe)
+        dropped_before = probe.statuses[-1].dropped_steps
+        t[0] += 2.0
+        advance(1.0)
+        assert probe.statuses[-1].dropped_steps > dropped_before
+        starts = [b.first_sample_index for b in probe.batches if b.first_sample_index >= before]
+        ends = [b.first_sample_index + b.n_samples for b in probe.batches]
+        assert any(s0 not in ends for s0 in starts), "no gap marked in first_sample_index"
+        assert "fell behind" in probe.messages()
+        assert_finite_and_flowing(probe, before)
+    finally:
+        probe.close()
+        code, _, err = stop_process(proc)
+    assert code == 0 and "Traceback" not in err, err

@@ -1,0 +1,63 @@
+"""The node executable follows a scripted flight in real time over DDS: spool-up, steady, a pull-up, a roll."""
+import math
+import os
+
+import numpy as np
+import pytest
+from ament_index_python.packages import get_package_prefix
+
+from conftest import REPO
+from rotor_vib_node.ros.scripted_flight import Phase, play, stitched
+from rosutil import start_process, stop_process
+
+RPM = 2 * math.pi / 60
+
+
+@pytest.fixture
+def node_process(tmp_path):
+    exe = os.path.join(get_package_prefix("rotor_vib_node"), "lib", "rotor_vib_node", "rotor_vib_node")
+    proc = start_process([exe, "--ros-args", "--params-file", str(REPO / "config" / "rotor_vib_node.yaml"),
+                          "-p", "status_rate_hz:=5.0"])
+    yield proc
+    code, _, err = stop_process(proc)
+    assert code == 0 and "Traceback" not in err, err
+
+
+def test_scripted_flight(ros_context, node_process):
+    phases = [Phase("spool-up", 1.0, 20000.0), Phase("steady", 1.5, 20000.0),
+              Phase("pull-up", 1.5, 20000.0, rates_body=(0.0, -3.0, 0.0)),
+              Phase("roll", 1.0, 27000.0, rates_body=(3.0, 0.0, 0.0))]
+    rec = play(ros_context, phases)
+    assert rec.bearings and rec.disks and rec.statuses
+    batches = [b for _, b in rec.bearings]
+    # continuity: no index gaps in normal operation, units and timing consistent
+    for a, b in zip(batches, batches[1:]):
+        assert b.first_sample_index == a.first_sample_index + a.n_samples
+        assert b.start_time_s == pytest.approx(a.start_time_s + a.n_samples * a.sample_period_s, abs=1e-6)
+    assert batches[0].sample_period_s == pytest.approx(1 / 25000.0)
+    (idx, journal, speed), (d_idx, disk) = stitched(rec)
+    assert np.all(np.isfinite(journal)) and np.all(np.isfinite(disk))
+    assert np.abs(journal).max() < 1e-3                      # metres: sub-millimetre orbits
+    marks = dict(rec.phase_marks)
+    # steady: the once-per-revolution frequency follows the spool speed (333.3 Hz at 20000 rpm)
+    s0, s1 = marks["steady"] + 12500, marks["pull-up"]
+    sel = (idx >= s0) & (idx < s1)
+    x = journal[sel, 0, 0] - journal[sel, 0, 0].mean()
+    f = np.fft.rfftfreq(len(x), 1 / 25000.0)[np.argmax(np.abs(np.fft.rfft(x * np.hanning(len(x))))[1:]) + 1]
+    assert f == pytest.approx(20000 / 60, abs=3.0)
+    assert np.median(speed[sel]) == pytest.approx(20000 * RPM, rel=1e-6)
+    # pull-up (q < 0 at 50 m/s, 150 m/s^2 upward): the disk orbit moves down (-y, rotor frame) vs steady
+    steady_y = disk[(d_idx >= s0) & (d_idx < s1), 0, 1].mean()
+    p0 = marks["pull-up"] + 12500
+    pull_y = disk[(d_idx >= p0) & (d_idx < marks["roll"]), 0, 1].mean()
+    assert pull_y < steady_y - 5e-6
+    # roll phase at 27000 rpm: the 1x frequency moved
+    r_sel = idx >= marks["roll"] + 12500
+    xr = journal[r_sel, 0, 0] - journal[r_sel, 0, 0].mean()
+    fr = np.fft.rfftfreq(len(xr), 1 / 25000.0)[np.argmax(np.abs(np.fft.rfft(xr * np.hanning(len(xr))))[1:]) + 1]
+    assert fr == pytest.approx(27000 / 60, abs=6.0)
+    # real time: the status reports keeping pace, no drops
+    late = [s for s in rec.statuses if s.simulated_time > 1.0]
+    assert late and np.median([s.real_time_factor for s in late]) == pytest.approx(1.0, abs=0.15)
+    assert rec.statuses[-1].dropped_steps == 0
+    assert not rec.statuses[-1].inputs_stale
