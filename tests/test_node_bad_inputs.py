@@ -53,6 +53,14 @@ class Probe:
         msg.twist.linear.x, msg.twist.linear.y, msg.twist.linear.z = velocity
         self.twist.publish(msg)
 
+    def fly(self, n, rpm, rates):
+        """``n`` rounds of spool speed and twist at 50 Hz, after the node's first statuses."""
+        assert spin_until(self.ex, lambda: len(self.statuses) > 2, 30.0)
+        for _ in range(n):
+            self.speed.publish(Float64(data=rpm))
+            self.send_twist(rates)
+            self.spin(0.02)
+
     def messages(self):
         return " | ".join(s.message for s in self.statuses if s.message)
 
@@ -77,11 +85,7 @@ def test_bad_messages_are_rejected_and_reported(ros_context):
     proc = start_process(node_cmd())
     probe = Probe(ros_context)
     try:
-        assert spin_until(probe.ex, lambda: len(probe.statuses) > 2, 30.0)
-        for _ in range(20):
-            probe.speed.publish(Float64(data=15000.0))
-            probe.send_twist((0.0, -1.0, 0.0))
-            probe.spin(0.02)
+        probe.fly(20, 15000.0, (0.0, -1.0, 0.0))
         cases = [
             ("nan twist", lambda: probe.send_twist((math.nan, 0.0, 0.0)), "non-finite"),
             ("inf velocity", lambda: probe.send_twist((0.0, 0.0, 0.0), (math.inf, 0.0, 0.0)), "non-finite"),
@@ -119,11 +123,7 @@ def test_stale_inputs_are_reported(ros_context):
     proc = start_process(node_cmd("-p", "stale_timeout_s:=0.3"))
     probe = Probe(ros_context)
     try:
-        assert spin_until(probe.ex, lambda: len(probe.statuses) > 2, 30.0)
-        for _ in range(25):
-            probe.speed.publish(Float64(data=10000.0))
-            probe.send_twist((0.0, -2.0, 0.0))
-            probe.spin(0.02)
+        probe.fly(25, 10000.0, (0.0, -2.0, 0.0))
         assert not probe.statuses[-1].inputs_stale
         probe.statuses.clear()
         probe.spin(1.0)                           # the simulator goes quiet
