@@ -38,7 +38,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 
 EPS_KNEE = 0.85
 EPS_CAP = 0.95

@@ -28,7 +28,6 @@ import os
 import sys
 import time
 
-import numpy as np
 import rclpy
 from geometry_msgs.msg import TwistStamped
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
