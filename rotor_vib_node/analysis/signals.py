@@ -1,0 +1,119 @@
+"""Signal analysis for recorded rotor streams: spectra with orders labelled, Poincare sections,
+order tracking and waterfalls. Pure numpy; time in s, angles in rad, displacements in m.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+
+def amplitude_spectrum(x: np.ndarray, fs_hz: float) -> tuple[np.ndarray, np.ndarray]:
+    """Single-sided amplitude spectrum (same unit as x) with a Hann window, amplitude-corrected: a
+    sinusoid of amplitude A at a bin frequency shows a peak of A."""
+    x = np.asarray(x, dtype=float)
+    x = x - x.mean()
+    w = np.hanning(len(x))
+    spec = np.abs(np.fft.rfft(x * w)) * 2.0 / w.sum()
+    return np.fft.rfftfreq(len(x), 1.0 / fs_hz), spec
+
+
+@dataclass
+class Peak:
+    frequency_hz: float
+    amplitude: float
+    label: str           # "1x", "2x", "1/2x", "VC left", or "" when it is none of those
+
+
+def spectral_peaks(freqs: np.ndarray, amp: np.ndarray, n: int = 8, min_separation_hz: float | None = None,
+                   rotation_hz: float | None = None, extra_lines: dict[str, float] | None = None,
+                   tolerance: float = 0.02) -> list[Peak]:
+    """The ``n`` largest local maxima (refined by log-parabolic interpolation: frequency to a fraction of a
+    bin, amplitude within 3 % between bins), labelled as orders of the
+    rotation frequency (integer harmonics kx, subharmonics 1/kx for k <= 4) or named lines within
+    ``tolerance`` (relative)."""
+    df = freqs[1] - freqs[0]
+    sep = min_separation_hz or 3 * df
+    idx = [i for i in range(1, len(amp) - 1) if amp[i] >= amp[i - 1] and amp[i] > amp[i + 1]]
+    idx.sort(key=lambda i: amp[i], reverse=True)
+    chosen: list[int] = []
+    for i in idx:
+        if all(abs(freqs[i] - freqs[j]) >= sep for j in chosen):
+            chosen.append(i)
+        if len(chosen) == n:
+            break
+    out = []
+    tiny = 1e-300
+    for i in sorted(chosen):
+        # Gaussian (log-parabolic) interpolation: close to exact for the Hann window's main lobe
+        a, b, c = (math.log(max(v, tiny)) for v in (amp[i - 1], amp[i], amp[i + 1]))
+        denom = a - 2 * b + c
+        d = 0.5 * (a - c) / denom if denom != 0 else 0.0
+        f = freqs[i] + d * df
+        peak_amp = math.exp(b - 0.25 * (a - c) * d)
+        out.append(Peak(float(f), float(peak_amp), label_line(f, rotation_hz, extra_lines, tolerance)))
+    return out
+
+
+def label_line(f: float, rotation_hz: float | None, extra: dict[str, float] | None, tol: float) -> str:
+    if rotation_hz:
+        for k in range(1, 9):
+            if abs(f - k * rotation_hz) <= tol * k * rotation_hz:
+                return f"{k}x"
+        for k in range(2, 5):
+            if abs(f - rotation_hz / k) <= tol * rotation_hz / k:
+                return f"1/{k}x"
+    for name, line in (extra or {}).items():
+        if line > 0 and abs(f - line) <= tol * line:
+            return name
+    return ""
+
+
+def once_per_rev(t: np.ndarray, psi: np.ndarray, *signals: np.ndarray) -> tuple[np.ndarray, ...]:
+    """Poincare (once-per-revolution) samples: the signals at the instants the wrapped shaft angle
+    passes 0, linearly interpolated. Returns (times, *samples)."""
+    unwrapped = np.unwrap(psi)
+    turns = np.floor(unwrapped / (2 * math.pi))
+    cross = np.nonzero(np.diff(turns) > 0)[0]
+    if len(cross) == 0:
+        return (np.zeros(0),) + tuple(np.zeros(0) for _ in signals)
+    target = (turns[cross] + 1) * 2 * math.pi
+    frac = (target - unwrapped[cross]) / (unwrapped[cross + 1] - unwrapped[cross])
+    times = t[cross] + frac * (t[cross + 1] - t[cross])
+    out = [times]
+    for s in signals:
+        out.append(s[cross] + frac * (s[cross + 1] - s[cross]))
+    return tuple(out)
+
+
+def order_track(t: np.ndarray, psi: np.ndarray, speed_rad_s: np.ndarray, x: np.ndarray, orders=(0.5, 1, 2, 3),
+                revolutions: int = 8):
+    """Amplitude of each order vs speed: over blocks of ``revolutions`` shaft turns, the component
+    ``A cos(order psi + phase)`` by projection of x on exp(-i order psi) (the order's phase follows the
+    measured shaft angle, so it tracks through run-ups and run-downs). Returns (speed_rpm per block,
+    {order: amplitudes})."""
+    unwrapped = np.unwrap(psi)
+    turns = np.floor((unwrapped - unwrapped[0]) / (2 * math.pi * revolutions)).astype(int)
+    speeds, amps = [], {o: [] for o in orders}
+    for b in range(turns.max()):
+        sel = turns == b
+        if sel.sum() < 8:
+            continue
+        xs = x[sel] - x[sel].mean()
+        speeds.append(float(np.mean(speed_rad_s[sel]) * 60 / (2 * math.pi)))
+        for o in orders:
+            amps[o].append(float(2 * abs(np.mean(xs * np.exp(-1j * o * unwrapped[sel])))))
+    return np.array(speeds), {o: np.array(v) for o, v in amps.items()}
+
+
+def waterfall(x: np.ndarray, fs_hz: float, speed_rad_s: np.ndarray, segment_s: float = 0.05, overlap: float = 0.5):
+    """Spectra of overlapping segments against the mean speed of each: (freqs, speeds_rpm, amplitudes (n_seg, n_freq))."""
+    n = max(16, int(segment_s * fs_hz))
+    step = max(1, int(n * (1 - overlap)))
+    rows, speeds = [], []
+    for start in range(0, len(x) - n + 1, step):
+        f, a = amplitude_spectrum(x[start:start + n], fs_hz)
+        rows.append(a)
+        speeds.append(float(np.mean(speed_rad_s[start:start + n]) * 60 / (2 * math.pi)))
+    return (f if rows else np.zeros(0)), np.array(speeds), np.array(rows)
