@@ -262,6 +262,26 @@ def _simulate(args) -> int:
     return 0
 
 
+def _add_analyze(p):
+    p.add_argument("bag", help="bag folder (rosbag2, from rotor-vib simulate or a recording of the node)")
+    p.add_argument("--out", required=True, help="folder for the figures, summary.json and report.html")
+    p.add_argument("--channel", default=None, help="disk or bearing name (default: the first disk)")
+    p.add_argument("--json", action="store_true", help="print the summary as JSON")
+
+
+@command("analyze", "spectra, orbits, waterfall, bifurcation and order tracking of a bag", _add_analyze)
+def _analyze(args) -> int:
+    import json
+
+    from .analysis.report import analyze
+
+    summary = analyze(args.bag, args.out, args.channel,
+                      progress=(lambda m: print(m, file=sys.stderr)) if args.json else print)
+    if args.json:
+        print(json.dumps(summary, indent=2))
+    return 0
+
+
 def _add_bench(p):
     p.add_argument("config", nargs="?", default=None, help="rotor YAML (default: the packaged paper rotor)")
     p.add_argument("--speed-rpm", type=_nonnegative, default=45000.0, help="spin speed (default 45000)")

@@ -52,20 +52,25 @@ def spectral_peaks(freqs: np.ndarray, amp: np.ndarray, n: int = 8, min_separatio
         d = 0.5 * (a - c) / denom if denom != 0 else 0.0
         f = freqs[i] + d * df
         peak_amp = math.exp(b - 0.25 * (a - c) * d)
-        out.append(Peak(float(f), float(peak_amp), label_line(f, rotation_hz, extra_lines, tolerance)))
+        out.append(Peak(float(f), float(peak_amp), label_line(f, rotation_hz, extra_lines, tolerance, 1.5 * df)))
     return out
 
 
-def label_line(f: float, rotation_hz: float | None, extra: dict[str, float] | None, tol: float) -> str:
+def label_line(f: float, rotation_hz: float | None, extra: dict[str, float] | None, tol: float,
+               resolution_hz: float = 0.0) -> str:
+    """The name of the line at ``f``: within ``tol`` (relative) or the spectral resolution, whichever is wider."""
+    def near(line):
+        return abs(f - line) <= max(tol * line, resolution_hz)
+
     if rotation_hz:
         for k in range(1, 9):
-            if abs(f - k * rotation_hz) <= tol * k * rotation_hz:
+            if near(k * rotation_hz):
                 return f"{k}x"
         for k in range(2, 5):
-            if abs(f - rotation_hz / k) <= tol * rotation_hz / k:
+            if near(rotation_hz / k):
                 return f"1/{k}x"
     for name, line in (extra or {}).items():
-        if line > 0 and abs(f - line) <= tol * line:
+        if line > 0 and near(line):
             return name
     return ""
 

@@ -1,0 +1,125 @@
+"""Reading a rotor_vib bag (from ``rotor-vib simulate`` or a recording of the node) back into
+continuous signals, checking ``first_sample_index`` for gaps."""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from ..errors import RotorVibError
+
+BEARING_TOPIC = "/rotor/bearing_displacement"
+DISK_TOPIC = "/rotor/disk_orbit"
+
+
+@dataclass
+class Streams:
+    """Samples in index order. ``gaps``: (first missing index, count) for every jump in the index."""
+
+    index: np.ndarray
+    t: np.ndarray                 # s (header stamps)
+    sample_period_s: float
+    speed_rad_s: np.ndarray
+    shaft_angle_rad: np.ndarray
+    bearing_names: list[str]
+    journal_xy_m: np.ndarray      # (n, nb, 2)
+    ring_xy_m: np.ndarray
+    disk_names: list[str]
+    disk_xy_m: np.ndarray         # (n, nd, 2), aligned with index (NaN where a disk sample is missing)
+    gaps: list = field(default_factory=list)
+    custom_data: dict = field(default_factory=dict)
+
+    @property
+    def fs_hz(self) -> float:
+        return 1.0 / self.sample_period_s
+
+    def longest_segment(self) -> slice:
+        """The longest run of samples without a gap."""
+        breaks = np.nonzero(np.diff(self.index) != 1)[0]
+        edges = np.concatenate([[0], breaks + 1, [len(self.index)]])
+        k = int(np.argmax(np.diff(edges)))
+        return slice(int(edges[k]), int(edges[k + 1]))
+
+
+def read_streams(bag: str | Path) -> Streams:
+    from rosbags.rosbag2 import Reader
+
+    from ..ros.bag import typestore
+
+    bag = Path(bag)
+    if not (bag / "metadata.yaml").is_file():
+        raise RotorVibError(f"{bag}: not a rosbag2 bag folder (no metadata.yaml)")
+    store = typestore()
+    bearings, disks = [], []
+    with Reader(bag) as reader:
+        conns = {c.topic: c for c in reader.connections}
+        if BEARING_TOPIC not in conns:
+            raise RotorVibError(f"{bag}: no {BEARING_TOPIC} messages")
+        wanted = [conns[t] for t in (BEARING_TOPIC, DISK_TOPIC) if t in conns]
+        for conn, _, raw in reader.messages(connections=wanted):
+            msg = store.deserialize_cdr(raw, conn.msgtype)
+            (bearings if conn.topic == BEARING_TOPIC else disks).append(msg)
+    if not bearings:
+        raise RotorVibError(f"{bag}: no {BEARING_TOPIC} messages")
+    bearings.sort(key=lambda m: m.first_sample_index)
+    disks.sort(key=lambda m: m.first_sample_index)
+    nb = len(bearings[0].bearing_names)
+    idx, t, speed, psi, journal, ring, gaps = [], [], [], [], [], [], []
+    expected = None
+    period = float(bearings[0].sample_period)
+    for m in bearings:
+        n = int(m.n_samples)
+        if expected is not None and m.first_sample_index != expected:
+            if m.first_sample_index > expected:
+                gaps.append((int(expected), int(m.first_sample_index - expected)))
+            else:
+                continue   # a duplicate or overlapping batch: keep the first
+        t0 = m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec
+        idx.append(m.first_sample_index + np.arange(n))
+        t.append(t0 + np.arange(n) * m.sample_period)
+        speed.append(np.asarray(m.spool_speed))
+        psi.append(np.asarray(m.shaft_angle))
+        journal.append(np.stack([np.asarray(m.journal_x).reshape(n, nb), np.asarray(m.journal_y).reshape(n, nb)], -1))
+        ring.append(np.stack([np.asarray(m.ring_x).reshape(n, nb), np.asarray(m.ring_y).reshape(n, nb)], -1))
+        expected = m.first_sample_index + n
+    index = np.concatenate(idx)
+    disk_names = list(disks[0].disk_names) if disks else []
+    nd = len(disk_names)
+    disk_xy = np.full((len(index), nd, 2), np.nan)
+    pos = {int(i): k for k, i in enumerate(index)}
+    for m in disks:
+        n = int(m.n_samples)
+        xy = np.stack([np.asarray(m.x).reshape(n, nd), np.asarray(m.y).reshape(n, nd)], -1)
+        rows = [pos.get(int(m.first_sample_index + k)) for k in range(n)]
+        for k, r in enumerate(rows):
+            if r is not None:
+                disk_xy[r] = xy[k]
+    meta = yaml.safe_load((bag / "metadata.yaml").read_text())
+    custom = (meta.get("rosbag2_bagfile_information", {}) or {}).get("custom_data") or {}
+    return Streams(index, np.concatenate(t), period, np.concatenate(speed), np.concatenate(psi),
+                   list(bearings[0].bearing_names), np.concatenate(journal), np.concatenate(ring), disk_names,
+                   disk_xy, gaps, custom)
+
+
+def bearing_lines_hz(custom: dict, speed_rad_s: float) -> dict[str, float]:
+    """Cage and varying-compliance (ball-pass) frequencies of each bearing at a speed, from the rotor
+    YAML recorded in the bag (empty if the bag has none)."""
+    text = custom.get("rotor_yaml")
+    if not text:
+        return {}
+    from ..model.bearings import cage_ratio
+    from ..model.definition import parse_rotor
+    from ..validation import _Loader
+
+    defn = parse_rotor(yaml.load(text, Loader=_Loader), "bag rotor")  # noqa: S506 (a SafeLoader)
+    f_rot = speed_rad_s / (2 * math.pi)
+    lines = {}
+    for s in defn.supports:
+        bb = s.ball_bearing
+        f_cage = cage_ratio(bb.inner_race_diameter_m, bb.outer_race_diameter_m) * f_rot
+        lines[f"cage {s.name}"] = f_cage
+        lines[f"VC {s.name}"] = bb.n_balls * f_cage
+    return lines

@@ -1,0 +1,177 @@
+"""``rotor-vib analyze BAG --out DIR``: the seed paper's figures from any rotor_vib bag.
+
+For a chosen channel (a disk or a bearing journal; default: the first disk, the response node):
+time history with envelope and speed (Figs. 7-8), shaft orbit (Fig. 11a), amplitude spectrum with
+1x, harmonics, subharmonics and the bearing lines labelled (Fig. 11b), waterfall against speed
+(Fig. 10), bifurcation diagram from once-per-revolution samples against speed (Fig. 9), order
+tracking (orders against speed, for run-ups and run-downs). PNGs, ``summary.json`` and a single-page
+``report.html``. mm / um and rpm at this edge.
+"""
+from __future__ import annotations
+
+import html
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import RotorVibError
+from .bagread import Streams, bearing_lines_hz, read_streams
+from .signals import amplitude_spectrum, once_per_rev, order_track, spectral_peaks, waterfall
+
+RPM = 2 * math.pi / 60
+
+
+def channel(streams: Streams, name: str | None) -> tuple[str, np.ndarray]:
+    """(label, xy (n, 2)) of a disk or a bearing journal by name (default: the first disk)."""
+    if name is None:
+        name = streams.disk_names[0] if streams.disk_names else streams.bearing_names[0]
+    if name in streams.disk_names:
+        return f"disk {name}", streams.disk_xy_m[:, streams.disk_names.index(name), :]
+    if name in streams.bearing_names:
+        return f"journal {name}", streams.journal_xy_m[:, streams.bearing_names.index(name), :]
+    raise RotorVibError(f"no channel {name!r} in the bag (disks: {', '.join(streams.disk_names)}; "
+                        f"bearings: {', '.join(streams.bearing_names)})")
+
+
+def analyze(bag: str | Path, out: str | Path, channel_name: str | None = None, progress=print) -> dict:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    progress("reading the bag ...")
+    s = read_streams(bag)
+    seg = s.longest_segment()
+    label, xy_all = channel(s, channel_name)
+    t = s.t[seg] - s.t[seg][0]
+    xy = xy_all[seg]
+    ok = np.all(np.isfinite(xy), axis=1)
+    t, xy = t[ok], xy[ok]
+    speed = s.speed_rad_s[seg][ok]
+    psi = s.shaft_angle_rad[seg][ok]
+    fs = s.fs_hz
+    if len(t) < 64:
+        raise RotorVibError(f"{bag}: too few samples to analyse ({len(t)})")
+    um = 1e6
+    figs = {}
+
+    def save(fig, name):
+        fig.tight_layout()
+        fig.savefig(out / name, dpi=110)
+        plt.close(fig)
+        figs[name.rsplit(".", 1)[0]] = name
+
+    progress("time history and orbit ...")
+    fig, ax = plt.subplots(figsize=(10, 4))
+    ax.plot(t, xy[:, 0] * um, lw=0.4, label="x")
+    n_env = max(1, int(0.005 * fs))
+    k = len(t) // n_env
+    if k > 1:
+        env = np.abs(xy[:k * n_env, 0]).reshape(k, n_env).max(axis=1)
+        ax.plot(t[:k * n_env].reshape(k, n_env).mean(axis=1), env * um, "k", lw=1, label="envelope")
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel(f"{label} x (um)")
+    ax2 = ax.twinx()
+    ax2.plot(t, speed / RPM, "r", lw=1)
+    ax2.set_ylabel("speed (rpm)", color="r")
+    ax.legend(loc="upper left")
+    save(fig, "time_history.png")
+    tail = slice(max(0, len(t) - int(0.1 * fs)), len(t))
+    fig, ax = plt.subplots(figsize=(5, 5))
+    ax.plot(xy[tail, 0] * um, xy[tail, 1] * um, lw=0.6)
+    ax.set_xlabel("x (um)")
+    ax.set_ylabel("y (um)")
+    ax.set_title(f"{label} orbit, last {min(0.1, t[-1]):.2f} s")
+    ax.set_aspect("equal", adjustable="datalim")
+    save(fig, "orbit.png")
+
+    progress("spectrum ...")
+    half = slice(len(t) // 2, len(t))
+    f_rot = float(np.median(speed[half])) / (2 * math.pi)
+    lines = bearing_lines_hz(s.custom_data, float(np.median(speed[half])))
+    freqs, amp = amplitude_spectrum(xy[half, 0], fs)
+    peaks = spectral_peaks(freqs, amp, n=8, rotation_hz=f_rot, extra_lines=lines)
+    fig, ax = plt.subplots(figsize=(10, 4))
+    ax.semilogy(freqs, amp * um + 1e-9, lw=0.7)
+    for p in peaks:
+        ax.annotate(p.label or f"{p.frequency_hz:.0f} Hz", (p.frequency_hz, p.amplitude * um), fontsize=8,
+                    textcoords="offset points", xytext=(0, 6), ha="center")
+    for name, f in lines.items():
+        if name.startswith("VC") and f < freqs[-1]:
+            ax.axvline(f, color="g", ls=":", lw=0.8)
+    ax.set_xlim(0, min(freqs[-1], max(10 * f_rot, 1.2 * max(lines.values(), default=0), 100)))
+    ax.set_xlabel("frequency (Hz)")
+    ax.set_ylabel("amplitude of x (um)")
+    ax.set_title(f"{label}: spectrum of the second half ({f_rot * 60:.0f} rpm; green: varying compliance)")
+    save(fig, "spectrum.png")
+
+    progress("waterfall, bifurcation and order tracking ...")
+    wf, ws, rows = waterfall(xy[:, 0], fs, speed, segment_s=min(0.05, t[-1] / 4))
+    if len(rows) >= 2:
+        fig, ax = plt.subplots(figsize=(10, 5))
+        fmax = min(wf[-1], max(5 * f_rot, 500.0))
+        keep = wf <= fmax
+        extent = [wf[0], fmax, 0, len(rows)]
+        ax.imshow(np.log10(rows[:, keep] * um + 1e-6), aspect="auto", origin="lower", extent=extent, cmap="viridis")
+        ticks = np.linspace(0, len(rows) - 1, min(6, len(rows))).astype(int)
+        ax.set_yticks(ticks + 0.5)
+        ax.set_yticklabels([f"{ws[i]:.0f}" for i in ticks])
+        ax.set_xlabel("frequency (Hz)")
+        ax.set_ylabel("speed (rpm) of the segment")
+        ax.set_title("waterfall (log10 amplitude, um)")
+        save(fig, "waterfall.png")
+    tp, xp, yp, sp = once_per_rev(t, psi, xy[:, 0], xy[:, 1], speed)
+    fig, ax = plt.subplots(figsize=(10, 4))
+    ax.plot(sp / RPM, xp * um, ".", ms=2)
+    ax.set_xlabel("speed (rpm)")
+    ax.set_ylabel(f"{label} x once per revolution (um)")
+    ax.set_title("bifurcation diagram (Poincare samples)")
+    save(fig, "bifurcation.png")
+    o_speed, orders = order_track(t, psi, speed, xy[:, 0])
+    critical = []
+    if len(o_speed) > 4 and np.ptp(o_speed) > 1000:
+        fig, ax = plt.subplots(figsize=(10, 4))
+        for o, a in orders.items():
+            ax.plot(o_speed, a * um, label=f"{o:g}x")
+        a1 = orders[1]
+        for i in range(1, len(a1) - 1):
+            if a1[i] >= a1[i - 1] and a1[i] >= a1[i + 1] and a1[i] > 1.5 * np.median(a1):
+                critical.append({"speed_rpm": float(o_speed[i]), "amplitude_um": float(a1[i] * um)})
+        ax.set_xlabel("speed (rpm)")
+        ax.set_ylabel("order amplitude (um)")
+        ax.set_title("order tracking")
+        ax.legend()
+        save(fig, "order_tracking.png")
+
+    summary = {
+        "bag": str(bag), "channel": label, "samples": int(len(s.index)), "analysed_samples": int(len(t)),
+        "sample_rate_hz": fs, "gaps": [{"first_missing_index": g[0], "missing": g[1]} for g in s.gaps],
+        "duration_s": float(t[-1]), "speed_rpm_range": [float(speed.min() / RPM), float(speed.max() / RPM)],
+        "rms_um": float(np.std(xy[half, 0]) * um), "peak_to_peak_um": float(np.ptp(xy[half, 0]) * um),
+        "peaks": [{"frequency_hz": p.frequency_hz, "amplitude_um": p.amplitude * um, "label": p.label} for p in peaks],
+        "bearing_lines_hz": lines, "critical_speed_peaks": critical, "figures": figs,
+    }
+    (out / "summary.json").write_text(json.dumps(summary, indent=2))
+    (out / "report.html").write_text(_html(summary))
+    progress(f"report: {out / 'report.html'}")
+    return summary
+
+
+def _html(summary: dict) -> str:
+    rows = "".join(f"<tr><td>{p['frequency_hz']:.1f}</td><td>{p['amplitude_um']:.3f}</td>"
+                   f"<td>{html.escape(p['label'])}</td></tr>" for p in summary["peaks"])
+    imgs = "".join(f"<h2>{html.escape(k.replace('_', ' '))}</h2><img src='{html.escape(v)}' style='max-width:100%'>"
+                   for k, v in summary["figures"].items())
+    gaps = ", ".join(f"{g['missing']} at {g['first_missing_index']}" for g in summary["gaps"]) or "none"
+    return (f"<!doctype html><html><head><meta charset='utf-8'><title>rotor_vib report</title></head><body "
+            f"style='font-family:sans-serif;max-width:1100px;margin:auto'><h1>rotor_vib report: "
+            f"{html.escape(summary['channel'])}</h1><p>bag {html.escape(summary['bag'])}; "
+            f"{summary['analysed_samples']} samples at {summary['sample_rate_hz']:.0f} Hz; speed "
+            f"{summary['speed_rpm_range'][0]:.0f}-{summary['speed_rpm_range'][1]:.0f} rpm; gaps: {gaps}; "
+            f"RMS {summary['rms_um']:.2f} um, peak-to-peak {summary['peak_to_peak_um']:.2f} um (second half)</p>"
+            f"<table border='1' cellpadding='4'><tr><th>Hz</th><th>um</th><th>line</th></tr>{rows}</table>"
+            f"{imgs}</body></html>")
