@@ -58,6 +58,7 @@ $(STAMP_PKG): $(STAMP_MSGS) setup.py setup.cfg package.xml resource/rotor_vib_no
 	ln -sfn $(abspath config) $(VENV)/share/rotor_vib_node/config
 	ln -sfn $(abspath launch) $(VENV)/share/rotor_vib_node/launch
 	ln -sfn ../../bin/rotor_vib_node $(VENV)/lib/rotor_vib_node/rotor_vib_node
+	ln -sfn ../../bin/rotor_vib_recorder $(VENV)/lib/rotor_vib_node/rotor_vib_recorder
 	$(PY) tools/venv_ament_prefix.py
 	$(PY) -c "import rclpy, rotor_vib_msgs.msg, rotor_vib_node"
 	touch $@

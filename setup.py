@@ -43,6 +43,7 @@ setup(
     entry_points={
         "console_scripts": [
             "rotor_vib_node = rotor_vib_node.ros.node:main",
+            "rotor_vib_recorder = rotor_vib_node.ros.recorder:main",
             "rotor-vib = rotor_vib_node.cli:main",
         ],
     },

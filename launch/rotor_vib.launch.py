@@ -3,12 +3,14 @@
 Arguments:
   params_file:=PATH   node parameters (default: <share>/config/rotor_vib_node.yaml)
   use_sim_time:=true  follow /clock (a flight simulator running faster or slower than real time)
+  record:=true        also start rotor_vib_recorder (bag_path:=NAME, default rotor_vib_<date>_<time>)
 """
 import os
 
 from ament_index_python.packages import get_package_share_directory
 from launch import LaunchDescription
 from launch.actions import DeclareLaunchArgument
+from launch.conditions import IfCondition
 from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import Node
 
@@ -24,11 +26,21 @@ def generate_launch_description():
                               description="node parameters (YAML, ros__parameters)"),
         DeclareLaunchArgument("use_sim_time", default_value="false",
                               description="follow /clock instead of wall time"),
+        DeclareLaunchArgument("record", default_value="false", description="also record to a bag"),
+        DeclareLaunchArgument("bag_path", default_value="", description="bag folder (default: dated name)"),
         Node(
             package=PACKAGE,
             executable="rotor_vib_node",
             name="rotor_vib_node",
             output="screen",
             parameters=[params_file, {"use_sim_time": use_sim_time}],
+        ),
+        Node(
+            package=PACKAGE,
+            executable="rotor_vib_recorder",
+            name="rotor_vib_recorder",
+            output="screen",
+            parameters=[{"bag_path": LaunchConfiguration("bag_path"), "use_sim_time": use_sim_time}],
+            condition=IfCondition(LaunchConfiguration("record")),
         ),
     ])

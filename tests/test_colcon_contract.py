@@ -49,6 +49,7 @@ def test_install_layout(workspace):
     exe = node / "lib" / "rotor_vib_node" / "rotor_vib_node"
     assert exe.is_file() and os.access(exe, os.X_OK)
     assert os.access(node / "lib" / "rotor_vib_node" / "rotor-vib", os.X_OK)
+    assert os.access(node / "lib" / "rotor_vib_node" / "rotor_vib_recorder", os.X_OK)
     assert (node / "share" / "ament_index" / "resource_index" / "packages" / "rotor_vib_node").is_file()
     share = node / "share" / "rotor_vib_node"
     assert (share / "package.xml").is_file()

@@ -30,10 +30,13 @@ def stand_in_modules():
     actions.DeclareLaunchArgument = type("DeclareLaunchArgument", (Recorded,), {})
     substitutions = types.ModuleType("launch.substitutions")
     substitutions.LaunchConfiguration = type("LaunchConfiguration", (Recorded,), {})
+    conditions = types.ModuleType("launch.conditions")
+    conditions.IfCondition = type("IfCondition", (Recorded,), {})
     launch_ros = types.ModuleType("launch_ros")
     ros_actions = types.ModuleType("launch_ros.actions")
     ros_actions.Node = type("Node", (Recorded,), {})
     return {"launch": launch, "launch.actions": actions, "launch.substitutions": substitutions,
+            "launch.conditions": conditions,
             "launch_ros": launch_ros, "launch_ros.actions": ros_actions}
 
 
@@ -57,11 +60,13 @@ def console_scripts():
 def test_launch_file_starts_the_packaged_node(description):
     entities = description.args[0]
     nodes = [e for e in entities if type(e).__name__ == "Node"]
-    assert len(nodes) == 1
-    kwargs = nodes[0].kwargs
-    assert kwargs["package"] == "rotor_vib_node"
-    assert kwargs["executable"] in set(console_scripts())
+    assert [n.kwargs["executable"] for n in nodes] == ["rotor_vib_node", "rotor_vib_recorder"]
+    for n in nodes:
+        assert n.kwargs["package"] == "rotor_vib_node"
+        assert n.kwargs["executable"] in set(console_scripts())
+    assert "condition" not in nodes[0].kwargs and type(nodes[1].kwargs["condition"]).__name__ == "IfCondition"
     arguments = {e.args[0]: e.kwargs for e in entities if type(e).__name__ == "DeclareLaunchArgument"}
     default_params = arguments["params_file"]["default_value"]
     assert os.path.isfile(default_params) and default_params.endswith("config/rotor_vib_node.yaml")
     assert arguments["use_sim_time"]["default_value"] in ("true", "false")
+    assert arguments["record"]["default_value"] == "false"

@@ -31,6 +31,7 @@ class Streams:
     disk_xy_m: np.ndarray         # (n, nd, 2), aligned with index (NaN where a disk sample is missing)
     gaps: list = field(default_factory=list)
     custom_data: dict = field(default_factory=dict)
+    truncated: bool = False       # a file of the bag ended inside a chunk (recorder killed)
 
     @property
     def fs_hz(self) -> float:
@@ -44,9 +45,36 @@ class Streams:
         return slice(int(edges[k]), int(edges[k + 1]))
 
 
-def read_streams(bag: str | Path) -> Streams:
-    from rosbags.rosbag2 import Reader
+def raw_messages(bag: Path, topics: set[str]):
+    """(topic, schema name, CDR bytes) of every complete message of ``topics`` in the bag's MCAP files,
+    in file order, with a streaming reader: a bag whose recorder was killed (no summary, a truncated
+    last chunk) is read up to its last complete chunk. Returns the messages and whether a file was cut."""
+    from mcap.exceptions import McapError
+    from mcap.records import Channel, Message, Schema
+    from mcap.stream_reader import StreamReader
 
+    meta = yaml.safe_load((bag / "metadata.yaml").read_text()).get("rosbag2_bagfile_information", {})
+    files = meta.get("relative_file_paths") or sorted(p.name for p in bag.glob("*.mcap"))
+    out, truncated = [], False
+    for name in files:
+        schemas, channels = {}, {}
+        try:
+            with open(bag / name, "rb") as handle:
+                for record in StreamReader(handle, skip_magic=False).records:
+                    if isinstance(record, Schema):
+                        schemas[record.id] = record.name
+                    elif isinstance(record, Channel):
+                        channels[record.id] = (record.topic, schemas.get(record.schema_id, ""))
+                    elif isinstance(record, Message):
+                        topic, schema = channels.get(record.channel_id, ("", ""))
+                        if topic in topics:
+                            out.append((topic, schema, record.data))
+        except (McapError, EOFError, ValueError, OSError):
+            truncated = True
+    return out, truncated
+
+
+def read_streams(bag: str | Path) -> Streams:
     from ..ros.bag import typestore
 
     bag = Path(bag)
@@ -54,14 +82,10 @@ def read_streams(bag: str | Path) -> Streams:
         raise RotorVibError(f"{bag}: not a rosbag2 bag folder (no metadata.yaml)")
     store = typestore()
     bearings, disks = [], []
-    with Reader(bag) as reader:
-        conns = {c.topic: c for c in reader.connections}
-        if BEARING_TOPIC not in conns:
-            raise RotorVibError(f"{bag}: no {BEARING_TOPIC} messages")
-        wanted = [conns[t] for t in (BEARING_TOPIC, DISK_TOPIC) if t in conns]
-        for conn, _, raw in reader.messages(connections=wanted):
-            msg = store.deserialize_cdr(raw, conn.msgtype)
-            (bearings if conn.topic == BEARING_TOPIC else disks).append(msg)
+    raw, truncated = raw_messages(bag, {BEARING_TOPIC, DISK_TOPIC})
+    for topic, schema, data in raw:
+        msg = store.deserialize_cdr(data, schema)
+        (bearings if topic == BEARING_TOPIC else disks).append(msg)
     if not bearings:
         raise RotorVibError(f"{bag}: no {BEARING_TOPIC} messages")
     bearings.sort(key=lambda m: m.first_sample_index)
@@ -101,7 +125,7 @@ def read_streams(bag: str | Path) -> Streams:
     custom = (meta.get("rosbag2_bagfile_information", {}) or {}).get("custom_data") or {}
     return Streams(index, np.concatenate(t), period, np.concatenate(speed), np.concatenate(psi),
                    list(bearings[0].bearing_names), np.concatenate(journal), np.concatenate(ring), disk_names,
-                   disk_xy, gaps, custom)
+                   disk_xy, gaps, custom, truncated)
 
 
 def bearing_lines_hz(custom: dict, speed_rad_s: float) -> dict[str, float]:

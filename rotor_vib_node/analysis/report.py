@@ -150,6 +150,7 @@ def analyze(bag: str | Path, out: str | Path, channel_name: str | None = None, p
     summary = {
         "bag": str(bag), "channel": label, "samples": int(len(s.index)), "analysed_samples": int(len(t)),
         "sample_rate_hz": fs, "gaps": [{"first_missing_index": g[0], "missing": g[1]} for g in s.gaps],
+        "truncated_bag": s.truncated,
         "duration_s": float(t[-1]), "speed_rpm_range": [float(speed.min() / RPM), float(speed.max() / RPM)],
         "rms_um": float(np.std(xy[half, 0]) * um), "peak_to_peak_um": float(np.ptp(xy[half, 0]) * um),
         "peaks": [{"frequency_hz": p.frequency_hz, "amplitude_um": p.amplitude * um, "label": p.label} for p in peaks],

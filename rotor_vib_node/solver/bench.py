@@ -16,6 +16,7 @@ rotors with 1 and 2 threads.
 from __future__ import annotations
 
 import math
+import os
 import resource
 import time
 
@@ -193,6 +194,40 @@ def batched(model, h: float, n_rotors: int, n_steps: int, threads: int) -> float
     return n_rotors * n_steps / wall
 
 
+def recorder_throughput(n_messages: int = 400) -> dict:
+    """Messages and MB per second the bag writer sustains for the node's largest messages (a 20 ms
+    BearingDisplacement batch at 25 kHz, 2 bearings), against the node's output of one such message and
+    one DiskOrbit (6 disks) every 20 ms."""
+    import tempfile
+
+    from rclpy.serialization import serialize_message
+
+    from ..batches import BearingBatch, DiskBatch
+    from ..ros import conversions as conv
+    from ..ros.bag import BagWriter
+
+    rng = np.random.default_rng(0)
+    n = 500
+    b = BearingBatch(0.0, 4e-5, 0, ["left", "right"], rng.uniform(2000, 2100, n), rng.uniform(0, 6.28, n),
+                     rng.normal(0, 1e-4, (n, 2, 2)), rng.normal(0, 1e-4, (n, 2, 2)))
+    d = DiskBatch(0.0, 4e-5, 0, [f"d{i}" for i in range(6)], list(range(6)), rng.normal(0, 1e-4, (n, 6, 2)))
+    raw_b = serialize_message(conv.bearing_msg(b, "rotor"))
+    raw_d = serialize_message(conv.disk_msg(d, "rotor"))
+    topics = {"/rotor/bearing_displacement": "rotor_vib_msgs/msg/BearingDisplacement",
+              "/rotor/disk_orbit": "rotor_vib_msgs/msg/DiskOrbit"}
+    with tempfile.TemporaryDirectory() as tmp:
+        t0 = time.perf_counter()
+        with BagWriter(os.path.join(tmp, "bag"), topics) as bag:
+            for k in range(n_messages // 2):
+                bag.write_raw("/rotor/bearing_displacement", raw_b, k * 20_000_000)
+                bag.write_raw("/rotor/disk_orbit", raw_d, k * 20_000_000)
+        wall = time.perf_counter() - t0
+    mb = (len(raw_b) + len(raw_d)) * (n_messages // 2) / 2 ** 20
+    node_mb_s = (len(raw_b) + len(raw_d)) * 50 / 2 ** 20     # the node: both messages every 20 ms at 25 kHz
+    return {"messages_per_s": n_messages / wall, "mb_per_s": mb / wall, "node_output_mb_per_s": node_mb_s,
+            "headroom": (mb / wall) / node_mb_s}
+
+
 def run_bench(rotor_path: str, speed_rpm: float = 45000.0, h: float = 2e-5, n_steps: int = 20000,
               naive_steps_n: int = 300, quick: bool = False) -> dict:
     defn = load_rotor(rotor_path)
@@ -215,6 +250,7 @@ def run_bench(rotor_path: str, speed_rpm: float = 45000.0, h: float = 2e-5, n_st
         v["ratio_to_baseline"] = v["steps_per_s"] / base
     out = {"dt_s": h, "speed_rpm": speed_rpm, "variants": variants}
     out["frames"] = frame_costs(model, h)
+    out["recorder"] = recorder_throughput()
     out["scaling"] = scaling(defn, speed, h, n_steps // 4)
     try:
         out["batched"] = [{"threads": t, "rotors": 16,
@@ -236,6 +272,10 @@ def table(result: dict) -> str:
     lines.append("scaling (us/step): " + "; ".join(
         f"{r['case']} ({r['dof']} DOF): full {r['full_us_per_step']:.1f}, reduced {r['reduced_us_per_step']:.1f}"
         f" ({r['reduced_dof']} DOF)" for r in result["scaling"]))
+    r = result.get("recorder")
+    if r:
+        lines.append(f"recorder (bag writer): {r['messages_per_s']:.0f} messages/s, {r['mb_per_s']:.1f} MB/s, "
+                     f"{r['headroom']:.0f}x the node's output ({r['node_output_mb_per_s']:.2f} MB/s)")
     if isinstance(result["batched"], list):
         lines.append("batched, 16 reduced rotors: " + ", ".join(
             f"{b['threads']} thread(s) {b['rotor_steps_per_s']:.0f} rotor-steps/s" for b in result["batched"]))

@@ -1,0 +1,125 @@
+"""The ``rotor_vib_recorder`` executable: record the rotor's streams to a rosbag2 MCAP bag.
+
+``ros2 run rotor_vib_node rotor_vib_recorder --ros-args -p bag_path:=flight1`` subscribes to the
+chosen topics (default: the node's outputs and inputs) and writes the raw serialized messages from
+the subscriptions, without decoding, to a bag (:class:`rotor_vib_node.ros.bag.BagWriter`: crash-safe,
+split by size or duration on request). The rotor YAML and the software version go into the bag's
+``custom_data``. SIGINT and SIGTERM close the bag losing nothing; the log reports messages received
+and written per topic. An unwritable or full destination is an error with exit code 2, not a
+silent stop.
+"""
+from __future__ import annotations
+
+import os
+import sys
+import time
+from pathlib import Path
+
+import rclpy
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
+
+from .. import __version__
+from ..errors import ConfigError, RotorVibError
+from .bag import SENSOR_INPUTS, TOPICS, BagWriter
+
+NODE_NAME = "rotor_vib_recorder"
+
+
+def message_class(msgtype: str):
+    """The Python class of ``pkg/msg/Type``."""
+    import importlib
+
+    pkg, kind, name = msgtype.split("/")
+    return getattr(importlib.import_module(f"{pkg}.{kind}"), name)
+
+
+class Recorder(Node):
+    def __init__(self):
+        super().__init__(NODE_NAME)
+        default_topics = [t.lstrip("/") for t in TOPICS]
+        self.declare_parameter("topics", default_topics)
+        self.declare_parameter("bag_path", "")
+        self.declare_parameter("split_size_mb", 0.0)
+        self.declare_parameter("split_duration_s", 0.0)
+        self.declare_parameter("metadata_period_s", 1.0)
+        self.declare_parameter("rotor_config", "")
+        topics = [self._resolve(t) for t in self.get_parameter("topics").value]
+        unknown = [t for t in topics if t not in TOPICS]
+        if unknown:
+            raise ConfigError("recorder parameters", "topics",
+                              f"no known message type for {', '.join(unknown)} (known: {', '.join(TOPICS)})")
+        path = self.get_parameter("bag_path").value or time.strftime("rotor_vib_%Y%m%d_%H%M%S")
+        split_mb = float(self.get_parameter("split_size_mb").value)
+        split_s = float(self.get_parameter("split_duration_s").value)
+        if split_mb < 0 or split_s < 0:
+            raise ConfigError("recorder parameters", "split_size_mb / split_duration_s", "must be >= 0")
+        rotor = self.get_parameter("rotor_config").value
+        if not rotor:
+            from .node import packaged_rotor
+
+            rotor = packaged_rotor()
+        if not os.path.isfile(rotor):
+            raise ConfigError("recorder parameters", "rotor_config", f"no such file: {rotor}")
+        custom = {"rotor_vib_version": __version__, "recorder": NODE_NAME, "rotor_file": rotor,
+                  "rotor_yaml": Path(rotor).read_text()}
+        self.bag = BagWriter(path, {t: TOPICS[t] for t in topics}, custom, split_size_bytes=int(split_mb * 2 ** 20),
+                             split_duration_s=split_s,
+                             metadata_period_s=float(self.get_parameter("metadata_period_s").value))
+        self.bag.__enter__()
+        self.received = {t: 0 for t in topics}
+        self.failed: str | None = None
+        for topic in topics:
+            qos = qos_profile_sensor_data if topic in SENSOR_INPUTS else QoSProfile(
+                depth=200, reliability=ReliabilityPolicy.RELIABLE)
+            self.create_subscription(message_class(TOPICS[topic]), topic, self._callback(topic), qos, raw=True)
+        self.get_logger().info(f"recording {', '.join(topics)} to {self.bag.path}")
+
+    def _resolve(self, topic: str) -> str:
+        return topic if topic.startswith("/") else "/" + topic
+
+    def _callback(self, topic: str):
+        def on_message(data: bytes) -> None:
+            self.received[topic] += 1
+            if self.failed:
+                return
+            try:
+                self.bag.write_raw(topic, data, self.get_clock().now().nanoseconds)
+            except RotorVibError as err:
+                self.failed = str(err)
+                raise
+        return on_message
+
+    def finish(self) -> str:
+        self.bag.close()
+        lines = [f"{t}: received {self.received[t]}, written {self.bag.counts[t]}" for t in self.received]
+        return f"bag {self.bag.path} closed; " + "; ".join(lines)
+
+
+def main(args: list[str] | None = None) -> int:
+    rclpy.init(args=sys.argv if args is None else args)
+    node = None
+    code = 0
+    try:
+        node = Recorder()
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except RotorVibError as err:
+        print(f"{NODE_NAME}: error: {err}", file=sys.stderr)
+        code = 2
+    finally:
+        if node is not None:
+            try:
+                print(f"{NODE_NAME}: {node.finish()}", file=sys.stderr)
+            except RotorVibError as err:
+                print(f"{NODE_NAME}: error: {err}", file=sys.stderr)
+                code = 2
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return code
+
+
+if __name__ == "__main__":
+    sys.exit(main())
