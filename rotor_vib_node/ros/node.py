@@ -31,7 +31,6 @@ import time
 import rclpy
 from geometry_msgs.msg import TwistStamped
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
 from rotor_vib_msgs.msg import BearingDisplacement, DiskOrbit, RotorStatus
@@ -275,29 +274,20 @@ class RotorVibNode(Node):
         return SetParametersResult(successful=True)
 
 
+def _finish(node: RotorVibNode, code: int) -> int:
+    try:
+        if rclpy.ok():
+            node._publish_status()     # a last status with the final counters
+    except Exception:  # noqa: BLE001 - shutting down: never a traceback
+        pass
+    return code
+
+
 def main(args: list[str] | None = None) -> int:
     """Entry point of ``ros2 run rotor_vib_node rotor_vib_node``; returns the process exit code."""
-    rclpy.init(args=sys.argv if args is None else args)
-    node = None
-    code = 0
-    try:
-        node = RotorVibNode()
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except RotorVibError as err:
-        print(f"{NODE_NAME}: error: {err}", file=sys.stderr)
-        code = 2
-    finally:
-        if node is not None:
-            try:
-                if rclpy.ok():
-                    node._publish_status()     # a last status with the final counters
-            except Exception:  # noqa: BLE001 - shutting down: never a traceback
-                pass
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return code
+    from .runner import run
+
+    return run(NODE_NAME, RotorVibNode, _finish, args)
 
 
 if __name__ == "__main__":

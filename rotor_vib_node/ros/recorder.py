@@ -15,8 +15,6 @@ import sys
 import time
 from pathlib import Path
 
-import rclpy
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
 
@@ -97,28 +95,20 @@ class Recorder(Node):
         return f"bag {self.bag.path} closed; " + "; ".join(lines)
 
 
-def main(args: list[str] | None = None) -> int:
-    rclpy.init(args=sys.argv if args is None else args)
-    node = None
-    code = 0
+def _finish(node: Recorder, code: int) -> int:
     try:
-        node = Recorder()
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
+        print(f"{NODE_NAME}: {node.finish()}", file=sys.stderr)
     except RotorVibError as err:
         print(f"{NODE_NAME}: error: {err}", file=sys.stderr)
-        code = 2
-    finally:
-        if node is not None:
-            try:
-                print(f"{NODE_NAME}: {node.finish()}", file=sys.stderr)
-            except RotorVibError as err:
-                print(f"{NODE_NAME}: error: {err}", file=sys.stderr)
-                code = 2
-            node.destroy_node()
-        rclpy.try_shutdown()
+        return 2
     return code
+
+
+def main(args: list[str] | None = None) -> int:
+    """Entry point of ``ros2 run rotor_vib_node rotor_vib_recorder``; returns the process exit code."""
+    from .runner import run
+
+    return run(NODE_NAME, Recorder, _finish, args)
 
 
 if __name__ == "__main__":
