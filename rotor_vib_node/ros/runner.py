@@ -1,6 +1,7 @@
 """Running an rclpy node as an executable: one place for start-up errors, spinning, and a clean exit.
 
-SIGINT and SIGTERM (rclpy's signal handlers shut the context down) end the spin without a traceback;
+SIGINT and SIGTERM (rclpy's signal handlers shut the context down) end the spin without a traceback,
+also when the signal lands while a callback is publishing;
 a :class:`~rotor_vib_node.errors.RotorVibError` (bad parameters, an unwritable bag) is one line on
 stderr and exit code 2.
 """
@@ -29,6 +30,11 @@ def run(name: str, make_node: Callable, finish: Callable | None = None, args: li
     except RotorVibError as err:
         print(f"{name}: error: {err}", file=sys.stderr)
         code = 2
+    except Exception:
+        # a signal shut the context down while a callback was publishing ("context is invalid"): that is
+        # the shutdown, not an error; anything else is a bug and propagates
+        if rclpy.ok():
+            raise
     finally:
         if node is not None:
             if finish is not None:
