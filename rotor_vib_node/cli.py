@@ -282,6 +282,53 @@ def _analyze(args) -> int:
     return 0
 
 
+def _add_sweep(p):
+    p.add_argument("sweep", help="sweep YAML (e.g. config/sweeps/smoke.yaml)")
+    p.add_argument("--out", required=True, help="folder for the cases' outputs and manifest.jsonl")
+    p.add_argument("--scheduler", default=None, help="address of a running Dask scheduler (default: a LocalCluster)")
+    p.add_argument("--workers", type=_count, default=None, help="LocalCluster workers (default: all cores)")
+
+
+@command("sweep", "run a parameter sweep on Dask (resumable; a rerun skips finished cases)", _add_sweep)
+def _sweep(args) -> int:
+    from .sweep import load_sweep, run_sweep
+
+    result = run_sweep(load_sweep(args.sweep), args.out, args.scheduler, args.workers)
+    print(f"{result['done']} done, {result['failed']} failed of {result['ran']} run ({result['cases']} in the sweep) "
+          f"in {result['wall_s']:.1f} s; manifest: {args.out}/manifest.jsonl")
+    return 0 if result["all_done"] else 1
+
+
+def _add_bifurcation(p):
+    p.add_argument("--maneuver", choices=("roll", "pitch", "yaw"), default="roll")
+    p.add_argument("--rates", type=_speed_list, default=[1.0, 5.0], help="maneuver rates, rad/s (default 1,5)")
+    p.add_argument("--min-rpm", type=_nonnegative, default=10000.0)
+    p.add_argument("--max-rpm", type=_nonnegative, default=45000.0)
+    p.add_argument("--step-rpm", type=_nonnegative, default=500.0)
+    p.add_argument("--duration", type=_nonnegative, default=0.6, help="seconds per speed (default 0.6)")
+    p.add_argument("--transient", type=_nonnegative, default=0.4, help="seconds discarded (default 0.4)")
+    p.add_argument("--out", required=True)
+    p.add_argument("--scheduler", default=None)
+    p.add_argument("--workers", type=_count, default=None)
+
+
+@command("bifurcation", "bifurcation diagrams (Figs. 9, 15, 21): Poincare samples vs speed per maneuver rate",
+         _add_bifurcation)
+def _bifurcation(args) -> int:
+    import numpy as np
+
+    from .sweep import bifurcation
+
+    _check_range(args)
+    if not args.step_rpm > 0 or args.transient >= args.duration:
+        raise RotorVibError("need --step-rpm > 0 and --transient < --duration")
+    speeds = np.arange(args.min_rpm, args.max_rpm + 0.5 * args.step_rpm, args.step_rpm)
+    r = bifurcation(args.maneuver, args.rates, speeds, args.out, args.duration, args.transient,
+                    scheduler=args.scheduler, n_workers=args.workers)
+    print(f"bifurcation diagram: {r['figure']} ({r['speeds']} speeds x {len(r['rates'])} rates)")
+    return 0
+
+
 def _add_bench(p):
     p.add_argument("config", nargs="?", default=None, help="rotor YAML (default: the packaged paper rotor)")
     p.add_argument("--speed-rpm", type=_nonnegative, default=45000.0, help="spin speed (default 45000)")

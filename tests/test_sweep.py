@@ -1,0 +1,105 @@
+"""Sweeps on a Dask LocalCluster: the same results as running the cases one by one, resumption, a
+failing case reported without stopping the others, and a worker killed mid-sweep."""
+import json
+import os
+import signal
+import threading
+import time
+
+import pytest
+
+from conftest import REPO
+from rotor_vib_node.errors import ConfigError
+from rotor_vib_node.sweep import load_sweep, read_manifest, run_case, run_sweep
+
+SMOKE = REPO / "config" / "sweeps" / "smoke.yaml"
+
+
+def quiet(*_args):
+    pass
+
+
+def test_sweep_equals_cases_run_one_by_one_and_resumes(tmp_path):
+    sweep = load_sweep(SMOKE)
+    assert len(sweep["cases"]) == 6
+    result = run_sweep(sweep, tmp_path / "a", n_workers=2, progress=quiet)
+    assert result["all_done"] and result["done"] == 6
+    manifest = read_manifest(tmp_path / "a")
+    for i in (0, 5):
+        alone = run_case(i, sweep["cases"][i], sweep, str(tmp_path))
+        assert alone["status"] == "done"
+        assert manifest[i]["result"] == alone["result"]            # identical numbers
+        assert manifest[i]["params"] == sweep["cases"][i] and manifest[i]["version"]
+    # a rerun skips everything that is done
+    again = run_sweep(sweep, tmp_path / "a", n_workers=1, progress=quiet)
+    assert again["ran"] == 0 and again["all_done"]
+    lines = (tmp_path / "a" / "manifest.jsonl").read_text().splitlines()
+    assert len(lines) == 6
+
+
+def test_a_failing_case_is_reported_and_retried_on_rerun(tmp_path):
+    sweep = load_sweep(SMOKE)
+    good_base = sweep["base_scenario"]
+    sweep["cases"] = sweep["cases"][:3]
+    sweep["cases"][1] = dict(sweep["cases"][1], speed_rpm=-5.0)     # the scenario rejects it
+    result = run_sweep(sweep, tmp_path / "b", n_workers=2, progress=quiet)
+    assert result["done"] == 2 and result["failed"] == 1 and not result["all_done"]
+    failed = read_manifest(tmp_path / "b")[1]
+    assert failed["status"] == "failed" and "speed" in failed["error"]
+    sweep["cases"][1]["speed_rpm"] = 20000.0                        # fixed: the rerun runs only that case
+    sweep["base_scenario"] = good_base
+    again = run_sweep(sweep, tmp_path / "b", n_workers=1, progress=quiet)
+    assert again["ran"] == 1 and again["all_done"]
+
+
+def test_a_worker_killed_mid_sweep_does_not_lose_or_repeat_cases(tmp_path):
+    from distributed import Client, LocalCluster
+
+    sweep = load_sweep(SMOKE)
+    sweep["cases"] = [dict(c, speed_rpm=c["speed_rpm"] + k) for k in (0, 1) for c in sweep["cases"]]   # 12 cases
+    cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=40)
+    try:
+        with Client(cluster) as client:
+            pids = list(client.run(os.getpid).values())
+        killed = []
+
+        def kill_one():
+            time.sleep(3.0)
+            os.kill(pids[0], signal.SIGKILL)
+            killed.append(pids[0])
+
+        threading.Thread(target=kill_one, daemon=True).start()
+        result = run_sweep(sweep, tmp_path / "c", scheduler=cluster.scheduler_address, progress=quiet)
+    finally:
+        cluster.close()
+    assert killed
+    lines = [json.loads(t) for t in (tmp_path / "c" / "manifest.jsonl").read_text().splitlines()]
+    assert sorted(line["case"] for line in lines) == list(range(12))       # every case exactly once
+    assert all(line["status"] == "done" for line in lines) and result["all_done"]
+
+
+@pytest.mark.parametrize("text,phrase", [
+    ("name: x\nbase_scenario: nowhere.yaml\naxes: {speed_rpm: [1000]}\n", "no such file"),
+    ("name: x\nbase_scenario: ../scenarios/smoke.yaml\naxes: {spin: [1]}\n", "axes.spin: unknown axis"),
+    ("name: x\nbase_scenario: ../scenarios/smoke.yaml\naxes: {}\n", "no axis to vary"),
+    ("name: x\nbase_scenario: ../scenarios/smoke.yaml\nsampling: grid\naxes: {speed_rpm: {min: 1, max: 2}}\n",
+     "a grid needs a list of values"),
+])
+def test_bad_sweep_files_name_the_field(tmp_path, text, phrase):
+    d = tmp_path / "sweeps"
+    d.mkdir()
+    (tmp_path / "scenarios").symlink_to(REPO / "config" / "scenarios")
+    (d / "s.yaml").write_text(text)
+    with pytest.raises(ConfigError) as info:
+        load_sweep(d / "s.yaml")
+    assert phrase in str(info.value)
+
+
+def test_random_sampling_is_seeded(tmp_path):
+    d = tmp_path / "sweeps"
+    d.mkdir()
+    (tmp_path / "scenarios").symlink_to(REPO / "config" / "scenarios")
+    (d / "r.yaml").write_text("name: r\nbase_scenario: ../scenarios/smoke.yaml\nsampling: random\nseed: 7\n"
+                              "n_cases: 5\naxes: {speed_rpm: {min: 10000, max: 45000}, maneuver_model: [paper, consistent]}\n")
+    a, b = load_sweep(d / "r.yaml")["cases"], load_sweep(d / "r.yaml")["cases"]
+    assert a == b and len(a) == 5 and all(10000 <= c["speed_rpm"] <= 45000 for c in a)
