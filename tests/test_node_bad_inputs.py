@@ -161,7 +161,7 @@ def test_clock_jumping_back_resets_the_state(ros_context):
         advance(1.5)
         assert any(s.state_resets >= 1 for s in probe.statuses)
         assert "clock jumped back" in probe.messages()
-        # a simulator that runs far ahead (2 s in one /clock step): the node computes at most 0.1 s of
+        # a simulator that runs far ahead (2 s in one /clock step): the node computes at most 0.5 s of
         # backlog, skips the rest, counts it and leaves a gap in first_sample_index
         advance(0.5)
         before = last_index(probe)

@@ -8,8 +8,9 @@ messages come from :mod:`rotor_vib_node.ros.conversions`.
 Pacing. A timer every ``publish_period_s`` (ROS clock: wall time, or ``/clock`` with use_sim_time)
 integrates exactly the simulated time that has elapsed since the last tick, in fixed internal steps,
 and publishes the completed output samples as one BearingDisplacement and one DiskOrbit batch. If the
-computation falls behind, a tick computes at most ``max_catchup_s`` of backlog (those steps are late:
-computed after their deadline, counted in RotorStatus.late_steps); a backlog beyond that is skipped:
+computation falls behind, the backlog is caught up over the next ticks, at most three periods' worth
+per tick (those steps are late: computed after their deadline, counted in RotorStatus.late_steps); a
+backlog beyond ``MAX_CATCHUP_S`` (0.5 s) is skipped:
 the state is carried over, the output stream restarts with a jump in ``first_sample_index``, and the
 skipped steps are counted in RotorStatus.dropped_steps. The executor is never blocked for long.
 A clock that jumps backwards (a simulator restarted or rewound) resets the state, says so, and
@@ -47,7 +48,7 @@ NODE_NAME = "rotor_vib_node"
 RPM_PER_RAD_S = 60.0 / (2.0 * math.pi)
 RUNTIME_PARAMETERS = {"stale_timeout_s", "maneuver_model", "output_sample_rate_hz"}
 OUTPUT_QOS = QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE)
-MAX_CATCHUP_S = 0.1          # backlog computed late in one tick; beyond it, skipped
+MAX_CATCHUP_S = 0.5          # backlog computed late (caught up at RTF ~2 in ~0.4 s); beyond it, skipped
 INTERNAL_STEP_S = 2e-5       # the real-time engine's step (passes the time-step convergence test)
 
 
@@ -171,6 +172,9 @@ class RotorVibNode(Node):
             return
         if n > period_n:
             self.counters["late_steps"] += n - period_n
+            # catch up over several ticks: at most three periods' worth per tick, so that the executor
+            # (inputs, parameters, status) is never held for long
+            n = min(n, 3 * period_n)
         try:
             bb, db = sim.run_steps(n)
         except RotorVibError as err:
