@@ -309,7 +309,9 @@ def _add_bifurcation(p):
     p.add_argument("--transient", type=_nonnegative, default=0.4, help="seconds discarded (default 0.4)")
     p.add_argument("--out", required=True)
     p.add_argument("--scheduler", default=None)
-    p.add_argument("--workers", type=_count, default=None)
+    p.add_argument("--workers", type=_count, default=None, help="Dask workers, or threads with --batched")
+    p.add_argument("--batched", action="store_true",
+                   help="step all speeds of a rate together in this process (numba threads) instead of Dask tasks")
 
 
 @command("bifurcation", "bifurcation diagrams (Figs. 9, 15, 21): Poincare samples vs speed per maneuver rate",
@@ -324,7 +326,7 @@ def _bifurcation(args) -> int:
         raise RotorVibError("need --step-rpm > 0 and --transient < --duration")
     speeds = np.arange(args.min_rpm, args.max_rpm + 0.5 * args.step_rpm, args.step_rpm)
     r = bifurcation(args.maneuver, args.rates, speeds, args.out, args.duration, args.transient,
-                    scheduler=args.scheduler, n_workers=args.workers)
+                    scheduler=args.scheduler, n_workers=args.workers, batched=args.batched)
     print(f"bifurcation diagram: {r['figure']} ({r['speeds']} speeds x {len(r['rates'])} rates)")
     return 0
 

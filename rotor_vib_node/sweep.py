@@ -244,8 +244,11 @@ def run_sweep(sweep: dict, out: str | Path, scheduler: str | None = None, n_work
 
 def bifurcation(maneuver: str, rates, speeds_rpm, out: str | Path, duration_s: float = 0.6, transient_s: float = 0.4,
                 velocity_m_s: float = 50.0, scheduler: str | None = None, n_workers: int | None = None,
-                progress=print) -> dict:
-    """Figs. 9, 15, 21: Poincare samples of disk 1 x against speed for each maneuver rate; PNG + npz."""
+                progress=print, batched: bool = False) -> dict:
+    """Figs. 9, 15, 21: Poincare samples of disk 1 x against speed for each maneuver rate; PNG + json.
+
+    ``batched``: all speeds of a rate stepped together in this process (:func:`poincare_batched`)
+    instead of one Dask task per speed."""
     if maneuver not in ("roll", "pitch", "yaw"):
         raise RotorVibError(f"maneuver must be roll, pitch or yaw, got {maneuver!r}")
     from .scenario import default_rotor_path
@@ -255,6 +258,13 @@ def bifurcation(maneuver: str, rates, speeds_rpm, out: str | Path, duration_s: f
     base = Path(default_rotor_path()).parent / "scenarios" / "steady_20000_roll_1.yaml"
     figure = {}
     for rate in rates:
+        if batched:
+            t0 = time.time()
+            pts = poincare_batched(speeds_rpm, maneuver, float(rate), duration_s, transient_s, velocity_m_s,
+                                   threads=n_workers or 2)
+            figure[rate] = [(float(sp), xy[0]) for sp, xy in zip(speeds_rpm, pts)]
+            progress(f"{maneuver} {rate:g} rad/s: {len(speeds_rpm)} speeds batched in {time.time() - t0:.1f} s")
+            continue
         sweep = {"name": f"bifurcation_{maneuver}_{rate:g}", "source": "bifurcation", "base_scenario": str(base),
                  "duration_s": duration_s, "transient_s": transient_s, "outputs": "summary", "sampling": "grid",
                  "seed": 0, "axes": {}}
@@ -289,3 +299,78 @@ def bifurcation(maneuver: str, rates, speeds_rpm, out: str | Path, duration_s: f
             for rate in rates}
     (out / f"bifurcation_{maneuver}.json").write_text(json.dumps(data))
     return {"figure": str(png), "rates": list(rates), "speeds": len(speeds_rpm)}
+
+
+def poincare_batched(speeds_rpm, maneuver: str, rate: float, duration_s: float, transient_s: float,
+                     velocity_m_s: float = 50.0, h: float = 1e-5, threads: int = 2, chunk_steps: int = 2000):
+    """Poincare samples of disk 1 (x, y) for many steady speeds stepped together in one process
+    (:func:`rotor_vib_node.solver.fastkernel.run_batch`, numba threads): one model, one reduction, one
+    kernel for all speeds, the maneuver matrices shared, a Jacobian per speed from the engine's grid.
+    Returns a list of (x, y) arrays, one per speed."""
+    import numba
+
+    from .analysis.signals import once_per_rev
+    from .model.assembly import load_model
+    from .model.maneuver import ManeuverState
+    from .scenario import default_rotor_path
+    from .solver.engine import Engine
+    from .solver.fastkernel import run_batch
+    from .solver.newmark import Inputs
+    from .solver.simulation import OutputLayout
+
+    model = load_model(default_rotor_path())
+    layout = OutputLayout.of(model)
+    disk = layout.disk_dofs[0]
+    e = Engine(model, h, reduced=True, output_index=np.array(disk))
+    body = {"roll": [rate, 0.0, 0.0], "pitch": [0.0, -rate, 0.0], "yaw": [0.0, 0.0, rate]}[maneuver]
+    m = ManeuverState.from_body(body, [velocity_m_s, 0.0, 0.0])
+    speeds = np.asarray(speeds_rpm, dtype=float) * RPM
+    n_rot = len(speeds)
+    states = [e.initial_state(Inputs(s, 0.0, m)) for s in speeds]
+    facs = [e.factors(s) for s in speeds]
+    Q = np.array([s.q for s in states])
+    V = np.array([s.v for s in states])
+    A = np.array([s.a for s in states])
+    ANG = np.zeros((n_rot, 1 + len(e.cage_ratios)))
+    AINV = np.array([f[0] for f in facs])
+    SPEED_REF = np.array([e.grid_speed(e.grid_index(s)) for s in speeds])
+    Z = np.array([f[1] for f in facs])
+    ZP = np.array([f[2] for f in facs])
+    UA = np.tile(e.unb_a, (n_rot, 1))
+    UB = np.tile(e.unb_b, (n_rot, 1))
+    STATS = np.zeros((n_rot, 2), dtype=np.int64)
+    CODES = np.zeros(n_rot, dtype=np.int64)
+    s = e.settings
+    total = int(round(duration_s / h))
+    keep_from = int(round(transient_s / h))
+    xs = [[] for _ in range(n_rot)]
+    ys = [[] for _ in range(n_rot)]
+    ps = [[] for _ in range(n_rot)]
+    old = numba.get_num_threads()
+    numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
+    try:
+        done = 0
+        while done < total:
+            n = min(chunk_steps, total - done)
+            OUT = np.empty((n_rot, n, e.out_rows.shape[0] + 2))
+            run_batch(n, h, s.gamma, s.beta, Q, V, A, ANG, e.cage_ratios, speeds, speeds, e.M, e.K, e.C, e.G, e.Kst,
+                      e._DB, e._KB, e._F0, e._F1, UA, UB, AINV, SPEED_REF, Z, ZP, e.nl, *e.kargs,
+                      s.rtol, s.qtol, s.q_ref_m, s.max_iterations, e.out_rows, OUT, STATS, CODES)
+            if np.any(CODES):
+                raise RotorVibError(f"batched stepping did not converge for speeds "
+                                    f"{', '.join(f'{x / RPM:.0f}' for x in speeds[CODES != 0])} rpm")
+            if done + n > keep_from:
+                a0 = max(0, keep_from - done)
+                for r in range(n_rot):
+                    xs[r].append(OUT[r, a0:, 0])
+                    ys[r].append(OUT[r, a0:, 1])
+                    ps[r].append(OUT[r, a0:, -1])
+            done += n
+    finally:
+        numba.set_num_threads(old)
+    out = []
+    for r in range(n_rot):
+        x, y, psi = np.concatenate(xs[r]), np.concatenate(ys[r]), np.concatenate(ps[r])
+        _, xp, yp = once_per_rev(np.arange(len(x)) * h, psi, x, y)
+        out.append((xp, yp))
+    return out

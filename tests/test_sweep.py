@@ -103,3 +103,25 @@ def test_random_sampling_is_seeded(tmp_path):
                               "n_cases: 5\naxes: {speed_rpm: {min: 10000, max: 45000}, maneuver_model: [paper, consistent]}\n")
     a, b = load_sweep(d / "r.yaml")["cases"], load_sweep(d / "r.yaml")["cases"]
     assert a == b and len(a) == 5 and all(10000 <= c["speed_rpm"] <= 45000 for c in a)
+
+
+def test_batched_bifurcation_matches_the_case_by_case_runs(tmp_path):
+    """All speeds stepped together in one process give the same once-per-revolution samples as the
+    per-case runs of the Dask sweep (periodic motion: one point per speed, to 1 % of the orbit)."""
+    import numpy as np
+
+    from rotor_vib_node.sweep import poincare_batched
+
+    speeds = [20000.0, 27000.0]
+    batched = poincare_batched(speeds, "roll", 3.0, 0.2, 0.15, threads=2)
+    sweep = load_sweep(SMOKE)
+    sweep["duration_s"], sweep["transient_s"] = 0.2, 0.15
+    for (bx, by), speed in zip(batched, speeds):
+        line = run_case(0, {"speed_rpm": speed, "roll_rate_rad_s": 3.0}, sweep, str(tmp_path))
+        assert line["status"] == "done"
+        with np.load(tmp_path / "case_0000.npz") as d:
+            cx, cy = d["poincare_x_m"], d["poincare_y_m"]
+        orbit = line["result"]["pp_x_um"] * 1e-6
+        assert len(bx) > 10 and len(cx) > 10
+        assert abs(np.median(bx) - np.median(cx)) < 0.01 * orbit
+        assert abs(np.median(by) - np.median(cy)) < 0.01 * orbit
