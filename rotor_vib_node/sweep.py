@@ -307,67 +307,35 @@ def poincare_batched(speeds_rpm, maneuver: str, rate: float, duration_s: float, 
     (:func:`rotor_vib_node.solver.fastkernel.run_batch`, numba threads): one model, one reduction, one
     kernel for all speeds, the maneuver matrices shared, a Jacobian per speed from the engine's grid.
     Returns a list of (x, y) arrays, one per speed."""
-    import numba
-
     from .analysis.signals import once_per_rev
     from .model.assembly import load_model
     from .model.maneuver import ManeuverState
     from .scenario import default_rotor_path
-    from .solver.engine import Engine
-    from .solver.fastkernel import run_batch
-    from .solver.newmark import Inputs
+    from .solver.engine import Batch, Engine
     from .solver.simulation import OutputLayout
 
     model = load_model(default_rotor_path())
-    layout = OutputLayout.of(model)
-    disk = layout.disk_dofs[0]
-    e = Engine(model, h, reduced=True, output_index=np.array(disk))
+    disk = OutputLayout.of(model).disk_dofs[0]
     body = {"roll": [rate, 0.0, 0.0], "pitch": [0.0, -rate, 0.0], "yaw": [0.0, 0.0, rate]}[maneuver]
-    m = ManeuverState.from_body(body, [velocity_m_s, 0.0, 0.0])
-    speeds = np.asarray(speeds_rpm, dtype=float) * RPM
-    n_rot = len(speeds)
-    states = [e.initial_state(Inputs(s, 0.0, m)) for s in speeds]
-    facs = [e.factors(s) for s in speeds]
-    Q = np.array([s.q for s in states])
-    V = np.array([s.v for s in states])
-    A = np.array([s.a for s in states])
-    ANG = np.zeros((n_rot, 1 + len(e.cage_ratios)))
-    AINV = np.array([f[0] for f in facs])
-    SPEED_REF = np.array([e.grid_speed(e.grid_index(s)) for s in speeds])
-    Z = np.array([f[1] for f in facs])
-    ZP = np.array([f[2] for f in facs])
-    UA = np.tile(e.unb_a, (n_rot, 1))
-    UB = np.tile(e.unb_b, (n_rot, 1))
-    STATS = np.zeros((n_rot, 2), dtype=np.int64)
-    CODES = np.zeros(n_rot, dtype=np.int64)
-    s = e.settings
+    batch = Batch(Engine(model, h, reduced=True, output_index=np.array(disk)), np.asarray(speeds_rpm, float) * RPM,
+                  ManeuverState.from_body(body, [velocity_m_s, 0.0, 0.0]))
+    n_rot = len(batch.speeds)
     total = int(round(duration_s / h))
     keep_from = int(round(transient_s / h))
     xs = [[] for _ in range(n_rot)]
     ys = [[] for _ in range(n_rot)]
     ps = [[] for _ in range(n_rot)]
-    old = numba.get_num_threads()
-    numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
-    try:
-        done = 0
-        while done < total:
-            n = min(chunk_steps, total - done)
-            OUT = np.empty((n_rot, n, e.out_rows.shape[0] + 2))
-            run_batch(n, h, s.gamma, s.beta, Q, V, A, ANG, e.cage_ratios, speeds, speeds, e.M, e.K, e.C, e.G, e.Kst,
-                      e._DB, e._KB, e._F0, e._F1, UA, UB, AINV, SPEED_REF, Z, ZP, e.nl, *e.kargs,
-                      s.rtol, s.qtol, s.q_ref_m, s.max_iterations, e.out_rows, OUT, STATS, CODES)
-            if np.any(CODES):
-                raise RotorVibError(f"batched stepping did not converge for speeds "
-                                    f"{', '.join(f'{x / RPM:.0f}' for x in speeds[CODES != 0])} rpm")
-            if done + n > keep_from:
-                a0 = max(0, keep_from - done)
-                for r in range(n_rot):
-                    xs[r].append(OUT[r, a0:, 0])
-                    ys[r].append(OUT[r, a0:, 1])
-                    ps[r].append(OUT[r, a0:, -1])
-            done += n
-    finally:
-        numba.set_num_threads(old)
+    done = 0
+    while done < total:
+        n = min(chunk_steps, total - done)
+        OUT = batch.advance(n, threads)
+        if done + n > keep_from:
+            a0 = max(0, keep_from - done)
+            for r in range(n_rot):
+                xs[r].append(OUT[r, a0:, 0])
+                ys[r].append(OUT[r, a0:, 1])
+                ps[r].append(OUT[r, a0:, -1])
+        done += n
     out = []
     for r in range(n_rot):
         x, y, psi = np.concatenate(xs[r]), np.concatenate(ys[r]), np.concatenate(ps[r])

@@ -154,44 +154,13 @@ def _refine_nodes(defn, base, factor):
 
 def batched(model, h: float, n_rotors: int, n_steps: int, threads: int) -> float:
     """Rotor-steps per second stepping ``n_rotors`` reduced rotors at spread speeds together."""
-    import numba
+    from .engine import Batch
 
-    from .fastkernel import run_batch
-
-    e = Engine(model, h, reduced=True, output_index=np.arange(8))
-    speeds = np.linspace(10000, 45000, n_rotors) * RPM
-    states = [e.initial_state(Inputs(s)) for s in speeds]
-    facs = [e.factors(s) for s in speeds]
-    Q = np.array([s.q for s in states])
-    V = np.array([s.v for s in states])
-    A = np.array([s.a for s in states])
-    ANG = np.zeros((n_rotors, 1 + len(e.cage_ratios)))
-    AINV = np.array([f[0] for f in facs])
-    SPEED_REF = np.array([e.grid_speed(e.grid_index(s)) for s in speeds])
-    Z = np.array([f[1] for f in facs])
-    ZP = np.array([f[2] for f in facs])
-    UA = np.tile(e.unb_a, (n_rotors, 1))
-    UB = np.tile(e.unb_b, (n_rotors, 1))
-    OUT = np.empty((n_rotors, n_steps, e.out_rows.shape[0] + 2))
-    STATS = np.zeros((n_rotors, 2), dtype=np.int64)
-    CODES = np.zeros(n_rotors, dtype=np.int64)
-    s = e.settings
-    args = (h, s.gamma, s.beta, Q, V, A, ANG, e.cage_ratios, speeds, speeds, e.M, e.K, e.C, e.G, e.Kst,
-            e._DB, e._KB, e._F0, e._F1, UA, UB, AINV, SPEED_REF, Z, ZP, e.nl, *e.kargs, s.rtol, s.qtol, s.q_ref_m,
-            s.max_iterations, e.out_rows)
-    old = numba.get_num_threads()
-    numba.set_num_threads(threads)
-    try:
-        warm = np.ascontiguousarray(OUT[:, :10])   # same array layout as the timed call: one compilation
-        run_batch(10, *args, warm, STATS, CODES)   # compile / warm up
-        t0 = time.perf_counter()
-        run_batch(n_steps, *args, OUT, STATS, CODES)
-        wall = time.perf_counter() - t0
-    finally:
-        numba.set_num_threads(old)
-    if np.any(CODES):
-        raise RuntimeError("a batched rotor did not converge")
-    return n_rotors * n_steps / wall
+    batch = Batch(Engine(model, h, reduced=True, output_index=np.arange(8)), np.linspace(10000, 45000, n_rotors) * RPM)
+    batch.advance(10, threads)          # compile / warm up
+    t0 = time.perf_counter()
+    batch.advance(n_steps, threads)
+    return n_rotors * n_steps / (time.perf_counter() - t0)
 
 
 def recorder_throughput(n_messages: int = 400) -> dict:

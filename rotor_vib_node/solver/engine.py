@@ -201,3 +201,55 @@ class Engine:
         self.iterations += int(stats[0])
         self.max_iterations_seen = max(self.max_iterations_seen, int(stats[1]))
         return out
+
+
+class Batch:
+    """Many independent rotors of one engine's model, stepped together at steady speeds
+    (:func:`rotor_vib_node.solver.fastkernel.run_batch`, numba threads): same operators and maneuver,
+    a state, an unbalance and a prepared Jacobian per rotor."""
+
+    def __init__(self, engine: Engine, speeds_rad_s, maneuver=None):
+        from ..model.maneuver import ManeuverState
+
+        e = self.engine = engine
+        self.speeds = np.asarray(speeds_rad_s, dtype=float)
+        m = maneuver or ManeuverState()
+        states = [e.initial_state(Inputs(s, 0.0, m)) for s in self.speeds]   # also sets the maneuver terms
+        facs = [e.factors(s) for s in self.speeds]
+        n = len(self.speeds)
+        self.Q = np.array([s.q for s in states])
+        self.V = np.array([s.v for s in states])
+        self.A = np.array([s.a for s in states])
+        self.ANG = np.zeros((n, 1 + len(e.cage_ratios)))
+        self.AINV = np.array([f[0] for f in facs])
+        self.SPEED_REF = np.array([e.grid_speed(e.grid_index(s)) for s in self.speeds])
+        self.Z = np.array([f[1] for f in facs])
+        self.ZP = np.array([f[2] for f in facs])
+        self.UA = np.tile(e.unb_a, (n, 1))
+        self.UB = np.tile(e.unb_b, (n, 1))
+        self.STATS = np.zeros((n, 2), dtype=np.int64)
+        self.CODES = np.zeros(n, dtype=np.int64)
+
+    def advance(self, n_steps: int, threads: int | None = None) -> np.ndarray:
+        """Advance every rotor ``n_steps``; returns (n_rotors, n_steps, n_out + 2) outputs, speed, angle.
+        Raises SolverFailure naming the speeds that did not converge."""
+        import numba
+
+        from .fastkernel import run_batch
+
+        e, s = self.engine, self.engine.settings
+        out = np.empty((len(self.speeds), n_steps, e.out_rows.shape[0] + 2))
+        old = numba.get_num_threads()
+        if threads:
+            numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
+        try:
+            run_batch(n_steps, e.h, s.gamma, s.beta, self.Q, self.V, self.A, self.ANG, e.cage_ratios, self.speeds,
+                      self.speeds, e.M, e.K, e.C, e.G, e.Kst, e._DB, e._KB, e._F0, e._F1, self.UA, self.UB, self.AINV,
+                      self.SPEED_REF, self.Z, self.ZP, e.nl, *e.kargs, s.rtol, s.qtol, s.q_ref_m, s.max_iterations,
+                      e.out_rows, out, self.STATS, self.CODES)
+        finally:
+            numba.set_num_threads(old)
+        if np.any(self.CODES):
+            bad = ", ".join(f"{x * 60 / (2 * math.pi):.0f}" for x in self.speeds[self.CODES != 0])
+            raise SolverFailure(f"batched stepping did not converge for speeds {bad} rpm")
+        return out
