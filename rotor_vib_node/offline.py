@@ -21,7 +21,6 @@ from .model.assembly import load_model
 from .scenario import RAD_S_PER_RPM, PiecewiseLinear, Scenario
 from .solver.newmark import SolverFailure
 from .solver.simulation import Simulation
-from .status import bearing_summary
 
 STATUS_PERIOD_S = 0.25
 INPUT_PERIOD_S = 0.01
@@ -109,7 +108,6 @@ def simulate_to_bag(sc: Scenario, out: str | Path, duration_s: float | None = No
 
 
 def _status(sim, window, t_end, rtf, frame_id, RotorStatus, conv):
-    rms, amp, phase = bearing_summary(window)
     msg = RotorStatus()
     msg.header.stamp = conv.time_msg(t_end)
     msg.header.frame_id = frame_id
@@ -121,10 +119,7 @@ def _status(sim, window, t_end, rtf, frame_id, RotorStatus, conv):
     msg.newton_iterations_max = int(sim.state.iterations_last)
     msg.newton_iterations_mean = float(sim.iterations / max(sim.state.steps, 1))
     msg.solver_failures = int(sim.state.failures)
-    msg.bearing_names = list(sim.layout.bearing_names)
-    msg.bearing_rms = conv.float64_array(rms)
-    msg.once_per_rev_amplitude = conv.float64_array(amp)
-    msg.once_per_rev_phase = conv.float64_array(phase)
+    conv.fill_bearing_summary(msg, sim.layout.bearing_names, window)
     return msg
 
 

@@ -94,6 +94,17 @@ def bearing_batch(msg: BearingDisplacement) -> BearingBatch:
     )
 
 
+def fill_bearing_summary(status, bearing_names, batches) -> None:
+    """Per-bearing RMS and once-per-revolution amplitude/phase of ``batches`` into a RotorStatus."""
+    from ..status import bearing_summary
+
+    rms, amp, phase = bearing_summary(batches)
+    status.bearing_names = list(bearing_names)
+    status.bearing_rms = float64_array(rms)
+    status.once_per_rev_amplitude = float64_array(amp)
+    status.once_per_rev_phase = float64_array(phase)
+
+
 def disk_msg(batch: DiskBatch, frame_id: str) -> DiskOrbit:
     """The ``DiskOrbit`` message of one batch."""
     msg = _fill_timing(DiskOrbit(), batch, frame_id)

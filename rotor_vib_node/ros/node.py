@@ -41,7 +41,6 @@ from std_msgs.msg import Float64
 from ..errors import RotorVibError
 from ..live_inputs import LiveInputs
 from ..params import DEFAULTS, NodeParams, validate_node_params
-from ..status import bearing_summary
 from . import conversions as conv
 
 NODE_NAME = "rotor_vib_node"
@@ -244,11 +243,7 @@ class RotorVibNode(Node):
         if status.inputs_stale:
             events.append("inputs stale: holding the spool speed, body rates zero")
         status.message = "; ".join(events)
-        rms, amp, phase = bearing_summary(self._window)
-        status.bearing_names = list(sim.layout.bearing_names)
-        status.bearing_rms = conv.float64_array(rms)
-        status.once_per_rev_amplitude = conv.float64_array(amp)
-        status.once_per_rev_phase = conv.float64_array(phase)
+        conv.fill_bearing_summary(status, sim.layout.bearing_names, self._window)
         self.status_pub.publish(status)
         self._window = []
         self._status_wall, self._status_sim_t = now_wall, st.t
