@@ -59,8 +59,9 @@ $(STAMP_PKG): $(STAMP_MSGS) setup.py setup.cfg package.xml resource/rotor_vib_no
 	ln -sfn $(abspath launch) $(VENV)/share/rotor_vib_node/launch
 	ln -sfn ../../bin/rotor_vib_node $(VENV)/lib/rotor_vib_node/rotor_vib_node
 	ln -sfn ../../bin/rotor_vib_recorder $(VENV)/lib/rotor_vib_node/rotor_vib_recorder
+	ln -sfn ../../bin/flight_sim_bridge $(VENV)/lib/rotor_vib_node/flight_sim_bridge
 	$(PY) tools/venv_ament_prefix.py
-	$(PY) -c "import rclpy, rotor_vib_msgs.msg, rotor_vib_node"
+	$(PY) -c "import rclpy, jsbsim, rotor_vib_msgs.msg, rotor_vib_node"
 	touch $@
 
 demo: setup

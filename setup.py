@@ -44,6 +44,7 @@ setup(
         "console_scripts": [
             "rotor_vib_node = rotor_vib_node.ros.node:main",
             "rotor_vib_recorder = rotor_vib_node.ros.recorder:main",
+            "flight_sim_bridge = rotor_vib_node.ros.bridge:main",
             "rotor-vib = rotor_vib_node.cli:main",
         ],
     },

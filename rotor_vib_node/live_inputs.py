@@ -7,8 +7,10 @@ Policy (documented in the README):
   publish period.
 * A value that is not finite, a negative spool speed, or one above ``MAX_SPEED_FACTOR`` x the rated
   speed is rejected (the previous value is kept) and counted; so is a message stamped before the
-  previous one (out of order). Stamps are otherwise not used for timing: a message from the future
-  takes effect on arrival.
+  previous one (out of order) while that stream is live; once a stream has gone stale the order
+  check starts afresh, so a flight simulator that is restarted (its stamps start again from zero)
+  is followed again. Stamps are otherwise not used for timing: a message from the future takes
+  effect on arrival.
 * Inputs older than ``stale_timeout_s`` are stale: the spool speed is held, the body rates go to
   zero and the flight velocity is held (a stale twist must not keep the aircraft turning), and the
   status says so. Body angular accelerations are not estimated from the messages (taken as zero).
@@ -60,7 +62,8 @@ class LiveInputs:
             return self._reject(f"negative spool speed {speed_rad_s:.1f} rad/s")
         if speed_rad_s > MAX_SPEED_FACTOR * self.rated_speed_rad_s:
             return self._reject(f"spool speed {speed_rad_s:.1f} rad/s above {MAX_SPEED_FACTOR} x rated")
-        if stamp_s is not None and self.speed_stamp_s is not None and stamp_s < self.speed_stamp_s:
+        if (stamp_s is not None and self.speed_stamp_s is not None and stamp_s < self.speed_stamp_s
+                and not self.speed_stale(now_s)):
             self.events.out_of_order += 1
             self.events.last_problem = "spool speed message out of order (ignored)"
             return self.events.last_problem
@@ -77,7 +80,8 @@ class LiveInputs:
             return self._reject("twist has a non-finite field")
         if np.max(np.abs(w)) > 20.0 or np.max(np.abs(v)) > 1000.0:
             return self._reject("twist out of range (|rate| > 20 rad/s or |velocity| > 1000 m/s)")
-        if stamp_s is not None and self.twist_stamp_s is not None and stamp_s < self.twist_stamp_s:
+        if (stamp_s is not None and self.twist_stamp_s is not None and stamp_s < self.twist_stamp_s
+                and not self.twist_stale(now_s)):
             self.events.out_of_order += 1
             self.events.last_problem = "twist message out of order (ignored)"
             return self.events.last_problem
@@ -87,11 +91,20 @@ class LiveInputs:
         self.twist_stamp_s = stamp_s
         return None
 
+    def forget_times(self) -> None:
+        """Forget arrival times and stamps (the node's clock jumped back): the held values stay, and
+        the inputs count as stale until new messages arrive."""
+        self.speed_time_s = self.twist_time_s = self.speed_stamp_s = self.twist_stamp_s = None
+
+    def _stale(self, arrival_s: float | None, now_s: float) -> bool:
+        # older than the timeout, or from "the future" of a clock that has since jumped back
+        return arrival_s is None or not (-1e-6 <= now_s - arrival_s <= self.stale_timeout_s)
+
     def twist_stale(self, now_s: float) -> bool:
-        return self.twist_time_s is None or now_s - self.twist_time_s > self.stale_timeout_s
+        return self._stale(self.twist_time_s, now_s)
 
     def speed_stale(self, now_s: float) -> bool:
-        return self.speed_time_s is None or now_s - self.speed_time_s > self.stale_timeout_s
+        return self._stale(self.speed_time_s, now_s)
 
     def at(self, now_s: float) -> Inputs:
         """The inputs the engine uses now, after the staleness policy."""

@@ -92,7 +92,10 @@ def test_bad_messages_are_rejected_and_reported(ros_context):
             ("negative speed", lambda: probe.speed.publish(Float64(data=-500.0)), "negative spool speed"),
             ("absurd speed", lambda: probe.speed.publish(Float64(data=1e9)), "above"),
             ("nan speed", lambda: probe.speed.publish(Float64(data=math.nan)), "not finite"),
-            ("out of order", lambda: probe.send_twist((0.0, -1.0, 0.0), stamp=Time(sec=1, nanosec=0)), "out of order"),
+            # out of order while the twist stream is live (a fresh good message first); after a stale
+            # gap the order check starts afresh (tests/test_live_inputs.py)
+            ("out of order", lambda: (probe.send_twist((0.0, -1.0, 0.0)),
+                                      probe.send_twist((0.0, -1.0, 0.0), stamp=Time(sec=1, nanosec=0))), "out of order"),
         ]
         for name, send, phrase in cases:
             probe.statuses.clear()

@@ -14,7 +14,11 @@ backlog beyond ``MAX_CATCHUP_S`` (0.5 s) is skipped:
 the state is carried over, the output stream restarts with a jump in ``first_sample_index``, and the
 skipped steps are counted in RotorStatus.dropped_steps. The executor is never blocked for long.
 A clock that jumps backwards (a simulator restarted or rewound) resets the state, says so, and
-counts it in RotorStatus.state_resets.
+counts it in RotorStatus.state_resets and starts the inputs afresh.
+
+Status comes on the steady clock at ``status_rate_hz``, also when a simulator that drives ``/clock``
+(use_sim_time) stops: inputs that have not arrived for ``max(stale_timeout_s, 1 s)`` of wall time, or
+``stale_timeout_s`` of ROS time, are reported stale (RotorStatus.inputs_stale and its message).
 
 Parameters (:mod:`rotor_vib_node.params`) are validated at start-up (exit code 2 and one line naming
 the parameter). At run time ``stale_timeout_s``, ``maneuver_model`` and ``output_sample_rate_hz`` can
@@ -32,6 +36,7 @@ import time
 import rclpy
 from geometry_msgs.msg import TwistStamped
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
+from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
 from rotor_vib_msgs.msg import BearingDisplacement, DiskOrbit, RotorStatus
@@ -48,6 +53,7 @@ RPM_PER_RAD_S = 60.0 / (2.0 * math.pi)
 RUNTIME_PARAMETERS = {"stale_timeout_s", "maneuver_model", "output_sample_rate_hz"}
 OUTPUT_QOS = QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE)
 MAX_CATCHUP_S = 0.5          # backlog computed late (caught up at RTF ~2 in ~0.4 s); beyond it, skipped
+WALL_STALE_MIN_S = 1.0      # inputs silent this long in wall time are stale even if the ROS clock stopped
 INTERNAL_STEP_S = 2e-5       # the real-time engine's step (passes the time-step convergence test)
 
 
@@ -104,7 +110,11 @@ class RotorVibNode(Node):
             self.create_subscription(JointState, p.spool_speed_topic, self._on_joint_state,
                                      qos_profile_sensor_data)
         self.step_timer = self.create_timer(p.publish_period_s, self._tick)
-        self.status_timer = self.create_timer(1.0 / p.status_rate_hz, self._publish_status)
+        # status on the steady clock: it keeps coming (and says the inputs are stale) when a simulator
+        # that drives /clock stops
+        self.status_timer = self.create_timer(1.0 / p.status_rate_hz, self._publish_status,
+                                              clock=Clock(clock_type=ClockType.STEADY_TIME))
+        self._input_wall = {"twist": None, "speed": None}   # time.monotonic() of the latest input
         self.add_on_set_parameters_callback(self._on_set_parameters)
         gc.collect()
         gc.freeze()     # keep the start-up objects out of later collections (shorter pauses in the loop)
@@ -150,6 +160,7 @@ class RotorVibNode(Node):
     def _tick(self) -> None:
         now = self._now_s()
         if self._last_now is not None and now < self._last_now - 1e-9:
+            self.inputs.forget_times()
             self._reset(f"clock jumped back by {self._last_now - now:.3f} s: state reset")
         self._last_now = now
         if self._origin is None:
@@ -200,11 +211,13 @@ class RotorVibNode(Node):
         return header.stamp.sec + 1e-9 * header.stamp.nanosec
 
     def _on_twist(self, msg: TwistStamped) -> None:
+        self._input_wall["twist"] = time.monotonic()
         a, v = msg.twist.angular, msg.twist.linear
         self._note_problem(self.inputs.set_twist((a.x, a.y, a.z), (v.x, v.y, v.z), self._now_s(),
                                                  self._stamp_s(msg.header)))
 
     def _on_speed(self, msg: Float64) -> None:
+        self._input_wall["speed"] = time.monotonic()
         p = self.params
         self._note_problem(self.inputs.set_speed(spool_speed_rad_s(msg.data, p.spool_speed_unit, p.rated_speed_rad_s),
                                                  self._now_s()))
@@ -214,6 +227,7 @@ class RotorVibNode(Node):
         if self.params.spool_joint_name in names:
             i = names.index(self.params.spool_joint_name)
             if i < len(msg.velocity):
+                self._input_wall["speed"] = time.monotonic()
                 self._note_problem(self.inputs.set_speed(float(msg.velocity[i]), self._now_s(),
                                                          self._stamp_s(msg.header)))
 
@@ -238,10 +252,13 @@ class RotorVibNode(Node):
         status.dropped_steps = self.counters["dropped_steps"]
         status.state_resets = self.counters["state_resets"]
         now = self._now_s()
-        status.inputs_stale = self.inputs.twist_stale(now) or self.inputs.speed_stale(now)
+        limit = max(self.params.stale_timeout_s, WALL_STALE_MIN_S)
+        silent = [k for k, t in self._input_wall.items() if t is None or now_wall - t > limit]
+        status.inputs_stale = self.inputs.twist_stale(now) or self.inputs.speed_stale(now) or bool(silent)
         events = list(self.events)
         if status.inputs_stale:
-            events.append("inputs stale: holding the spool speed, body rates zero")
+            why = f" (no {' or '.join(silent)} message for {limit:g} s)" if silent else ""
+            events.append(f"inputs stale{why}: holding the spool speed, body rates zero")
         status.message = "; ".join(events)
         conv.fill_bearing_summary(status, sim.layout.bearing_names, self._window)
         self.status_pub.publish(status)
