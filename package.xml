@@ -18,6 +18,10 @@
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>launch</exec_depend>
+  <exec_depend>launch_ros</exec_depend>
+  <!-- flight_sim_bridge also needs JSBSim's Python module (pip: jsbsim, see requirements.txt): it has
+       no rosdep key on Ubuntu 24.04 -->
 
   <test_depend>python3-pytest</test_depend>
 

@@ -1,9 +1,15 @@
 """Start rotor_vib_node with the packaged parameters: ``ros2 launch rotor_vib_node rotor_vib.launch.py``.
 
 Arguments:
-  params_file:=PATH   node parameters (default: <share>/config/rotor_vib_node.yaml)
-  use_sim_time:=true  follow /clock (a flight simulator running faster or slower than real time)
-  record:=true        also start rotor_vib_recorder (bag_path:=NAME, default rotor_vib_<date>_<time>)
+  params_file:=PATH     node parameters (default: <share>/config/rotor_vib_node.yaml)
+  use_sim_time:=true    node and recorder follow /clock (a flight simulator running faster or slower
+                        than real time; the bridge publishes /clock when real_time_factor is not 1)
+  record:=true          also start rotor_vib_recorder (bag_path:=NAME, default rotor_vib_<date>_<time>)
+  flight:=true          also start flight_sim_bridge: JSBSim flying flight_script:=PATH (default
+                        <share>/config/flights/default.yaml) at real_time_factor:=1.0
+
+Bridge, node and recorder together, off real time:
+  ros2 launch rotor_vib_node rotor_vib.launch.py flight:=true record:=true real_time_factor:=0.5 use_sim_time:=true
 """
 import os
 
@@ -25,9 +31,14 @@ def generate_launch_description():
         DeclareLaunchArgument("params_file", default_value=os.path.join(share, "config", "rotor_vib_node.yaml"),
                               description="node parameters (YAML, ros__parameters)"),
         DeclareLaunchArgument("use_sim_time", default_value="false",
-                              description="follow /clock instead of wall time"),
+                              description="node and recorder follow /clock instead of wall time"),
         DeclareLaunchArgument("record", default_value="false", description="also record to a bag"),
         DeclareLaunchArgument("bag_path", default_value="", description="bag folder (default: dated name)"),
+        DeclareLaunchArgument("flight", default_value="false", description="also start flight_sim_bridge (JSBSim)"),
+        DeclareLaunchArgument("flight_script", default_value=os.path.join(share, "config", "flights", "default.yaml"),
+                              description="maneuver script the bridge flies"),
+        DeclareLaunchArgument("real_time_factor", default_value="1.0",
+                              description="simulated seconds per wall second of the bridge"),
         Node(
             package=PACKAGE,
             executable="rotor_vib_node",
@@ -42,5 +53,14 @@ def generate_launch_description():
             output="screen",
             parameters=[{"bag_path": LaunchConfiguration("bag_path"), "use_sim_time": use_sim_time}],
             condition=IfCondition(LaunchConfiguration("record")),
+        ),
+        Node(
+            package=PACKAGE,
+            executable="flight_sim_bridge",
+            name="flight_sim_bridge",
+            output="screen",
+            parameters=[{"script": LaunchConfiguration("flight_script"),
+                         "real_time_factor": LaunchConfiguration("real_time_factor")}],
+            condition=IfCondition(LaunchConfiguration("flight")),
         ),
     ])

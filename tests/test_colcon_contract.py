@@ -50,6 +50,8 @@ def test_install_layout(workspace):
     assert exe.is_file() and os.access(exe, os.X_OK)
     assert os.access(node / "lib" / "rotor_vib_node" / "rotor-vib", os.X_OK)
     assert os.access(node / "lib" / "rotor_vib_node" / "rotor_vib_recorder", os.X_OK)
+    assert os.access(node / "lib" / "rotor_vib_node" / "flight_sim_bridge", os.X_OK)
+    assert (node / "share" / "rotor_vib_node" / "config" / "flights" / "default.yaml").is_file()
     assert (node / "share" / "ament_index" / "resource_index" / "packages" / "rotor_vib_node").is_file()
     share = node / "share" / "rotor_vib_node"
     assert (share / "package.xml").is_file()

@@ -60,13 +60,24 @@ def console_scripts():
 def test_launch_file_starts_the_packaged_node(description):
     entities = description.args[0]
     nodes = [e for e in entities if type(e).__name__ == "Node"]
-    assert [n.kwargs["executable"] for n in nodes] == ["rotor_vib_node", "rotor_vib_recorder"]
+    assert [n.kwargs["executable"] for n in nodes] == ["rotor_vib_node", "rotor_vib_recorder", "flight_sim_bridge"]
     for n in nodes:
         assert n.kwargs["package"] == "rotor_vib_node"
         assert n.kwargs["executable"] in set(console_scripts())
-    assert "condition" not in nodes[0].kwargs and type(nodes[1].kwargs["condition"]).__name__ == "IfCondition"
+    assert "condition" not in nodes[0].kwargs
+    assert [type(n.kwargs["condition"]).__name__ for n in nodes[1:]] == ["IfCondition", "IfCondition"]
+    assert [n.kwargs["condition"].args[0].args[0] for n in nodes[1:]] == ["record", "flight"]
     arguments = {e.args[0]: e.kwargs for e in entities if type(e).__name__ == "DeclareLaunchArgument"}
     default_params = arguments["params_file"]["default_value"]
     assert os.path.isfile(default_params) and default_params.endswith("config/rotor_vib_node.yaml")
     assert arguments["use_sim_time"]["default_value"] in ("true", "false")
     assert arguments["record"]["default_value"] == "false"
+    assert arguments["flight"]["default_value"] == "false"
+    script = arguments["flight_script"]["default_value"]
+    assert os.path.isfile(script) and script.endswith("config/flights/default.yaml")
+    from rotor_vib_node.flight.script import load_flight_script
+    load_flight_script(script)      # the default the launch file passes is a valid flight script
+    # the bridge's launch parameters are parameters it declares
+    from rotor_vib_node.ros.bridge import BRIDGE_DEFAULTS
+    assert set(nodes[2].kwargs["parameters"][0]) <= set(BRIDGE_DEFAULTS)
+    float(arguments["real_time_factor"]["default_value"])

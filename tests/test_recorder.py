@@ -8,15 +8,10 @@ import sys
 import time
 
 import pytest
-from ament_index_python.packages import get_package_prefix
 
 from conftest import REPO
 from rotor_vib_node.ros.scripted_flight import Phase, play
-from rosutil import start_process, stop_process
-
-
-def exe(name):
-    return os.path.join(get_package_prefix("rotor_vib_node"), "lib", "rotor_vib_node", name)
+from rosutil import package_executable as exe, start_process, stop_process
 
 
 @pytest.fixture
@@ -107,7 +102,7 @@ def test_sigkill_leaves_every_completed_chunk_readable(ros_context, node, tmp_pa
     raw, truncated = raw_messages(bag, {"/rotor/bearing_displacement", "/rotor/status"})
     assert truncated                                   # it was killed mid-file: no summary, a cut chunk
     store = typestore()
-    decoded = [store.deserialize_cdr(data, schema) for _, schema, data in raw]
+    decoded = [store.deserialize_cdr(data, schema) for _, schema, data, _ in raw]
     assert len(decoded) > 20                           # seconds of streams survive, all decodable
     import yaml
 

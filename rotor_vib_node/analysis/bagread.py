@@ -13,6 +13,10 @@ from ..errors import RotorVibError
 
 BEARING_TOPIC = "/rotor/bearing_displacement"
 DISK_TOPIC = "/rotor/disk_orbit"
+TWIST_TOPIC = "/aircraft/twist"
+SPEED_TOPIC = "/engine/spool_speed"
+LOAD_TOPIC = "/aircraft/load_factor"
+MANEUVER_TOPIC = "/aircraft/maneuver"
 
 
 @dataclass
@@ -46,8 +50,8 @@ class Streams:
 
 
 def raw_messages(bag: Path, topics: set[str]):
-    """(topic, schema name, CDR bytes) of every complete message of ``topics`` in the bag's MCAP files,
-    in file order, with a streaming reader: a bag whose recorder was killed (no summary, a truncated
+    """(topic, schema name, CDR bytes, log time ns) of every complete message of ``topics`` in the bag's
+    MCAP files, in file order, with a streaming reader: a bag whose recorder was killed (no summary, a truncated
     last chunk) is read up to its last complete chunk. Returns the messages and whether a file was cut."""
     from mcap.exceptions import McapError
     from mcap.records import Channel, Message, Schema
@@ -68,7 +72,7 @@ def raw_messages(bag: Path, topics: set[str]):
                     elif isinstance(record, Message):
                         topic, schema = channels.get(record.channel_id, ("", ""))
                         if topic in topics:
-                            out.append((topic, schema, record.data))
+                            out.append((topic, schema, record.data, record.log_time))
         except (McapError, EOFError, ValueError, OSError):
             truncated = True
     return out, truncated
@@ -83,7 +87,7 @@ def read_streams(bag: str | Path) -> Streams:
     store = typestore()
     bearings, disks = [], []
     raw, truncated = raw_messages(bag, {BEARING_TOPIC, DISK_TOPIC})
-    for topic, schema, data in raw:
+    for topic, schema, data, _ in raw:
         msg = store.deserialize_cdr(data, schema)
         (bearings if topic == BEARING_TOPIC else disks).append(msg)
     if not bearings:
@@ -126,6 +130,55 @@ def read_streams(bag: str | Path) -> Streams:
     return Streams(index, np.concatenate(t), period, np.concatenate(speed), np.concatenate(psi),
                    list(bearings[0].bearing_names), np.concatenate(journal), np.concatenate(ring), disk_names,
                    disk_xy, gaps, custom, truncated)
+
+
+@dataclass
+class FlightInputs:
+    """What a flight simulator published during the recording (empty arrays where a topic is absent).
+    Times in s: header stamps for twist and load factor, the recorder's receive time for the spool speed
+    (std_msgs/Float64 has no header) and the maneuver labels; the same clock as :attr:`Streams.t`."""
+
+    twist_t: np.ndarray
+    rates_rad_s: np.ndarray       # (n, 3) REP-103 body angular velocity
+    velocity_m_s: np.ndarray      # (n, 3)
+    speed_t: np.ndarray
+    speed_rpm: np.ndarray
+    load_t: np.ndarray
+    load_factor_g: np.ndarray     # (n, 3) REP-103 body axes
+    maneuvers: list               # (t, label)
+
+    @property
+    def empty(self) -> bool:
+        return len(self.twist_t) == 0 and len(self.speed_t) == 0
+
+
+def read_flight_inputs(bag: str | Path) -> FlightInputs:
+    """The node's inputs (and the bridge's extra topics) recorded in ``bag``, time-ordered."""
+    from ..ros.bag import typestore
+
+    bag = Path(bag)
+    store = typestore()
+    raw, _ = raw_messages(bag, {TWIST_TOPIC, SPEED_TOPIC, LOAD_TOPIC, MANEUVER_TOPIC})
+    tw, sp, lf, mv = [], [], [], []
+    for topic, schema, data, log_ns in raw:
+        msg = store.deserialize_cdr(data, schema)
+        if topic == TWIST_TOPIC:
+            a, v = msg.twist.angular, msg.twist.linear
+            tw.append((_stamp(msg.header), a.x, a.y, a.z, v.x, v.y, v.z))
+        elif topic == SPEED_TOPIC:
+            sp.append((log_ns * 1e-9, msg.data))
+        elif topic == LOAD_TOPIC:
+            lf.append((_stamp(msg.header), msg.vector.x, msg.vector.y, msg.vector.z))
+        else:
+            mv.append((log_ns * 1e-9, msg.data))
+    tw = np.array(sorted(tw)).reshape(-1, 7)
+    sp = np.array(sorted(sp)).reshape(-1, 2)
+    lf = np.array(sorted(lf)).reshape(-1, 4)
+    return FlightInputs(tw[:, 0], tw[:, 1:4], tw[:, 4:7], sp[:, 0], sp[:, 1], lf[:, 0], lf[:, 1:4], sorted(mv))
+
+
+def _stamp(header) -> float:
+    return header.stamp.sec + 1e-9 * header.stamp.nanosec
 
 
 def bearing_lines_hz(custom: dict, speed_rad_s: float) -> dict[str, float]:

@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import RotorVibError
-from .bagread import Streams, bearing_lines_hz, read_streams
+from .bagread import FlightInputs, Streams, bearing_lines_hz, read_flight_inputs, read_streams
 from .signals import amplitude_spectrum, once_per_rev, order_track, spectral_peaks, waterfall
 
 RPM = 2 * math.pi / 60
@@ -147,6 +147,13 @@ def analyze(bag: str | Path, out: str | Path, channel_name: str | None = None, p
         ax.legend()
         save(fig, "order_tracking.png")
 
+    flight = read_flight_inputs(bag)
+    maneuvers = []
+    if not flight.empty:
+        progress("flight inputs next to the rotor response ...")
+        fig, maneuvers = flight_figure(flight, s.t[seg][0], t, xy, speed, label)
+        save(fig, "flight.png")
+
     summary = {
         "bag": str(bag), "channel": label, "samples": int(len(s.index)), "analysed_samples": int(len(t)),
         "sample_rate_hz": fs, "gaps": [{"first_missing_index": g[0], "missing": g[1]} for g in s.gaps],
@@ -154,12 +161,105 @@ def analyze(bag: str | Path, out: str | Path, channel_name: str | None = None, p
         "duration_s": float(t[-1]), "speed_rpm_range": [float(speed.min() / RPM), float(speed.max() / RPM)],
         "rms_um": float(np.std(xy[half, 0]) * um), "peak_to_peak_um": float(np.ptp(xy[half, 0]) * um),
         "peaks": [{"frequency_hz": p.frequency_hz, "amplitude_um": p.amplitude * um, "label": p.label} for p in peaks],
-        "bearing_lines_hz": lines, "critical_speed_peaks": critical, "figures": figs,
+        "bearing_lines_hz": lines, "critical_speed_peaks": critical, "maneuvers": maneuvers, "figures": figs,
     }
     (out / "summary.json").write_text(json.dumps(summary, indent=2))
     (out / "report.html").write_text(_html(summary))
     progress(f"report: {out / 'report.html'}")
     return summary
+
+
+def maneuver_segments(flight: FlightInputs, t0: float, t_end: float) -> list[tuple[str, float, float]]:
+    """(label, start, end) in seconds after ``t0`` of the recorded maneuver labels within [0, t_end]
+    (one "recording" segment if the bag has no labels)."""
+    marks = [(t - t0, text) for t, text in flight.maneuvers]
+    if not marks:
+        return [("recording", 0.0, t_end)]
+    out = []
+    for k, (start, text) in enumerate(marks):
+        end = marks[k + 1][0] if k + 1 < len(marks) else t_end
+        start, end = max(start, 0.0), min(end, t_end)
+        if end > start:
+            out.append((text, start, end))
+    return out
+
+
+def flight_figure(flight: FlightInputs, t0: float, t, xy, speed, label: str):
+    """Body rates, load factor and spool speed the flight simulator sent, above the rotor's response, on
+    one time axis; and per maneuver segment the figures of both (the paper's scenario table, flown)."""
+    import matplotlib.pyplot as plt
+
+    um = 1e6
+    radial = np.hypot(xy[:, 0], xy[:, 1]) * um
+    n_env = max(1, len(t) // 2000)
+    k = len(t) // n_env
+    t_env = t[:k * n_env].reshape(k, n_env).mean(axis=1)
+    env = radial[:k * n_env].reshape(k, n_env).max(axis=1)
+    segments = maneuver_segments(flight, t0, float(t[-1]))
+    rows = 4 if len(flight.load_t) else 3
+    fig, axes = plt.subplots(rows, 1, figsize=(10, 2.2 * rows + 0.6), sharex=True)
+    tt = flight.twist_t - t0
+    for i, name in enumerate(("p (x, roll)", "q (y, left)", "r (z, up)")):
+        axes[0].plot(tt, flight.rates_rad_s[:, i], lw=1, label=name)
+    axes[0].set_ylabel("body rate (rad/s)")
+    axes[0].legend(loc="upper right", fontsize=8, ncol=3)
+    ax = 1
+    if len(flight.load_t):
+        axes[1].plot(flight.load_t - t0, flight.load_factor_g[:, 2], "k", lw=1)
+        axes[1].set_ylabel("load factor n_z (g)")
+        ax = 2
+    axes[ax].plot(flight.speed_t - t0, flight.speed_rpm, lw=1.5, label="engine/spool_speed (input)")
+    axes[ax].plot(t[::max(1, len(t) // 4000)], speed[::max(1, len(t) // 4000)] / RPM, "--", lw=1,
+                  label="rotor speed (simulated)")
+    axes[ax].set_ylabel("spool speed (rpm)")
+    axes[ax].legend(loc="lower left", fontsize=8)
+    axes[-1].plot(t_env, env, "r", lw=1)
+    axes[-1].set_ylabel(f"{label}\nradial peak (um)")
+    axes[-1].set_xlabel("time (s)")
+    for text, start, _ in segments:
+        for a in axes:
+            a.axvline(start, color="0.6", lw=0.6, ls=":")
+        axes[0].annotate(text, (start, 1.0), xycoords=("data", "axes fraction"), fontsize=7, rotation=20,
+                         va="bottom")
+    axes[-1].set_xlim(0, float(t[-1]))
+    table = []
+    for text, start, end in segments:
+        sel = (tt >= start) & (tt < end)
+        rsel = (t >= start) & (t < end)
+        ssel = (flight.speed_t - t0 >= start) & (flight.speed_t - t0 < end)
+        lsel = (flight.load_t - t0 >= start) & (flight.load_t - t0 < end)
+        row = {"maneuver": text, "start_s": round(start, 3), "end_s": round(end, 3)}
+        if sel.any():
+            rates = flight.rates_rad_s[sel]
+            row["body_rate_peak_rad_s"] = [float(v) for v in rates[np.argmax(np.abs(rates), axis=0), [0, 1, 2]]]
+        if lsel.any():
+            row["load_factor_max_g"] = float(flight.load_factor_g[lsel, 2].max())
+        if ssel.any():
+            row["spool_speed_rpm"] = [float(flight.speed_rpm[ssel].min()), float(flight.speed_rpm[ssel].max())]
+        if rsel.any():
+            row["radial_peak_um"] = float(radial[rsel].max())
+            row["radial_mean_um"] = float(radial[rsel].mean())
+            row["centre_um"] = [float(v) for v in (xy[rsel].mean(axis=0) * um)]
+        table.append(row)
+    return fig, table
+
+
+def _maneuver_table(rows: list) -> str:
+    if not rows:
+        return ""
+
+    def fmt(values, f="{:.2f}"):
+        return ", ".join(f.format(v) for v in values) if values is not None else "-"
+
+    body = "".join(
+        f"<tr><td>{html.escape(r['maneuver'])}</td><td>{r['start_s']:.1f}-{r['end_s']:.1f}</td>"
+        f"<td>{fmt(r.get('body_rate_peak_rad_s'))}</td><td>{fmt([r['load_factor_max_g']]) if 'load_factor_max_g' in r else '-'}</td>"
+        f"<td>{fmt(r.get('spool_speed_rpm'), '{:.0f}')}</td><td>{fmt([r['radial_peak_um']], '{:.1f}') if 'radial_peak_um' in r else '-'}</td>"
+        f"<td>{fmt(r.get('centre_um'), '{:.1f}')}</td></tr>" for r in rows)
+    return ("<h2>flight and rotor response per maneuver</h2><table border='1' cellpadding='4'><tr><th>maneuver</th>"
+            "<th>time (s)</th><th>peak body rate p, q, r (rad/s, REP-103)</th><th>max n_z (g)</th>"
+            "<th>spool speed (rpm)</th><th>peak radial (um)</th><th>orbit centre x, y (um)</th></tr>"
+            f"{body}</table>")
 
 
 def _html(summary: dict) -> str:
@@ -175,4 +275,4 @@ def _html(summary: dict) -> str:
             f"{summary['speed_rpm_range'][0]:.0f}-{summary['speed_rpm_range'][1]:.0f} rpm; gaps: {gaps}; "
             f"RMS {summary['rms_um']:.2f} um, peak-to-peak {summary['peak_to_peak_um']:.2f} um (second half)</p>"
             f"<table border='1' cellpadding='4'><tr><th>Hz</th><th>um</th><th>line</th></tr>{rows}</table>"
-            f"{imgs}</body></html>")
+            f"{_maneuver_table(summary.get('maneuvers', []))}{imgs}</body></html>")

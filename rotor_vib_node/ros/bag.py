@@ -34,8 +34,13 @@ TOPICS = {
     "/rotor/status": "rotor_vib_msgs/msg/RotorStatus",
     "/aircraft/twist": "geometry_msgs/msg/TwistStamped",
     "/engine/spool_speed": "std_msgs/msg/Float64",
+    # published by flight_sim_bridge besides the node's inputs
+    "/aircraft/load_factor": "geometry_msgs/msg/Vector3Stamped",
+    "/aircraft/attitude": "geometry_msgs/msg/QuaternionStamped",
+    "/aircraft/maneuver": "std_msgs/msg/String",
 }
-SENSOR_INPUTS = {"/aircraft/twist", "/engine/spool_speed"}
+SENSOR_INPUTS = {"/aircraft/twist", "/engine/spool_speed", "/aircraft/load_factor", "/aircraft/attitude"}
+LATCHED = {"/aircraft/maneuver"}     # reliable + transient local: a late subscriber gets the current value
 
 
 def typestore():

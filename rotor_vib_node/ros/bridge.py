@@ -17,7 +17,9 @@
   the flight's simulated time, which the node and recorder follow with ``use_sim_time:=true``. The
   stamps of everything above are then simulated time; otherwise they are the wall-clock ROS time.
 
-Pacing: a steady-clock timer flies JSBSim up to ``real_time_factor x`` the elapsed wall time, so
+Start: with ``wait_for_subscribers: N`` the flight holds at t = 0 until ``aircraft/twist`` has N
+subscribers (e.g. 2: the node and the recorder, so that the bag has the whole flight), at most
+``wait_timeout_s``. Pacing: a steady-clock timer flies JSBSim up to ``real_time_factor x`` the elapsed wall time, so
 jitter does not accumulate. At the end of the script the bridge exits (``at_end: exit``, code 0) or
 keeps flying with the last commands (``at_end: hold``). An aircraft, initial condition or script JSBSim
 rejects is one line on stderr and exit code 2; so is a flight that fails (the aircraft reaches the
@@ -53,11 +55,13 @@ BRIDGE_DEFAULTS = {
     "real_time_factor": 1.0,      # simulated seconds per wall second
     "publish_clock": "auto",      # auto (when real_time_factor != 1), true or false
     "at_end": "exit",             # exit or hold
+    "wait_for_subscribers": 0,    # hold the flight at t = 0 until aircraft/twist has this many subscribers
+    "wait_timeout_s": 10.0,       # ... or this long (then fly anyway, with a warning)
     "body_frame_id": "base_link",
     "world_frame_id": "map",
 }
 SOURCE = "flight_sim_bridge parameters"
-LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+MANEUVER_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
 def validate_bridge_params(raw: dict) -> dict:
@@ -70,6 +74,9 @@ def validate_bridge_params(raw: dict) -> dict:
                                          maximum=100.0)
     check_text(SOURCE, "publish_clock", str(p["publish_clock"]).lower(), choices=("auto", "true", "false"))
     check_text(SOURCE, "at_end", p["at_end"], choices=("exit", "hold"))
+    p["wait_for_subscribers"] = int(check_number(SOURCE, "wait_for_subscribers", p["wait_for_subscribers"],
+                                                 integer=True, nonnegative=True, maximum=100))
+    p["wait_timeout_s"] = check_number(SOURCE, "wait_timeout_s", p["wait_timeout_s"], nonnegative=True, maximum=3600)
     mode = str(p["publish_clock"]).lower()
     p["publish_clock"] = p["real_time_factor"] != 1.0 if mode == "auto" else mode == "true"
     return p
@@ -98,10 +105,11 @@ class FlightSimBridge(Node):
         self.speed_pub = self.create_publisher(Float64, "engine/spool_speed", qos_profile_sensor_data)
         self.load_pub = self.create_publisher(Vector3Stamped, "aircraft/load_factor", qos_profile_sensor_data)
         self.attitude_pub = self.create_publisher(QuaternionStamped, "aircraft/attitude", qos_profile_sensor_data)
-        self.maneuver_pub = self.create_publisher(String, "aircraft/maneuver", LATCHED)
+        self.maneuver_pub = self.create_publisher(String, "aircraft/maneuver", MANEUVER_QOS)
         self.clock_pub = self.create_publisher(ClockMsg, "/clock", 10) if p["publish_clock"] else None
         self._label = None
         self._wall0 = None
+        self._created = time.monotonic()
         self.published = 0
         period = 1.0 / p["publish_rate_hz"] / p["real_time_factor"]
         self.timer = self.create_timer(period, self._tick, clock=Clock(clock_type=ClockType.STEADY_TIME))
@@ -114,6 +122,12 @@ class FlightSimBridge(Node):
     def _tick(self) -> None:
         now = time.monotonic()
         if self._wall0 is None:
+            wanted = self.p["wait_for_subscribers"]
+            if self.twist_pub.get_subscription_count() < wanted:
+                if now - self._created < self.p["wait_timeout_s"]:
+                    return
+                self.get_logger().warning(f"flying without waiting longer: aircraft/twist has "
+                                          f"{self.twist_pub.get_subscription_count()} of {wanted} subscribers")
             self._wall0 = now
             self._publish(self.flight.sample())
             return

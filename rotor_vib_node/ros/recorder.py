@@ -16,13 +16,14 @@ import time
 from pathlib import Path
 
 from rclpy.node import Node
-from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 from .. import __version__
 from ..errors import ConfigError, RotorVibError
-from .bag import SENSOR_INPUTS, TOPICS, BagWriter
+from .bag import LATCHED, SENSOR_INPUTS, TOPICS, BagWriter
 
 NODE_NAME = "rotor_vib_recorder"
+SENSOR_QOS = QoSProfile(depth=1000, reliability=ReliabilityPolicy.BEST_EFFORT, durability=DurabilityPolicy.VOLATILE)
 
 
 def message_class(msgtype: str):
@@ -69,8 +70,11 @@ class Recorder(Node):
         self.received = {t: 0 for t in topics}
         self.failed: str | None = None
         for topic in topics:
-            qos = qos_profile_sensor_data if topic in SENSOR_INPUTS else QoSProfile(
-                depth=200, reliability=ReliabilityPolicy.RELIABLE)
+            # sensor inputs are best effort (what their publishers offer) with a deep queue, so that a
+            # burst of 100 Hz inputs while the recorder is busy writing is not dropped
+            qos = SENSOR_QOS if topic in SENSOR_INPUTS else QoSProfile(
+                depth=200, reliability=ReliabilityPolicy.RELIABLE,
+                durability=DurabilityPolicy.TRANSIENT_LOCAL if topic in LATCHED else DurabilityPolicy.VOLATILE)
             self.create_subscription(message_class(TOPICS[topic]), topic, self._callback(topic), qos, raw=True)
         self.get_logger().info(f"recording {', '.join(topics)} to {self.bag.path}")
 

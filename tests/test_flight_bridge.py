@@ -1,0 +1,194 @@
+"""flight_sim_bridge over real DDS: a short JSBSim flight publishes physically sensible values with
+/clock off real time; bad input is a clear error; and bridge -> node -> recorder end to end, in real
+time and off it, with the bridge stopped and restarted in the middle, analysed from the bag."""
+import json
+import math
+import time
+
+import numpy as np
+import pytest
+import yaml
+from geometry_msgs.msg import QuaternionStamped, TwistStamped, Vector3Stamped
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
+from rosgraph_msgs.msg import Clock
+from std_msgs.msg import Float64, String
+
+from conftest import REPO
+from rotor_vib_msgs.msg import RotorStatus
+from rosutil import package_executable, spin_until, start_process, stop_process
+
+pytest.importorskip("jsbsim")
+
+SHORT_FLIGHT = {
+    "name": "short", "aircraft": "f16", "initial": {"altitude_m": 3048, "airspeed_m_s": 180},
+    "settle_s": 0.5, "duration_s": 4.0,
+    "commands": [{"t_s": 0.8, "label": "roll left", "roll_rate_rad_s": -1.0},
+                 {"t_s": 2.0, "label": "pull-up", "bank_deg": 0, "load_factor_g": 4.0},
+                 {"t_s": 3.0, "label": "chop", "throttle": 0.0}],
+}
+
+
+def write_script(tmp_path, data=SHORT_FLIGHT, name="flight.yaml"):
+    path = tmp_path / name
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+def bridge(script, *extra):
+    return start_process([package_executable("flight_sim_bridge"), "--ros-args", "-p", f"script:={script}", *extra])
+
+
+class Listener:
+    """Everything the bridge publishes, as received."""
+
+    def __init__(self, context):
+        self.node = Node("bridge_listener", context=context)
+        self.ex = SingleThreadedExecutor(context=context)
+        self.ex.add_node(self.node)
+        self.twist, self.speed, self.load, self.attitude, self.maneuver, self.clock = [], [], [], [], [], []
+        sensor = qos_profile_sensor_data
+        self.node.create_subscription(TwistStamped, "aircraft/twist", self.twist.append, sensor)
+        self.node.create_subscription(Float64, "engine/spool_speed", lambda m: self.speed.append(m.data), sensor)
+        self.node.create_subscription(Vector3Stamped, "aircraft/load_factor", self.load.append, sensor)
+        self.node.create_subscription(QuaternionStamped, "aircraft/attitude", self.attitude.append, sensor)
+        latched = QoSProfile(depth=5, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        self.node.create_subscription(String, "aircraft/maneuver", lambda m: self.maneuver.append(m.data), latched)
+        self.node.create_subscription(Clock, "/clock", self.clock.append, 10)
+
+    def close(self):
+        self.ex.shutdown()
+        self.node.destroy_node()
+
+
+def stamp(msg):
+    return msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
+
+
+def test_a_short_flight_publishes_physically_sensible_values_with_clock(ros_context, tmp_path):
+    listener = Listener(ros_context)
+    proc = bridge(write_script(tmp_path), "-p", "real_time_factor:=2.0")
+    try:
+        assert spin_until(listener.ex, lambda: proc.poll() is not None, 30.0), "the bridge did not finish"
+        spin_until(listener.ex, lambda: False, 0.3)
+    finally:
+        code, _, err = stop_process(proc)
+        listener.close()
+    assert code == 0 and "Traceback" not in err, err
+    assert "script finished at t = 4.00 s" in err
+    t = np.array([stamp(m) for m in listener.twist])
+    # off real time: /clock is the flight's simulated time, and the stamps are on it, 100 Hz
+    clock = np.array([c.clock.sec + 1e-9 * c.clock.nanosec for c in listener.clock])
+    assert len(t) > 300 and clock[-1] == pytest.approx(4.0, abs=0.011) and t.max() <= clock[-1] + 1e-9
+    assert np.median(np.diff(t)) == pytest.approx(0.01, abs=1e-6)
+    p = np.array([m.twist.angular.x for m in listener.twist])
+    q = np.array([m.twist.angular.y for m in listener.twist])
+    nz = np.array([m.vector.z for m in listener.load])
+    lt = np.array([stamp(m) for m in listener.load])
+    # REP-103: the left roll is a negative rate about x; the pull-up a negative rate about y (left wing)
+    roll = (t > 1.2) & (t < 2.0)
+    assert np.all(p[roll] < -0.5), p[roll]
+    pull = (t > 2.5) & (t < 3.0)
+    assert np.all(q[pull] < -0.05)
+    # the pull-up (4 g commanded while rolling back to wings level) raises the load factor from 1 g
+    assert np.all(np.abs(nz[lt < 0.7] - 1.0) < 0.05) and nz[(lt > 2.0) & (lt < 3.0)].max() > 2.5
+    # body velocity forward, SI: 206 m/s true airspeed trimmed, slowing in the pull-up
+    vx = np.array([m.twist.linear.x for m in listener.twist])
+    assert vx[0] == pytest.approx(206.5, abs=2.0) and np.all((vx > 170) & (vx < 225))
+    # attitude: a unit quaternion; the left roll leaves a negative bank (roll about x of base_link)
+    qs = listener.attitude[len(listener.attitude) * 2 // 5]   # t ~ 1.6 s
+    x, y, z, w = qs.quaternion.x, qs.quaternion.y, qs.quaternion.z, qs.quaternion.w
+    roll_angle = math.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
+    assert roll_angle < -0.3 and math.isclose(x * x + y * y + z * z + w * w, 1.0, rel_tol=1e-9)
+    # spool speed: N2 (percent) x 45000 rpm / 100; trimmed cruise near 88 %, running down after the chop
+    speed = np.array(listener.speed)
+    assert 0.80 * 45000 < speed[0] < 0.95 * 45000 and speed[-1] < speed[0] - 5000
+    assert listener.maneuver[-4:] == ["trimmed", "roll left", "pull-up", "chop"]
+
+
+def test_what_jsbsim_rejects_is_one_clear_line_and_exit_code_2(ros_context, tmp_path):
+    cases = [
+        (["-p", "aircraft:=nope"], "flight_sim_bridge parameters: aircraft: JSBSim has no aircraft 'nope'"),
+        (["-p", f"script:={write_script(tmp_path, {**SHORT_FLIGHT, 'initial': {'altitude_m': 3048, 'airspeed_m_s': 20}}, 'slow.yaml')}"],
+         "cannot trim f16"),
+        (["-p", f"script:={write_script(tmp_path, {**SHORT_FLIGHT, 'commands': [{'t_s': 1, 'aileron': 3}]}, 'bad.yaml')}"],
+         "bad.yaml: commands[0].aileron: expected a number <= 1"),
+        (["-p", "script:=/no/such/flight.yaml"], "/no/such/flight.yaml: no such file"),
+        (["-p", "real_time_factor:=0.0"], "real_time_factor: expected a number >= 0.01"),
+    ]
+    for extra, message in cases:
+        cmd = [package_executable("flight_sim_bridge"), "--ros-args", *extra]
+        proc = start_process(cmd)
+        out, err = proc.communicate(timeout=30)
+        code = proc.returncode
+        assert code == 2, (extra, err)
+        assert message in err and "Traceback" not in err, (extra, err)
+        assert len([line for line in err.splitlines() if "error" in line]) == 1, err
+
+
+def statuses_listener(context):
+    node = Node("e2e_probe", context=context)
+    ex = SingleThreadedExecutor(context=context)
+    ex.add_node(node)
+    statuses = []
+    node.create_subscription(RotorStatus, "rotor/status", statuses.append, 10)
+    return node, ex, statuses
+
+
+@pytest.mark.parametrize("real_time_factor", [1.0, 0.5])
+def test_bridge_node_recorder_end_to_end_with_a_bridge_restart(ros_context, tmp_path, real_time_factor):
+    sim_time = real_time_factor != 1.0
+    script = write_script(tmp_path)
+    bag = tmp_path / "bag"
+    use_sim = ["-p", f"use_sim_time:={'true' if sim_time else 'false'}"]
+    node = start_process([package_executable("rotor_vib_node"), "--ros-args", "--params-file",
+                          str(REPO / "config" / "rotor_vib_node.yaml"), "-p", "status_rate_hz:=5.0", *use_sim])
+    recorder = start_process([package_executable("rotor_vib_recorder"), "--ros-args", "-p", f"bag_path:={bag}",
+                              *use_sim])
+    probe, ex, statuses = statuses_listener(ros_context)
+    flights = []
+    try:
+        assert spin_until(ex, lambda: {"rotor_vib_node", "rotor_vib_recorder"} <= set(probe.get_node_names())
+                          and statuses, 60.0), "node or recorder did not start"
+        for _ in range(2):
+            # fly; when the bridge has finished the node reports stale inputs and keeps running; then
+            # the bridge is started again and the node follows it (off real time: /clock restarts at 0)
+            proc = bridge(script, "-p", f"real_time_factor:={real_time_factor}", "-p", "wait_for_subscribers:=2")
+            assert spin_until(ex, lambda: proc.poll() is not None, 60.0), "the bridge did not finish"
+            flights.append(stop_process(proc))
+            statuses.clear()
+            assert spin_until(ex, lambda: any(s.inputs_stale for s in statuses), 10.0)
+            assert node.poll() is None, "the node stopped when the bridge did"
+            stale = [s for s in statuses if s.inputs_stale][-1]
+            assert "inputs stale" in stale.message
+    finally:
+        ex.shutdown()
+        probe.destroy_node()
+        rec_code, _, rec_err = stop_process(recorder)
+        node_code, _, node_err = stop_process(node)
+    for code, _, err in flights:
+        assert code == 0 and "script finished" in err, err
+    assert rec_code == 0 and node_code == 0, (rec_err, node_err)
+    assert "Traceback" not in node_err + rec_err
+    if sim_time:
+        assert "clock jumped back" in node_err       # the restarted bridge's /clock began again at 0
+
+    from rotor_vib_node.analysis.bagread import read_flight_inputs
+    from rotor_vib_node.analysis.report import analyze
+
+    summary = analyze(bag, tmp_path / "report", progress=lambda *_: None)
+    assert (tmp_path / "report" / "flight.png").is_file() and (tmp_path / "report" / "report.html").is_file()
+    fi = read_flight_inputs(bag)
+    # the bridge waited for node and recorder: both flights recorded whole (401 samples each)
+    assert len(fi.twist_t) >= 790 and len(fi.speed_t) >= 790 and len(fi.load_t) >= 790, (len(fi.twist_t), len(fi.speed_t))
+    labels = [m["maneuver"] for m in summary["maneuvers"]]
+    assert {"roll left", "pull-up", "chop"} <= set(labels), labels
+    rows = {m["maneuver"]: m for m in summary["maneuvers"]}
+    assert rows["roll left"]["body_rate_peak_rad_s"][0] < -0.8
+    assert rows["pull-up"]["load_factor_max_g"] > 2.5
+    # the rotor ran at the speeds the engine published and responded: sub-millimetre, finite, non-zero
+    lo, hi = summary["speed_rpm_range"]
+    assert 0.8 * 45000 < hi < 0.95 * 45000
+    assert 1.0 < summary["rms_um"] < 1000.0
+    json.dumps(summary)
