@@ -282,6 +282,36 @@ def _analyze(args) -> int:
     return 0
 
 
+def _add_fly(p):
+    p.add_argument("script", nargs="?", default=None,
+                   help="flight script YAML (default: the packaged config/flights/default.yaml)")
+    p.add_argument("--out", required=True, help="folder for the bag (OUT/bag) and its report (OUT/report)")
+    p.add_argument("--real-time-factor", type=float, default=1.0,
+                   help="simulated seconds per wall second (default 1; other values run on /clock)")
+    p.add_argument("--channel", default=None, help="disk or bearing to analyse (default: the first disk)")
+
+
+@command("fly", "fly a JSBSim maneuver script through the node and the recorder, then analyse the bag", _add_fly)
+def _fly(args) -> int:
+    from .analysis.report import analyze, maneuver_lines
+    from .flight.script import packaged_flight
+    from .ros.flight_session import record_flight
+
+    if not 0.01 <= args.real_time_factor <= 100:
+        raise RotorVibError("--real-time-factor must be between 0.01 and 100")
+    from pathlib import Path
+
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    script = args.script or packaged_flight("default")
+    print(f"flying {script} through flight_sim_bridge -> rotor_vib_node -> rotor_vib_recorder ...", flush=True)
+    run = record_flight(script, out / "bag", args.real_time_factor)
+    print(f"bag: {run['bag']}; {run['recorder_log']}")
+    summary = analyze(out / "bag", out / "report", args.channel)
+    print("\n".join(maneuver_lines(summary)))
+    return 0
+
+
 def _add_sweep(p):
     p.add_argument("sweep", help="sweep YAML (e.g. config/sweeps/smoke.yaml)")
     p.add_argument("--out", required=True, help="folder for the cases' outputs and manifest.jsonl")

@@ -129,7 +129,7 @@ def default_rotor_path() -> str:
 def parse_scenario(data: Any, source: str = "<scenario>") -> Scenario:
     top = Fields(data, source)
     base = os.path.dirname(os.path.abspath(source)) if os.path.exists(source) else os.getcwd()
-    rotor = top.text("rotor", "")
+    rotor = top.text("rotor", "", empty_ok=True)
     rotor_path = os.path.normpath(os.path.join(base, rotor)) if rotor else default_rotor_path()
     if not os.path.isfile(rotor_path):
         raise ConfigError(source, "rotor", f"no such file: {rotor_path}")

@@ -192,3 +192,33 @@ def test_bridge_node_recorder_end_to_end_with_a_bridge_restart(ros_context, tmp_
     assert 0.8 * 45000 < hi < 0.95 * 45000
     assert 1.0 < summary["rms_um"] < 1000.0
     json.dumps(summary)
+
+
+def test_rotor_vib_fly_records_the_flight_and_writes_its_report(tmp_path):
+    """`rotor-vib fly` (what `make demo` runs): bridge + node + recorder started as `ros2 run` does, the
+    whole flight in the bag, the report with the per-maneuver table; a bad script stops before anything."""
+    import subprocess
+    import sys
+
+    data = {**SHORT_FLIGHT, "duration_s": 2.5,
+            "commands": [{"t_s": 0.5, "label": "roll right", "roll_rate_rad_s": 1.0},
+                         {"t_s": 1.5, "label": "chop", "bank_deg": 0, "throttle": 0.0}]}
+    out = tmp_path / "run"
+    r = subprocess.run([sys.executable, "-m", "rotor_vib_node.cli", "fly", str(write_script(tmp_path, data)),
+                        "--out", str(out)], capture_output=True, text=True, timeout=180)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "Traceback" not in r.stderr
+    summary = json.loads((out / "report" / "summary.json").read_text())
+    rows = {m["maneuver"]: m for m in summary["maneuvers"]}
+    assert set(rows) == {"trimmed", "roll right", "chop"}
+    assert rows["roll right"]["body_rate_peak_rad_s"][0] > 0.8
+    assert rows["chop"]["spool_speed_rpm"][0] < rows["trimmed"]["spool_speed_rpm"][0] - 3000
+    # the recorder kept every input the bridge sent (251 samples) and the streams have no gap
+    assert "/aircraft/twist: received 251, written 251" in r.stdout, r.stdout
+    assert summary["gaps"] == []
+    assert "roll right" in r.stdout and (out / "report" / "flight.png").is_file()
+    bad = subprocess.run([sys.executable, "-m", "rotor_vib_node.cli", "fly",
+                          str(write_script(tmp_path, {**data, "duration_s": -1}, "bad.yaml")), "--out",
+                          str(tmp_path / "bad")], capture_output=True, text=True, timeout=60)
+    assert bad.returncode == 2 and "bad.yaml: duration_s: expected a number > 0" in bad.stderr, bad.stderr
+    assert not (tmp_path / "bad" / "bag").exists()

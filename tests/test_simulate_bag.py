@@ -3,6 +3,7 @@ import json
 import math
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -52,6 +53,11 @@ def test_every_packaged_scenario_is_valid(path):
     assert sc.duration_s > 0 and sc.speeds_rpm
     inputs = sc.inputs()(0.5 * sc.duration_s)
     assert math.isfinite(inputs.speed_rad_s)
+
+
+def test_a_scenario_without_rotor_uses_the_packaged_rotor():
+    sc = parse_scenario({"name": "x", "duration_s": 0.1, "speed_profile_rpm": [[0, 1000]]}, "no_rotor.yaml")
+    assert Path(sc.rotor_path).samefile(REPO / "config" / "gas_generator.yaml")
 
 
 @pytest.mark.parametrize("edit,phrase", [

@@ -244,6 +244,23 @@ def flight_figure(flight: FlightInputs, t0: float, t, xy, speed, label: str):
     return fig, table
 
 
+def maneuver_lines(summary: dict) -> list[str]:
+    """The per-maneuver table of an analysis summary as text lines (for a terminal)."""
+    rows = summary.get("maneuvers") or []
+    if not rows:
+        return []
+    lines = [f"{'maneuver':<28} {'time (s)':>11} {'peak p, q, r (rad/s)':>22} {'n_z max':>7} "
+             f"{'spool speed (rpm)':>17} {'peak radial':>11}  {summary['channel']}"]
+    for r in rows:
+        rates = ", ".join(f"{v:5.2f}" for v in r.get("body_rate_peak_rad_s", [])) or "-"
+        speed = "-".join(f"{v:.0f}" for v in r.get("spool_speed_rpm", [])) or "-"
+        nz = f"{r['load_factor_max_g']:.2f}" if "load_factor_max_g" in r else "-"
+        peak = f"{r['radial_peak_um']:.1f} um" if "radial_peak_um" in r else "-"
+        lines.append(f"{r['maneuver'][:28]:<28} {r['start_s']:5.1f}-{r['end_s']:<5.1f} {rates:>22} {nz:>7} "
+                     f"{speed:>17} {peak:>11}")
+    return lines
+
+
 def _maneuver_table(rows: list) -> str:
     if not rows:
         return ""

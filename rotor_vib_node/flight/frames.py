@@ -19,8 +19,10 @@ y_enu = x_ned, z_enu = -z_ned). Working it through gives again z-y-x Euler angle
 from east, counter-clockwise). :func:`quaternion_enu_flu` returns that rotation as a quaternion
 (x, y, z, w), and ``tests/test_flight_frames.py`` checks it against the matrix product above.
 
-Load factor. JSBSim's ``accelerations/n-pilot-{x,y,z}-norm`` are the specific force at the pilot in
-g, FRD (level flight: n_z = -1). In FLU the level-flight value is +1 on z, the usual "1 g".
+Load factor. JSBSim's ``accelerations/Nx, Ny, Nz`` are the specific force at the centre of gravity
+in g, with x and y along FRD and z negated (level flight: Nz = +1). In FLU that is (Nx, -Ny, Nz): the
+level-flight value is +1 on z, the usual "1 g". (The engine sits near the centre of gravity; the
+pilot-station values ``n-pilot-*`` add the rotational accelerations at the nose.)
 """
 from __future__ import annotations
 

@@ -38,7 +38,7 @@ class FlightSample:
     t_s: float                       # script time (0 at the end of the settle)
     rates_flu_rad_s: np.ndarray      # REP-103 body angular velocity (p, q, r) in FLU
     velocity_flu_m_s: np.ndarray     # REP-103 body velocity
-    load_factor_flu_g: np.ndarray    # specific force at the pilot, g, FLU (level flight: (0, 0, 1))
+    load_factor_flu_g: np.ndarray    # specific force at the centre of gravity, g, FLU (level flight: (0, 0, 1))
     quaternion_enu_flu: tuple        # (x, y, z, w)
     euler_jsbsim_rad: tuple          # (phi, theta, psi), JSBSim NED/FRD
     n2_percent: float
@@ -234,8 +234,9 @@ class Flight:
 
     # ---------------------------------------------------------------- outputs
     def load_factor_g(self) -> float:
-        """Normal load factor (1 in level flight): minus JSBSim's pilot-station z specific force (FRD)."""
-        return -self.fdm["accelerations/n-pilot-z-norm"]
+        """Normal load factor at the centre of gravity (1 in level flight): JSBSim's ``accelerations/Nz``,
+        the specific force along body -z (FRD), in g."""
+        return self.fdm["accelerations/Nz"]
 
     def sample(self) -> FlightSample:
         f = self.fdm
@@ -246,9 +247,8 @@ class Flight:
                                                     f["velocities/r-rad_sec"])),
             velocity_flu_m_s=frames.velocity_flu_m_s(f["velocities/u-fps"], f["velocities/v-fps"],
                                                      f["velocities/w-fps"]),
-            load_factor_flu_g=frames.body_vector_flu((f["accelerations/n-pilot-x-norm"],
-                                                      f["accelerations/n-pilot-y-norm"],
-                                                      f["accelerations/n-pilot-z-norm"])),
+            # JSBSim's centre-of-gravity load factors: Nx and Ny along FRD x and y, Nz negated (up)
+            load_factor_flu_g=np.array([f["accelerations/Nx"], -f["accelerations/Ny"], f["accelerations/Nz"]]),
             quaternion_enu_flu=frames.quaternion_enu_flu(phi, theta, psi),
             euler_jsbsim_rad=(phi, theta, psi),
             n2_percent=float(f["propulsion/engine/n2"]),
