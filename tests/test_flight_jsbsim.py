@@ -4,6 +4,9 @@ import math
 
 import numpy as np
 import pytest
+import yaml
+
+from conftest import REPO
 
 from rotor_vib_node.errors import ConfigError
 from rotor_vib_node.flight.jsbsim_flight import Flight, FlightError, fly
@@ -120,3 +123,21 @@ def test_bad_scripts_name_the_field(data, field):
     with pytest.raises(ConfigError) as err:
         parse_flight_script(data, "bad.yaml")
     assert err.value.field.startswith(field), err.value
+
+
+FLIGHTS = sorted((REPO / "config" / "flights").glob("*.yaml"))
+
+
+@pytest.mark.parametrize("path", FLIGHTS, ids=[p.stem for p in FLIGHTS])
+def test_every_packaged_flight_script_flies_to_its_end(path):
+    samples = fly(load_flight_script(path))
+    assert samples[-1].t_s == pytest.approx(load_flight_script(path).duration_s)
+    assert all(np.all(np.isfinite(s.rates_flu_rad_s)) for s in samples)
+
+
+def test_the_readme_script_example_is_valid_and_flies():
+    text = (REPO / "README.md").read_text()
+    block = text.split("**Maneuver scripts**")[1].split("\n\n")[1]
+    data = yaml.safe_load("\n".join(line[4:] for line in block.splitlines()))
+    samples = fly(parse_flight_script(data, "README example"))
+    assert samples[-1].label == "throttle chop"      # the last command has no label
