@@ -116,6 +116,9 @@ def test_what_jsbsim_rejects_is_one_clear_line_and_exit_code_2(ros_context, tmp_
          "bad.yaml: commands[0].aileron: expected a number <= 1"),
         (["-p", "script:=/no/such/flight.yaml"], "/no/such/flight.yaml: no such file"),
         (["-p", "real_time_factor:=0.0"], "real_time_factor: expected a number >= 0.01"),
+        # a flight that fails on the way: an error line after the last good sample, exit code 2
+        (["-p", f"script:={write_script(tmp_path, {**SHORT_FLIGHT, 'duration_s': 60, 'initial': {'altitude_m': 300, 'airspeed_m_s': 180}, 'commands': [{'t_s': 0.2, 'pitch_deg': -60}]}, 'dive.yaml')}",
+          "-p", "real_time_factor:=20.0"], "the aircraft reached the ground at t = "),
     ]
     for extra, message in cases:
         cmd = [package_executable("flight_sim_bridge"), "--ros-args", *extra]
@@ -124,7 +127,7 @@ def test_what_jsbsim_rejects_is_one_clear_line_and_exit_code_2(ros_context, tmp_
         code = proc.returncode
         assert code == 2, (extra, err)
         assert message in err and "Traceback" not in err, (extra, err)
-        assert len([line for line in err.splitlines() if "error" in line]) == 1, err
+        assert len([line for line in err.splitlines() if "error" in line.lower()]) == 1, err
 
 
 def statuses_listener(context):

@@ -142,8 +142,7 @@ class FlightSimBridge(Node):
                 f.advance()
                 self._publish(f.sample())
         except FlightError as err:
-            self.get_logger().error(str(err))
-            print(f"{NODE_NAME}: error: {err}", file=sys.stderr)
+            print(f"{NODE_NAME}: error: {err} ({self.published} samples published)", file=sys.stderr, flush=True)
             self._stop(2)
 
     def _stop(self, code: int) -> None:
