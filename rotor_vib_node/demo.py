@@ -85,9 +85,10 @@ def main(argv: list[str] | None = None) -> int:
     report = analyze(bag, out / "report", progress=lambda m: print("      " + m, flush=True))
     for line in maneuver_lines(report):
         print("      " + line)
-    peaks = ", ".join(f"{p['frequency_hz']:.0f} Hz {p['label']}".strip() for p in report["peaks"][:4])
+    sweeps = ", ".join(f"{m['sweep']} {m['amplitude_um']:.0f} um at {m['speed_rpm']:.0f} rpm"
+                       for m in report["critical_speed_peaks"]) or "none"
     print(f"      {report['analysed_samples']} samples at {report['sample_rate_hz']:.0f} Hz, gaps: "
-          f"{len(report['gaps'])}; spectrum of the last half: {peaks}")
+          f"{len(report['gaps'])}; 1x maxima of the speed sweeps (order tracking): {sweeps}")
     summary = {"linear": lin, "flight": flight, "report": report}
     (out / "summary.json").write_text(json.dumps(summary, indent=2))
     print(f"summary written to {out / 'summary.json'}; open {out / 'report' / 'report.html'}")

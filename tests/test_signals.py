@@ -4,7 +4,8 @@ import math
 import numpy as np
 import pytest
 
-from rotor_vib_node.analysis.signals import amplitude_spectrum, once_per_rev, order_track, spectral_peaks, waterfall
+from rotor_vib_node.analysis.signals import (amplitude_spectrum, once_per_rev, order_track, spectral_peaks,
+                                            sweep_maxima, waterfall)
 
 
 def test_sum_of_sinusoids_amplitudes_frequencies_and_labels():
@@ -42,6 +43,28 @@ def test_chirp_through_a_resonance_order_tracking_finds_it():
     assert speeds[k] == pytest.approx(15000.0, rel=0.01)
     assert amps[1][k] == pytest.approx(1e-6 / (2 * zeta), rel=0.03)
     assert amps[2].max() < 0.01 * amps[1].max()
+
+
+def test_sweep_maxima_finds_the_resonance_of_each_run_and_ignores_plateaus():
+    """A flight's speed history: a plateau, a run-down through a resonance at 15000 rpm, a plateau at
+    idle (constant, large response: no sweep there), a run-up through it again, a plateau. One maximum
+    per sweep, at the resonance, with its direction; the plateaus contribute nothing."""
+    fn, zeta = 15000.0, 0.05
+
+    def response(rpm):
+        r = rpm / fn
+        return 1.0 / np.sqrt((1 - r ** 2) ** 2 + (2 * zeta * r) ** 2)
+
+    speed = np.concatenate([np.full(50, 30000.0), np.linspace(30000, 12000, 400), np.full(80, 12000.0),
+                            np.linspace(12000, 30000, 300), np.full(50, 30000.0)])
+    found = sweep_maxima(speed, response(speed))
+    assert [m["direction"] for m in found] == ["run-down", "run-up"]
+    for m in found:
+        assert m["speed_rpm"] == pytest.approx(fn, rel=0.01)
+        assert m["amplitude"] == pytest.approx(1 / (2 * zeta), rel=0.01)
+    # a monotonic sweep whose maximum is at its end (no resonance inside) and a short sweep: nothing
+    assert sweep_maxima(np.linspace(1000, 9000, 100), response(np.linspace(1000, 9000, 100))) == []
+    assert sweep_maxima(np.linspace(14800, 15200, 50), response(np.linspace(14800, 15200, 50))) == []
 
 
 def test_quasi_periodic_motion_closes_a_curve_in_the_poincare_section():

@@ -18,7 +18,7 @@ import numpy as np
 
 from ..errors import RotorVibError
 from .bagread import FlightInputs, Streams, bearing_lines_hz, read_flight_inputs, read_streams
-from .signals import amplitude_spectrum, once_per_rev, order_track, spectral_peaks, waterfall
+from .signals import amplitude_spectrum, once_per_rev, order_track, spectral_peaks, sweep_maxima, waterfall
 
 RPM = 2 * math.pi / 60
 
@@ -137,10 +137,8 @@ def analyze(bag: str | Path, out: str | Path, channel_name: str | None = None, p
         fig, ax = plt.subplots(figsize=(10, 4))
         for o, a in orders.items():
             ax.plot(o_speed, a * um, label=f"{o:g}x")
-        a1 = orders[1]
-        for i in range(1, len(a1) - 1):
-            if a1[i] >= a1[i - 1] and a1[i] >= a1[i + 1] and a1[i] > 1.5 * np.median(a1):
-                critical.append({"speed_rpm": float(o_speed[i]), "amplitude_um": float(a1[i] * um)})
+        critical = [{"speed_rpm": m["speed_rpm"], "amplitude_um": m["amplitude"] * um, "sweep": m["direction"]}
+                    for m in sweep_maxima(o_speed, orders[1])]
         ax.set_xlabel("speed (rpm)")
         ax.set_ylabel("order amplitude (um)")
         ax.set_title("order tracking")

@@ -112,6 +112,32 @@ def order_track(t: np.ndarray, psi: np.ndarray, speed_rad_s: np.ndarray, x: np.n
     return np.array(speeds), {o: np.array(v) for o, v in amps.items()}
 
 
+def sweep_maxima(speed_rpm: np.ndarray, amplitude: np.ndarray, min_span_rpm: float = 1000.0,
+                 plateau_rpm: float = 1.0, prominence: float = 1.5) -> list[dict]:
+    """The largest amplitude inside each monotonic speed sweep (a run-up or a run-down) of an order
+    track in time order: a list of {speed_rpm, amplitude, direction}. Sweeps are split where the speed
+    turns or stays within ``plateau_rpm`` between blocks; a sweep counts if it spans ``min_span_rpm``,
+    and its maximum if it is inside the sweep (not at an end) and ``prominence`` x the sweep's median.
+    Through a critical speed that maximum is the resonance; with a nonlinear support it can also be the
+    speed where the response jumps down from a large-orbit branch."""
+    speed_rpm = np.asarray(speed_rpm, dtype=float)
+    amplitude = np.asarray(amplitude, dtype=float)
+    step = np.diff(speed_rpm)
+    sign = np.where(step > plateau_rpm, 1, np.where(step < -plateau_rpm, -1, 0))
+    out, start = [], 0
+    for i in range(1, len(sign) + 1):
+        if i == len(sign) or sign[i] != sign[start]:
+            if sign[start] != 0:
+                seg = slice(start, i + 1)          # blocks start .. i (step k joins blocks k and k + 1)
+                s, a = speed_rpm[seg], amplitude[seg]
+                k = int(np.argmax(a))
+                if np.ptp(s) >= min_span_rpm and len(a) >= 5 and 0 < k < len(a) - 1 and a[k] > prominence * np.median(a):
+                    out.append({"speed_rpm": float(s[k]), "amplitude": float(a[k]),
+                                "direction": "run-up" if sign[start] > 0 else "run-down"})
+            start = i
+    return out
+
+
 def waterfall(x: np.ndarray, fs_hz: float, speed_rad_s: np.ndarray, segment_s: float = 0.05, overlap: float = 0.5):
     """Spectra of overlapping segments against the mean speed of each: (freqs, speeds_rpm, amplitudes (n_seg, n_freq))."""
     n = max(16, int(segment_s * fs_hz))
