@@ -17,7 +17,7 @@ from ament_index_python.packages import get_package_share_directory
 from launch import LaunchDescription
 from launch.actions import DeclareLaunchArgument
 from launch.conditions import IfCondition
-from launch.substitutions import LaunchConfiguration
+from launch.substitutions import LaunchConfiguration, PythonExpression
 from launch_ros.actions import Node
 
 PACKAGE = "rotor_vib_node"
@@ -59,8 +59,11 @@ def generate_launch_description():
             executable="flight_sim_bridge",
             name="flight_sim_bridge",
             output="screen",
+            # the flight starts when the node (and the recorder, if recording) subscribe: the bag has it all
             parameters=[{"script": LaunchConfiguration("flight_script"),
-                         "real_time_factor": LaunchConfiguration("real_time_factor")}],
+                         "real_time_factor": LaunchConfiguration("real_time_factor"),
+                         "wait_for_subscribers": PythonExpression(
+                             ["2 if '", LaunchConfiguration("record"), "'.lower() == 'true' else 1"])}],
             condition=IfCondition(LaunchConfiguration("flight")),
         ),
     ])

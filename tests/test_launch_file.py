@@ -30,6 +30,7 @@ def stand_in_modules():
     actions.DeclareLaunchArgument = type("DeclareLaunchArgument", (Recorded,), {})
     substitutions = types.ModuleType("launch.substitutions")
     substitutions.LaunchConfiguration = type("LaunchConfiguration", (Recorded,), {})
+    substitutions.PythonExpression = type("PythonExpression", (Recorded,), {})
     conditions = types.ModuleType("launch.conditions")
     conditions.IfCondition = type("IfCondition", (Recorded,), {})
     launch_ros = types.ModuleType("launch_ros")
@@ -81,3 +82,9 @@ def test_launch_file_starts_the_packaged_node(description):
     from rotor_vib_node.ros.bridge import BRIDGE_DEFAULTS
     assert set(nodes[2].kwargs["parameters"][0]) <= set(BRIDGE_DEFAULTS)
     float(arguments["real_time_factor"]["default_value"])
+    # the bridge waits for the node, and for the recorder too when recording: evaluate the expression
+    # the way launch does, with the record argument substituted
+    expr = nodes[2].kwargs["parameters"][0]["wait_for_subscribers"].args[0]
+    for record, wanted in (("true", 2), ("false", 1), ("True", 2)):
+        text = "".join(record if type(part).__name__ == "LaunchConfiguration" else part for part in expr)
+        assert eval(text) == wanted   # noqa: S307 - PythonExpression evaluates exactly this
