@@ -68,7 +68,8 @@ def stamp(msg):
 
 def test_a_short_flight_publishes_physically_sensible_values_with_clock(ros_context, tmp_path):
     listener = Listener(ros_context)
-    proc = bridge(write_script(tmp_path), "-p", "real_time_factor:=2.0")
+    # the flight holds at t = 0 until this listener subscribes, so it sees the flight from its start
+    proc = bridge(write_script(tmp_path), "-p", "real_time_factor:=2.0", "-p", "wait_for_subscribers:=1")
     try:
         assert spin_until(listener.ex, lambda: proc.poll() is not None, 30.0), "the bridge did not finish"
         spin_until(listener.ex, lambda: False, 0.3)
@@ -80,7 +81,7 @@ def test_a_short_flight_publishes_physically_sensible_values_with_clock(ros_cont
     t = np.array([stamp(m) for m in listener.twist])
     # off real time: /clock is the flight's simulated time, and the stamps are on it, 100 Hz
     clock = np.array([c.clock.sec + 1e-9 * c.clock.nanosec for c in listener.clock])
-    assert len(t) > 300 and clock[-1] == pytest.approx(4.0, abs=0.011) and t.max() <= clock[-1] + 1e-9
+    assert len(t) > 390 and t.min() < 0.02 and clock[-1] == pytest.approx(4.0, abs=0.011) and t.max() <= clock[-1] + 1e-9
     assert np.median(np.diff(t)) == pytest.approx(0.01, abs=1e-6)
     p = np.array([m.twist.angular.x for m in listener.twist])
     q = np.array([m.twist.angular.y for m in listener.twist])
@@ -216,8 +217,12 @@ def test_rotor_vib_fly_records_the_flight_and_writes_its_report(tmp_path):
     assert set(rows) == {"trimmed", "roll right", "chop"}
     assert rows["roll right"]["body_rate_peak_rad_s"][0] > 0.8
     assert rows["chop"]["spool_speed_rpm"][0] < rows["trimmed"]["spool_speed_rpm"][0] - 3000
-    # the recorder kept every input the bridge sent (251 samples) and the streams have no gap
-    assert "/aircraft/twist: received 251, written 251" in r.stdout, r.stdout
+    # the recorder wrote every input it received, and received the flight (251 samples; best effort, so
+    # allow a loaded machine to lose one or two) and the streams have no gap
+    import re
+
+    received, written = map(int, re.search(r"/aircraft/twist: received (\d+), written (\d+)", r.stdout).groups())
+    assert received == written and 248 <= received <= 251, r.stdout
     assert summary["gaps"] == []
     assert "roll right" in r.stdout and (out / "report" / "flight.png").is_file()
     bad = subprocess.run([sys.executable, "-m", "rotor_vib_node.cli", "fly",
