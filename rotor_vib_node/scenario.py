@@ -118,12 +118,10 @@ def _increasing(source: str, field_name: str, times: list[float]) -> None:
 
 
 def default_rotor_path() -> str:
-    from ament_index_python.packages import get_package_share_directory
+    """The packaged paper rotor, ``config/gas_generator.yaml``."""
+    from .packaged import config_path
 
-    try:
-        return os.path.join(get_package_share_directory("rotor_vib_node"), "config", "gas_generator.yaml")
-    except (LookupError, OSError, KeyError):
-        return str(Path(__file__).resolve().parents[1] / "config" / "gas_generator.yaml")
+    return config_path("gas_generator.yaml")
 
 
 def parse_scenario(data: Any, source: str = "<scenario>") -> Scenario:

@@ -9,12 +9,7 @@ from typing import Callable
 
 from rclpy.executors import SingleThreadedExecutor
 
-
-def package_executable(name: str) -> str:
-    """Where ``ros2 run rotor_vib_node <name>`` finds the executable: <prefix>/lib/rotor_vib_node/<name>."""
-    from ament_index_python.packages import get_package_prefix
-
-    return os.path.join(get_package_prefix("rotor_vib_node"), "lib", "rotor_vib_node", name)
+from rotor_vib_node.packaged import executable as package_executable  # noqa: F401 (for the tests)
 
 
 def spin_until(executor: SingleThreadedExecutor, done: Callable[[], bool], timeout_s: float) -> bool:

@@ -3,7 +3,6 @@
 time and off it, with the bridge stopped and restarted in the middle, analysed from the bag."""
 import json
 import math
-import time
 
 import numpy as np
 import pytest

@@ -1,12 +1,10 @@
 """Bad input never crashes the node or poisons its state: each case is sent over DDS to the running
 executable, which must keep publishing finite values and report the event."""
 import math
-import os
 import time
 
 import numpy as np
 import pytest
-from ament_index_python.packages import get_package_prefix
 from builtin_interfaces.msg import Time
 from geometry_msgs.msg import TwistStamped
 from rclpy.executors import SingleThreadedExecutor
@@ -18,11 +16,11 @@ from std_msgs.msg import Float64
 from conftest import REPO
 from rotor_vib_msgs.msg import BearingDisplacement, RotorStatus
 from rotor_vib_node.ros import conversions as conv
-from rosutil import spin_until, start_process, stop_process
+from rosutil import package_executable, spin_until, start_process, stop_process
 
 
 def node_cmd(*extra):
-    exe = os.path.join(get_package_prefix("rotor_vib_node"), "lib", "rotor_vib_node", "rotor_vib_node")
+    exe = package_executable("rotor_vib_node")
     return [exe, "--ros-args", "--params-file", str(REPO / "config" / "rotor_vib_node.yaml"),
             "-p", "status_rate_hz:=10.0", *extra]
 

@@ -1,21 +1,19 @@
 """The node executable follows a scripted flight in real time over DDS: spool-up, steady, a pull-up, a roll."""
 import math
-import os
 
 import numpy as np
 import pytest
-from ament_index_python.packages import get_package_prefix
 
 from conftest import REPO
 from rotor_vib_node.ros.scripted_flight import Phase, play, stitched
-from rosutil import start_process, stop_process
+from rosutil import package_executable, start_process, stop_process
 
 RPM = 2 * math.pi / 60
 
 
 @pytest.fixture
 def node_process(tmp_path):
-    exe = os.path.join(get_package_prefix("rotor_vib_node"), "lib", "rotor_vib_node", "rotor_vib_node")
+    exe = package_executable("rotor_vib_node")
     proc = start_process([exe, "--ros-args", "--params-file", str(REPO / "config" / "rotor_vib_node.yaml"),
                           "-p", "status_rate_hz:=5.0"])
     yield proc

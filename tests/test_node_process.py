@@ -1,18 +1,16 @@
 """The node executable, started the way `ros2 run` starts it (from the ament prefix's lib/<pkg>/)."""
-import os
 import signal
 import subprocess
 
 import pytest
-from ament_index_python.packages import get_package_prefix
 
 from conftest import REPO
-from rosutil import check_node_runs
+from rosutil import check_node_runs, package_executable
 
 
 @pytest.fixture
 def node_exe():
-    return os.path.join(get_package_prefix("rotor_vib_node"), "lib", "rotor_vib_node", "rotor_vib_node")
+    return package_executable("rotor_vib_node")
 
 
 def write_params(tmp_path, **params):

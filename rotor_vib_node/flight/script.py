@@ -131,6 +131,6 @@ def load_flight_script(path: str | os.PathLike) -> FlightScript:
 
 def packaged_flight(name: str) -> str:
     """Path of a packaged flight script (``config/flights/<name>.yaml``)."""
-    from ..scenario import default_rotor_path
+    from ..packaged import config_path
 
-    return os.path.join(os.path.dirname(default_rotor_path()), "flights", f"{name}.yaml")
+    return config_path("flights", f"{name}.yaml")

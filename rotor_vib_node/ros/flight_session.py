@@ -12,7 +12,6 @@ time (``real_time_factor`` other than 1) node and recorder follow the bridge's `
 """
 from __future__ import annotations
 
-import os
 import signal
 import subprocess
 import threading
@@ -20,18 +19,7 @@ import time
 from pathlib import Path
 
 from ..errors import RotorVibError
-
-
-def executable(name: str) -> str:
-    from ament_index_python.packages import get_package_prefix
-
-    return os.path.join(get_package_prefix("rotor_vib_node"), "lib", "rotor_vib_node", name)
-
-
-def node_params_file() -> str:
-    from ament_index_python.packages import get_package_share_directory
-
-    return os.path.join(get_package_share_directory("rotor_vib_node"), "config", "rotor_vib_node.yaml")
+from ..packaged import config_path, executable
 
 
 class _Process:
@@ -89,7 +77,7 @@ def record_flight(script: str | Path, bag: str | Path, real_time_factor: float =
     if bag.exists():
         raise RotorVibError(f"{bag} exists: choose a new bag folder")
     sim_time = ["-p", "use_sim_time:=true"] if real_time_factor != 1.0 else []
-    node = _Process([executable("rotor_vib_node"), "--ros-args", "--params-file", node_params_file(),
+    node = _Process([executable("rotor_vib_node"), "--ros-args", "--params-file", config_path("rotor_vib_node.yaml"),
                      "-p", f"initial_speed_rpm:={trim_rpm:.1f}", *sim_time, *node_args])
     recorder = _Process([executable("rotor_vib_recorder"), "--ros-args", "-p", f"bag_path:={bag}", *sim_time])
 

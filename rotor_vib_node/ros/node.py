@@ -29,7 +29,6 @@ from __future__ import annotations
 
 import gc
 import math
-import os
 import sys
 import time
 
@@ -46,6 +45,7 @@ from std_msgs.msg import Float64
 from ..errors import RotorVibError
 from ..live_inputs import LiveInputs
 from ..params import DEFAULTS, NodeParams, validate_node_params
+from ..scenario import default_rotor_path
 from . import conversions as conv
 
 NODE_NAME = "rotor_vib_node"
@@ -68,12 +68,6 @@ def spool_speed_rad_s(value: float, unit: str, rated_speed_rad_s: float) -> floa
     raise ValueError(f"unknown spool speed unit {unit!r}")
 
 
-def packaged_rotor() -> str:
-    from ament_index_python.packages import get_package_share_directory
-
-    return os.path.join(get_package_share_directory("rotor_vib_node"), "config", "gas_generator.yaml")
-
-
 class RotorVibNode(Node):
     """Reads parameters and inputs; steps the rotor in real time; publishes its streams and status."""
 
@@ -87,7 +81,7 @@ class RotorVibNode(Node):
         p = self.params
         from ..model.assembly import load_model
 
-        self.model = load_model(p.rotor_config or packaged_rotor())
+        self.model = load_model(p.rotor_config or default_rotor_path())
         self.inputs = LiveInputs(p.rated_speed_rad_s, p.stale_timeout_s,
                                  speed_rad_s=spool_speed_rad_s(p.initial_speed_rpm, "rpm", p.rated_speed_rad_s))
         self.counters = {"late_steps": 0, "dropped_steps": 0, "state_resets": 0, "solver_failures": 0}

@@ -56,9 +56,9 @@ class Recorder(Node):
             raise ConfigError("recorder parameters", "split_size_mb / split_duration_s", "must be >= 0")
         rotor = self.get_parameter("rotor_config").value
         if not rotor:
-            from .node import packaged_rotor
+            from ..scenario import default_rotor_path
 
-            rotor = packaged_rotor()
+            rotor = default_rotor_path()
         if not os.path.isfile(rotor):
             raise ConfigError("recorder parameters", "rotor_config", f"no such file: {rotor}")
         custom = {"rotor_vib_version": __version__, "recorder": NODE_NAME, "rotor_file": rotor,
