@@ -17,6 +17,8 @@ TWIST_TOPIC = "/aircraft/twist"
 SPEED_TOPIC = "/engine/spool_speed"
 LOAD_TOPIC = "/aircraft/load_factor"
 MANEUVER_TOPIC = "/aircraft/maneuver"
+STREAM_TOPICS = {BEARING_TOPIC, DISK_TOPIC}
+FLIGHT_TOPICS = {TWIST_TOPIC, SPEED_TOPIC, LOAD_TOPIC, MANEUVER_TOPIC}
 
 
 @dataclass
@@ -79,14 +81,38 @@ def raw_messages(bag: Path, topics: set[str]):
 
 
 def read_streams(bag: str | Path) -> Streams:
-    from ..ros.bag import typestore
+    """The rotor's output streams of ``bag`` (see :func:`read_bag` for the flight inputs too)."""
+    bag = _bag_folder(bag)
+    raw, truncated = raw_messages(bag, STREAM_TOPICS)
+    return _streams(bag, raw, truncated)
 
+
+def read_flight_inputs(bag: str | Path) -> FlightInputs:
+    """The node's inputs (and the bridge's extra topics) recorded in ``bag``, time-ordered."""
+    raw, _ = raw_messages(_bag_folder(bag), FLIGHT_TOPICS)
+    return _flight_inputs(raw)
+
+
+def read_bag(bag: str | Path) -> tuple[Streams, FlightInputs]:
+    """Streams and flight inputs of ``bag`` from one pass over its files."""
+    bag = _bag_folder(bag)
+    raw, truncated = raw_messages(bag, STREAM_TOPICS | FLIGHT_TOPICS)
+    return (_streams(bag, [r for r in raw if r[0] in STREAM_TOPICS], truncated),
+            _flight_inputs([r for r in raw if r[0] in FLIGHT_TOPICS]))
+
+
+def _bag_folder(bag: str | Path) -> Path:
     bag = Path(bag)
     if not (bag / "metadata.yaml").is_file():
         raise RotorVibError(f"{bag}: not a rosbag2 bag folder (no metadata.yaml)")
+    return bag
+
+
+def _streams(bag: Path, raw: list, truncated: bool) -> Streams:
+    from ..ros.bag import typestore
+
     store = typestore()
     bearings, disks = [], []
-    raw, truncated = raw_messages(bag, {BEARING_TOPIC, DISK_TOPIC})
     for topic, schema, data, _ in raw:
         msg = store.deserialize_cdr(data, schema)
         (bearings if topic == BEARING_TOPIC else disks).append(msg)
@@ -152,13 +178,10 @@ class FlightInputs:
         return len(self.twist_t) == 0 and len(self.speed_t) == 0
 
 
-def read_flight_inputs(bag: str | Path) -> FlightInputs:
-    """The node's inputs (and the bridge's extra topics) recorded in ``bag``, time-ordered."""
+def _flight_inputs(raw: list) -> FlightInputs:
     from ..ros.bag import typestore
 
-    bag = Path(bag)
     store = typestore()
-    raw, _ = raw_messages(bag, {TWIST_TOPIC, SPEED_TOPIC, LOAD_TOPIC, MANEUVER_TOPIC})
     tw, sp, lf, mv = [], [], [], []
     for topic, schema, data, log_ns in raw:
         msg = store.deserialize_cdr(data, schema)

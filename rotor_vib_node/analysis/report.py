@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import RotorVibError
-from .bagread import FlightInputs, Streams, bearing_lines_hz, read_flight_inputs, read_streams
+from .bagread import FlightInputs, Streams, bearing_lines_hz, read_bag
 from .signals import amplitude_spectrum, once_per_rev, order_track, spectral_peaks, sweep_maxima, waterfall
 
 RPM = 2 * math.pi / 60
@@ -44,7 +44,7 @@ def analyze(bag: str | Path, out: str | Path, channel_name: str | None = None, p
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     progress("reading the bag ...")
-    s = read_streams(bag)
+    s, flight = read_bag(bag)
     seg = s.longest_segment()
     label, xy_all = channel(s, channel_name)
     t = s.t[seg] - s.t[seg][0]
@@ -145,7 +145,6 @@ def analyze(bag: str | Path, out: str | Path, channel_name: str | None = None, p
         ax.legend()
         save(fig, "order_tracking.png")
 
-    flight = read_flight_inputs(bag)
     maneuvers = []
     if not flight.empty:
         progress("flight inputs next to the rotor response ...")
