@@ -11,7 +11,9 @@ Policy (documented in the README):
   check starts afresh, so a flight simulator that is restarted (its stamps start again from zero)
   is followed again. Stamps are otherwise not used for timing: a message from the future takes
   effect on arrival.
-* Inputs older than ``stale_timeout_s`` are stale: the spool speed is held, the body rates go to
+* Inputs older than ``stale_timeout_s`` (node clock), or inputs that have not arrived for
+  ``max(stale_timeout_s, WALL_STALE_MIN_S)`` of wall time (:meth:`LiveInputs.silent`: a simulator
+  driving ``/clock`` has stopped, so the node clock stopped too), are stale: the spool speed is held, the body rates go to
   zero and the flight velocity is held (a stale twist must not keep the aircraft turning), and the
   status says so. Body angular accelerations are not estimated from the messages (taken as zero).
 """
@@ -26,6 +28,7 @@ from .model.maneuver import GRAVITY_M_S2, ManeuverState
 from .solver.newmark import Inputs
 
 MAX_SPEED_FACTOR = 1.5
+WALL_STALE_MIN_S = 1.0      # inputs silent this long in wall time are stale even if the node clock stopped
 
 
 @dataclass
@@ -47,6 +50,7 @@ class LiveInputs:
     twist_time_s: float | None = None
     speed_stamp_s: float | None = None     # header stamp of the latest accepted message (order check)
     twist_stamp_s: float | None = None
+    arrival_wall_s: dict = field(default_factory=lambda: {"twist": None, "speed": None})   # any message, accepted or not
     events: InputEvents = field(default_factory=InputEvents)
 
     def _reject(self, why: str) -> str:
@@ -54,8 +58,11 @@ class LiveInputs:
         self.events.last_problem = why
         return why
 
-    def set_speed(self, speed_rad_s: float, now_s: float, stamp_s: float | None = None) -> str | None:
-        """Accept a spool speed (rad/s); returns the reason if rejected."""
+    def set_speed(self, speed_rad_s: float, now_s: float, stamp_s: float | None = None,
+                  wall_s: float | None = None) -> str | None:
+        """Accept a spool speed (rad/s) that arrived at ``now_s`` (node clock) and ``wall_s`` (monotonic
+        wall time); returns the reason if rejected."""
+        self.arrival_wall_s["speed"] = wall_s
         if not math.isfinite(speed_rad_s):
             return self._reject(f"spool speed {speed_rad_s!r} is not finite")
         if speed_rad_s < 0.0:
@@ -72,8 +79,10 @@ class LiveInputs:
         self.speed_stamp_s = stamp_s
         return None
 
-    def set_twist(self, omega_body, velocity_body, now_s: float, stamp_s: float | None = None) -> str | None:
+    def set_twist(self, omega_body, velocity_body, now_s: float, stamp_s: float | None = None,
+                  wall_s: float | None = None) -> str | None:
         """Accept body rates (rad/s) and velocity (m/s), REP-103 body frame; returns the reason if rejected."""
+        self.arrival_wall_s["twist"] = wall_s
         w = np.asarray(omega_body, dtype=float)
         v = np.asarray(velocity_body, dtype=float)
         if not (np.all(np.isfinite(w)) and np.all(np.isfinite(v))):
@@ -99,6 +108,14 @@ class LiveInputs:
     def _stale(self, arrival_s: float | None, now_s: float) -> bool:
         # older than the timeout, or from "the future" of a clock that has since jumped back
         return arrival_s is None or not (-1e-6 <= now_s - arrival_s <= self.stale_timeout_s)
+
+    def silent_limit_s(self) -> float:
+        return max(self.stale_timeout_s, WALL_STALE_MIN_S)
+
+    def silent(self, wall_now_s: float) -> list[str]:
+        """The inputs ("twist", "speed") from which no message arrived for :meth:`silent_limit_s` of wall time."""
+        limit = self.silent_limit_s()
+        return [k for k, t in self.arrival_wall_s.items() if t is None or wall_now_s - t > limit]
 
     def twist_stale(self, now_s: float) -> bool:
         return self._stale(self.twist_time_s, now_s)

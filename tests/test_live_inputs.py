@@ -44,3 +44,18 @@ def test_a_clock_that_jumped_back_makes_the_inputs_stale_and_forget_times_restar
     assert li.twist_stale(3.0) and li.speed_stale(3.0)
     assert li.set_twist((0.5, 0, 0), (50, 0, 0), now_s=3.0, stamp_s=3.0) is None
     assert not li.twist_stale(3.1)
+
+
+def test_inputs_silent_in_wall_time_are_reported_even_when_the_node_clock_stopped():
+    li = fresh(timeout=0.5)
+    assert li.silent(100.0) == ["twist", "speed"]            # nothing arrived yet
+    li.set_twist((0.1, 0, 0), (50, 0, 0), now_s=7.0, wall_s=100.0)
+    li.set_speed(1000.0, now_s=7.0, wall_s=100.0)
+    assert li.silent(100.9) == []
+    # the node clock (/clock) stopped at 7.0: by it the inputs look fresh, by wall time they are silent
+    assert not li.twist_stale(7.0) and li.silent(101.1) == ["twist", "speed"]
+    # a rejected message still shows the stream is alive (it is reported as rejected, not as silent)
+    li.set_speed(float("nan"), now_s=7.0, wall_s=101.5)
+    assert li.silent(102.0) == ["twist"]
+    li.stale_timeout_s = 3.0
+    assert li.silent_limit_s() == 3.0 and li.silent(103.0) == []

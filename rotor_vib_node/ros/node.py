@@ -17,8 +17,8 @@ A clock that jumps backwards (a simulator restarted or rewound) resets the state
 counts it in RotorStatus.state_resets and starts the inputs afresh.
 
 Status comes on the steady clock at ``status_rate_hz``, also when a simulator that drives ``/clock``
-(use_sim_time) stops: inputs that have not arrived for ``max(stale_timeout_s, 1 s)`` of wall time, or
-``stale_timeout_s`` of ROS time, are reported stale (RotorStatus.inputs_stale and its message).
+(use_sim_time) stops: inputs stale by ROS time or silent in wall time (:mod:`rotor_vib_node.live_inputs`)
+are reported (RotorStatus.inputs_stale and its message).
 
 Parameters (:mod:`rotor_vib_node.params`) are validated at start-up (exit code 2 and one line naming
 the parameter). At run time ``stale_timeout_s``, ``maneuver_model`` and ``output_sample_rate_hz`` can
@@ -53,7 +53,6 @@ RPM_PER_RAD_S = 60.0 / (2.0 * math.pi)
 RUNTIME_PARAMETERS = {"stale_timeout_s", "maneuver_model", "output_sample_rate_hz"}
 OUTPUT_QOS = QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE)
 MAX_CATCHUP_S = 0.5          # backlog computed late (caught up at RTF ~2 in ~0.4 s); beyond it, skipped
-WALL_STALE_MIN_S = 1.0      # inputs silent this long in wall time are stale even if the ROS clock stopped
 INTERNAL_STEP_S = 2e-5       # the real-time engine's step (passes the time-step convergence test)
 
 
@@ -108,7 +107,6 @@ class RotorVibNode(Node):
         # that drives /clock stops
         self.status_timer = self.create_timer(1.0 / p.status_rate_hz, self._publish_status,
                                               clock=Clock(clock_type=ClockType.STEADY_TIME))
-        self._input_wall = {"twist": None, "speed": None}   # time.monotonic() of the latest input
         self.add_on_set_parameters_callback(self._on_set_parameters)
         gc.collect()
         gc.freeze()     # keep the start-up objects out of later collections (shorter pauses in the loop)
@@ -205,25 +203,22 @@ class RotorVibNode(Node):
         return header.stamp.sec + 1e-9 * header.stamp.nanosec
 
     def _on_twist(self, msg: TwistStamped) -> None:
-        self._input_wall["twist"] = time.monotonic()
         a, v = msg.twist.angular, msg.twist.linear
         self._note_problem(self.inputs.set_twist((a.x, a.y, a.z), (v.x, v.y, v.z), self._now_s(),
-                                                 self._stamp_s(msg.header)))
+                                                 self._stamp_s(msg.header), time.monotonic()))
 
     def _on_speed(self, msg: Float64) -> None:
-        self._input_wall["speed"] = time.monotonic()
         p = self.params
         self._note_problem(self.inputs.set_speed(spool_speed_rad_s(msg.data, p.spool_speed_unit, p.rated_speed_rad_s),
-                                                 self._now_s()))
+                                                 self._now_s(), wall_s=time.monotonic()))
 
     def _on_joint_state(self, msg: JointState) -> None:
         names = list(msg.name)
         if self.params.spool_joint_name in names:
             i = names.index(self.params.spool_joint_name)
             if i < len(msg.velocity):
-                self._input_wall["speed"] = time.monotonic()
                 self._note_problem(self.inputs.set_speed(float(msg.velocity[i]), self._now_s(),
-                                                         self._stamp_s(msg.header)))
+                                                         self._stamp_s(msg.header), time.monotonic()))
 
     # ------------------------------------------------------------------ status
     def _publish_status(self) -> None:
@@ -246,12 +241,11 @@ class RotorVibNode(Node):
         status.dropped_steps = self.counters["dropped_steps"]
         status.state_resets = self.counters["state_resets"]
         now = self._now_s()
-        limit = max(self.params.stale_timeout_s, WALL_STALE_MIN_S)
-        silent = [k for k, t in self._input_wall.items() if t is None or now_wall - t > limit]
+        silent = self.inputs.silent(now_wall)
         status.inputs_stale = self.inputs.twist_stale(now) or self.inputs.speed_stale(now) or bool(silent)
         events = list(self.events)
         if status.inputs_stale:
-            why = f" (no {' or '.join(silent)} message for {limit:g} s)" if silent else ""
+            why = f" (no {' or '.join(silent)} message for {self.inputs.silent_limit_s():g} s)" if silent else ""
             events.append(f"inputs stale{why}: holding the spool speed, body rates zero")
         status.message = "; ".join(events)
         conv.fill_bearing_summary(status, sim.layout.bearing_names, self._window)
