@@ -23,7 +23,7 @@ import numpy as np
 
 from ..errors import RotorVibError
 from . import frames
-from .script import FlightScript
+from .script import DIRECT_CONTROLS, FlightScript
 
 MIN_JSBSIM_RATE_HZ = 200.0      # JSBSim's integration rate is at least this (its default is 120 Hz)
 MIN_ALTITUDE_AGL_M = 15.0
@@ -54,6 +54,13 @@ def installed_aircraft(root: str | None = None) -> list[str]:
     root = root or jsbsim.get_default_root_dir()
     folder = os.path.join(root, "aircraft")
     return sorted(n for n in os.listdir(folder) if os.path.isfile(os.path.join(folder, n, n + ".xml")))
+
+
+def check_aircraft(name: str, root: str | None, where: str) -> None:
+    """FlightError naming ``where`` (the field that chose it) unless JSBSim has the aircraft ``name``."""
+    installed = installed_aircraft(root)
+    if name not in installed:
+        raise FlightError(f"{where}: JSBSim has no aircraft {name!r} (installed: {', '.join(installed)})")
 
 
 @contextlib.contextmanager
@@ -123,10 +130,7 @@ class Flight:
 
         s = self.script
         log: list[str] = []
-        installed = installed_aircraft(self.root_dir)
-        if s.aircraft not in installed:
-            raise FlightError(f"{s.source}: aircraft: JSBSim has no aircraft {s.aircraft!r} "
-                              f"(installed: {', '.join(installed)})")
+        check_aircraft(s.aircraft, self.root_dir, f"{s.source}: aircraft")
         with captured_output(log):
             fdm = jsbsim.FGFDMExec(self.root_dir)
             fdm.set_debug_level(0)
@@ -159,8 +163,6 @@ class Flight:
                     raise FlightError(f"{s.source}: {cmd.source_field}.properties: aircraft {s.aircraft} has "
                                       f"no JSBSim property {prop!r}")
         self.fdm = fdm
-        self._trim_controls = {"aileron": fdm["fcs/aileron-cmd-norm"], "elevator": fdm["fcs/elevator-cmd-norm"],
-                               "rudder": fdm["fcs/rudder-cmd-norm"], "throttle": fdm["fcs/throttle-cmd-norm"]}
         for _ in range(int(round(s.settle_s / self.dt))):
             self._step_fdm()
         self._steps = 0
@@ -199,7 +201,7 @@ class Flight:
                 if axis in self._pi and self._modes.get(axis, ("",))[0] != mode:
                     self._pi[axis].integral = 0.0
                 self._modes[axis] = (mode, value)
-                if mode in ("aileron", "elevator", "rudder", "throttle"):
+                if mode in DIRECT_CONTROLS:
                     self.fdm[f"fcs/{mode}-cmd-norm"] = value
             for prop, value in cmd.properties.items():
                 self.fdm[prop] = value

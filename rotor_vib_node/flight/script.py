@@ -39,6 +39,7 @@ from typing import Any
 from ..errors import ConfigError
 from ..validation import Fields, load_yaml
 
+DIRECT_CONTROLS = ("aileron", "elevator", "rudder", "throttle")   # JSBSim fcs/<name>-cmd-norm
 AXES = {
     "roll": {"aileron": (-1.0, 1.0), "roll_rate_rad_s": (-5.0, 5.0), "bank_deg": (-180.0, 180.0)},
     "pitch": {"elevator": (-1.0, 1.0), "load_factor_g": (-3.0, 9.0), "pitch_deg": (-89.0, 89.0)},

@@ -40,8 +40,7 @@ from rosgraph_msgs.msg import Clock as ClockMsg
 from std_msgs.msg import Float64, String
 
 from ..flight import frames
-from ..errors import ConfigError
-from ..flight.jsbsim_flight import Flight, FlightError, installed_aircraft
+from ..flight.jsbsim_flight import Flight, FlightError, check_aircraft
 from ..flight.script import load_flight_script, packaged_flight
 from ..validation import check_number, check_text
 
@@ -93,10 +92,7 @@ class FlightSimBridge(Node):
         self.p = p
         script = load_flight_script(p["script"] or packaged_flight("default"))
         if p["aircraft"]:
-            installed = installed_aircraft(p["jsbsim_root"] or None)
-            if p["aircraft"] not in installed:
-                raise ConfigError(SOURCE, "aircraft", f"JSBSim has no aircraft {p['aircraft']!r} "
-                                                      f"(installed: {', '.join(installed)})")
+            check_aircraft(p["aircraft"], p["jsbsim_root"] or None, f"{SOURCE}: aircraft")
             script.aircraft = p["aircraft"]
         self.flight = Flight(script, 1.0 / p["publish_rate_hz"], p["jsbsim_root"] or None)
         self.flight.start()
