@@ -92,9 +92,16 @@ def main(argv: list[str] | None = None) -> int:
     summary = {"linear": lin, "flight": flight, "report": report}
     (out / "summary.json").write_text(json.dumps(summary, indent=2))
     print(f"summary written to {out / 'summary.json'}; open {out / 'report' / 'report.html'}")
-    ok = (len(lin["critical_speeds_rpm"]) == 2 and report["analysed_samples"] > 0 and len(report["maneuvers"]) > 1
-          and not report["gaps"])
-    return 0 if ok else 1
+    problems = [text for bad, text in (
+        (len(lin["critical_speeds_rpm"]) != 2, "expected two forward critical speeds"),
+        (report["analysed_samples"] == 0, "no samples analysed"),
+        (len(report["maneuvers"]) <= 1, "the report found no maneuvers"),
+        (bool(report["gaps"]), f"{len(report['gaps'])} gaps in the recorded streams: the node fell behind real "
+                               f"time (a busy machine?) and skipped simulation"),
+    ) if bad]
+    for text in problems:
+        print(f"demo: failed: {text}", file=sys.stderr)
+    return 1 if problems else 0
 
 
 if __name__ == "__main__":
