@@ -38,3 +38,54 @@ def test_analyze_rejects_a_folder_that_is_not_a_bag(tmp_path):
     r = subprocess.run([sys.executable, "-m", "rotor_vib_node.cli", "analyze", str(tmp_path), "--out",
                         str(tmp_path / "rep")], capture_output=True, text=True, timeout=120)
     assert r.returncode == 2 and "not a rosbag2 bag folder" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_a_gap_in_the_streams_does_not_cut_maneuvers_out_of_the_flight_table(steady_bag, tmp_path):
+    """A node that fell behind once leaves a gap; the spectra use the longest stretch without one, but the
+    flight's per-maneuver table covers the whole recording: a maneuver flown before the gap keeps its
+    row and its load factor (it was dropped when the table was cut to that stretch)."""
+    from geometry_msgs.msg import TwistStamped, Vector3Stamped
+    from rclpy.serialization import deserialize_message
+    from std_msgs.msg import String
+
+    from rotor_vib_msgs.msg import BearingDisplacement
+    from rotor_vib_node.analysis.bagread import STREAM_TOPICS, raw_messages
+    from rotor_vib_node.analysis.report import analyze
+    from rotor_vib_node.ros.bag import BagWriter
+
+    raw, _ = raw_messages(steady_bag, STREAM_TOPICS)
+    per_topic = {}
+    for topic, _, data, log_ns in raw:
+        per_topic.setdefault(topic, []).append((data, log_ns))
+    n = len(per_topic["/rotor/bearing_displacement"])
+    assert n >= 8
+    dropped = {2, 3}                           # early batches: the longest stretch is after the gap
+    first = deserialize_message(per_topic["/rotor/bearing_displacement"][0][0], BearingDisplacement)
+    t0 = first.header.stamp.sec + 1e-9 * first.header.stamp.nanosec
+    duration = 5000 / 25000.0
+    with BagWriter(tmp_path / "gap") as bag:
+        for topic, msgs in per_topic.items():
+            for k, (data, log_ns) in enumerate(msgs):
+                if k not in dropped:
+                    bag.write_raw(topic, data, log_ns)
+        labels = [(0.0, "level"), (0.01, "pull"), (0.05, "level again")]
+        for t_s, text in labels:
+            bag.write("/aircraft/maneuver", String(data=text), int((t0 + t_s) * 1e9))
+        for k in range(int(duration / 0.002)):
+            t_s = k * 0.002
+            stamp_ns = int((t0 + t_s) * 1e9)
+            tw, lf = TwistStamped(), Vector3Stamped()
+            for msg in (tw, lf):
+                msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(stamp_ns, 10 ** 9)
+            tw.twist.linear.x = 50.0
+            lf.vector.z = 4.0 if 0.01 <= t_s < 0.05 else 1.0
+            bag.write("/aircraft/twist", tw, stamp_ns)
+            bag.write("/aircraft/load_factor", lf, stamp_ns)
+    summary = analyze(tmp_path / "gap", tmp_path / "rep", progress=lambda *_: None)
+    assert len(summary["gaps"]) == 1 and summary["gaps"][0]["missing"] > 0
+    rows = {r["maneuver"]: r for r in summary["maneuvers"]}
+    assert set(rows) == {"level", "pull", "level again"}
+    assert rows["pull"]["load_factor_max_g"] == 4.0 and rows["level again"]["load_factor_max_g"] == 1.0
+    assert rows["pull"]["start_s"] == pytest.approx(0.01, abs=1e-6)
+    assert "radial_peak_um" in rows["level again"]
+    assert (tmp_path / "rep" / "flight.png").stat().st_size > 5000

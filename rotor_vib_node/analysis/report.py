@@ -147,8 +147,13 @@ def analyze(bag: str | Path, out: str | Path, channel_name: str | None = None, p
 
     maneuvers = []
     if not flight.empty:
+        # the whole recording, not only the longest stretch without a gap that the spectra need: a
+        # node that fell behind for a moment must not cut maneuvers out of the flight's table
         progress("flight inputs next to the rotor response ...")
-        fig, maneuvers = flight_figure(flight, s.t[seg][0], t, xy, speed, label)
+        whole = np.all(np.isfinite(xy_all), axis=1)
+        t_all = s.t - s.t[0]
+        fig, maneuvers = flight_figure(flight, s.t[0], t_all[whole], xy_all[whole], s.speed_rad_s[whole], label,
+                                       gaps=gap_spans(s, t_all))
         save(fig, "flight.png")
 
     summary = {
@@ -181,9 +186,16 @@ def maneuver_segments(flight: FlightInputs, t0: float, t_end: float) -> list[tup
     return out
 
 
-def flight_figure(flight: FlightInputs, t0: float, t, xy, speed, label: str):
+def gap_spans(s: Streams, t) -> list[tuple[float, float]]:
+    """(start, end) on the time axis ``t`` (one entry per sample of ``s``) of every gap in the streams."""
+    breaks = np.nonzero(np.diff(s.index) != 1)[0]
+    return [(float(t[k] + s.sample_period_s), float(t[k + 1])) for k in breaks]
+
+
+def flight_figure(flight: FlightInputs, t0: float, t, xy, speed, label: str, gaps=()):
     """Body rates, load factor and spool speed the flight simulator sent, above the rotor's response, on
-    one time axis; and per maneuver segment the figures of both (the paper's scenario table, flown)."""
+    one time axis; and per maneuver segment the figures of both (the paper's scenario table, flown).
+    ``gaps``: (start, end) spans without rotor output (the node fell behind), shaded."""
     import matplotlib.pyplot as plt
 
     um = 1e6
@@ -211,6 +223,10 @@ def flight_figure(flight: FlightInputs, t0: float, t, xy, speed, label: str):
     axes[ax].set_ylabel("spool speed (rpm)")
     axes[ax].legend(loc="lower left", fontsize=8)
     axes[-1].plot(t_env, env, "r", lw=1)
+    for k, (g0, g1) in enumerate(gaps):
+        axes[-1].axvspan(g0, g1, color="0.85", label="no rotor output (node fell behind)" if k == 0 else None)
+    if gaps:
+        axes[-1].legend(loc="upper right", fontsize=8)
     axes[-1].set_ylabel(f"{label}\nradial peak (um)")
     axes[-1].set_xlabel("time (s)")
     for text, start, _ in segments:
