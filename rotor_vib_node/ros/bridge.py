@@ -30,7 +30,6 @@ from __future__ import annotations
 import sys
 import time
 
-import rclpy
 from geometry_msgs.msg import QuaternionStamped, TwistStamped, Vector3Stamped
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
@@ -43,6 +42,7 @@ from ..flight import frames
 from ..flight.jsbsim_flight import Flight, FlightError, check_aircraft
 from ..flight.script import load_flight_script, packaged_flight
 from ..validation import check_number, check_text
+from .runner import wait_for_all_acked
 
 NODE_NAME = "flight_sim_bridge"
 BRIDGE_DEFAULTS = {
@@ -97,6 +97,7 @@ class FlightSimBridge(Node):
         self.flight = Flight(script, 1.0 / p["publish_rate_hz"], p["jsbsim_root"] or None)
         self.flight.start()
         self.exit_code = 0
+        self.done = False
         self.twist_pub = self.create_publisher(TwistStamped, "aircraft/twist", qos_profile_sensor_data)
         self.speed_pub = self.create_publisher(Float64, "engine/spool_speed", qos_profile_sensor_data)
         self.load_pub = self.create_publisher(Vector3Stamped, "aircraft/load_factor", qos_profile_sensor_data)
@@ -144,7 +145,7 @@ class FlightSimBridge(Node):
     def _stop(self, code: int) -> None:
         self.exit_code = code
         self.timer.cancel()
-        rclpy.try_shutdown(context=self.context)
+        self.done = True          # the runner's loop ends; _finish runs with the context still valid
 
     def _publish(self, s) -> None:
         p = self.p
@@ -175,6 +176,8 @@ class FlightSimBridge(Node):
 
 
 def _finish(node: FlightSimBridge, code: int) -> int:
+    # the last /clock and maneuver label are reliable: delivered before the process exits
+    wait_for_all_acked([pub for pub in (node.maneuver_pub, node.clock_pub) if pub is not None])
     return code or node.exit_code
 
 

@@ -6,8 +6,9 @@ The three executables are started the way ``ros2 run`` starts them (``<prefix>/l
 with the packaged parameters (the node starting at the spool speed of the script's trim point); the
 bridge holds the flight until the node and the recorder subscribe
 (``wait_for_subscribers: 2``), so the bag has the whole flight. The bridge's maneuver log is relayed as
-progress. When the script ends the bridge exits; after the node has published the last batches the
-recorder and the node are stopped with SIGINT (the recorder closes the bag losing nothing). Off real
+progress. When the script ends the bridge exits; the node is stopped with SIGINT (it waits until the
+recorder has acknowledged its last batches), then the recorder (it writes what has arrived and closes
+the bag, losing nothing). Off real
 time (``real_time_factor`` other than 1) node and recorder follow the bridge's ``/clock``.
 """
 from __future__ import annotations
@@ -99,13 +100,14 @@ def record_flight(script: str | Path, bag: str | Path, real_time_factor: float =
             time.sleep(0.1)
         if bridge.proc.poll() is None:
             raise RotorVibError(f"the flight did not finish in time: {bridge.log_tail()}")
-        time.sleep(0.5)          # the node's last batches reach the recorder
     finally:
+        # the node first: on SIGINT it waits until the recorder has acknowledged its last batches; the
+        # recorder then writes everything that has arrived before it closes the bag
         codes = {}
         if bridge is not None:
             codes["flight_sim_bridge"] = bridge.stop()
-        codes["rotor_vib_recorder"] = recorder.stop()
         codes["rotor_vib_node"] = node.stop()
+        codes["rotor_vib_recorder"] = recorder.stop()
     failed = {k: v for k, v in codes.items() if v != 0}
     if failed:
         logs = {"flight_sim_bridge": bridge, "rotor_vib_recorder": recorder, "rotor_vib_node": node}

@@ -47,6 +47,7 @@ from ..live_inputs import LiveInputs
 from ..params import DEFAULTS, NodeParams, validate_node_params
 from ..scenario import default_rotor_path
 from . import conversions as conv
+from .runner import wait_for_all_acked
 
 NODE_NAME = "rotor_vib_node"
 RPM_PER_RAD_S = 60.0 / (2.0 * math.pi)
@@ -279,11 +280,10 @@ class RotorVibNode(Node):
 
 
 def _finish(node: RotorVibNode, code: int) -> int:
-    try:
-        if rclpy.ok():
-            node._publish_status()     # a last status with the final counters
-    except Exception:  # noqa: BLE001 - shutting down: never a traceback
-        pass
+    if rclpy.ok():
+        node._publish_status()     # a last status with the final counters
+        # the streams are reliable: what was published reaches the recorder before the process exits
+        wait_for_all_acked((node.bearing_pub, node.disk_pub, node.status_pub))
     return code
 
 

@@ -112,7 +112,8 @@ def main(args: list[str] | None = None) -> int:
     """Entry point of ``ros2 run rotor_vib_node rotor_vib_recorder``; returns the process exit code."""
     from .runner import run
 
-    return run(NODE_NAME, Recorder, _finish, args)
+    # on SIGINT/SIGTERM the messages that have arrived are written before the bag is closed
+    return run(NODE_NAME, Recorder, _finish, args, drained=lambda node: sum(node.received.values()))
 
 
 if __name__ == "__main__":
