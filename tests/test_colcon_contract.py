@@ -15,6 +15,8 @@ import pytest
 from conftest import REPO, VENV
 from rosutil import check_node_runs
 
+pytestmark = [pytest.mark.packaging, pytest.mark.dds]
+
 COLCON = str(VENV / "bin" / "colcon")
 
 

@@ -10,13 +10,15 @@ import yaml
 from geometry_msgs.msg import QuaternionStamped, TwistStamped, Vector3Stamped
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Float64, String
 
 from conftest import REPO
 from rotor_vib_msgs.msg import RotorStatus
 from rosutil import package_executable, spin_until, start_process, stop_process
+
+pytestmark = pytest.mark.dds
 
 pytest.importorskip("jsbsim")
 
@@ -47,7 +49,9 @@ class Listener:
         self.ex = SingleThreadedExecutor(context=context)
         self.ex.add_node(self.node)
         self.twist, self.speed, self.load, self.attitude, self.maneuver, self.clock = [], [], [], [], [], []
-        sensor = qos_profile_sensor_data
+        # best effort as the bridge offers, with a queue deep enough that a listener which gets less CPU
+        # than the bridge for a moment does not overwrite what it has not taken yet (as the recorder)
+        sensor = QoSProfile(depth=1000, reliability=ReliabilityPolicy.BEST_EFFORT)
         self.node.create_subscription(TwistStamped, "aircraft/twist", self.twist.append, sensor)
         self.node.create_subscription(Float64, "engine/spool_speed", lambda m: self.speed.append(m.data), sensor)
         self.node.create_subscription(Vector3Stamped, "aircraft/load_factor", self.load.append, sensor)
@@ -71,7 +75,9 @@ def test_a_short_flight_publishes_physically_sensible_values_with_clock(ros_cont
     proc = bridge(write_script(tmp_path), "-p", "real_time_factor:=2.0", "-p", "wait_for_subscribers:=1")
     try:
         assert spin_until(listener.ex, lambda: proc.poll() is not None, 30.0), "the bridge did not finish"
-        spin_until(listener.ex, lambda: False, 0.3)
+        # the bridge waited for the last /clock to be acknowledged before it exited; the best-effort
+        # samples published just before it may still be on their way: take them (bounded)
+        spin_until(listener.ex, lambda: bool(listener.twist) and stamp(listener.twist[-1]) >= 4.0 - 1e-6, 5.0)
     finally:
         code, _, err = stop_process(proc)
         listener.close()
@@ -207,8 +213,10 @@ def test_rotor_vib_fly_records_the_flight_and_writes_its_report(tmp_path):
             "commands": [{"t_s": 0.5, "label": "roll right", "roll_rate_rad_s": 1.0},
                          {"t_s": 1.5, "label": "chop", "bank_deg": 0, "throttle": 0.0}]}
     out = tmp_path / "run"
+    # what is checked (the whole flight recorded, the report) is not about wall time: off real time, on
+    # the bridge's /clock, so that a busy machine cannot make the node fall behind
     r = subprocess.run([sys.executable, "-m", "rotor_vib_node.cli", "fly", str(write_script(tmp_path, data)),
-                        "--out", str(out)], capture_output=True, text=True, timeout=180)
+                        "--out", str(out), "--real-time-factor", "0.5"], capture_output=True, text=True, timeout=180)
     assert r.returncode == 0, r.stdout + r.stderr
     assert "Traceback" not in r.stderr
     summary = json.loads((out / "report" / "summary.json").read_text())

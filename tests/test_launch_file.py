@@ -15,6 +15,8 @@ import pytest
 
 from conftest import REPO
 
+pytestmark = pytest.mark.packaging
+
 LAUNCH_FILE = REPO / "launch" / "rotor_vib.launch.py"
 
 

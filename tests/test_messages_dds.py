@@ -11,6 +11,8 @@ from rotor_vib_node.ros import conversions as conv
 from rosutil import spin_until
 from test_conversions import make_bearing_batch
 
+pytestmark = pytest.mark.dds
+
 
 def exchange(context, msg_type, msg, timeout_s=20.0):
     """Publish ``msg`` from one node until another node receives it; return what arrived."""

@@ -18,6 +18,8 @@ from rotor_vib_msgs.msg import BearingDisplacement, RotorStatus
 from rotor_vib_node.ros import conversions as conv
 from rosutil import package_executable, spin_until, start_process, stop_process
 
+pytestmark = pytest.mark.dds
+
 
 def node_cmd(*extra):
     exe = package_executable("rotor_vib_node")
@@ -99,8 +101,9 @@ def test_bad_messages_are_rejected_and_reported(ros_context):
             probe.statuses.clear()
             mark = last_index(probe)
             send()
-            probe.spin(0.4)
-            assert phrase in probe.messages(), (name, probe.messages())
+            # the status that reports it, and output computed after it (waited for, with a deadline)
+            assert spin_until(probe.ex, lambda: phrase in probe.messages() and last_index(probe) > mark, 20.0), \
+                (name, probe.messages())
             assert_finite_and_flowing(probe, mark)
         # a message stamped in the future takes effect on arrival; a burst of thousands is absorbed
         mark = last_index(probe)
@@ -109,9 +112,11 @@ def test_bad_messages_are_rejected_and_reported(ros_context):
         probe.send_twist((0.0, -1.0, 0.0), stamp=future)
         for _ in range(5000):
             probe.speed.publish(Float64(data=16000.0))
-        probe.spin(1.0)
+        probe.statuses.clear()
+        assert spin_until(probe.ex, lambda: probe.statuses and last_index(probe) > mark
+                          and probe.statuses[-1].spool_speed_rpm == pytest.approx(16000.0, rel=1e-6), 20.0), \
+            [s.spool_speed_rpm for s in probe.statuses]
         assert_finite_and_flowing(probe, mark)
-        assert probe.statuses[-1].spool_speed_rpm == pytest.approx(16000.0, rel=1e-6)
         # the speed was never poisoned: it stayed within the range the inputs allowed
         assert all(0.0 <= b.spool_speed_rad_s.max() < 2000.0 for b in probe.batches)
     finally:
@@ -121,14 +126,16 @@ def test_bad_messages_are_rejected_and_reported(ros_context):
 
 
 def test_stale_inputs_are_reported(ros_context):
-    proc = start_process(node_cmd("-p", "stale_timeout_s:=0.3"))
+    # 1 s: longer than a busy machine holds up the probe's 50 Hz inputs, shorter than the wait below
+    proc = start_process(node_cmd("-p", "stale_timeout_s:=1.0"))
     probe = Probe(ros_context)
     try:
-        probe.fly(25, 10000.0, (0.0, -2.0, 0.0))
+        probe.fly(50, 10000.0, (0.0, -2.0, 0.0))
         assert not probe.statuses[-1].inputs_stale
         probe.statuses.clear()
-        probe.spin(1.0)                           # the simulator goes quiet
-        assert probe.statuses and probe.statuses[-1].inputs_stale
+        quiet_since = time.monotonic()            # the simulator goes quiet
+        assert spin_until(probe.ex, lambda: probe.statuses and probe.statuses[-1].inputs_stale, 20.0)
+        assert time.monotonic() - quiet_since >= 1.0 - 0.05      # not before the timeout
         assert "stale" in probe.statuses[-1].message
         assert probe.statuses[-1].spool_speed_rpm == pytest.approx(10000.0)   # speed held
     finally:
@@ -142,38 +149,45 @@ def test_clock_jumping_back_resets_the_state(ros_context):
     probe = Probe(ros_context)
     t = [100.0]
 
-    def advance(seconds, step=0.005):
-        end = time.monotonic() + seconds
+    def advance(until, timeout_s=30.0, step=0.005):
+        """Run the simulator's clock on (``step`` per round) until ``until()`` holds; False at the deadline."""
+        end = time.monotonic() + timeout_s
         while time.monotonic() < end:
+            if until():
+                return True
             t[0] += step
             sec = int(t[0])
             probe.clock.publish(Clock(clock=Time(sec=sec, nanosec=int((t[0] - sec) * 1e9))))
             probe.speed.publish(Float64(data=12000.0))
             probe.spin(step)
+        return until()
 
     try:
         assert spin_until(probe.ex, lambda: "rotor_vib_node" in probe.node.get_node_names(), 30.0)
-        advance(2.0)
-        assert probe.batches, "no output under sim time"
+        assert advance(lambda: len(probe.batches) >= 3), "no output under sim time"
         stamp = probe.batches[-1].start_time_s
-        assert 100.0 < stamp < 103.0                      # stamps follow /clock
+        assert 100.0 < stamp < t[0]                       # stamps follow /clock
         t[0] -= 1.0                                       # the simulator rewinds
         probe.statuses.clear()
-        advance(1.5)
-        assert any(s.state_resets >= 1 for s in probe.statuses)
-        assert "clock jumped back" in probe.messages()
+        assert advance(lambda: any(s.state_resets >= 1 for s in probe.statuses)
+                       and "clock jumped back" in probe.messages())
         # a simulator that runs far ahead (2 s in one /clock step): the node computes at most 0.5 s of
         # backlog, skips the rest, counts it and leaves a gap in first_sample_index
-        advance(0.5)
+        n = len(probe.batches)
+        assert advance(lambda: len(probe.batches) >= n + 3 and probe.statuses)      # running again
         before = last_index(probe)
         dropped_before = probe.statuses[-1].dropped_steps
         t[0] += 2.0
-        advance(1.0)
-        assert probe.statuses[-1].dropped_steps > dropped_before
-        starts = [b.first_sample_index for b in probe.batches if b.first_sample_index >= before]
-        ends = [b.first_sample_index + b.n_samples for b in probe.batches]
-        assert any(s0 not in ends for s0 in starts), "no gap marked in first_sample_index"
-        assert "fell behind" in probe.messages()
+        probe.statuses.clear()
+
+        def gap_marked():
+            starts = [b.first_sample_index for b in probe.batches if b.first_sample_index >= before]
+            ends = [b.first_sample_index + b.n_samples for b in probe.batches]
+            return any(s0 not in ends for s0 in starts)
+
+        assert advance(lambda: probe.statuses and probe.statuses[-1].dropped_steps > dropped_before
+                       and "fell behind" in probe.messages()), probe.messages()
+        assert advance(gap_marked), "no gap marked in first_sample_index"
         assert_finite_and_flowing(probe, before)
     finally:
         probe.close()

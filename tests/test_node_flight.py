@@ -8,6 +8,8 @@ from conftest import REPO
 from rotor_vib_node.ros.scripted_flight import Phase, play, stitched
 from rosutil import package_executable, start_process, stop_process
 
+pytestmark = pytest.mark.dds
+
 RPM = 2 * math.pi / 60
 
 

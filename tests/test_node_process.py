@@ -7,6 +7,8 @@ import pytest
 from conftest import REPO
 from rosutil import check_node_runs, package_executable
 
+pytestmark = pytest.mark.dds
+
 
 @pytest.fixture
 def node_exe():

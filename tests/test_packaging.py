@@ -2,11 +2,15 @@
 import os
 import subprocess
 
+import pytest
+
 from ament_index_python.packages import get_package_prefix, get_package_share_directory
 from ament_index_python.resources import get_resource
 from catkin_pkg.package import parse_package
 
 from conftest import REPO
+
+pytestmark = pytest.mark.packaging
 
 
 def test_package_xml_parses_and_names_ament_python():

@@ -5,7 +5,6 @@ import re
 import signal
 import subprocess
 import sys
-import time
 
 import pytest
 
@@ -14,26 +13,34 @@ from rotor_vib_node.ros.scripted_flight import Phase, play
 from rosutil import package_executable as exe, start_process, stop_process
 
 
+# What these tests check (completeness, crash safety) is not about wall time: node and recorder follow
+# the /clock of the scripted flight at half real time, so a busy machine does not make the node fall
+# behind and leave gaps that the analysis would rightly report.
+SIM_TIME = ["-p", "use_sim_time:=true"]
+HALF_REAL_TIME = 0.5
+
+
 @pytest.fixture
 def node():
     proc = start_process([exe("rotor_vib_node"), "--ros-args", "--params-file",
-                          str(REPO / "config" / "rotor_vib_node.yaml"), "-p", "status_rate_hz:=5.0"])
+                          str(REPO / "config" / "rotor_vib_node.yaml"), "-p", "status_rate_hz:=5.0", *SIM_TIME])
     yield proc
     stop_process(proc)
 
 
 def recorder(bag, *extra):
     return start_process([exe("rotor_vib_recorder"), "--ros-args", "-p", f"bag_path:={bag}",
-                          "-p", "metadata_period_s:=0.3", *extra])
+                          "-p", "metadata_period_s:=0.3", *SIM_TIME, *extra])
 
 
-def wait_recording(proc, timeout=30.0):
-    end = time.monotonic() + timeout
-    while time.monotonic() < end:
-        if proc.poll() is not None:
-            raise AssertionError(proc.stderr.read())
-        time.sleep(0.2)
-        return
+def fly(context, rec, phases):
+    """The scripted flight, started once the recorder listens too (2 subscribers to aircraft/twist)."""
+    try:
+        return play(context, phases, real_time_factor=HALF_REAL_TIME, subscribers=2)
+    except RuntimeError as err:
+        if rec.poll() is not None:
+            raise AssertionError(f"the recorder exited: {rec.stderr.read()}") from err
+        raise
 
 
 def received_and_written(log):
@@ -41,11 +48,11 @@ def received_and_written(log):
     return {t: (int(r), int(w)) for t, r, w in pairs}
 
 
+@pytest.mark.dds
 def test_recorded_flight_is_complete_and_analysable(ros_context, node, tmp_path):
     bag = tmp_path / "flight"
     rec = recorder(bag)
-    wait_recording(rec)
-    flight = play(ros_context, [Phase("steady 20000 rpm, pull-up 3 rad/s", 3.0, 20000.0, rates_body=(0, -3.0, 0))])
+    flight = fly(ros_context, rec, [Phase("steady 20000 rpm, pull-up 3 rad/s", 3.0, 20000.0, rates_body=(0, -3.0, 0))])
     code, _, err = stop_process(rec, signal.SIGINT)
     assert code == 0 and "Traceback" not in err, err
     counts = received_and_written(err)
@@ -89,11 +96,11 @@ def test_recorded_flight_is_complete_and_analysable(ros_context, node, tmp_path)
     assert one_x_sim["amplitude_um"] == pytest.approx(one_x[0]["amplitude_um"], rel=0.03)
 
 
+@pytest.mark.dds
 def test_sigkill_leaves_every_completed_chunk_readable(ros_context, node, tmp_path):
     bag = tmp_path / "killed"
     rec = recorder(bag)
-    wait_recording(rec)
-    play(ros_context, [Phase("steady", 3.0, 20000.0)])
+    fly(ros_context, rec, [Phase("steady", 3.0, 20000.0)])
     os.kill(rec.pid, signal.SIGKILL)
     rec.communicate(timeout=10)
     from rotor_vib_node.analysis.bagread import raw_messages, read_streams
@@ -115,6 +122,7 @@ def test_sigkill_leaves_every_completed_chunk_readable(ros_context, node, tmp_pa
     assert (streams.index[1:] > streams.index[:-1]).all()    # reassembled in order (gaps would be listed)
 
 
+@pytest.mark.dds
 def test_unwritable_destination_is_a_clear_error(tmp_path):
     locked = tmp_path / "locked"
     locked.mkdir()
@@ -129,6 +137,7 @@ def test_unwritable_destination_is_a_clear_error(tmp_path):
         locked.chmod(0o700)
 
 
+@pytest.mark.dds
 def test_missing_destination_folder_and_unknown_topic_are_clear_errors(tmp_path):
     r = subprocess.run([exe("rotor_vib_recorder"), "--ros-args", "-p", f"bag_path:={tmp_path / 'no' / 'bag'}"],
                        capture_output=True, text=True, timeout=60)

@@ -3,8 +3,6 @@ failing case reported without stopping the others, and a worker killed mid-sweep
 import json
 import os
 import signal
-import threading
-import time
 
 import pytest
 
@@ -19,6 +17,7 @@ def quiet(*_args):
     pass
 
 
+@pytest.mark.cluster
 def test_sweep_equals_cases_run_one_by_one_and_resumes(tmp_path):
     sweep = load_sweep(SMOKE)
     assert len(sweep["cases"]) == 6
@@ -37,6 +36,7 @@ def test_sweep_equals_cases_run_one_by_one_and_resumes(tmp_path):
     assert len(lines) == 6
 
 
+@pytest.mark.cluster
 def test_a_failing_case_is_reported_and_retried_on_rerun(tmp_path):
     sweep = load_sweep(SMOKE)
     good_base = sweep["base_scenario"]
@@ -52,27 +52,39 @@ def test_a_failing_case_is_reported_and_retried_on_rerun(tmp_path):
     assert again["ran"] == 1 and again["all_done"]
 
 
+@pytest.mark.cluster
 def test_a_worker_killed_mid_sweep_does_not_lose_or_repeat_cases(tmp_path):
+    """A worker is killed with SIGKILL while it holds cases (decided on an event, the first finished case,
+    not after a sleep that a fast or a loaded machine can outrun): Dask reruns its cases elsewhere and the
+    manifest has every case exactly once."""
     from distributed import Client, LocalCluster
 
     sweep = load_sweep(SMOKE)
     sweep["cases"] = [dict(c, speed_rpm=c["speed_rpm"] + k) for k in (0, 1) for c in sweep["cases"]]   # 12 cases
     cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=40)
+    killed = []
     try:
         with Client(cluster) as client:
-            pids = list(client.run(os.getpid).values())
-        killed = []
+            pids = client.run(os.getpid)            # worker address -> pid, before any restart
 
-        def kill_one():
-            time.sleep(3.0)
-            os.kill(pids[0], signal.SIGKILL)
-            killed.append(pids[0])
+            def kill_a_busy_worker(message):
+                # called by run_sweep after each finished case: at the first, 11 cases are still to run
+                # and the scheduler has handed some to each worker; kill one that holds a case
+                if killed or "[1/" not in message:
+                    return
+                for address, keys in client.processing().items():
+                    if keys and address in pids:
+                        try:
+                            os.kill(pids[address], signal.SIGKILL)
+                        except ProcessLookupError:   # that worker is gone already: try the other
+                            continue
+                        killed.append((pids[address], len(keys)))
+                        return
 
-        threading.Thread(target=kill_one, daemon=True).start()
-        result = run_sweep(sweep, tmp_path / "c", scheduler=cluster.scheduler_address, progress=quiet)
+            result = run_sweep(sweep, tmp_path / "c", scheduler=cluster.scheduler_address, progress=kill_a_busy_worker)
     finally:
         cluster.close()
-    assert killed
+    assert killed, "no worker held a case after the first one finished"
     lines = [json.loads(t) for t in (tmp_path / "c" / "manifest.jsonl").read_text().splitlines()]
     assert sorted(line["case"] for line in lines) == list(range(12))       # every case exactly once
     assert all(line["status"] == "done" for line in lines) and result["all_done"]

@@ -1,7 +1,14 @@
 """A scripted flight played into a running rotor_vib_node over DDS, with everything it publishes collected.
 
-Used by ``make demo`` and by the node's tests: phases of constant spool speed (rpm) and REP-103 body
-rates and velocity, published at ``rate_hz`` with sensor-data QoS, as a flight simulator would.
+Used by the node's and the recorder's tests: phases of constant spool speed (rpm) and REP-103 body
+rates and velocity, published at ``rate_hz`` of simulated time with sensor-data QoS, as a flight
+simulator would. In real time by default (stamps are the ROS wall time); with ``real_time_factor``
+the flight runs off real time, on a ``/clock`` this publishes, which a node and a recorder started with
+``use_sim_time:=true`` follow: what is checked is then independent of how busy the machine is.
+
+Nothing is left to a fixed pause: the flight starts when the node has joined the graph, published a
+status and (``subscribers``) as many subscriptions as asked for listen to the twist topic; after the last
+phase its inputs are held until the node has published its output up to the end of the flight.
 """
 from __future__ import annotations
 
@@ -13,6 +20,8 @@ from geometry_msgs.msg import TwistStamped
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
+from rclpy.time import Time
+from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Float64
 
 from rotor_vib_msgs.msg import BearingDisplacement, DiskOrbit, RotorStatus
@@ -37,7 +46,9 @@ class Recording:
 
 
 def play(context, phases: list[Phase], rate_hz: float = 100.0, node_name: str = "rotor_vib_node",
-         wait_s: float = 30.0) -> Recording:
+         wait_s: float = 30.0, real_time_factor: float | None = None, subscribers: int = 1) -> Recording:
+    """Fly ``phases`` into the node; returns what it published. ``real_time_factor``: None for real time
+    (no /clock), else simulated seconds per wall second on a /clock published here (starting at 1 s)."""
     node = Node("test_flight", context=context)
     ex = SingleThreadedExecutor(context=context)
     ex.add_node(node)
@@ -49,34 +60,65 @@ def play(context, phases: list[Phase], rate_hz: float = 100.0, node_name: str = 
     node.create_subscription(RotorStatus, "rotor/status", rec.statuses.append, 10)
     speed = node.create_publisher(Float64, "engine/spool_speed", qos_profile_sensor_data)
     twist = node.create_publisher(TwistStamped, "aircraft/twist", qos_profile_sensor_data)
+    clock = node.create_publisher(Clock, "/clock", 10) if real_time_factor else None
+    sim_t0 = 1.0
+
+    def now_s() -> float:
+        """The flight's time base: ROS wall time, or the simulated time on /clock."""
+        if clock is None:
+            return node.get_clock().now().nanoseconds * 1e-9
+        return sim_t0 + (time.monotonic() - wall0) * real_time_factor
+
+    def publish(ph: Phase, t_s: float) -> None:
+        stamp = Time(nanoseconds=int(round(t_s * 1e9))).to_msg()
+        if clock is not None:
+            clock.publish(Clock(clock=stamp))
+        speed.publish(Float64(data=float(ph.rpm)))
+        msg = TwistStamped()
+        msg.header.stamp = stamp
+        msg.header.frame_id = "base_link"
+        msg.twist.angular.x, msg.twist.angular.y, msg.twist.angular.z = map(float, ph.rates_body)
+        msg.twist.linear.x, msg.twist.linear.y, msg.twist.linear.z = map(float, ph.velocity_body)
+        twist.publish(msg)
+
+    def fly(ph: Phase, until, deadline_wall: float) -> None:
+        next_pub = -1.0
+        while not until() and time.monotonic() < deadline_wall:
+            t = now_s()
+            if t >= next_pub:
+                publish(ph, t)
+                next_pub = t + 1.0 / rate_hz
+            ex.spin_once(timeout_sec=0.002)
+
     try:
         deadline = time.monotonic() + wait_s
-        while time.monotonic() < deadline and (node_name not in node.get_node_names() or not rec.statuses):
+        wall0 = time.monotonic()
+        ready = (lambda: node_name in node.get_node_names() and rec.statuses
+                 and twist.get_subscription_count() >= subscribers)
+        while time.monotonic() < deadline and not ready():
+            if clock is not None:
+                clock.publish(Clock(clock=Time(nanoseconds=int(sim_t0 * 1e9)).to_msg()))
             ex.spin_once(timeout_sec=0.05)
-        if node_name not in node.get_node_names():
-            raise RuntimeError(f"{node_name} did not join the ROS graph within {wait_s:g} s")
+        if not ready():
+            raise RuntimeError(f"{node_name} did not join the ROS graph and publish its status, or "
+                               f"aircraft/twist has fewer than {subscribers} subscribers, within {wait_s:g} s")
+        wall0 = time.monotonic()
         for ph in phases:
             rec.phase_marks.append((ph.name, _next_index(rec)))
-            t_end = time.monotonic() + ph.duration_s
-            next_pub = 0.0
-            while time.monotonic() < t_end:
-                if time.monotonic() >= next_pub:
-                    speed.publish(Float64(data=float(ph.rpm)))
-                    msg = TwistStamped()
-                    msg.header.stamp = node.get_clock().now().to_msg()
-                    msg.header.frame_id = "base_link"
-                    msg.twist.angular.x, msg.twist.angular.y, msg.twist.angular.z = map(float, ph.rates_body)
-                    msg.twist.linear.x, msg.twist.linear.y, msg.twist.linear.z = map(float, ph.velocity_body)
-                    twist.publish(msg)
-                    next_pub = time.monotonic() + 1.0 / rate_hz
-                ex.spin_once(timeout_sec=0.002)
-        t_end = time.monotonic() + 0.5
-        while time.monotonic() < t_end:
-            ex.spin_once(timeout_sec=0.01)
+            t_end = now_s() + ph.duration_s
+            fly(ph, lambda: now_s() >= t_end, time.monotonic() + ph.duration_s / (real_time_factor or 1.0) + wait_s)
+        # hold the last inputs until the node has published its output up to the end of the flight
+        end = now_s()
+        fly(phases[-1], lambda: bool(rec.bearings) and _end_time(rec.bearings[-1][1]) >= end,
+            time.monotonic() + wait_s)
     finally:
         ex.shutdown()
         node.destroy_node()
     return rec
+
+
+def _end_time(batch) -> float:
+    return batch.start_time_s + batch.n_samples * batch.sample_period_s
 
 
 def _next_index(rec: Recording) -> int:
