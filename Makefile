@@ -14,11 +14,13 @@ STAMP_MSGS := $(VENV)/.stamp-msgs
 STAMP_PKG  := $(VENV)/.stamp-pkg
 MSG_SOURCES := msg_defs/CMakeLists.txt msg_defs/package.xml $(wildcard msg_defs/msg/*.msg)
 
-.PHONY: help setup demo test clean distclean
+.PHONY: help setup demo test test-offline test-stress clean distclean
 
 help:
 	@echo "make demo   set up, then run the main job (see README)"
 	@echo "make test   set up, then run the test suite"
+	@echo "make test-offline   only the tests that need no DDS, cluster or colcon build (pytest -m 'not dds ...')"
+	@echo "make test-stress    the suite RUNS times (5) on a clean clone with BUSY cores (1) kept busy"
 	@echo "make setup  create .venv with ROS 2 Jazzy wheels, build rotor_vib_msgs, install rotor_vib_node"
 	@echo "make clean  remove build products (keeps .venv)"
 
@@ -68,9 +70,20 @@ demo: setup
 	$(PY) -m rotor_vib_node.demo --out demo_output
 
 # pytest exits 5 when it collected no test: an empty suite is a defect, say so instead of passing.
+# PYTEST_ARGS: extra pytest options (the stress script passes --junitxml).
+PYTEST_ARGS ?=
 test: setup
-	@$(PY) -m pytest -q tests; status=$$?; \
+	@$(PY) -m pytest -q tests $(PYTEST_ARGS); status=$$?; \
 	  if [ $$status -eq 5 ]; then echo "make test: pytest collected no tests" >&2; fi; exit $$status
+
+# The markers are declared in setup.cfg: dds, cluster, packaging.
+test-offline: setup
+	$(PY) -m pytest -q tests -m "not dds and not cluster and not packaging" $(PYTEST_ARGS)
+
+RUNS ?= 5
+BUSY ?= 1
+test-stress:
+	$(PYTHON) tools/stress_test.py --runs $(RUNS) --busy $(BUSY)
 
 clean:
 	rm -rf build install log demo_output .pytest_cache
