@@ -52,13 +52,14 @@ $(STAMP_MSGS): $(STAMP_DEPS) $(MSG_SOURCES)
 # rotor_vib_node, editable, so .venv/bin/rotor-vib and .venv/bin/rotor_vib_node run the working tree.
 # The ament index marker and the executable under lib/<pkg>/ make the venv resolve the package the
 # way `ros2 run` does on a colcon install.
-$(STAMP_PKG): $(STAMP_MSGS) setup.py setup.cfg package.xml resource/rotor_vib_node tools/venv_ament_prefix.py
+# share/rotor_vib_node: real folders with each data file of setup.py linked (tools/venv_share.py), so
+# that ros2 launch's os.walk finds the launch files as in a colcon install.
+SHARE_FILES := $(shell find config launch -type f -not -name '*.pyc' 2>/dev/null)
+$(STAMP_PKG): $(STAMP_MSGS) setup.py setup.cfg package.xml resource/rotor_vib_node tools/venv_ament_prefix.py \
+              tools/venv_share.py $(SHARE_FILES)
 	$(PIP) install --quiet --disable-pip-version-check --no-deps --no-build-isolation -e .
-	mkdir -p $(VENV)/share/ament_index/resource_index/packages $(VENV)/share/rotor_vib_node $(VENV)/lib/rotor_vib_node
-	cp resource/rotor_vib_node $(VENV)/share/ament_index/resource_index/packages/rotor_vib_node
-	ln -sfn $(abspath package.xml) $(VENV)/share/rotor_vib_node/package.xml
-	ln -sfn $(abspath config) $(VENV)/share/rotor_vib_node/config
-	ln -sfn $(abspath launch) $(VENV)/share/rotor_vib_node/launch
+	$(PY) tools/venv_share.py $(VENV)
+	mkdir -p $(VENV)/lib/rotor_vib_node
 	ln -sfn ../../bin/rotor_vib_node $(VENV)/lib/rotor_vib_node/rotor_vib_node
 	ln -sfn ../../bin/rotor_vib_recorder $(VENV)/lib/rotor_vib_node/rotor_vib_recorder
 	ln -sfn ../../bin/flight_sim_bridge $(VENV)/lib/rotor_vib_node/flight_sim_bridge

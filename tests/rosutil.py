@@ -81,3 +81,14 @@ def check_node_runs(context, cmd: list[str], expected_params: dict, env=None, si
     assert code == 0, f"exit code {code}\n{err}"
     assert "Traceback" not in err and "Traceback" not in out, err
     return err
+
+
+def share_files_as_ros2_launch_walks(share_directory) -> dict[str, list[str]]:
+    """Every file name under a package's share directory with the paths it is found at, the way
+    ``ros2 launch PKG FILE`` looks (ros2launch.api.get_share_file_path_from_package: ``os.walk``, which
+    does not descend into symbolic links to folders; one match is required, none or two are errors)."""
+    found: dict[str, list[str]] = {}
+    for root, _dirs, files in os.walk(share_directory):
+        for name in files:
+            found.setdefault(name, []).append(os.path.join(root, name))
+    return found

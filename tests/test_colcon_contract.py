@@ -13,7 +13,7 @@ import sys
 import pytest
 
 from conftest import REPO, VENV
-from rosutil import check_node_runs
+from rosutil import check_node_runs, share_files_as_ros2_launch_walks
 
 pytestmark = [pytest.mark.packaging, pytest.mark.dds]
 
@@ -59,6 +59,8 @@ def test_install_layout(workspace):
     assert (share / "package.xml").is_file()
     assert (share / "config" / "rotor_vib_node.yaml").is_file()
     assert (share / "launch" / "rotor_vib.launch.py").is_file()
+    # as ros2 launch finds it by package name (the venv's share must match this: test_packaging.py)
+    assert share_files_as_ros2_launch_walks(share)["rotor_vib.launch.py"] == [str(share / "launch" / "rotor_vib.launch.py")]
     msgs = workspace / "install" / "rotor_vib_msgs"
     assert (msgs / "share" / "ament_index" / "resource_index" / "rosidl_interfaces" / "rotor_vib_msgs").is_file()
     assert (msgs / "share" / "rotor_vib_msgs" / "msg" / "BearingDisplacement.msg").is_file()

@@ -9,6 +9,7 @@ from ament_index_python.resources import get_resource
 from catkin_pkg.package import parse_package
 
 from conftest import REPO
+from rosutil import share_files_as_ros2_launch_walks
 
 pytestmark = pytest.mark.packaging
 
@@ -45,6 +46,20 @@ def test_ament_index_finds_node_package_and_its_share_files():
     assert os.path.isfile(os.path.join(share, "launch", "rotor_vib.launch.py"))
     exe = os.path.join(prefix, "lib", "rotor_vib_node", "rotor_vib_node")
     assert os.access(exe, os.X_OK), exe
+
+
+def test_ros2_launch_finds_every_launch_file_by_package_name():
+    """`ros2 launch rotor_vib_node rotor_vib.launch.py` looks the file up by walking the share directory;
+    the venv's must be walkable as a colcon install's is (no linked folders), each launch file once."""
+    share = get_package_share_directory("rotor_vib_node")
+    found = share_files_as_ros2_launch_walks(share)
+    for launch_file in sorted(p.name for p in (REPO / "launch").glob("*.launch.py")):
+        assert len(found.get(launch_file, [])) == 1, (launch_file, found.get(launch_file))
+        assert os.path.samefile(found[launch_file][0], REPO / "launch" / launch_file)
+    # and the packaged configuration the launch file and the node load by path
+    for config in (REPO / "config").rglob("*.yaml"):
+        installed = os.path.join(share, config.relative_to(REPO))
+        assert installed in found.get(config.name, []), installed
 
 
 def test_ament_index_finds_interfaces():
