@@ -282,6 +282,23 @@ def _analyze(args) -> int:
     return 0
 
 
+def _add_bag_repair(p):
+    p.add_argument("bag", help="bag folder whose recorder was killed, or with a corrupt chunk")
+    p.add_argument("--json", action="store_true", help="print what was found and done as JSON")
+
+
+@command("bag-repair", "rewrite a damaged bag's MCAP footers and metadata.yaml from what is readable", _add_bag_repair)
+def _bag_repair(args) -> int:
+    import json
+
+    from .ros.bag import repair_bag
+
+    result = repair_bag(args.bag, progress=(lambda m: print(m, file=sys.stderr)) if args.json else print)
+    if args.json:
+        print(json.dumps(result, indent=2))
+    return 0
+
+
 def _add_fly(p):
     p.add_argument("script", nargs="?", default=None,
                    help="flight script YAML (default: the packaged config/flights/default.yaml)")

@@ -120,6 +120,19 @@ def test_sigkill_leaves_every_completed_chunk_readable(ros_context, node, tmp_pa
     streams = read_streams(bag)
     assert streams.truncated and len(streams.index) > 20000
     assert (streams.index[1:] > streams.index[:-1]).all()    # reassembled in order (gaps would be listed)
+    assert any("no footer" in d for d in streams.damage), streams.damage
+    # as measured with the real tools: rosbags' reader and the indexed MCAP reader refuse such a bag ...
+    from rosbags.highlevel import AnyReader
+
+    with pytest.raises(Exception):
+        with AnyReader([bag]) as reader:
+            list(reader.messages())
+    from test_bag_damage import assert_repaired_and_readable
+
+    # ... and after `rotor-vib bag-repair` both read it, its metadata counts the files, analyze reads it whole
+    repaired = assert_repaired_and_readable(bag, tmp_path)
+    for topic in ("/rotor/bearing_displacement", "/rotor/status"):          # everything readable kept
+        assert repaired[topic] == sum(1 for r in raw if r[0] == topic)
 
 
 @pytest.mark.dds

@@ -12,6 +12,7 @@ from __future__ import annotations
 import html
 import json
 import math
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -35,7 +36,14 @@ def channel(streams: Streams, name: str | None) -> tuple[str, np.ndarray]:
                         f"bearings: {', '.join(streams.bearing_names)})")
 
 
-def analyze(bag: str | Path, out: str | Path, channel_name: str | None = None, progress=print) -> dict:
+def _warn(message: str) -> None:
+    print(f"warning: {message}", file=sys.stderr, flush=True)
+
+
+def analyze(bag: str | Path, out: str | Path, channel_name: str | None = None, progress=print, warn=_warn) -> dict:
+    """The report of ``bag`` in ``out``; returns the summary. A damaged bag (a file cut short, no footer,
+    a corrupt chunk) is analysed up to and past the damage; ``warn`` is told what was lost, and so are
+    the summary (``damage``) and the HTML page."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -45,6 +53,8 @@ def analyze(bag: str | Path, out: str | Path, channel_name: str | None = None, p
     out.mkdir(parents=True, exist_ok=True)
     progress("reading the bag ...")
     s, flight = read_bag(bag)
+    for line in s.damage:
+        warn(line)
     seg = s.longest_segment()
     label, xy_all = channel(s, channel_name)
     t = s.t[seg] - s.t[seg][0]
@@ -159,7 +169,7 @@ def analyze(bag: str | Path, out: str | Path, channel_name: str | None = None, p
     summary = {
         "bag": str(bag), "channel": label, "samples": int(len(s.index)), "analysed_samples": int(len(t)),
         "sample_rate_hz": fs, "gaps": [{"first_missing_index": g[0], "missing": g[1]} for g in s.gaps],
-        "truncated_bag": s.truncated,
+        "truncated_bag": s.truncated, "damage": s.damage,
         "duration_s": float(t[-1]), "speed_rpm_range": [float(speed.min() / RPM), float(speed.max() / RPM)],
         "rms_um": float(np.std(xy[half, 0]) * um), "peak_to_peak_um": float(np.ptp(xy[half, 0]) * um),
         "peaks": [{"frequency_hz": p.frequency_hz, "amplitude_um": p.amplitude * um, "label": p.label} for p in peaks],
@@ -298,9 +308,12 @@ def _html(summary: dict) -> str:
     imgs = "".join(f"<h2>{html.escape(k.replace('_', ' '))}</h2><img src='{html.escape(v)}' style='max-width:100%'>"
                    for k, v in summary["figures"].items())
     gaps = ", ".join(f"{g['missing']} at {g['first_missing_index']}" for g in summary["gaps"]) or "none"
+    damage = "".join(f"<li>{html.escape(d)}</li>" for d in summary.get("damage", []))
+    damage = (f"<div style='border:2px solid #c00;padding:4px 12px'><b>The bag is damaged; analysed up to and "
+              f"past the damage. Lost:</b><ul>{damage}</ul></div>") if damage else ""
     return (f"<!doctype html><html><head><meta charset='utf-8'><title>rotor_vib report</title></head><body "
             f"style='font-family:sans-serif;max-width:1100px;margin:auto'><h1>rotor_vib report: "
-            f"{html.escape(summary['channel'])}</h1><p>bag {html.escape(summary['bag'])}; "
+            f"{html.escape(summary['channel'])}</h1>{damage}<p>bag {html.escape(summary['bag'])}; "
             f"{summary['analysed_samples']} samples at {summary['sample_rate_hz']:.0f} Hz; speed "
             f"{summary['speed_rpm_range'][0]:.0f}-{summary['speed_rpm_range'][1]:.0f} rpm; gaps: {gaps}; "
             f"RMS {summary['rms_um']:.2f} um, peak-to-peak {summary['peak_to_peak_um']:.2f} um (second half)</p>"
