@@ -92,3 +92,9 @@ def share_files_as_ros2_launch_walks(share_directory) -> dict[str, list[str]]:
         for name in files:
             found.setdefault(name, []).append(os.path.join(root, name))
     return found
+
+
+def cpu_seconds(pid: int) -> float:
+    """User + system CPU time of process ``pid`` so far (Linux /proc), to tell contention from a defect."""
+    fields = open(f"/proc/{pid}/stat").read().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")

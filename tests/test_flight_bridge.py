@@ -7,6 +7,7 @@ import math
 import numpy as np
 import pytest
 import yaml
+from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import QuaternionStamped, TwistStamped, Vector3Stamped
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
@@ -59,6 +60,8 @@ class Listener:
         latched = QoSProfile(depth=5, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
         self.node.create_subscription(String, "aircraft/maneuver", lambda m: self.maneuver.append(m.data), latched)
         self.node.create_subscription(Clock, "/clock", self.clock.append, 10)
+        self.diagnostics = []
+        self.node.create_subscription(DiagnosticArray, "/diagnostics", lambda m: self.diagnostics.extend(m.status), 10)
 
     def close(self):
         self.ex.shutdown()
@@ -111,6 +114,9 @@ def test_a_short_flight_publishes_physically_sensible_values_with_clock(ros_cont
     speed = np.array(listener.speed)
     assert 0.80 * 45000 < speed[0] < 0.95 * 45000 and speed[-1] < speed[0] - 5000
     assert listener.maneuver[-4:] == ["trimmed", "roll left", "pull-up", "chop"]
+    # its health on /diagnostics (1 Hz): flight time and samples, as rqt_robot_monitor shows them
+    flying = [st for st in listener.diagnostics if st.name == "flight_sim_bridge: flight"]
+    assert flying and {"flight time (s)", "samples published", "behind schedule (s)"} <= {kv.key for kv in flying[-1].values}
 
 
 def test_what_jsbsim_rejects_is_one_clear_line_and_exit_code_2(ros_context, tmp_path):

@@ -1,33 +1,50 @@
-"""The node executable follows a scripted flight in real time over DDS: spool-up, steady, a pull-up, a roll."""
+"""The node executable follows a scripted flight over DDS: spool-up, steady, a pull-up, a roll (off real
+time); and it keeps real time."""
 import math
+import os
+import time
 
 import numpy as np
 import pytest
 
 from conftest import REPO
 from rotor_vib_node.ros.scripted_flight import Phase, play, stitched
-from rosutil import package_executable, start_process, stop_process
+from rosutil import cpu_seconds, package_executable, start_process, stop_process
 
 pytestmark = pytest.mark.dds
 
 RPM = 2 * math.pi / 60
 
 
-@pytest.fixture
-def node_process(tmp_path):
+def start_node(*extra):
     exe = package_executable("rotor_vib_node")
-    proc = start_process([exe, "--ros-args", "--params-file", str(REPO / "config" / "rotor_vib_node.yaml"),
-                          "-p", "status_rate_hz:=5.0"])
+    return start_process([exe, "--ros-args", "--params-file", str(REPO / "config" / "rotor_vib_node.yaml"),
+                          "-p", "status_rate_hz:=5.0", *extra])
+
+
+@pytest.fixture
+def node_process():
+    proc = start_node()
     yield proc
     code, _, err = stop_process(proc)
     assert code == 0 and "Traceback" not in err, err
 
 
-def test_scripted_flight(ros_context, node_process):
+@pytest.fixture
+def node_on_clock():
+    proc = start_node("-p", "use_sim_time:=true")
+    yield proc
+    code, _, err = stop_process(proc)
+    assert code == 0 and "Traceback" not in err, err
+
+
+def test_scripted_flight(ros_context, node_on_clock):
+    """What the node computes from its inputs, off real time (a /clock at half speed): continuity, units,
+    the physics of the maneuvers. Real-time pacing is the next test's."""
     phases = [Phase("spool-up", 1.0, 20000.0), Phase("steady", 1.5, 20000.0),
               Phase("pull-up", 1.5, 20000.0, rates_body=(0.0, -3.0, 0.0)),
               Phase("roll", 1.0, 27000.0, rates_body=(3.0, 0.0, 0.0))]
-    rec = play(ros_context, phases)
+    rec = play(ros_context, phases, real_time_factor=0.5)
     assert rec.bearings and rec.disks and rec.statuses
     batches = [b for _, b in rec.bearings]
     # continuity: no index gaps in normal operation, units and timing consistent
@@ -56,8 +73,21 @@ def test_scripted_flight(ros_context, node_process):
     xr = journal[r_sel, 0, 0] - journal[r_sel, 0, 0].mean()
     fr = np.fft.rfftfreq(len(xr), 1 / 25000.0)[np.argmax(np.abs(np.fft.rfft(xr * np.hanning(len(xr))))[1:]) + 1]
     assert fr == pytest.approx(27000 / 60, abs=6.0)
-    # real time: the status reports keeping pace, no drops
-    late = [s for s in rec.statuses if s.simulated_time > 1.0]
-    assert late and np.median([s.real_time_factor for s in late]) == pytest.approx(1.0, abs=0.15)
     assert rec.statuses[-1].dropped_steps == 0
+    assert not rec.statuses[-1].inputs_stale
+
+
+def test_the_node_keeps_real_time(ros_context, node_process):
+    """In real time the node keeps pace (status real-time factor 1) and drops nothing, with a core busy
+    elsewhere: it needs about half a core. If it does fall behind, the failure says how much CPU it got."""
+    cpu0, wall0 = cpu_seconds(node_process.pid), time.monotonic()
+    rec = play(ros_context, [Phase("steady", 2.0, 20000.0), Phase("pull-up", 2.0, 27000.0, rates_body=(0.0, -3.0, 0.0))])
+    cpu_share = (cpu_seconds(node_process.pid) - cpu0) / (time.monotonic() - wall0)
+    contention = (f"the node got {cpu_share:.2f} of a core; load average {os.getloadavg()[0]:.1f} on "
+                  f"{os.cpu_count()} cores")
+    batches = [b for _, b in rec.bearings]
+    gaps = sum(b.first_sample_index != a.first_sample_index + a.n_samples for a, b in zip(batches, batches[1:]))
+    late = [s for s in rec.statuses if s.simulated_time > 1.0]
+    assert late and np.median([s.real_time_factor for s in late]) == pytest.approx(1.0, abs=0.15), contention
+    assert rec.statuses[-1].dropped_steps == 0 and gaps == 0, f"{gaps} gaps; {contention}"
     assert not rec.statuses[-1].inputs_stale

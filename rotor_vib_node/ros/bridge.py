@@ -30,6 +30,7 @@ from __future__ import annotations
 import sys
 import time
 
+import rclpy
 from geometry_msgs.msg import QuaternionStamped, TwistStamped, Vector3Stamped
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
@@ -42,6 +43,7 @@ from ..flight import frames
 from ..flight.jsbsim_flight import Flight, FlightError, check_aircraft
 from ..flight.script import load_flight_script, packaged_flight
 from ..validation import check_number, check_text
+from .diagnostics import DiagnosticsPublisher, bridge_health
 from .runner import wait_for_all_acked
 
 NODE_NAME = "flight_sim_bridge"
@@ -110,6 +112,7 @@ class FlightSimBridge(Node):
         self.published = 0
         period = 1.0 / p["publish_rate_hz"] / p["real_time_factor"]
         self.timer = self.create_timer(period, self._tick, clock=Clock(clock_type=ClockType.STEADY_TIME))
+        self.diagnostics = DiagnosticsPublisher(self, self._health)
         self.get_logger().info(
             f"flying {script.aircraft} through {script.name} ({script.source}, {script.duration_s:g} s, "
             f"{len(script.commands)} commands) at {p['real_time_factor']:g} x real time; publishing at "
@@ -141,6 +144,13 @@ class FlightSimBridge(Node):
         except FlightError as err:
             print(f"{NODE_NAME}: error: {err} ({self.published} samples published)", file=sys.stderr, flush=True)
             self._stop(2)
+
+    def _health(self) -> dict:
+        """/diagnostics: flight time, how far behind its wall-clock schedule, samples published."""
+        f = self.flight
+        lag = 0.0 if self._wall0 is None else max(0.0, (time.monotonic() - self._wall0) * self.p["real_time_factor"]
+                                                   - f.t_s)
+        return {f"{NODE_NAME}: flight": bridge_health(f.t_s, lag, self.published, self._wall0 is None, self.done)}
 
     def _stop(self, code: int) -> None:
         self.exit_code = code
@@ -176,8 +186,11 @@ class FlightSimBridge(Node):
 
 
 def _finish(node: FlightSimBridge, code: int) -> int:
-    # the last /clock and maneuver label are reliable: delivered before the process exits
-    wait_for_all_acked([pub for pub in (node.maneuver_pub, node.clock_pub) if pub is not None])
+    # a last health report; it, the last /clock and the maneuver label are reliable: delivered before the
+    # process exits
+    if rclpy.ok():
+        node.diagnostics.publish()
+        wait_for_all_acked([p for p in (node.maneuver_pub, node.clock_pub, node.diagnostics.pub) if p is not None])
     return code or node.exit_code
 
 

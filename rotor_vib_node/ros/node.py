@@ -47,6 +47,7 @@ from ..live_inputs import LiveInputs
 from ..params import DEFAULTS, NodeParams, validate_node_params
 from ..scenario import default_rotor_path
 from . import conversions as conv
+from .diagnostics import DiagnosticsPublisher, node_health
 from .runner import wait_for_all_acked
 
 NODE_NAME = "rotor_vib_node"
@@ -109,6 +110,9 @@ class RotorVibNode(Node):
         self.status_timer = self.create_timer(1.0 / p.status_rate_hz, self._publish_status,
                                               clock=Clock(clock_type=ClockType.STEADY_TIME))
         self.add_on_set_parameters_callback(self._on_set_parameters)
+        self.input_counts = {p.twist_topic: 0, p.spool_speed_topic: 0}
+        self._diag_mark = self._diagnostic_mark()
+        self.diagnostics = DiagnosticsPublisher(self, self._health)
         gc.collect()
         gc.freeze()     # keep the start-up objects out of later collections (shorter pauses in the loop)
         self.get_logger().info(
@@ -204,16 +208,19 @@ class RotorVibNode(Node):
         return header.stamp.sec + 1e-9 * header.stamp.nanosec
 
     def _on_twist(self, msg: TwistStamped) -> None:
+        self.input_counts[self.params.twist_topic] += 1
         a, v = msg.twist.angular, msg.twist.linear
         self._note_problem(self.inputs.set_twist((a.x, a.y, a.z), (v.x, v.y, v.z), self._now_s(),
                                                  self._stamp_s(msg.header), time.monotonic()))
 
     def _on_speed(self, msg: Float64) -> None:
         p = self.params
+        self.input_counts[p.spool_speed_topic] += 1
         self._note_problem(self.inputs.set_speed(spool_speed_rad_s(msg.data, p.spool_speed_unit, p.rated_speed_rad_s),
                                                  self._now_s(), wall_s=time.monotonic()))
 
     def _on_joint_state(self, msg: JointState) -> None:
+        self.input_counts[self.params.spool_speed_topic] += 1
         names = list(msg.name)
         if self.params.spool_joint_name in names:
             i = names.index(self.params.spool_joint_name)
@@ -241,9 +248,8 @@ class RotorVibNode(Node):
         status.late_steps = self.counters["late_steps"]
         status.dropped_steps = self.counters["dropped_steps"]
         status.state_resets = self.counters["state_resets"]
-        now = self._now_s()
         silent = self.inputs.silent(now_wall)
-        status.inputs_stale = self.inputs.twist_stale(now) or self.inputs.speed_stale(now) or bool(silent)
+        status.inputs_stale = self._inputs_stale(now_wall)
         events = list(self.events)
         if status.inputs_stale:
             why = f" (no {' or '.join(silent)} message for {self.inputs.silent_limit_s():g} s)" if silent else ""
@@ -255,6 +261,30 @@ class RotorVibNode(Node):
         self._status_wall, self._status_sim_t = now_wall, st.t
         self._iter_mark = (sim.iterations, st.steps)
         self.events = []
+
+    def _inputs_stale(self, now_wall: float) -> bool:
+        now = self._now_s()
+        return self.inputs.twist_stale(now) or self.inputs.speed_stale(now) or bool(self.inputs.silent(now_wall))
+
+    # ------------------------------------------------------------------ diagnostics
+    def _diagnostic_mark(self) -> dict:
+        return {"ros": self._now_s(), "wall": time.monotonic(), "sim_t": self.sim.state.t,
+                "counters": dict(self.counters), "inputs": dict(self.input_counts)}
+
+    def _health(self) -> dict:
+        """/diagnostics: this node's health over the period since the last call (ros/diagnostics.py)."""
+        last, mark = self._diag_mark, self._diagnostic_mark()
+        self._diag_mark = mark
+        dt_ros, dt_wall = mark["ros"] - last["ros"], max(mark["wall"] - last["wall"], 1e-9)
+        pace = (mark["sim_t"] - last["sim_t"]) / dt_ros if self._origin is not None and dt_ros > 0 else None
+        if pace is not None and pace < 0:
+            pace = None                   # the state was reset in the period
+        delta = {k: v - last["counters"].get(k, 0) for k, v in mark["counters"].items()}
+        rates = {t: (n - last["inputs"].get(t, 0)) / dt_wall for t, n in mark["inputs"].items()}
+        backlog = max(0.0, (mark["ros"] - self._origin) - mark["sim_t"]) if self._origin is not None else 0.0
+        health = node_health(pace, backlog, self.params.publish_period_s, delta["late_steps"], delta["dropped_steps"],
+                             delta["solver_failures"], self._inputs_stale(mark["wall"]), rates, dict(self.counters))
+        return {f"{NODE_NAME}: simulation": health}
 
     # ------------------------------------------------------------------ parameters at run time
     def _on_set_parameters(self, parameters) -> SetParametersResult:
@@ -281,9 +311,10 @@ class RotorVibNode(Node):
 
 def _finish(node: RotorVibNode, code: int) -> int:
     if rclpy.ok():
-        node._publish_status()     # a last status with the final counters
+        node._publish_status()     # a last status and health report with the final counters
+        node.diagnostics.publish()
         # the streams are reliable: what was published reaches the recorder before the process exits
-        wait_for_all_acked((node.bearing_pub, node.disk_pub, node.status_pub))
+        wait_for_all_acked((node.bearing_pub, node.disk_pub, node.status_pub, node.diagnostics.pub))
     return code
 
 

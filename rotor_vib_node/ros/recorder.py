@@ -15,12 +15,15 @@ import sys
 import time
 from pathlib import Path
 
+import rclpy
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 from .. import __version__
 from ..errors import ConfigError, RotorVibError
 from .bag import LATCHED, SENSOR_INPUTS, TOPICS, BagWriter
+from .diagnostics import DiagnosticsPublisher, recorder_health
+from .runner import wait_for_all_acked
 
 NODE_NAME = "rotor_vib_recorder"
 SENSOR_QOS = QoSProfile(depth=1000, reliability=ReliabilityPolicy.BEST_EFFORT, durability=DurabilityPolicy.VOLATILE)
@@ -76,7 +79,19 @@ class Recorder(Node):
                 depth=200, reliability=ReliabilityPolicy.RELIABLE,
                 durability=DurabilityPolicy.TRANSIENT_LOCAL if topic in LATCHED else DurabilityPolicy.VOLATILE)
             self.create_subscription(message_class(TOPICS[topic]), topic, self._callback(topic), qos, raw=True)
+        self.diagnostics = DiagnosticsPublisher(self, self._health)
         self.get_logger().info(f"recording {', '.join(topics)} to {self.bag.path}")
+
+    def _health(self) -> dict:
+        """/diagnostics: received against written per topic, bytes, free disk at the bag."""
+        import shutil
+
+        try:
+            free = shutil.disk_usage(self.bag.path).free
+        except OSError:
+            free = None
+        written = sum(f["bytes"] for f in self.bag.files)
+        return {f"{NODE_NAME}: bag": recorder_health(self.received, self.bag.counts, written, free, self.failed)}
 
     def _resolve(self, topic: str) -> str:
         return topic if topic.startswith("/") else "/" + topic
@@ -105,6 +120,9 @@ def _finish(node: Recorder, code: int) -> int:
     except RotorVibError as err:
         print(f"{NODE_NAME}: error: {err}", file=sys.stderr)
         return 2
+    if rclpy.ok():
+        node.diagnostics.publish()      # the final counts, delivered before the process exits
+        wait_for_all_acked([node.diagnostics.pub])
     return code
 
 

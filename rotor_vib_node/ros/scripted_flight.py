@@ -88,7 +88,8 @@ def play(context, phases: list[Phase], rate_hz: float = 100.0, node_name: str = 
             if t >= next_pub:
                 publish(ph, t)
                 next_pub = t + 1.0 / rate_hz
-            ex.spin_once(timeout_sec=0.002)
+            # wait for messages until the next sample is due (no busy loop: the node needs the CPU)
+            ex.spin_once(timeout_sec=min(max(next_pub - now_s(), 0.0) / (real_time_factor or 1.0), 0.01))
 
     try:
         deadline = time.monotonic() + wait_s
