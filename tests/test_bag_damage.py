@@ -2,17 +2,13 @@
 up to and past the damage by `rotor-vib analyze`, which names what was lost; `rotor-vib bag-repair`
 rewrites footer, summary and metadata.yaml from what is readable, after which rosbags, the indexed MCAP
 reader (Foxglove's kind) and analyze all read it. The SIGKILLed recorder's bag: tests/test_recorder.py."""
-import json
 import shutil
 import subprocess
-import sys
 
 import pytest
-import yaml
 
+from bags import CLI, analyze_json, assert_repaired_and_readable, indexed_counts
 from conftest import REPO
-
-CLI = [sys.executable, "-m", "rotor_vib_node.cli"]
 
 
 @pytest.fixture(scope="module")
@@ -35,52 +31,6 @@ def chunk_offsets(mcap_file):
 def copy_of(bag, dest):
     shutil.copytree(bag, dest)
     return dest, next(dest.glob("*.mcap"))
-
-
-def indexed_counts(bag):
-    """Messages per topic from each file's summary (the seeking reader; raises on a file without one)."""
-    from mcap.reader import make_reader
-
-    counts = {}
-    for path in sorted(bag.glob("*.mcap")):
-        with open(path, "rb") as handle:
-            summary = make_reader(handle).get_summary()
-            assert summary is not None, f"{path.name}: no summary"
-            for cid, n in summary.statistics.channel_message_counts.items():
-                counts[summary.channels[cid].topic] = counts.get(summary.channels[cid].topic, 0) + n
-    return counts
-
-
-def metadata_counts(bag):
-    meta = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
-    return {t["topic_metadata"]["name"]: t["message_count"] for t in meta["topics_with_message_count"] if t["message_count"]}
-
-
-def analyze_json(bag, out):
-    r = subprocess.run(CLI + ["analyze", str(bag), "--out", str(out), "--json"], capture_output=True, text=True,
-                       timeout=600)
-    assert r.returncode == 0 and "Traceback" not in r.stderr, r.stderr
-    return json.loads(r.stdout), r.stderr
-
-
-def assert_repaired_and_readable(bag, tmp_path):
-    from rosbags.highlevel import AnyReader
-
-    r = subprocess.run(CLI + ["bag-repair", str(bag), "--json"], capture_output=True, text=True, timeout=300)
-    assert r.returncode == 0 and "Traceback" not in r.stderr, r.stderr
-    result = json.loads(r.stdout)
-    assert result["repaired"] and (bag / "damaged").is_dir()
-    in_files = indexed_counts(bag)
-    assert in_files == metadata_counts(bag) == {t: n for t, n in result["counts"].items() if n}
-    with AnyReader([bag]) as reader:
-        assert sum(c.msgcount for c in reader.connections) == sum(in_files.values())
-        assert sum(1 for _ in reader.messages()) == sum(in_files.values())
-    summary, stderr = analyze_json(bag, tmp_path / "rep_repaired")
-    assert summary["damage"] == [] and "warning" not in stderr
-    # a second repair finds nothing to do
-    again = subprocess.run(CLI + ["bag-repair", str(bag), "--json"], capture_output=True, text=True, timeout=300)
-    assert again.returncode == 0 and not json.loads(again.stdout)["repaired"], again.stderr
-    return in_files
 
 
 def test_a_corrupt_chunk_is_skipped_named_and_repaired(long_bag, tmp_path):

@@ -127,7 +127,7 @@ def test_sigkill_leaves_every_completed_chunk_readable(ros_context, node, tmp_pa
     with pytest.raises(Exception):
         with AnyReader([bag]) as reader:
             list(reader.messages())
-    from test_bag_damage import assert_repaired_and_readable
+    from bags import assert_repaired_and_readable
 
     # ... and after `rotor-vib bag-repair` both read it, its metadata counts the files, analyze reads it whole
     repaired = assert_repaired_and_readable(bag, tmp_path)

@@ -10,6 +10,7 @@ import time
 import pytest
 import yaml
 
+from bags import indexed_counts, metadata_counts
 from conftest import REPO
 from rosutil import package_executable as exe, spin_until, stop_process
 
@@ -21,30 +22,6 @@ def start_in_group(cmd, pgid=None):
     others join ``pgid``."""
     return subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=os.environ.copy(),
                             process_group=0 if pgid is None else pgid)
-
-
-def metadata_counts(bag):
-    """Messages per topic that metadata.yaml (rewritten atomically while recording) lists; {} before it exists."""
-    path = bag / "metadata.yaml"
-    if not path.is_file():
-        return {}
-    meta = yaml.safe_load(path.read_text())["rosbag2_bagfile_information"]
-    return {t["topic_metadata"]["name"]: t["message_count"] for t in meta["topics_with_message_count"]}
-
-
-def mcap_counts(bag):
-    """Messages per topic from the MCAP summary, read with the indexed (seeking) reader."""
-    from mcap.reader import make_reader
-
-    counts = {}
-    for path in sorted(bag.glob("*.mcap")):
-        with open(path, "rb") as handle:
-            summary = make_reader(handle).get_summary()
-            assert summary is not None, f"{path.name} has no summary (no footer)"
-            for channel_id, n in summary.statistics.channel_message_counts.items():
-                topic = summary.channels[channel_id].topic
-                counts[topic] = counts.get(topic, 0) + n
-    return counts
 
 
 @pytest.mark.dds
@@ -61,7 +38,8 @@ def test_two_sigints_to_the_process_group_end_everything_cleanly(ros_context, tm
     statuses = []
     probe.create_subscription(RotorStatus, "rotor/status", statuses.append, 10)
     try:
-        for trial in range(3):
+        # ROTOR_VIB_SIGINT_TRIALS=10 (or more) makes this the stress check of the issue; 3 in the suite
+        for trial in range(int(os.environ.get("ROTOR_VIB_SIGINT_TRIALS", "3"))):
             bag = tmp_path / f"bag{trial}"
             node = start_in_group([exe("rotor_vib_node"), "--ros-args", "--params-file",
                                    str(REPO / "config" / "rotor_vib_node.yaml"), "-p", "status_rate_hz:=10.0"])
@@ -78,7 +56,7 @@ def test_two_sigints_to_the_process_group_end_everything_cleanly(ros_context, tm
                     {n: p.poll() for n, p in procs.items()}
                 # trial 0: the two signals almost at once; then 20 ms and 200 ms apart (mid-shutdown)
                 os.killpg(group, signal.SIGINT)
-                time.sleep((0.0, 0.02, 0.2)[trial])
+                time.sleep((0.0, 0.02, 0.2)[trial % 3])      # the second signal's spacing is the stimulus
                 os.killpg(group, signal.SIGINT)
                 results = {n: p.communicate(timeout=30) + (p.returncode,) for n, p in procs.items()}
             finally:
@@ -92,7 +70,7 @@ def test_two_sigints_to_the_process_group_end_everything_cleanly(ros_context, tm
             assert "closed" in rec_err, rec_err
             meta = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
             in_metadata = metadata_counts(bag)
-            in_file = mcap_counts(bag)
+            in_file = indexed_counts(bag)
             assert {t: n for t, n in in_metadata.items() if n} == in_file, (in_metadata, in_file)
             assert meta["message_count"] == sum(in_file.values()) and in_file["/rotor/bearing_displacement"] > 0
             with AnyReader([bag]) as reader:            # rosbags opens it (it refuses a bag with no footer)
