@@ -17,3 +17,7 @@ rotor_vib_node:
     maneuver_model: consistent        # consistent (derived from eqs. 1-3) or paper (eqs. 5-9 as printed)
     rotor_frame_id: rotor
     body_frame_id: base_link
+    accel_topic: aircraft/accel       # geometry_msgs/AccelStamped at the CG (specific force, m/s^2; angular
+                                      # acceleration, rad/s^2); while fresh, the maneuver loads come from
+                                      # it; "" = twist-derived loads only
+    engine_position_m: [0.0, 0.0, 0.0]  # rotor frame origin relative to the CG, REP-103 body frame, m

@@ -15,7 +15,16 @@ Policy (documented in the README):
   ``max(stale_timeout_s, WALL_STALE_MIN_S)`` of wall time (:meth:`LiveInputs.silent`: a simulator
   driving ``/clock`` has stopped, so the node clock stopped too), are stale: the spool speed is held, the body rates go to
   zero and the flight velocity is held (a stale twist must not keep the aircraft turning), and the
-  status says so. Body angular accelerations are not estimated from the messages (taken as zero).
+  status says so. Body angular accelerations are not estimated from the twist messages.
+* Flight loads from an inertial unit (``aircraft/accel``, geometry_msgs/AccelStamped, REP-103 body
+  frame at the CG): ``linear`` is the specific force in m/s^2 (what an accelerometer at the CG reads:
+  +9.81 up in level flight), ``angular`` the body angular acceleration in rad/s^2. While it is fresh,
+  the maneuver loads come from it and the body rates
+  (:meth:`~rotor_vib_node.model.maneuver.ManeuverState.from_specific_force`: gravity, thrust, drag, the
+  load factor pulled and the Euler terms of a roll onset, all in the measurement); the transport from
+  the CG to the engine is the maneuver model's (``engine_position_m``). Without the topic, or when it
+  is stale, the twist-derived loads apply as before. Rejected: non-finite fields,
+  ``|linear| > MAX_SPECIFIC_FORCE_M_S2`` or ``|angular| > MAX_ANGULAR_ACCEL_RAD_S2``.
 """
 from __future__ import annotations
 
@@ -28,6 +37,8 @@ from .model.maneuver import GRAVITY_M_S2, ManeuverState
 from .solver.newmark import Inputs
 
 MAX_SPEED_FACTOR = 1.5
+MAX_SPECIFIC_FORCE_M_S2 = 30 * GRAVITY_M_S2     # far beyond any airframe's load factor
+MAX_ANGULAR_ACCEL_RAD_S2 = 100.0
 WALL_STALE_MIN_S = 1.0      # inputs silent this long in wall time are stale even if the node clock stopped
 
 
@@ -50,6 +61,11 @@ class LiveInputs:
     twist_time_s: float | None = None
     speed_stamp_s: float | None = None     # header stamp of the latest accepted message (order check)
     twist_stamp_s: float | None = None
+    specific_force_body: np.ndarray = field(default_factory=lambda: np.zeros(3))   # m/s^2, REP-103 at the CG
+    omega_dot_body: np.ndarray = field(default_factory=lambda: np.zeros(3))        # rad/s^2
+    accel_time_s: float | None = None      # arrival of the latest accepted aircraft/accel (None: never)
+    accel_stamp_s: float | None = None
+    accel_enabled: bool = True             # False: the measured loads are ignored (the paper's maneuver model)
     arrival_wall_s: dict = field(default_factory=lambda: {"twist": None, "speed": None})   # any message, accepted or not
     events: InputEvents = field(default_factory=InputEvents)
 
@@ -100,10 +116,31 @@ class LiveInputs:
         self.twist_stamp_s = stamp_s
         return None
 
+    def set_accel(self, specific_force_body, omega_dot_body, now_s: float, stamp_s: float | None = None) -> str | None:
+        """Accept the specific force (m/s^2) and body angular acceleration (rad/s^2) at the CG, REP-103 body
+        frame (aircraft/accel); returns the reason if rejected. An optional input: it does not count
+        toward staleness of the required inputs (:meth:`silent`)."""
+        f = np.asarray(specific_force_body, dtype=float)
+        a = np.asarray(omega_dot_body, dtype=float)
+        if not (np.all(np.isfinite(f)) and np.all(np.isfinite(a))):
+            return self._reject("accel has a non-finite field")
+        if np.linalg.norm(f) > MAX_SPECIFIC_FORCE_M_S2 or np.linalg.norm(a) > MAX_ANGULAR_ACCEL_RAD_S2:
+            return self._reject(f"accel out of range (|linear| > {MAX_SPECIFIC_FORCE_M_S2:.0f} m/s^2 or "
+                                f"|angular| > {MAX_ANGULAR_ACCEL_RAD_S2:g} rad/s^2)")
+        if (stamp_s is not None and self.accel_stamp_s is not None and stamp_s < self.accel_stamp_s
+                and not self.accel_stale(now_s)):
+            self.events.out_of_order += 1
+            self.events.last_problem = "accel message out of order (ignored)"
+            return self.events.last_problem
+        self.specific_force_body, self.omega_dot_body = f, a
+        self.accel_time_s, self.accel_stamp_s = now_s, stamp_s
+        return None
+
     def forget_times(self) -> None:
         """Forget arrival times and stamps (the node's clock jumped back): the held values stay, and
         the inputs count as stale until new messages arrive."""
         self.speed_time_s = self.twist_time_s = self.speed_stamp_s = self.twist_stamp_s = None
+        self.accel_time_s = self.accel_stamp_s = None
 
     def _stale(self, arrival_s: float | None, now_s: float) -> bool:
         # older than the timeout, or from "the future" of a clock that has since jumped back
@@ -123,9 +160,19 @@ class LiveInputs:
     def speed_stale(self, now_s: float) -> bool:
         return self._stale(self.speed_time_s, now_s)
 
+    def accel_stale(self, now_s: float) -> bool:
+        return self._stale(self.accel_time_s, now_s)
+
+    def loads_source(self, now_s: float) -> str:
+        """Where the maneuver loads come from now: "accel" (the measured specific force) or "twist"."""
+        return "accel" if self.accel_enabled and not self.accel_stale(now_s) else "twist"
+
     def at(self, now_s: float) -> Inputs:
         """The inputs the engine uses now, after the staleness policy."""
         omega = np.zeros(3) if self.twist_stale(now_s) else self.omega_body
-        gravity = np.array([0.0, 0.0, -GRAVITY_M_S2]) if self.gravity else np.zeros(3)
-        m = ManeuverState.from_body(omega, self.velocity_body, gravity_body=gravity)
+        if self.loads_source(now_s) == "accel":
+            m = ManeuverState.from_specific_force(omega, self.omega_dot_body, self.specific_force_body)
+        else:
+            gravity = np.array([0.0, 0.0, -GRAVITY_M_S2]) if self.gravity else np.zeros(3)
+            m = ManeuverState.from_body(omega, self.velocity_body, gravity_body=gravity)
         return Inputs(self.speed_rad_s, 0.0, m)

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 import os
-from dataclasses import dataclass, fields
+from dataclasses import MISSING, dataclass, field, fields
 from typing import Any, Mapping
 
 from .errors import ConfigError
@@ -39,13 +39,18 @@ class NodeParams:
     maneuver_model: str = "consistent"        # "consistent" (derived) or "paper" (eqs. 5-9 as printed)
     rotor_frame_id: str = "rotor"
     body_frame_id: str = "base_link"
+    accel_topic: str = "aircraft/accel"        # geometry_msgs/AccelStamped at the CG; "" = not subscribed
+    # the rotor frame's origin (the rotor's z = 0 station) relative to the aircraft's CG, REP-103 body
+    # frame, m: the maneuver loads are transported from the CG to it
+    engine_position_m: tuple = field(default_factory=lambda: (0.0, 0.0, 0.0))
 
     @property
     def rated_speed_rad_s(self) -> float:
         return self.rated_speed_rpm * 2.0 * math.pi / 60.0
 
 
-DEFAULTS: dict[str, Any] = {f.name: f.default for f in fields(NodeParams)}
+DEFAULTS: dict[str, Any] = {f.name: (list(f.default_factory()) if f.default is MISSING else f.default)
+                            for f in fields(NodeParams)}
 
 SOURCE = "node parameters"
 
@@ -66,6 +71,11 @@ def validate_node_params(raw: Mapping[str, Any]) -> NodeParams:
     def _txt(name, value, **options):
         return check_text(SOURCE, name, value, **options)
 
+    def _position(name, value):
+        if isinstance(value, (str, bytes)) or not hasattr(value, "__len__") or len(value) != 3:
+            raise ConfigError(SOURCE, name, f"expected [x, y, z] in metres, got {value!r}")
+        return tuple(_num(f"{name}[{i}]", v, minimum=-100.0, maximum=100.0) for i, v in enumerate(value))
+
     out = NodeParams(
         rotor_config=_txt("rotor_config", p["rotor_config"], empty_ok=True),
         output_sample_rate_hz=_num("output_sample_rate_hz", p["output_sample_rate_hz"], minimum=100.0,
@@ -83,6 +93,8 @@ def validate_node_params(raw: Mapping[str, Any]) -> NodeParams:
         maneuver_model=_txt("maneuver_model", p["maneuver_model"], choices=MANEUVER_MODELS),
         rotor_frame_id=_txt("rotor_frame_id", p["rotor_frame_id"]),
         body_frame_id=_txt("body_frame_id", p["body_frame_id"]),
+        accel_topic=_txt("accel_topic", p["accel_topic"], empty_ok=True),
+        engine_position_m=_position("engine_position_m", p["engine_position_m"]),
     )
     if out.rotor_config and not os.path.isfile(out.rotor_config):
         raise ConfigError(SOURCE, "rotor_config", f"no such file: {out.rotor_config}")

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import yaml
 from diagnostic_msgs.msg import DiagnosticArray
-from geometry_msgs.msg import QuaternionStamped, TwistStamped, Vector3Stamped
+from geometry_msgs.msg import AccelStamped, QuaternionStamped, TwistStamped, Vector3Stamped
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
@@ -57,6 +57,8 @@ class Listener:
         self.node.create_subscription(Float64, "engine/spool_speed", lambda m: self.speed.append(m.data), sensor)
         self.node.create_subscription(Vector3Stamped, "aircraft/load_factor", self.load.append, sensor)
         self.node.create_subscription(QuaternionStamped, "aircraft/attitude", self.attitude.append, sensor)
+        self.accel = []
+        self.node.create_subscription(AccelStamped, "aircraft/accel", self.accel.append, sensor)
         latched = QoSProfile(depth=5, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
         self.node.create_subscription(String, "aircraft/maneuver", lambda m: self.maneuver.append(m.data), latched)
         self.node.create_subscription(Clock, "/clock", self.clock.append, 10)
@@ -114,9 +116,47 @@ def test_a_short_flight_publishes_physically_sensible_values_with_clock(ros_cont
     speed = np.array(listener.speed)
     assert 0.80 * 45000 < speed[0] < 0.95 * 45000 and speed[-1] < speed[0] - 5000
     assert listener.maneuver[-4:] == ["trimmed", "roll left", "pull-up", "chop"]
+    # aircraft/accel: the specific force at the CG is the load factor times g0 (SI); the angular
+    # acceleration integrates to the body rates published (the roll onset: p from 0 to -1 rad/s)
+    acc_t = np.array([stamp(m) for m in listener.accel])
+    f = np.array([[m.accel.linear.x, m.accel.linear.y, m.accel.linear.z] for m in listener.accel])
+    alpha = np.array([m.accel.angular.x for m in listener.accel])
+    by_stamp = {stamp(m): m.vector.z for m in listener.load}
+    common = [k for k, ts in enumerate(acc_t) if ts in by_stamp]
+    assert len(common) > 300
+    np.testing.assert_allclose(f[common, 2], [9.80665 * by_stamp[acc_t[k]] for k in common], rtol=1e-12)
+    onset = (acc_t >= 0.8) & (acc_t <= 1.3)
+    ta = acc_t[onset]
+    integral = np.sum(0.5 * (alpha[onset][1:] + alpha[onset][:-1]) * np.diff(ta))      # trapezoids
+    p0, p1 = np.interp([ta[0], ta[-1]], t, p)
+    assert integral == pytest.approx(p1 - p0, abs=0.1)
+    assert np.abs(alpha[onset]).max() > 1.0
     # its health on /diagnostics (1 Hz): flight time and samples, as rqt_robot_monitor shows them
     flying = [st for st in listener.diagnostics if st.name == "flight_sim_bridge: flight"]
     assert flying and {"flight time (s)", "samples published", "behind schedule (s)"} <= {kv.key for kv in flying[-1].values}
+
+
+def test_off_real_time_the_flight_waits_for_its_clock_subscribers(ros_context, tmp_path):
+    """A subscriber that follows /clock must hear it from t = 0 (else its clock, and the node's output,
+    start late): with wait_for_subscribers the flight holds until /clock has them too."""
+    node = Node("clock_waiter", context=ros_context)
+    ex = SingleThreadedExecutor(context=ros_context)
+    ex.add_node(node)
+    twist, clocks = [], []
+    node.create_subscription(TwistStamped, "aircraft/twist", twist.append,
+                             QoSProfile(depth=1000, reliability=ReliabilityPolicy.BEST_EFFORT))
+    proc = bridge(write_script(tmp_path), "-p", "real_time_factor:=2.0", "-p", "wait_for_subscribers:=1",
+                  "-p", "wait_timeout_s:=60.0")
+    try:
+        # aircraft/twist has its subscriber, /clock none: the flight holds (nothing is published)
+        assert not spin_until(ex, lambda: bool(twist) or proc.poll() is not None, 3.0), "flew without /clock's subscriber"
+        node.create_subscription(Clock, "/clock", clocks.append, 10)
+        assert spin_until(ex, lambda: bool(twist) and bool(clocks), 30.0), "the flight did not start"
+        assert (clocks[0].clock.sec, clocks[0].clock.nanosec) == (0, 0) and stamp(twist[0]) == 0.0
+    finally:
+        ex.shutdown()
+        node.destroy_node()
+        stop_process(proc)
 
 
 def test_what_jsbsim_rejects_is_one_clear_line_and_exit_code_2(ros_context, tmp_path):
@@ -197,6 +237,9 @@ def test_bridge_node_recorder_end_to_end_with_a_bridge_restart(ros_context, tmp_
     fi = read_flight_inputs(bag)
     # the bridge waited for node and recorder: both flights recorded whole (401 samples each)
     assert len(fi.twist_t) >= 790 and len(fi.speed_t) >= 790 and len(fi.load_t) >= 790, (len(fi.twist_t), len(fi.speed_t))
+    meta = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    counts = {t["topic_metadata"]["name"]: t["message_count"] for t in meta["topics_with_message_count"]}
+    assert counts["/aircraft/accel"] >= 790, counts           # the measured flight loads are recorded too
     labels = [m["maneuver"] for m in summary["maneuvers"]]
     assert {"roll left", "pull-up", "chop"} <= set(labels), labels
     rows = {m["maneuver"]: m for m in summary["maneuvers"]}

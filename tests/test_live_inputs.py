@@ -1,6 +1,8 @@
 """The node's input policy (rotor_vib_node.live_inputs), without ROS: staleness and message order."""
 import math
 
+import numpy as np
+
 from rotor_vib_node.live_inputs import LiveInputs
 
 
@@ -59,3 +61,27 @@ def test_inputs_silent_in_wall_time_are_reported_even_when_the_node_clock_stoppe
     assert li.silent(102.0) == ["twist"]
     li.stale_timeout_s = 3.0
     assert li.silent_limit_s() == 3.0 and li.silent(103.0) == []
+
+
+def test_measured_flight_loads_replace_the_twist_derived_ones_while_fresh():
+    """aircraft/accel: the specific force and angular acceleration at the CG drive the maneuver state
+    while fresh; stale, absent, rejected or disabled (paper model), the twist-derived loads apply."""
+    from rotor_vib_node.model.maneuver import GRAVITY_M_S2, ManeuverState
+
+    li = fresh(timeout=0.5)
+    li.set_twist((0.0, -0.3, 0.0), (200.0, 0, 0), now_s=1.0)
+    assert li.loads_source(1.0) == "twist" and li.at(1.0).maneuver.velocity_m_s[2] == 200.0   # never received
+    assert li.set_accel((0, 0, 4 * GRAVITY_M_S2), (0.5, 0, 0), now_s=1.0, stamp_s=1.0) is None
+    m = li.at(1.2).maneuver
+    expected = ManeuverState.from_specific_force((0.0, -0.3, 0.0), (0.5, 0, 0), (0, 0, 4 * GRAVITY_M_S2))
+    assert li.loads_source(1.2) == "accel"
+    for name in ("omega_rad_s", "omega_dot_rad_s2", "velocity_m_s", "accel_m_s2", "gravity_m_s2"):
+        assert list(getattr(m, name)) == list(getattr(expected, name)), name
+    assert li.loads_source(1.6) == "twist"                                  # stale: back to the twist
+    for bad, phrase in [((np.nan, 0, 0), "non-finite"), ((0, 0, 1e4), "out of range")]:
+        assert phrase in li.set_accel(bad, (0, 0, 0), now_s=2.0)
+    assert li.loads_source(2.0) == "twist" and li.events.rejected == 2     # the rejected ones kept nothing
+    assert li.set_accel((0, 0, 9.8), (0, 0, 0), now_s=2.0, stamp_s=3.0) is None
+    assert "out of order" in li.set_accel((0, 0, 9.8), (0, 0, 0), now_s=2.05, stamp_s=2.5)
+    li.accel_enabled = False
+    assert li.loads_source(2.0) == "twist"

@@ -108,3 +108,55 @@ def loads_accel(state):
     ez = np.array([0.0, 0.0, 1.0])
     slope = np.cross(w, np.cross(w, ez))
     return np.zeros(2), slope[:2]
+
+
+G0 = 9.80665
+
+
+def test_level_flight_specific_force_is_the_static_sag_of_1g(paper):
+    """An accelerometer at the CG reads +1 g up in straight and level flight: the load is exactly the
+    gravity load (the whole mass times g, downward), as with the twist-derived model's gravity term."""
+    loads = ManeuverLoads(paper)
+    measured = loads.force(ManeuverState.from_specific_force([0, 0, 0], [0, 0, 0], [0, 0, G0]), 30000.0)
+    gravity = loads.force(ManeuverState.from_body([0, 0, 0], [200.0, 0, 0], gravity_body=[0, 0, -G0]), 30000.0)
+    np.testing.assert_allclose(measured, gravity, rtol=1e-12, atol=1e-12)
+    fx, fy = total_force(paper, measured)
+    assert fy == pytest.approx(-paper.mass_kg * G0, rel=1e-12) and fx == pytest.approx(0.0, abs=1e-9)
+
+
+def test_steady_4g_pull_up_is_4g_of_sag_plus_the_gyroscopic_moment(paper):
+    """A steady pull-up at the bottom of a loop: n = 1 + q V / g = 4. The measured specific force (4 g
+    up) and body rate give 4 g of sag plus the gyroscopic moment of the spinning rotor, the same load
+    as the twist-derived model with V, q and gravity, and the same as 4 g uniform plus -Omega G u_tilt."""
+    loads = ManeuverLoads(paper)
+    V = 200.0
+    q = -3.0 * G0 / V                         # REP-103: nose up is q < 0
+    speed = 4000.0
+    measured = loads.force(ManeuverState.from_specific_force([0, q, 0], [0, 0, 0], [0, 0, 4 * G0]), speed)
+    derived = loads.force(ManeuverState.from_body([0, q, 0], [V, 0, 0], gravity_body=[0, 0, -G0]), speed)
+    np.testing.assert_allclose(measured, derived, rtol=1e-9, atol=1e-9 * np.abs(derived).max())
+    uniform = -(paper.M @ rigid_field(paper, np.array([0.0, 4 * G0]), np.zeros(2)))
+    gyro = -speed * body_to_rotor([0, q, 0])[0] * loads.G_tilt_x      # omega_x (rotor) = body q
+    np.testing.assert_allclose(measured, uniform + gyro, rtol=1e-9, atol=1e-9 * np.abs(measured).max())
+    fx, fy = total_force(paper, measured)                              # G carries no net force
+    assert fy == pytest.approx(-4 * G0 * paper.mass_kg, rel=1e-9)
+
+
+def test_angular_acceleration_of_an_offset_engine_against_a_point_mass(paper):
+    """An engine 3 m behind and 0.4 m above the CG, the aircraft starting a roll, pitch and yaw
+    (omega = 0, omega' != 0): the resultant load on the rotor is that of its whole mass at its centre of
+    mass, -m (omega' x r_cm), with r_cm the centre of mass in the CG frame (an independent calculation:
+    Newton's law for a point mass, with the centre of mass from the mass matrix)."""
+    r0_body = np.array([-3.0, 0.0, 0.4])
+    loads = ManeuverLoads(paper, origin_offset_m=body_to_rotor(r0_body))
+    alpha_body = np.array([2.0, -0.7, 0.5])
+    F = loads.force(ManeuverState.from_specific_force([0, 0, 0], alpha_body, [0, 0, 0]), 0.0)
+    ux = rigid_field(paper, np.array([1.0, 0.0]), np.zeros(2))
+    zx = rigid_field(paper, np.zeros(2), np.array([1.0, 0.0]))      # x = z: the first moment along z
+    m = paper.mass_kg
+    z_cm = float(ux @ paper.M @ zx) / m
+    r_cm = body_to_rotor(r0_body) + np.array([0.0, 0.0, z_cm])
+    expected = -m * np.cross(body_to_rotor(alpha_body), r_cm)
+    fx, fy = total_force(paper, F)
+    assert fx == pytest.approx(expected[0], rel=1e-9) and fy == pytest.approx(expected[1], rel=1e-9)
+    assert abs(expected[0]) > 10 and abs(expected[1]) > 10               # the case is not trivial

@@ -91,3 +91,36 @@ def test_the_node_keeps_real_time(ros_context, node_process):
     assert late and np.median([s.real_time_factor for s in late]) == pytest.approx(1.0, abs=0.15), contention
     assert rec.statuses[-1].dropped_steps == 0 and gaps == 0, f"{gaps} gaps; {contention}"
     assert not rec.statuses[-1].inputs_stale
+
+
+def test_flight_loads_from_the_measured_specific_force(ros_context, node_on_clock):
+    """aircraft/accel drives the maneuver loads while it is published: level flight measured (+1 g at the
+    CG) sags the disk by the gravity sag, a 4 g pull-up by four times as much, as the same rotor
+    simulated offline with those loads; without the topic (twist only, no gravity) there is no sag."""
+    import math
+
+    from rotor_vib_node.model.assembly import load_model
+    from rotor_vib_node.model.maneuver import GRAVITY_M_S2, ManeuverState
+    from rotor_vib_node.solver.newmark import Inputs
+    from rotor_vib_node.solver.simulation import Simulation
+
+    g = GRAVITY_M_S2
+    phases = [Phase("twist only", 1.5, 20000.0), Phase("level, measured", 1.5, 20000.0, specific_force_body=(0, 0, g)),
+              Phase("4 g, measured", 1.5, 20000.0, specific_force_body=(0, 0, 4 * g))]
+    rec = play(ros_context, phases, real_time_factor=0.5)
+    _, (d_idx, disk) = stitched(rec)
+    marks = [m for _, m in rec.phase_marks] + [int(d_idx[-1]) + 1]
+    live = [disk[(d_idx >= a + (b - a) // 2) & (d_idx < b), 0, 1].mean() for a, b in zip(marks, marks[1:])]
+
+    def offline(n_g):
+        model = load_model(REPO / "config" / "gas_generator.yaml")
+        m = ManeuverState.from_specific_force([0, 0, 0], [0, 0, 0], [0, 0, n_g * g]) if n_g else ManeuverState()
+        sim = Simulation(model, lambda t: Inputs(20000 * RPM, 0.0, m), 25000.0, 2e-5, engine="reduced")
+        y = np.concatenate([d.xy_m[:, 0, 1] for _, d in sim.run(0.6)])
+        return y[len(y) // 2:].mean()
+
+    expected = [offline(n) for n in (0, 1, 4)]
+    assert abs(live[0]) < 0.5e-6 and expected[1] < -3e-6                  # no sag without the topic
+    assert live[1] == pytest.approx(expected[1], rel=0.1), (live, expected)
+    assert live[2] == pytest.approx(expected[2], rel=0.1), (live, expected)
+    assert math.isclose(live[2] / live[1], 4.0, rel_tol=0.1)

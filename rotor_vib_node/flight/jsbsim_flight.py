@@ -39,6 +39,7 @@ class FlightSample:
     rates_flu_rad_s: np.ndarray      # REP-103 body angular velocity (p, q, r) in FLU
     velocity_flu_m_s: np.ndarray     # REP-103 body velocity
     load_factor_flu_g: np.ndarray    # specific force at the centre of gravity, g, FLU (level flight: (0, 0, 1))
+    angular_accel_flu_rad_s2: np.ndarray   # body angular acceleration (p', q', r') in FLU
     quaternion_enu_flu: tuple        # (x, y, z, w)
     euler_jsbsim_rad: tuple          # (phi, theta, psi), JSBSim NED/FRD
     n2_percent: float
@@ -251,6 +252,9 @@ class Flight:
                                                      f["velocities/w-fps"]),
             # JSBSim's centre-of-gravity load factors: Nx and Ny along FRD x and y, Nz negated (up)
             load_factor_flu_g=np.array([f["accelerations/Nx"], -f["accelerations/Ny"], f["accelerations/Nz"]]),
+            angular_accel_flu_rad_s2=frames.body_vector_flu((f["accelerations/pdot-rad_sec2"],
+                                                             f["accelerations/qdot-rad_sec2"],
+                                                             f["accelerations/rdot-rad_sec2"])),
             quaternion_enu_flu=frames.quaternion_enu_flu(phi, theta, psi),
             euler_jsbsim_rad=(phi, theta, psi),
             n2_percent=float(f["propulsion/engine/n2"]),

@@ -74,6 +74,23 @@ class ManeuverState:
         return ManeuverState(body_to_rotor(omega_body), body_to_rotor(omega_dot_body), body_to_rotor(velocity_body),
                              body_to_rotor(accel_body), body_to_rotor(gravity_body))
 
+    @staticmethod
+    def from_specific_force(omega_body, omega_dot_body, specific_force_body) -> "ManeuverState":
+        """The state from what an inertial unit at the aircraft's CG measures (REP-103 body frame): body
+        rates, body angular acceleration and the specific force ``f`` (m/s^2, what an accelerometer reads:
+        +9.81 up in level flight).
+
+        Derivation: the load on a rotor mass point is ``-m (a - g)``, ``a`` its inertial acceleration. At the
+        CG, ``a_CG - g = v' + omega x v - g = f`` by the definition of the specific force, so the measured
+        ``f`` replaces the three terms the twist-derived model builds (``v'`` unknown to it, ``omega x v``,
+        gravity). :meth:`ManeuverLoads.force` forms ``a_origin = accel + omega x v + omega' x r0 +
+        omega x (omega x r0)`` and adds ``+M q_g``; with ``accel = f``, ``v = 0`` and ``g = 0`` that is
+        ``f`` transported from the CG to the rotor's origin ``r0`` (rigid body: Euler and centripetal
+        terms), which is ``a - g`` there. Velocity enters nothing else of the consistent model (the paper's
+        printed eqs. 7-9 use it: with a specific force use the consistent model)."""
+        return ManeuverState(body_to_rotor(omega_body), body_to_rotor(omega_dot_body), np.zeros(3),
+                             body_to_rotor(specific_force_body), np.zeros(3))
+
     @property
     def is_zero(self) -> bool:
         return not (np.any(self.omega_rad_s) or np.any(self.omega_dot_rad_s2) or np.any(self.velocity_m_s)

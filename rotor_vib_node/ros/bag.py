@@ -36,10 +36,12 @@ TOPICS = {
     "/engine/spool_speed": "std_msgs/msg/Float64",
     # published by flight_sim_bridge besides the node's inputs
     "/aircraft/load_factor": "geometry_msgs/msg/Vector3Stamped",
+    "/aircraft/accel": "geometry_msgs/msg/AccelStamped",
     "/aircraft/attitude": "geometry_msgs/msg/QuaternionStamped",
     "/aircraft/maneuver": "std_msgs/msg/String",
 }
-SENSOR_INPUTS = {"/aircraft/twist", "/engine/spool_speed", "/aircraft/load_factor", "/aircraft/attitude"}
+SENSOR_INPUTS = {"/aircraft/twist", "/engine/spool_speed", "/aircraft/load_factor", "/aircraft/accel",
+                 "/aircraft/attitude"}
 LATCHED = {"/aircraft/maneuver"}     # reliable + transient local: a late subscriber gets the current value
 
 

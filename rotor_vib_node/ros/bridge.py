@@ -11,15 +11,19 @@
   ``spool_speed_unit: rpm`` reads it as is);
 * ``aircraft/load_factor`` (geometry_msgs/Vector3Stamped, g, REP-103 body axes; 1 g level flight is
   +z) and ``aircraft/attitude`` (geometry_msgs/QuaternionStamped, base_link in an ENU ``map`` frame);
+* ``aircraft/accel`` (geometry_msgs/AccelStamped, REP-103 body frame at the CG): ``linear`` the
+  specific force in m/s^2 (what an accelerometer at the CG reads: JSBSim's load factors times
+  9.80665), ``angular`` the body angular acceleration in rad/s^2; the node takes its maneuver loads
+  from it (gravity, thrust, drag, the load factor pulled, the Euler terms of a roll onset);
 * ``aircraft/maneuver`` (std_msgs/String, reliable, transient local): the label of the current
   script command, on change;
 * ``/clock`` (rosgraph_msgs/Clock) when ``real_time_factor`` is not 1 (or ``publish_clock: true``):
   the flight's simulated time, which the node and recorder follow with ``use_sim_time:=true``. The
   stamps of everything above are then simulated time; otherwise they are the wall-clock ROS time.
 
-Start: with ``wait_for_subscribers: N`` the flight holds at t = 0 until ``aircraft/twist`` has N
-subscribers (e.g. 2: the node and the recorder, so that the bag has the whole flight), at most
-``wait_timeout_s``. Pacing: a steady-clock timer flies JSBSim up to ``real_time_factor x`` the elapsed wall time, so
+Start: with ``wait_for_subscribers: N`` the flight holds at t = 0 until ``aircraft/twist`` (and, when
+publishing it, ``/clock``) has N subscribers (e.g. 2: the node and the recorder, so that the bag has
+the whole flight), at most ``wait_timeout_s``. Pacing: a steady-clock timer flies JSBSim up to ``real_time_factor x`` the elapsed wall time, so
 jitter does not accumulate. At the end of the script the bridge exits (``at_end: exit``, code 0) or
 keeps flying with the last commands (``at_end: hold``). An aircraft, initial condition or script JSBSim
 rejects is one line on stderr and exit code 2; so is a flight that fails (the aircraft reaches the
@@ -31,7 +35,7 @@ import sys
 import time
 
 import rclpy
-from geometry_msgs.msg import QuaternionStamped, TwistStamped, Vector3Stamped
+from geometry_msgs.msg import AccelStamped, QuaternionStamped, TwistStamped, Vector3Stamped
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
@@ -42,6 +46,7 @@ from std_msgs.msg import Float64, String
 from ..flight import frames
 from ..flight.jsbsim_flight import Flight, FlightError, check_aircraft
 from ..flight.script import load_flight_script, packaged_flight
+from ..model.maneuver import GRAVITY_M_S2
 from ..validation import check_number, check_text
 from .diagnostics import DiagnosticsPublisher, bridge_health
 from .runner import wait_for_all_acked
@@ -103,6 +108,7 @@ class FlightSimBridge(Node):
         self.twist_pub = self.create_publisher(TwistStamped, "aircraft/twist", qos_profile_sensor_data)
         self.speed_pub = self.create_publisher(Float64, "engine/spool_speed", qos_profile_sensor_data)
         self.load_pub = self.create_publisher(Vector3Stamped, "aircraft/load_factor", qos_profile_sensor_data)
+        self.accel_pub = self.create_publisher(AccelStamped, "aircraft/accel", qos_profile_sensor_data)
         self.attitude_pub = self.create_publisher(QuaternionStamped, "aircraft/attitude", qos_profile_sensor_data)
         self.maneuver_pub = self.create_publisher(String, "aircraft/maneuver", MANEUVER_QOS)
         self.clock_pub = self.create_publisher(ClockMsg, "/clock", 10) if p["publish_clock"] else None
@@ -123,11 +129,16 @@ class FlightSimBridge(Node):
         now = time.monotonic()
         if self._wall0 is None:
             wanted = self.p["wait_for_subscribers"]
-            if self.twist_pub.get_subscription_count() < wanted:
+            # off real time the subscribers follow /clock: they must hear it from its first message, or
+            # their clock (and the node's output) would start late
+            counts = {"aircraft/twist": self.twist_pub.get_subscription_count()}
+            if self.clock_pub is not None:
+                counts["/clock"] = self.clock_pub.get_subscription_count()
+            if min(counts.values()) < wanted:
                 if now - self._created < self.p["wait_timeout_s"]:
                     return
-                self.get_logger().warning(f"flying without waiting longer: aircraft/twist has "
-                                          f"{self.twist_pub.get_subscription_count()} of {wanted} subscribers")
+                self.get_logger().warning("flying without waiting longer: " + ", ".join(
+                    f"{topic} has {n} of {wanted} subscribers" for topic, n in counts.items()))
             self._wall0 = now
             self._publish(self.flight.sample())
             return
@@ -174,6 +185,11 @@ class FlightSimBridge(Node):
         lf.header.stamp, lf.header.frame_id = stamp, p["body_frame_id"]
         lf.vector.x, lf.vector.y, lf.vector.z = map(float, s.load_factor_flu_g)
         self.load_pub.publish(lf)
+        acc = AccelStamped()
+        acc.header.stamp, acc.header.frame_id = stamp, p["body_frame_id"]
+        acc.accel.linear.x, acc.accel.linear.y, acc.accel.linear.z = map(float, s.load_factor_flu_g * GRAVITY_M_S2)
+        acc.accel.angular.x, acc.accel.angular.y, acc.accel.angular.z = map(float, s.angular_accel_flu_rad_s2)
+        self.accel_pub.publish(acc)
         att = QuaternionStamped()
         att.header.stamp, att.header.frame_id = stamp, p["world_frame_id"]
         att.quaternion.x, att.quaternion.y, att.quaternion.z, att.quaternion.w = map(float, s.quaternion_enu_flu)

@@ -33,7 +33,7 @@ import sys
 import time
 
 import rclpy
-from geometry_msgs.msg import TwistStamped
+from geometry_msgs.msg import AccelStamped, TwistStamped
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
@@ -44,6 +44,7 @@ from std_msgs.msg import Float64
 
 from ..errors import RotorVibError
 from ..live_inputs import LiveInputs
+from ..model.maneuver import body_to_rotor
 from ..params import DEFAULTS, NodeParams, validate_node_params
 from ..scenario import default_rotor_path
 from . import conversions as conv
@@ -99,6 +100,10 @@ class RotorVibNode(Node):
         self.disk_pub = self.create_publisher(DiskOrbit, "rotor/disk_orbit", OUTPUT_QOS)
         self.status_pub = self.create_publisher(RotorStatus, "rotor/status", 10)
         self.create_subscription(TwistStamped, p.twist_topic, self._on_twist, qos_profile_sensor_data)
+        # measured flight loads (optional; the paper's printed equations take the twist only)
+        self.inputs.accel_enabled = bool(p.accel_topic) and p.maneuver_model == "consistent"
+        if p.accel_topic:
+            self.create_subscription(AccelStamped, p.accel_topic, self._on_accel, qos_profile_sensor_data)
         if p.spool_speed_source == "float64":
             self.create_subscription(Float64, p.spool_speed_topic, self._on_speed, qos_profile_sensor_data)
         else:
@@ -119,7 +124,8 @@ class RotorVibNode(Node):
             f"started: rotor {self.model.definition.name} ({self.sim.engine.n} DOF reduced from "
             f"{self.model.n_dof}), output {p.output_sample_rate_hz:g} Hz in batches of "
             f"{p.publish_period_s * 1e3:g} ms, internal step {self.sim.h * 1e6:g} us; inputs {p.twist_topic} "
-            f"and {p.spool_speed_topic} ({p.spool_speed_source}, {p.spool_speed_unit})")
+            f"and {p.spool_speed_topic} ({p.spool_speed_source}, {p.spool_speed_unit})"
+            + (f"; flight loads from {p.accel_topic} when published" if self.inputs.accel_enabled else ""))
 
     # ------------------------------------------------------------------ simulation
     def _build_simulation(self) -> None:
@@ -127,7 +133,7 @@ class RotorVibNode(Node):
 
         p = self.params
         self.sim = Simulation(self.model, self._engine_inputs, p.output_sample_rate_hz, INTERNAL_STEP_S,
-                              p.maneuver_model, engine="reduced")
+                              p.maneuver_model, origin_offset_m=body_to_rotor(p.engine_position_m), engine="reduced")
         self.sim.engine.prepare(1.1 * max(p.rated_speed_rad_s, self.inputs.speed_rad_s))
         # load the compiled kernel now (from numba's cache, or compile it), on a copy of the state, so
         # that the first real frame does not pay for it
@@ -213,6 +219,11 @@ class RotorVibNode(Node):
         self._note_problem(self.inputs.set_twist((a.x, a.y, a.z), (v.x, v.y, v.z), self._now_s(),
                                                  self._stamp_s(msg.header), time.monotonic()))
 
+    def _on_accel(self, msg: AccelStamped) -> None:
+        f, a = msg.accel.linear, msg.accel.angular
+        self._note_problem(self.inputs.set_accel((f.x, f.y, f.z), (a.x, a.y, a.z), self._now_s(),
+                                                 self._stamp_s(msg.header)))
+
     def _on_speed(self, msg: Float64) -> None:
         p = self.params
         self.input_counts[p.spool_speed_topic] += 1
@@ -284,6 +295,7 @@ class RotorVibNode(Node):
         backlog = max(0.0, (mark["ros"] - self._origin) - mark["sim_t"]) if self._origin is not None else 0.0
         health = node_health(pace, backlog, self.params.publish_period_s, delta["late_steps"], delta["dropped_steps"],
                              delta["solver_failures"], self._inputs_stale(mark["wall"]), rates, dict(self.counters))
+        health.values["maneuver loads from"] = self.inputs.loads_source(mark["ros"])
         return {f"{NODE_NAME}: simulation": health}
 
     # ------------------------------------------------------------------ parameters at run time

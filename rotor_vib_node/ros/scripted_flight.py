@@ -16,7 +16,7 @@ import time
 from dataclasses import dataclass, field
 
 import numpy as np
-from geometry_msgs.msg import TwistStamped
+from geometry_msgs.msg import AccelStamped, TwistStamped
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
@@ -35,6 +35,9 @@ class Phase:
     rpm: float
     rates_body: tuple = (0.0, 0.0, 0.0)       # REP-103 p, q, r (rad/s)
     velocity_body: tuple = (50.0, 0.0, 0.0)
+    # aircraft/accel at the CG (specific force m/s^2, angular acceleration rad/s^2); None: not published
+    specific_force_body: tuple | None = None
+    angular_accel_body: tuple = (0.0, 0.0, 0.0)
 
 
 @dataclass
@@ -60,6 +63,7 @@ def play(context, phases: list[Phase], rate_hz: float = 100.0, node_name: str = 
     node.create_subscription(RotorStatus, "rotor/status", rec.statuses.append, 10)
     speed = node.create_publisher(Float64, "engine/spool_speed", qos_profile_sensor_data)
     twist = node.create_publisher(TwistStamped, "aircraft/twist", qos_profile_sensor_data)
+    accel = node.create_publisher(AccelStamped, "aircraft/accel", qos_profile_sensor_data)
     clock = node.create_publisher(Clock, "/clock", 10) if real_time_factor else None
     sim_t0 = 1.0
 
@@ -80,6 +84,12 @@ def play(context, phases: list[Phase], rate_hz: float = 100.0, node_name: str = 
         msg.twist.angular.x, msg.twist.angular.y, msg.twist.angular.z = map(float, ph.rates_body)
         msg.twist.linear.x, msg.twist.linear.y, msg.twist.linear.z = map(float, ph.velocity_body)
         twist.publish(msg)
+        if ph.specific_force_body is not None:
+            a = AccelStamped()
+            a.header = msg.header
+            a.accel.linear.x, a.accel.linear.y, a.accel.linear.z = map(float, ph.specific_force_body)
+            a.accel.angular.x, a.accel.angular.y, a.accel.angular.z = map(float, ph.angular_accel_body)
+            accel.publish(a)
 
     def fly(ph: Phase, until, deadline_wall: float) -> None:
         next_pub = -1.0
