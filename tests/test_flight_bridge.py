@@ -213,8 +213,10 @@ def test_bridge_node_recorder_end_to_end_with_a_bridge_restart(ros_context, tmp_
             assert spin_until(ex, lambda: proc.poll() is not None, 60.0), "the bridge did not finish"
             flights.append(stop_process(proc))
             statuses.clear()
-            assert spin_until(ex, lambda: any(s.inputs_stale for s in statuses), 10.0)
-            assert node.poll() is None, "the node stopped when the bridge did"
+            assert spin_until(ex, lambda: any(s.inputs_stale for s in statuses) or node.poll() is not None, 10.0), \
+                (f"no status reported stale inputs within 10 s of the bridge's exit: {len(statuses)} statuses, last "
+                 f"{statuses[-1].message if statuses else None!r}; node running: {node.poll() is None}")
+            assert node.poll() is None, f"the node stopped when the bridge did: {node.communicate()[1][-3000:]}"
             stale = [s for s in statuses if s.inputs_stale][-1]
             assert "inputs stale" in stale.message
     finally:
