@@ -100,9 +100,7 @@ class RotorVibNode(Node):
         self.disk_pub = self.create_publisher(DiskOrbit, "rotor/disk_orbit", OUTPUT_QOS)
         self.status_pub = self.create_publisher(RotorStatus, "rotor/status", 10)
         self.create_subscription(TwistStamped, p.twist_topic, self._on_twist, qos_profile_sensor_data)
-        # measured flight loads (optional; the paper's printed equations take the twist only)
-        self.inputs.accel_enabled = bool(p.accel_topic) and p.maneuver_model == "consistent"
-        if p.accel_topic:
+        if p.accel_topic:        # measured flight loads (optional; see _build_simulation)
             self.create_subscription(AccelStamped, p.accel_topic, self._on_accel, qos_profile_sensor_data)
         if p.spool_speed_source == "float64":
             self.create_subscription(Float64, p.spool_speed_topic, self._on_speed, qos_profile_sensor_data)
@@ -132,6 +130,9 @@ class RotorVibNode(Node):
         from ..solver.simulation import Simulation
 
         p = self.params
+        # the paper's printed equations take the twist only: measured loads with the consistent model
+        # (maneuver_model can change at run time, which rebuilds the simulation here)
+        self.inputs.accel_enabled = bool(p.accel_topic) and p.maneuver_model == "consistent"
         self.sim = Simulation(self.model, self._engine_inputs, p.output_sample_rate_hz, INTERNAL_STEP_S,
                               p.maneuver_model, origin_offset_m=body_to_rotor(p.engine_position_m), engine="reduced")
         self.sim.engine.prepare(1.1 * max(p.rated_speed_rad_s, self.inputs.speed_rad_s))

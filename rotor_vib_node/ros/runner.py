@@ -37,7 +37,6 @@ class StopRequest:
 
     def __init__(self) -> None:
         self.count = 0
-        self._previous = {}
 
     @property
     def requested(self) -> bool:
@@ -48,7 +47,7 @@ class StopRequest:
 
     def __enter__(self) -> StopRequest:
         for sig in self.SIGNALS:
-            self._previous[sig] = signal.signal(sig, self._handle)
+            signal.signal(sig, self._handle)
         return self
 
     def __exit__(self, *exc) -> None:
@@ -90,8 +89,8 @@ def wait_for_all_acked(publishers, limit_s: float = ACK_LIMIT_S) -> bool:
 
 def run(name: str, make_node: Callable, finish: Callable | None = None, args: list[str] | None = None,
         drained: Callable | None = None) -> int:
-    """Create the node with ``make_node()``, spin it until a signal asks for a stop (or the node shuts
-    its context down), and on the way out call ``finish(node, code)`` (which returns the exit code)
+    """Create the node with ``make_node()``, spin it until a signal asks for a stop (or the node sets
+    its ``done``), and on the way out call ``finish(node, code)`` (which returns the exit code)
     before destroying it. ``drained(node)``: a count of the messages the node has handled; if given,
     what has arrived when the stop comes is handled first (:func:`drain`). Returns the exit code."""
     with StopRequest() as stop:
