@@ -40,38 +40,33 @@ def test_analyze_rejects_a_folder_that_is_not_a_bag(tmp_path):
     assert r.returncode == 2 and "not a rosbag2 bag folder" in r.stderr and "Traceback" not in r.stderr
 
 
-def test_a_gap_in_the_streams_does_not_cut_maneuvers_out_of_the_flight_table(steady_bag, tmp_path):
-    """A node that fell behind once leaves a gap; the spectra use the longest stretch without one, but the
-    flight's per-maneuver table covers the whole recording: a maneuver flown before the gap keeps its
-    row and its load factor (it was dropped when the table was cut to that stretch)."""
+def flight_bag(steady_bag, path, dropped):
+    """The steady bag's streams without the batches ``dropped`` (a node that fell behind, or started
+    late), with 0.2 s of flight inputs from the first batch's stamp on: labels level (0 s), pull (0.01 s,
+    4 g) and level again (0.05 s)."""
     from geometry_msgs.msg import TwistStamped, Vector3Stamped
     from rclpy.serialization import deserialize_message
     from std_msgs.msg import String
 
     from rotor_vib_msgs.msg import BearingDisplacement
     from rotor_vib_node.analysis.bagread import STREAM_TOPICS, raw_messages
-    from rotor_vib_node.analysis.report import analyze
     from rotor_vib_node.ros.bag import BagWriter
 
     raw, _ = raw_messages(steady_bag, STREAM_TOPICS)
     per_topic = {}
     for topic, _, data, log_ns in raw:
         per_topic.setdefault(topic, []).append((data, log_ns))
-    n = len(per_topic["/rotor/bearing_displacement"])
-    assert n >= 8
-    dropped = {2, 3}                           # early batches: the longest stretch is after the gap
+    assert len(per_topic["/rotor/bearing_displacement"]) >= 8
     first = deserialize_message(per_topic["/rotor/bearing_displacement"][0][0], BearingDisplacement)
     t0 = first.header.stamp.sec + 1e-9 * first.header.stamp.nanosec
-    duration = 5000 / 25000.0
-    with BagWriter(tmp_path / "gap") as bag:
+    with BagWriter(path) as bag:
         for topic, msgs in per_topic.items():
             for k, (data, log_ns) in enumerate(msgs):
                 if k not in dropped:
                     bag.write_raw(topic, data, log_ns)
-        labels = [(0.0, "level"), (0.01, "pull"), (0.05, "level again")]
-        for t_s, text in labels:
+        for t_s, text in [(0.0, "level"), (0.01, "pull"), (0.05, "level again")]:
             bag.write("/aircraft/maneuver", String(data=text), int((t0 + t_s) * 1e9))
-        for k in range(int(duration / 0.002)):
+        for k in range(int(0.2 / 0.002)):
             t_s = k * 0.002
             stamp_ns = int((t0 + t_s) * 1e9)
             tw, lf = TwistStamped(), Vector3Stamped()
@@ -81,11 +76,22 @@ def test_a_gap_in_the_streams_does_not_cut_maneuvers_out_of_the_flight_table(ste
             lf.vector.z = 4.0 if 0.01 <= t_s < 0.05 else 1.0
             bag.write("/aircraft/twist", tw, stamp_ns)
             bag.write("/aircraft/load_factor", lf, stamp_ns)
-    summary = analyze(tmp_path / "gap", tmp_path / "rep", progress=lambda *_: None)
-    assert len(summary["gaps"]) == 1 and summary["gaps"][0]["missing"] > 0
+    return path
+
+
+@pytest.mark.parametrize("case,dropped", [("a gap", {2, 3}), ("a late start", {0, 1, 2, 3})])
+def test_the_flight_table_covers_the_whole_flight(steady_bag, tmp_path, case, dropped):
+    """A node that fell behind once leaves a gap, one that started late misses the flight's beginning;
+    the spectra use the longest stretch of rotor output without a gap, but the flight's per-maneuver
+    table covers the whole flight: a maneuver flown before the gap, or before the output began, keeps
+    its row and its load factor (they were dropped when the table was cut to the rotor's stretch)."""
+    from rotor_vib_node.analysis.report import analyze
+
+    summary = analyze(flight_bag(steady_bag, tmp_path / "bag", dropped), tmp_path / "rep", progress=lambda *_: None)
+    assert len(summary["gaps"]) == (1 if case == "a gap" else 0)
     rows = {r["maneuver"]: r for r in summary["maneuvers"]}
     assert set(rows) == {"level", "pull", "level again"}
     assert rows["pull"]["load_factor_max_g"] == 4.0 and rows["level again"]["load_factor_max_g"] == 1.0
-    assert rows["pull"]["start_s"] == pytest.approx(0.01, abs=1e-6)
+    assert rows["level"]["start_s"] == 0.0 and rows["pull"]["start_s"] == pytest.approx(0.01, abs=1e-6)
     assert "radial_peak_um" in rows["level again"]
     assert (tmp_path / "rep" / "flight.png").stat().st_size > 5000

@@ -217,6 +217,13 @@ class FlightInputs:
     def empty(self) -> bool:
         return len(self.twist_t) == 0 and len(self.speed_t) == 0
 
+    @property
+    def start_s(self) -> float:
+        """Time of the first stamped input or spool speed (the labels' receive times are left out: a
+        recorder on /clock stamps a latched label it got before its first clock message with 0)."""
+        firsts = [float(a[0]) for a in (self.twist_t, self.speed_t, self.load_t) if len(a)]
+        return min(firsts) if firsts else math.inf
+
 
 def _flight_inputs(raw: list) -> FlightInputs:
     from ..ros.bag import typestore

@@ -160,9 +160,11 @@ def analyze(bag: str | Path, out: str | Path, channel_name: str | None = None, p
         # the whole recording, not only the longest stretch without a gap that the spectra need: a
         # node that fell behind for a moment must not cut maneuvers out of the flight's table
         progress("flight inputs next to the rotor response ...")
+        # ... nor the start of the flight, if the node's output began after it (a node that started late)
         whole = np.all(np.isfinite(xy_all), axis=1)
-        t_all = s.t - s.t[0]
-        fig, maneuvers = flight_figure(flight, s.t[0], t_all[whole], xy_all[whole], s.speed_rad_s[whole], label,
+        t0 = min(float(s.t[0]), flight.start_s)
+        t_all = s.t - t0
+        fig, maneuvers = flight_figure(flight, t0, t_all[whole], xy_all[whole], s.speed_rad_s[whole], label,
                                        gaps=gap_spans(s, t_all))
         save(fig, "flight.png")
 

@@ -99,14 +99,6 @@ class RotorVibNode(Node):
         self.bearing_pub = self.create_publisher(BearingDisplacement, "rotor/bearing_displacement", OUTPUT_QOS)
         self.disk_pub = self.create_publisher(DiskOrbit, "rotor/disk_orbit", OUTPUT_QOS)
         self.status_pub = self.create_publisher(RotorStatus, "rotor/status", 10)
-        self.create_subscription(TwistStamped, p.twist_topic, self._on_twist, qos_profile_sensor_data)
-        if p.accel_topic:        # measured flight loads (optional; see _build_simulation)
-            self.create_subscription(AccelStamped, p.accel_topic, self._on_accel, qos_profile_sensor_data)
-        if p.spool_speed_source == "float64":
-            self.create_subscription(Float64, p.spool_speed_topic, self._on_speed, qos_profile_sensor_data)
-        else:
-            self.create_subscription(JointState, p.spool_speed_topic, self._on_joint_state,
-                                     qos_profile_sensor_data)
         self.step_timer = self.create_timer(p.publish_period_s, self._tick)
         # status on the steady clock: it keeps coming (and says the inputs are stale) when a simulator
         # that drives /clock stops
@@ -118,6 +110,16 @@ class RotorVibNode(Node):
         self.diagnostics = DiagnosticsPublisher(self, self._health)
         gc.collect()
         gc.freeze()     # keep the start-up objects out of later collections (shorter pauses in the loop)
+        # the inputs last: a simulator that waits for its subscribers (flight_sim_bridge) starts when the
+        # node is ready to step, not while it is still setting up (its clock would start late)
+        self.create_subscription(TwistStamped, p.twist_topic, self._on_twist, qos_profile_sensor_data)
+        if p.accel_topic:        # measured flight loads (optional; see _build_simulation)
+            self.create_subscription(AccelStamped, p.accel_topic, self._on_accel, qos_profile_sensor_data)
+        if p.spool_speed_source == "float64":
+            self.create_subscription(Float64, p.spool_speed_topic, self._on_speed, qos_profile_sensor_data)
+        else:
+            self.create_subscription(JointState, p.spool_speed_topic, self._on_joint_state,
+                                     qos_profile_sensor_data)
         self.get_logger().info(
             f"started: rotor {self.model.definition.name} ({self.sim.engine.n} DOF reduced from "
             f"{self.model.n_dof}), output {p.output_sample_rate_hz:g} Hz in batches of "
