@@ -74,6 +74,17 @@ class LiveInputs:
         self.events.last_problem = why
         return why
 
+    @staticmethod
+    def _out_of_order(stamp_s: float | None, last_stamp_s: float | None, stale: bool) -> bool:
+        """Stamped before the previous message of a stream that is still live (after a stale gap the
+        order check starts afresh: a restarted simulator's stamps begin again)."""
+        return stamp_s is not None and last_stamp_s is not None and stamp_s < last_stamp_s and not stale
+
+    def _late(self, stream: str) -> str:
+        self.events.out_of_order += 1
+        self.events.last_problem = f"{stream} message out of order (ignored)"
+        return self.events.last_problem
+
     def set_speed(self, speed_rad_s: float, now_s: float, stamp_s: float | None = None,
                   wall_s: float | None = None) -> str | None:
         """Accept a spool speed (rad/s) that arrived at ``now_s`` (node clock) and ``wall_s`` (monotonic
@@ -85,11 +96,8 @@ class LiveInputs:
             return self._reject(f"negative spool speed {speed_rad_s:.1f} rad/s")
         if speed_rad_s > MAX_SPEED_FACTOR * self.rated_speed_rad_s:
             return self._reject(f"spool speed {speed_rad_s:.1f} rad/s above {MAX_SPEED_FACTOR} x rated")
-        if (stamp_s is not None and self.speed_stamp_s is not None and stamp_s < self.speed_stamp_s
-                and not self.speed_stale(now_s)):
-            self.events.out_of_order += 1
-            self.events.last_problem = "spool speed message out of order (ignored)"
-            return self.events.last_problem
+        if self._out_of_order(stamp_s, self.speed_stamp_s, self.speed_stale(now_s)):
+            return self._late("spool speed")
         self.speed_rad_s = float(speed_rad_s)
         self.speed_time_s = now_s
         self.speed_stamp_s = stamp_s
@@ -105,11 +113,8 @@ class LiveInputs:
             return self._reject("twist has a non-finite field")
         if np.max(np.abs(w)) > 20.0 or np.max(np.abs(v)) > 1000.0:
             return self._reject("twist out of range (|rate| > 20 rad/s or |velocity| > 1000 m/s)")
-        if (stamp_s is not None and self.twist_stamp_s is not None and stamp_s < self.twist_stamp_s
-                and not self.twist_stale(now_s)):
-            self.events.out_of_order += 1
-            self.events.last_problem = "twist message out of order (ignored)"
-            return self.events.last_problem
+        if self._out_of_order(stamp_s, self.twist_stamp_s, self.twist_stale(now_s)):
+            return self._late("twist")
         self.omega_body = w
         self.velocity_body = v
         self.twist_time_s = now_s
@@ -127,11 +132,8 @@ class LiveInputs:
         if np.linalg.norm(f) > MAX_SPECIFIC_FORCE_M_S2 or np.linalg.norm(a) > MAX_ANGULAR_ACCEL_RAD_S2:
             return self._reject(f"accel out of range (|linear| > {MAX_SPECIFIC_FORCE_M_S2:.0f} m/s^2 or "
                                 f"|angular| > {MAX_ANGULAR_ACCEL_RAD_S2:g} rad/s^2)")
-        if (stamp_s is not None and self.accel_stamp_s is not None and stamp_s < self.accel_stamp_s
-                and not self.accel_stale(now_s)):
-            self.events.out_of_order += 1
-            self.events.last_problem = "accel message out of order (ignored)"
-            return self.events.last_problem
+        if self._out_of_order(stamp_s, self.accel_stamp_s, self.accel_stale(now_s)):
+            return self._late("accel")
         self.specific_force_body, self.omega_dot_body = f, a
         self.accel_time_s, self.accel_stamp_s = now_s, stamp_s
         return None
