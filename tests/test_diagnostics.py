@@ -94,12 +94,14 @@ def test_node_and_recorder_publish_their_health(ros_context, tmp_path):
 
     node_name, rec_name = "rotor_vib_node: simulation", "rotor_vib_recorder: bag"
     try:
-        # OK while stepping (a pace is known) and fed
-        assert run_until(lambda: any(s.level == DiagnosticStatus.OK and _value(s, "pace (simulated s per clock s)") != "n/a"
-                                     for s in statuses.get(node_name, []))), \
-            [(s.level, s.message) for s in statuses.get(node_name, [])]
-        s = latest(node_name)
-        assert s.hardware_id == "rotor_vib" and float(_value(s, "aircraft/twist rate (Hz)")) > 10
+        # OK while stepping (a pace is known) and fed: the twist we publish is counted. How many arrive
+        # per status period depends on how often this loop gets the CPU, so the condition is "some".
+        def fed_ok(s):
+            return (s.level == DiagnosticStatus.OK and _value(s, "pace (simulated s per clock s)") != "n/a"
+                    and float(_values(s).get("aircraft/twist rate (Hz)", 0)) > 0)
+        assert run_until(lambda: any(fed_ok(s) for s in statuses.get(node_name, []))), \
+            [(s.level, s.message, _values(s).get("aircraft/twist rate (Hz)")) for s in statuses.get(node_name, [])]
+        assert latest(node_name).hardware_id == "rotor_vib"
         r = latest(rec_name)
         assert r is not None and r.level == DiagnosticStatus.OK, r
         assert _value(r, "/rotor/bearing_displacement received") == _value(r, "/rotor/bearing_displacement written")
@@ -115,5 +117,9 @@ def test_node_and_recorder_publish_their_health(ros_context, tmp_path):
     assert codes == [0, 0]
 
 
+def _values(status):
+    return {kv.key: kv.value for kv in status.values}
+
+
 def _value(status, key):
-    return {kv.key: kv.value for kv in status.values}[key]
+    return _values(status)[key]
