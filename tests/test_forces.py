@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from rotor_vib_node.model import bearings, sfd
+from rotor_vib_node.model.supports import ball_bearing as bearings
+from rotor_vib_node.model.supports import squeeze_film_damper as sfd
 
 
 @pytest.mark.parametrize("eps", [0.0, 1e-6, 0.1, 0.5, 0.9, 0.97])

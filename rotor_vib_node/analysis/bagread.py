@@ -257,7 +257,7 @@ def bearing_lines_hz(custom: dict, speed_rad_s: float) -> dict[str, float]:
     text = custom.get("rotor_yaml")
     if not text:
         return {}
-    from ..model.bearings import cage_ratio
+    from ..model.supports.ball_bearing import cage_ratio
     from ..model.definition import parse_rotor
     from ..validation import _Loader
 

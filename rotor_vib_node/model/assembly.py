@@ -11,8 +11,9 @@ Matrices (dense; the largest rotors here have a few hundred DOF)::
     K        stiffness: shaft elements, centering springs ring-to-ground (eq. 10), linear bearings
     G        gyroscopic, multiplied by Omega (rad/s) in  M q'' + (C + Omega G) q' + K q = F
     Kst      angular-acceleration term, multiplied by dOmega/dt
-    K_bearing  the ball bearings linearised between journal and ring (linear analyses only; the
-             transient model replaces it by the Hertz forces of eq. 15)
+    K_bearing  the supports' nonlinear elements linearised (the ball bearings between journal and
+             ring; linear analyses only: the transient model replaces it by the elements' forces, e.g.
+             the Hertz forces of eq. 15)
     C_support  the supports' linear damping ring-to-ground (linear analyses; the transient model
              replaces it by the squeeze-film forces of eqs. 16-17 where a damper is defined)
     C_bearing  damping of the linear bearings
@@ -32,6 +33,7 @@ import scipy.linalg
 from ..errors import ConfigError
 from .definition import Location, RotorDefinition
 from .elements import disk_matrices, timoshenko_shaft_element
+from .supports import GROUND, JOURNAL, RING
 
 NODE_DOF = 4
 GRID_TOLERANCE_M = 1e-9
@@ -258,12 +260,14 @@ def assemble(defn: RotorDefinition) -> RotorModel:
         support_nodes.append(node)
         for axis in (0, 1):
             r = NODE_DOF * n_nodes + 2 * i + axis
-            j = NODE_DOF * node + axis
             M[r, r] += sup.ring_mass_kg
             K[r, r] += sup.centering_stiffness_N_m[axis]
             C_support[r, r] += sup.damping_N_s_m[axis]
-            kb = sup.ball_bearing.linearised_stiffness_N_m
-            K_bearing[np.ix_([j, r], [j, r])] += kb * np.array([[1.0, -1.0], [-1.0, 1.0]])
+            points = {JOURNAL: NODE_DOF * node + axis, RING: r, GROUND: None}
+            for el in sup.elements:
+                k = el.kind.linear_stiffness_N_m(el.params)
+                if k:
+                    _add_spring(K_bearing, points[el.kind.between[0]], points[el.kind.between[1]], k)
     if len(set(support_nodes)) != len(support_nodes):
         raise ConfigError(defn.source, "supports", "two supports at the same node")
 
@@ -286,6 +290,15 @@ def assemble(defn: RotorDefinition) -> RotorModel:
     if defn.rayleigh is not None:
         _apply_rayleigh(model)
     return model
+
+
+def _add_spring(K: np.ndarray, a: int, b: int | None, k: float) -> None:
+    """A spring k between DOF a and DOF b (None: ground)."""
+    K[a, a] += k
+    if b is not None:
+        K[b, b] += k
+        K[a, b] -= k
+        K[b, a] -= k
 
 
 def undamped_frequencies_rad_s(M: np.ndarray, K: np.ndarray) -> np.ndarray:

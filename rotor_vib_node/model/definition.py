@@ -12,14 +12,16 @@ Positions (``at:``) are a named station (``stations: {name: z_mm}``), a 0-based 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Union
 
 from ..errors import ConfigError
+from ..units import MM
 from ..validation import Fields, load_yaml
-
-MM = 1e-3
+from .supports import SupportElement, parse_elements
+from .supports.ball_bearing import BallBearing
+from .supports.squeeze_film_damper import SqueezeFilmDamper
 STEEL = {"E_Pa": 2.06e11, "nu": 0.3, "rho_kg_m3": 7850.0}
 
 
@@ -68,39 +70,36 @@ class Disk:
 
 
 @dataclass(frozen=True)
-class BallBearing:
-    """Ball bearing between journal and damper ring (eq. 15; forces in the transient model)."""
-
-    n_balls: int
-    radial_clearance_m: float
-    inner_race_diameter_m: float
-    outer_race_diameter_m: float
-    linearised_stiffness_N_m: float            # used by the linear analyses and Rayleigh damping
-    contact_stiffness_N_m1_5: float | None     # Hertz C_b; None: computed from the race geometry
-
-
-@dataclass(frozen=True)
-class SqueezeFilmDamper:
-    """Short-bearing squeeze-film damper around the damper ring (eqs. 16-17)."""
-
-    radial_clearance_m: float
-    diameter_m: float
-    length_m: float
-    viscosity_Pa_s: float
-    cavitation: str                            # "pi" (half film) or "full" (2 pi film)
-
-
-@dataclass(frozen=True)
 class Support:
-    """Elastic support with a damper ring (eqs. 10-11): journal -- bearing -- ring -- spring/SFD -- ground."""
+    """Elastic support with a damper ring (eqs. 10-11): journal -- bearing -- ring -- spring/SFD -- ground.
+
+    The ring's mass, centering spring and linear damping are linear; the nonlinear elements between
+    journal, ring and ground (the ball bearing, a squeeze-film damper, ...) are ``elements``, one per
+    kind of :mod:`rotor_vib_node.model.supports`."""
 
     name: str
     at: Location
     ring_mass_kg: float
     centering_stiffness_N_m: tuple[float, float]   # (kx, ky), ring to ground
     damping_N_s_m: tuple[float, float]             # (cx, cy), ring to ground, linear analyses
-    ball_bearing: BallBearing
-    squeeze_film_damper: SqueezeFilmDamper | None
+    elements: tuple[SupportElement, ...]
+
+    def element(self, key: str):
+        """Parameters of this support's element of kind ``key`` (e.g. "ball_bearing"), or None."""
+        return next((e.params for e in self.elements if e.key == key), None)
+
+    def with_element(self, key: str, **changes) -> "Support":
+        """A copy with the parameters of element ``key`` changed (``dataclasses.replace`` semantics)."""
+        return replace(self, elements=tuple(SupportElement(e.kind, replace(e.params, **changes)) if e.key == key
+                                            else e for e in self.elements))
+
+    @property
+    def ball_bearing(self) -> BallBearing:
+        return self.element("ball_bearing")
+
+    @property
+    def squeeze_film_damper(self) -> SqueezeFilmDamper | None:
+        return self.element("squeeze_film_damper")
 
 
 @dataclass(frozen=True)
@@ -198,36 +197,6 @@ def _pair(f: Fields, key: str, **bounds) -> tuple[float, float]:
     return (v, v)
 
 
-def _ball_bearing(f: Fields) -> BallBearing:
-    out = BallBearing(
-        n_balls=f.integer("n_balls", minimum=3, maximum=200),
-        radial_clearance_m=f.number("radial_clearance_mm", nonnegative=True) * MM,
-        inner_race_diameter_m=f.number("inner_race_diameter_mm", positive=True) * MM,
-        outer_race_diameter_m=f.number("outer_race_diameter_mm", positive=True) * MM,
-        linearised_stiffness_N_m=f.number("linearised_stiffness_N_m", positive=True),
-        contact_stiffness_N_m1_5=(f.number("contact_stiffness_N_m1_5", positive=True)
-                                  if f.has("contact_stiffness_N_m1_5") else None),
-    )
-    if out.outer_race_diameter_m <= out.inner_race_diameter_m:
-        raise ConfigError(f.source, f.field("outer_race_diameter_mm"),
-                          "must be larger than inner_race_diameter_mm")
-    f.raw("contact_stiffness_N_m1_5", None)
-    f.done()
-    return out
-
-
-def _sfd(f: Fields) -> SqueezeFilmDamper:
-    out = SqueezeFilmDamper(
-        radial_clearance_m=f.number("radial_clearance_mm", positive=True) * MM,
-        diameter_m=f.number("diameter_mm", positive=True) * MM,
-        length_m=f.number("length_mm", positive=True) * MM,
-        viscosity_Pa_s=f.number("viscosity_Pa_s", positive=True),
-        cavitation=f.text("cavitation", "pi", choices=("pi", "full")),
-    )
-    f.done()
-    return out
-
-
 def parse_rotor(data: Any, source: str = "<rotor>") -> RotorDefinition:
     """Validate a rotor description (already parsed YAML) and return it in SI units."""
     top = Fields(data, source)
@@ -295,16 +264,13 @@ def parse_rotor(data: Any, source: str = "<rotor>") -> RotorDefinition:
 
     supports = []
     for s in top.subs("supports", []):
-        sfd = _sfd(s.sub("squeeze_film_damper")) if s.has("squeeze_film_damper") else None
-        s.raw("squeeze_film_damper", None)
         supports.append(Support(
             name=s.text("name"),
             at=_location(s.raw("at"), source, s.field("at")),
             ring_mass_kg=s.number("ring_mass_kg", positive=True),
             centering_stiffness_N_m=_pair(s, "centering_stiffness_N_m", positive=True),
             damping_N_s_m=_pair(s, "damping_N_s_m", nonnegative=True) if s.has("damping_N_s_m") else (0.0, 0.0),
-            ball_bearing=_ball_bearing(s.sub("ball_bearing")),
-            squeeze_film_damper=sfd,
+            elements=parse_elements(s),
         ))
         s.raw("damping_N_s_m", None)
         s.done()

@@ -47,7 +47,7 @@ def naive_steps(model, speed_rad_s: float, h: float, n_steps: int) -> float:
     nl = system.nl_dofs
     c_a, c_v = 1.0 / (s.beta * h * h), s.gamma / (s.beta * h)
     q, v, a = st.q.copy(), st.v.copy(), st.a.copy()
-    psi, cages = 0.0, np.zeros(len(system.bearings))
+    psi, cages = 0.0, np.zeros(len(system.cage_ratios()))
     ratios = system.cage_ratios()
     t0 = time.perf_counter()
     for _ in range(n_steps):
@@ -125,8 +125,8 @@ def scaling(defn: RotorDefinition, speed: float, h: float, n_steps: int) -> list
     base = assemble(defn)
     for label, d in (("paper mesh", defn), ("mesh 2x", _refine_nodes(defn, base, 2)),
                      ("mesh 4x", _refine_nodes(defn, base, 4)),
-                     ("2x balls", replace(defn, supports=[replace(s, ball_bearing=replace(
-                         s.ball_bearing, n_balls=2 * s.ball_bearing.n_balls)) for s in defn.supports]))):
+                     ("2x balls", replace(defn, supports=[s.with_element("ball_bearing", n_balls=2 * s.ball_bearing.n_balls)
+                                                          for s in defn.supports]))):
         m = assemble(d)
         row = {"case": label, "nodes": m.n_nodes, "dof": m.n_dof}
         for red in (False, True):

@@ -15,7 +15,6 @@ import numpy as np
 import scipy.linalg
 
 from ..model.assembly import RotorModel
-from . import kernel as nlk
 from .fastkernel import run_steps
 from .newmark import InputFn, Inputs, RotorState, SolverFailure, SolverSettings
 from .reduced import DEFAULT_CUTOFF_HZ, craig_bampton
@@ -56,7 +55,7 @@ class Engine:
         self.n = T.shape[1]
         self.nl = np.ascontiguousarray(nl_pos, dtype=np.int64)
         # kernel parameter arrays address the compact nonlinear vector, in the order of sys_.nl_dofs
-        self.kargs = nlk.pack(sys_.bearings, sys_.dampers, sys_.nl_dofs)
+        self.kargs = sys_.kernel_args
         self.cage_ratios = sys_.cage_ratios()
         idx = np.arange(model.n_dof) if output_index is None else np.asarray(output_index, dtype=int)
         self.out_rows = np.ascontiguousarray(T[idx, :])

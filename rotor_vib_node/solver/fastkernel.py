@@ -26,12 +26,13 @@ import math
 
 import numpy as np
 
-from .kernel import ball_trig, njit, support_forces_core
+from ..jit import njit, parallel_njit, prange
+from .kernel import element_trig, support_forces_core
 
 TWO_PI = 2.0 * math.pi
 
 
-@njit(cache=True)
+@njit
 def _small_solve(A, b, x):
     """Solve A x = b in place (A and b are overwritten) by Gaussian elimination with partial pivoting."""
     m = A.shape[0]
@@ -63,7 +64,7 @@ def _small_solve(A, b, x):
         x[i] = s / A[i, i]
 
 
-@njit(cache=True)
+@njit
 def _csr(A):
     """Compressed-sparse-row copy of the dense square matrix A (exact zeros dropped): the finite-element
     operators of a full-order model are banded, so their products cost O(n) instead of O(n^2)."""
@@ -88,7 +89,7 @@ def _csr(A):
     return data, idx, ptr
 
 
-@njit(cache=True)
+@njit
 def _csr_dot_row(data, idx, ptr, i, x):
     s = 0.0
     for k in range(ptr[i], ptr[i + 1]):
@@ -96,10 +97,10 @@ def _csr_dot_row(data, idx, ptr, i, x):
     return s
 
 
-@njit(cache=True)
+@njit
 def run_steps(n_steps, h, gamma, beta, q, v, a, ang, cage_ratios, speed0, speed1,
               M, K, C, G, Kst, D_B, K_B, F0, F1, unb_a, unb_b,
-              Ainv, speed_ref, Z, ZP, nl, bj, br, bp, dr, dp,
+              Ainv, speed_ref, Z, ZP, nl, ek, ed, ep, ea, en,
               rtol, qtol, qref, max_iter, out_rows, out, stats):
     """See the module docstring. ``Ainv`` is the inverse of the Jacobian's linear part at ``speed_ref``
     (a dense product is cheaper than triangular solves at these sizes; A is dominated by M / (beta h^2),
@@ -125,10 +126,9 @@ def run_steps(n_steps, h, gamma, beta, q, v, a, ang, cage_ratios, speed0, speed1
     fn_lin = np.empty(m)
     cages = np.empty(nb)
     nmax = 1
-    for k in range(nb):
-        nmax = max(nmax, int(bp[k, 2]))
-    trig = np.empty((nb, 2, nmax))
-    Td = np.zeros((dr.shape[0], 2, 2))
+    for e in range(en.shape[0]):
+        nmax = max(nmax, en[e])
+    trig = np.empty((ek.shape[0], 2, nmax))
     c_a = 1.0 / (beta * h * h)
     c_v = gamma / (beta * h)
     accel = (speed1 - speed0) / (n_steps * h)
@@ -164,7 +164,7 @@ def run_steps(n_steps, h, gamma, beta, q, v, a, ang, cage_ratios, speed0, speed1
         psi = ang[0] + dpsi
         for k in range(nb):
             cages[k] = ang[1 + k] + cage_ratios[k] * dpsi
-        ball_trig(cages, bp, trig)
+        element_trig(cages, ea, en, trig)
         cps, sps = math.cos(psi), math.sin(psi)
         for i in range(n):
             F[i] = (speed * speed * (unb_a[i] * cps + unb_b[i] * sps) + accel * (unb_a[i] * sps - unb_b[i] * cps)
@@ -234,7 +234,7 @@ def run_steps(n_steps, h, gamma, beta, q, v, a, ang, cage_ratios, speed0, speed1
                 it += 1
                 for j in range(m):
                     vn[j] = v_pred[nl[j]] + c_v * (qn[j] - q_pred[nl[j]])
-                support_forces_core(qn, vn, trig, bj, br, bp, dr, dp, c_v, fn, Tn, Td)
+                support_forces_core(qn, vn, trig, ek, ed, ep, c_v, fn, Tn)
                 # g = qn - y_n + ZP f;  (I + ZP Tn) dqn = -g
                 for r in range(m):
                     acc = qn[r] - y[nl[r]]
@@ -325,31 +325,15 @@ def run_steps(n_steps, h, gamma, beta, q, v, a, ang, cage_ratios, speed0, speed1
     return 0
 
 
-try:  # pragma: no cover
-    from numba import prange
-    from .kernel import HAVE_NUMBA
-    if not HAVE_NUMBA:
-        raise ImportError
-    from numba import njit as _njit_parallel
-
-    def _parallel(f):
-        return _njit_parallel(parallel=True, cache=True)(f)
-except ImportError:  # pragma: no cover
-    prange = range
-
-    def _parallel(f):
-        return f
-
-
-@_parallel
+@parallel_njit
 def run_batch(n_steps, h, gamma, beta, Q, V, A, ANG, cage_ratios, SPEED0, SPEED1,
               M, K, C, G, Kst, D_B, K_B, F0, F1, UNB_A, UNB_B,
-              AINV, SPEED_REF, Z, ZP, nl, bj, br, bp, dr, dp, rtol, qtol, qref, max_iter, out_rows, OUT, STATS,
+              AINV, SPEED_REF, Z, ZP, nl, ek, ed, ep, ea, en, rtol, qtol, qref, max_iter, out_rows, OUT, STATS,
               CODES):
     """:func:`run_steps` for many independent rotors of one model (different speeds and unbalance),
     in parallel threads: row r of every capitalised array belongs to rotor r."""
     for r in prange(Q.shape[0]):
         CODES[r] = run_steps(n_steps, h, gamma, beta, Q[r], V[r], A[r], ANG[r], cage_ratios, SPEED0[r], SPEED1[r],
                              M, K, C, G, Kst, D_B, K_B, F0, F1, UNB_A[r], UNB_B[r],
-                             AINV[r], SPEED_REF[r], Z[r], ZP[r], nl, bj, br, bp, dr, dp, rtol, qtol, qref, max_iter,
+                             AINV[r], SPEED_REF[r], Z[r], ZP[r], nl, ek, ed, ep, ea, en, rtol, qtol, qref, max_iter,
                              out_rows, OUT[r], STATS[r])

@@ -131,7 +131,7 @@ class NewmarkSolver:
         n = self.system.n_dof
         q = np.zeros(n)
         v = np.zeros(n)
-        cages = np.zeros(len(self.system.bearings))
+        cages = np.zeros(len(self._cage_ratios))
         D, Kt = self.system.linear_operators(inputs.speed_rad_s, inputs.accel_rad_s2, inputs.maneuver)
         F = self.system.external_force(inputs.speed_rad_s, inputs.accel_rad_s2, 0.0, inputs.maneuver)
         f, _ = self.system.nonlinear(q, v, cages, 0.0)

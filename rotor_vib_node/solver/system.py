@@ -2,8 +2,8 @@
 
     M q'' + [C + Omega G + C_B] q' + [K + Omega' Kst + K_B] q + f_nl(q, q', cage) = F_e(psi, Omega, Omega') + F_B
 
-``f_nl`` is the internal force of the ball bearings (eq. 15, journal <-> ring) and the squeeze-film
-dampers (eqs. 16-17, ring -> housing); the paper's ``F_b + F_s`` on the right is ``-f_nl``. Supports
+``f_nl`` is the internal force of the supports' nonlinear elements (:mod:`rotor_vib_node.model.supports`:
+the ball bearings, eq. 15, journal <-> ring, and the squeeze-film dampers, eqs. 16-17, ring -> housing); the paper's ``F_b + F_s`` on the right is ``-f_nl``. Supports
 without a damper keep their linear damping in C. The unbalance force with variable speed is
 ``F_e = Omega^2 (a cos psi + b sin psi) + Omega' (a sin psi - b cos psi)`` with ``psi = integral(Omega dt)``
 (not Omega t), including the angular-acceleration term (:meth:`RotorModel.unbalance_vector`).
@@ -11,35 +11,27 @@ without a damper keep their linear damping in C. The unbalance force with variab
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
 from ..model.assembly import RotorModel
-from ..model.bearings import ball_bearing_stiffness, cage_ratio, hertz_force
 from ..model.maneuver import ManeuverLoads, ManeuverState
-from ..model.sfd import DEFAULT_CONTACT_STIFFNESS, sfd_force
+from ..model.supports import GROUND, JOURNAL, KINDS, RING, ElementKind
 from . import kernel
 
 
 @dataclass(frozen=True)
-class BearingData:
-    journal: tuple[int, int]
-    ring: tuple[int, int]
-    n_balls: int
-    clearance_m: float
-    contact_stiffness_N_m1_5: float
-    cage_ratio: float
+class PlacedElement:
+    """A support element placed in the global DOF vector: ``a`` and ``b`` are the (x, y) DOFs of its two
+    points (``b`` None: ground), ``angle_slot`` the index of its rotating angle (None: none)."""
 
-
-@dataclass(frozen=True)
-class DamperData:
-    ring: tuple[int, int]
-    radius_m: float
-    length_m: float
-    clearance_m: float
-    viscosity_Pa_s: float
-    cavitation: str
-    contact_stiffness_N_m1_5: float
+    kind: ElementKind
+    params: Any
+    support: int
+    a: tuple[int, int]
+    b: tuple[int, int] | None
+    angle_slot: int | None
 
 
 class RotorSystem:
@@ -52,31 +44,19 @@ class RotorSystem:
         self.G = model.G
         self.Kst = model.Kst
         self.maneuver = ManeuverLoads(model, maneuver_model, origin_offset_m)
-        self.bearings: list[BearingData] = []
-        self.dampers: list[DamperData] = []
+        self.elements = place_elements(model)
         C_lin_support = np.zeros_like(model.M)
         for k, sup in enumerate(model.definition.supports):
-            jd = tuple(int(i) for i in model.journal_dofs[k])
-            rd = tuple(int(i) for i in model.ring_dofs[k])
-            bb = sup.ball_bearing
-            cb = bb.contact_stiffness_N_m1_5 or ball_bearing_stiffness(bb.inner_race_diameter_m,
-                                                                         bb.outer_race_diameter_m)
-            self.bearings.append(BearingData(jd, rd, bb.n_balls, bb.radial_clearance_m, cb,
-                                             cage_ratio(bb.inner_race_diameter_m, bb.outer_race_diameter_m)))
-            d = sup.squeeze_film_damper
-            if d is None:
+            if not any(e.kind.replaces_support_damping for e in sup.elements):
+                rd = model.ring_dofs[k]
                 for axis in (0, 1):
                     C_lin_support[rd[axis], rd[axis]] += sup.damping_N_s_m[axis]
-            else:
-                self.dampers.append(DamperData(rd, d.diameter_m / 2.0, d.length_m, d.radial_clearance_m,
-                                               d.viscosity_Pa_s, d.cavitation, DEFAULT_CONTACT_STIFFNESS))
         # linear damping of the transient model: Rayleigh + linear bearings + supports without a damper
         self.C = model.C_rayleigh + model.C_bearing + C_lin_support
         self.unb_a, self.unb_b = model.unbalance_vector()
-        self.nl_dofs = np.array(sorted({i for b in self.bearings for i in (*b.journal, *b.ring)}
-                                       | {i for d in self.dampers for i in d.ring}), dtype=int)
+        self.nl_dofs = np.array(sorted({i for e in self.elements for i in (*e.a, *(e.b or ()))}), dtype=int)
         self._nl_pos = {int(d): i for i, d in enumerate(self.nl_dofs)}
-        self._kernel_args = kernel.pack(self.bearings, self.dampers, self.nl_dofs)
+        self.kernel_args = kernel.pack(self.elements, self.nl_dofs)
         m = len(self.nl_dofs)
         self._fn = np.zeros(m)
         self._Tn = np.zeros((m, m))
@@ -86,7 +66,8 @@ class RotorSystem:
         return self.M.shape[0]
 
     def cage_ratios(self) -> np.ndarray:
-        return np.array([b.cage_ratio for b in self.bearings])
+        """Speed / shaft speed of each rotating angle (the bearings' cages), in angle-slot order."""
+        return np.array([e.kind.angle_ratio(e.params) for e in self.elements if e.angle_slot is not None])
 
     def linear_operators(self, speed_rad_s: float, accel_rad_s2: float, maneuver: ManeuverState):
         """(D, Kt): damping and stiffness of the linear part at this speed, angular acceleration and maneuver."""
@@ -110,7 +91,7 @@ class RotorSystem:
         """Internal nonlinear force and tangent on the compact nonlinear DOF vector (compiled kernel).
 
         Returns views of arrays reused by every call (copy them to keep them)."""
-        kernel.support_forces(qn, vn, np.asarray(cage_angles, dtype=float), *self._kernel_args, velocity_weight,
+        kernel.support_forces(qn, vn, np.asarray(cage_angles, dtype=float), *self.kernel_args, velocity_weight,
                               self._fn, self._Tn)
         return self._fn, self._Tn
 
@@ -124,46 +105,45 @@ class RotorSystem:
 
     def nonlinear_reference(self, q: np.ndarray, v: np.ndarray, cage_angles: np.ndarray, velocity_weight: float,
                             damper_position_tangent: bool = True):
-        """The same as :meth:`nonlinear`, from the documented model functions (bearings.py, sfd.py):
-        the reference the compiled kernel is tested against."""
+        """The same as :meth:`nonlinear`, from each kind's documented ``reference_force``: the reference
+        the compiled kernel is tested against. ``damper_position_tangent=False`` leaves out the position
+        derivatives the kernel leaves out (the film's)."""
         f = np.zeros(self.n_dof)
-        m = len(self.nl_dofs)
-        T = np.zeros((m, m))
+        T = np.zeros((len(self.nl_dofs),) * 2)
         pos = self._nl_pos
-        for b, cage in zip(self.bearings, cage_angles):
-            jx, jy = b.journal
-            rx, ry = b.ring
-            fx, fy, t = hertz_force(q[jx] - q[rx], q[jy] - q[ry], cage, b.n_balls, b.clearance_m,
-                                    b.contact_stiffness_N_m1_5)
-            f[jx] -= fx
-            f[jy] -= fy
-            f[rx] += fx
-            f[ry] += fy
-            ij = [pos[jx], pos[jy]]
-            ir = [pos[rx], pos[ry]]
-            T[np.ix_(ij, ij)] -= t
-            T[np.ix_(ij, ir)] += t
-            T[np.ix_(ir, ij)] += t
-            T[np.ix_(ir, ir)] -= t
-        for d in self.dampers:
-            rx, ry = d.ring
-            args = (d.radius_m, d.length_m, d.clearance_m, d.viscosity_Pa_s, d.cavitation, d.contact_stiffness_N_m1_5)
-            x, y, vx, vy = q[rx], q[ry], v[rx], v[ry]
-            fx, fy = sfd_force(x, y, vx, vy, *args)
-            f[rx] -= fx
-            f[ry] -= fy
-            # tangent by central differences: position and velocity steps scaled to the clearance and to
-            # the velocity of a whirl at 1000 rad/s
-            hq = 1e-7 * d.clearance_m
-            hv = max(1e-7 * d.clearance_m * 1000.0, 1e-7 * (abs(vx) + abs(vy)))
-            ir = [pos[rx], pos[ry]]
-            steps = [(hq, 0, 0, 0, 1.0), (0, hq, 0, 0, 1.0)] if damper_position_tangent else []
-            for col, (dx, dy, dvx, dvy, w) in enumerate(steps + [(0, 0, hv, 0, velocity_weight),
-                                                                 (0, 0, 0, hv, velocity_weight)],
-                                                        start=0 if damper_position_tangent else 2):
-                gx, gy = sfd_force(x + dx, y + dy, vx + dvx, vy + dvy, *args)
-                mx, my = sfd_force(x - dx, y - dy, vx - dvx, vy - dvy, *args)
-                h = hq if col < 2 else hv
-                T[ir[0], ir[col % 2]] -= w * (gx - mx) / (2 * h)
-                T[ir[1], ir[col % 2]] -= w * (gy - my) / (2 * h)
+        for e in self.elements:
+            a = list(e.a)
+            d, d_dot = q[a].copy(), v[a].copy()
+            if e.b is not None:
+                d -= q[list(e.b)]
+                d_dot -= v[list(e.b)]
+            angle = 0.0 if e.angle_slot is None else float(cage_angles[e.angle_slot])
+            F, t = e.kind.reference_force(e.params, d, d_dot, angle, velocity_weight, damper_position_tangent)
+            ia = [pos[i] for i in e.a]
+            f[a] -= F
+            T[np.ix_(ia, ia)] -= t
+            if e.b is not None:
+                ib = [pos[i] for i in e.b]
+                f[list(e.b)] += F
+                T[np.ix_(ia, ib)] += t
+                T[np.ix_(ib, ia)] += t
+                T[np.ix_(ib, ib)] -= t
         return f, T
+
+
+def place_elements(model: RotorModel) -> list[PlacedElement]:
+    """Every support's elements with their global DOFs, ordered by kind (registry order), then support;
+    rotating angles numbered in that order."""
+    placed = []
+    for kind in KINDS:
+        for k, sup in enumerate(model.definition.supports):
+            points = {JOURNAL: tuple(int(i) for i in model.journal_dofs[k]),
+                      RING: tuple(int(i) for i in model.ring_dofs[k]), GROUND: None}
+            for el in sup.elements:
+                if el.kind is kind:
+                    slot = None
+                    if kind.angle_ratio(el.params) is not None:
+                        slot = sum(p.angle_slot is not None for p in placed)
+                    placed.append(PlacedElement(kind, el.params, k, points[kind.between[0]],
+                                                points[kind.between[1]], slot))
+    return placed

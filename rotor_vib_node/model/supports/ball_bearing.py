@@ -20,12 +20,26 @@ R_y (across the groove), ``1/R = 1/R_x + 1/R_y``, ``alpha = R_y / R_x``, ellipti
 and ``W = K delta^(3/2)`` with ``K = pi k E' sqrt(2 E R / (9 F^3))``, ``E' = E / (1 - nu^2)``. The two
 contacts act in series: ``C_b = (K_i^(-2/3) + K_o^(-2/3))^(-3/2)``. For a sphere on a flat this is
 Hertz's ``W = 4/3 E* sqrt(R) delta^(3/2)`` exactly (tested).
+
+As a support element (:mod:`.base`) the bearing acts between ``journal`` and ``ring``; the linear
+analyses use ``linearised_stiffness_N_m`` in its place. YAML (under a support)::
+
+    ball_bearing: {n_balls: 17, radial_clearance_mm: 0.005, inner_race_diameter_mm: 46.0,
+                   outer_race_diameter_mm: 73.7, linearised_stiffness_N_m: 1.0e8,
+                   contact_stiffness_N_m1_5: 1.1e10}    # optional: computed from the races
 """
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
+
+from ...errors import ConfigError
+from ...jit import njit
+from ...units import MM
+from ...validation import Fields
+from .base import JOURNAL, RING, ElementKind
 
 DEFAULT_GROOVE_CONFORMITY = 0.52   # groove radius / ball diameter, typical of deep-groove bearings
 
@@ -103,3 +117,96 @@ def linearised_radial_stiffness(load_N: float, n_balls: int, clearance_m: float,
         if abs(step) < 1e-15:
             break
     return float(-hertz_force(x, 0.0, cage_angle_rad, n_balls, clearance_m, contact_stiffness_N_m1_5)[2][0, 0])
+
+
+@dataclass(frozen=True)
+class BallBearing:
+    """Ball bearing between journal and damper ring (eq. 15; forces in the transient model)."""
+
+    n_balls: int
+    radial_clearance_m: float
+    inner_race_diameter_m: float
+    outer_race_diameter_m: float
+    linearised_stiffness_N_m: float            # used by the linear analyses and Rayleigh damping
+    contact_stiffness_N_m1_5: float | None     # Hertz C_b; None: computed from the race geometry
+
+    @property
+    def contact_stiffness(self) -> float:
+        """C_b (N/m^1.5): the given value, else Hamrock-Brewe from the races (module docstring)."""
+        return self.contact_stiffness_N_m1_5 or ball_bearing_stiffness(self.inner_race_diameter_m,
+                                                                       self.outer_race_diameter_m)
+
+
+# kernel parameter columns
+CLEARANCE, CONTACT_STIFFNESS, N_BALLS = range(3)
+CODE = 0
+
+
+@njit
+def kernel_force(par, trig, dx, dy, vx, vy):
+    """Eq. (15) in scalar form over the tabulated ball angles; exact tangent, no velocity dependence."""
+    gap, cb, nballs = par[CLEARANCE], par[CONTACT_STIFFNESS], int(par[N_BALLS])
+    fx = fy = 0.0
+    kxx = kxy = kyy = 0.0
+    for i in range(nballs):
+        c = trig[0, i]
+        s = trig[1, i]
+        d = dx * c + dy * s - gap
+        if d > 0.0:
+            sd = math.sqrt(d)
+            mag = cb * d * sd
+            fx -= mag * c
+            fy -= mag * s
+            kd = 1.5 * cb * sd
+            kxx += kd * c * c
+            kxy += kd * c * s
+            kyy += kd * s * s
+    return fx, fy, -kxx, -kxy, -kxy, -kyy, 0.0, 0.0, 0.0, 0.0
+
+
+class BallBearingKind(ElementKind):
+    key = "ball_bearing"
+    code = CODE
+    between = (JOURNAL, RING)
+    required = True
+    n_columns = 3
+
+    def parse(self, f: Fields) -> BallBearing:
+        out = BallBearing(
+            n_balls=f.integer("n_balls", minimum=3, maximum=200),
+            radial_clearance_m=f.number("radial_clearance_mm", nonnegative=True) * MM,
+            inner_race_diameter_m=f.number("inner_race_diameter_mm", positive=True) * MM,
+            outer_race_diameter_m=f.number("outer_race_diameter_mm", positive=True) * MM,
+            linearised_stiffness_N_m=f.number("linearised_stiffness_N_m", positive=True),
+            contact_stiffness_N_m1_5=(f.number("contact_stiffness_N_m1_5", positive=True)
+                                      if f.has("contact_stiffness_N_m1_5") else None),
+        )
+        if out.outer_race_diameter_m <= out.inner_race_diameter_m:
+            raise ConfigError(f.source, f.field("outer_race_diameter_mm"),
+                              "must be larger than inner_race_diameter_mm")
+        f.raw("contact_stiffness_N_m1_5", None)
+        f.done()
+        return out
+
+    def linear_stiffness_N_m(self, params: BallBearing) -> float:
+        return params.linearised_stiffness_N_m
+
+    def angle_ratio(self, params: BallBearing) -> float:
+        return cage_ratio(params.inner_race_diameter_m, params.outer_race_diameter_m)
+
+    def rolling_elements(self, params: BallBearing) -> int:
+        return params.n_balls
+
+    def reference_force(self, params: BallBearing, d, d_dot, angle_rad, velocity_weight, position_tangent=True):
+        fx, fy, tangent = hertz_force(float(d[0]), float(d[1]), angle_rad, params.n_balls,
+                                      params.radial_clearance_m, params.contact_stiffness)
+        return np.array([fx, fy]), tangent
+
+    def pack(self, params: BallBearing) -> list[float]:
+        row = [0.0] * self.n_columns
+        row[CLEARANCE] = params.radial_clearance_m
+        row[CONTACT_STIFFNESS] = params.contact_stiffness
+        row[N_BALLS] = params.n_balls
+        return row
+
+    kernel_force = staticmethod(kernel_force)
