@@ -137,10 +137,9 @@ class RotorVibNode(Node):
         self.inputs.accel_enabled = bool(p.accel_topic) and p.maneuver_model == "consistent"
         self.sim = Simulation(self.model, self._engine_inputs, p.output_sample_rate_hz, INTERNAL_STEP_S,
                               p.maneuver_model, origin_offset_m=body_to_rotor(p.engine_position_m), engine="reduced")
-        self.sim.engine.prepare(1.1 * max(p.rated_speed_rad_s, self.inputs.speed_rad_s))
-        # load the compiled kernel now (from numba's cache, or compile it), on a copy of the state, so
-        # that the first real frame does not pay for it
-        self.sim.engine.advance(self.sim.state.copy(), 10, self._engine_inputs)
+        # the Jacobians up to above the rated speed, and the compiled kernel (from numba's cache, or
+        # compiled) now, so that the first real frame does not pay for them
+        self.sim.prepare(1.1 * max(p.rated_speed_rad_s, self.inputs.speed_rad_s))
 
     def _engine_inputs(self, t_sim: float):
         return self.inputs.at(self._now_s())
@@ -257,7 +256,7 @@ class RotorVibNode(Node):
         status.steps_total = int(st.steps)
         its, steps = sim.iterations - self._iter_mark[0], st.steps - self._iter_mark[1]
         status.newton_iterations_mean = float(its / steps) if steps > 0 else 0.0
-        status.newton_iterations_max = int(sim.engine.max_iterations_seen)
+        status.newton_iterations_max = int(sim.max_iterations_seen)
         status.solver_failures = self.counters["solver_failures"]
         status.late_steps = self.counters["late_steps"]
         status.dropped_steps = self.counters["dropped_steps"]

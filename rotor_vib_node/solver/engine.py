@@ -18,12 +18,15 @@ from ..model.assembly import RotorModel
 from .fastkernel import run_steps
 from .newmark import InputFn, Inputs, RotorState, SolverFailure, SolverSettings
 from .reduced import DEFAULT_CUTOFF_HZ, craig_bampton
+from .stepper import Stepper
 from .system import RotorSystem
 
 SPEED_GRID_STEP_REL = 0.005     # Jacobian speed grid: 0.5 % steps (refactor tolerance of the reference solver: 0.2 %)
 
 
-class Engine:
+class Engine(Stepper):
+    """The compiled engine (module docstring), behind the stepping interface of :mod:`.stepper`."""
+
     def __init__(self, model: RotorModel, h: float, maneuver_model: str = "consistent",
                  origin_offset_m=(0.0, 0.0, 0.0), settings: SolverSettings | None = None, reduced: bool = True,
                  cutoff_hz: float = DEFAULT_CUTOFF_HZ, unbalance_scale: float = 1.0, max_speed_rad_s: float | None = None,
@@ -136,6 +139,9 @@ class Engine:
         F = inputs.speed_rad_s ** 2 * self.unb_a - inputs.accel_rad_s2 * self.unb_b + self._F0 + inputs.speed_rad_s * self._F1
         st.a = scipy.linalg.solve(self.M, F, assume_a="pos")
         return st
+
+    def outputs(self, st: RotorState) -> np.ndarray:
+        return self.out_rows @ st.q
 
     def _kernel(self, st: RotorState, n_steps: int, h: float, level: int, speed0: float, speed1: float,
                 out: np.ndarray, stats: np.ndarray) -> int:

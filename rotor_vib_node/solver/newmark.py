@@ -107,7 +107,6 @@ class RotorState:
 class StepStats:
     iterations: int = 0
     halvings: int = 0
-    refactorisations: int = 0
 
 
 class NewmarkSolver:
@@ -159,7 +158,6 @@ class NewmarkSolver:
         self._Z = scipy.linalg.lu_solve(self._lu, P, check_finite=False)
         self._ZP = self._Z[self.system.nl_dofs, :]
         self._factor_key = (h, key_speed, mvec)
-        self.stats.refactorisations += 1
 
     def _linear(self, inp: Inputs):
         """(D, Kt) at the inputs, reused while the inputs are the same (steady operation)."""

@@ -7,8 +7,8 @@ modes ``Phi`` of ``(K_ii, M_ii)`` below a frequency cut-off::
 
     q = T [eta; q_b],   T = [[Phi, Psi], [0, I]]   (in interior/boundary order)
 
-Every linear operator of the full model is projected, ``X_r = T^T X T`` (M, K, C, G, Kst, and the
-maneuver operators, which are linear in the body rates), and every load vector ``f_r = T^T f``
+Every linear operator of the full model is projected, ``X_r = T^T X T`` (M, K, C, G, Kst; the
+maneuver operators, linear in the body rates, are projected by the engine when they change), and every load vector ``f_r = T^T f``
 (unbalance, maneuver loads). The nonlinear forces are evaluated on ``q_b`` directly, so the contact
 and film nonlinearities are as in the full model. Outputs at other nodes (the disks) are recovered
 as ``q = T q_r`` rows. Why Craig-Bampton rather than a free-interface modal basis: the boundary
@@ -25,7 +25,6 @@ import numpy as np
 import scipy.linalg
 
 from ..model.assembly import RotorModel
-from ..model.maneuver import J_PLANE, lift
 
 DEFAULT_CUTOFF_HZ = 10000.0
 
@@ -43,8 +42,6 @@ class ReducedModel:
     C: np.ndarray
     G: np.ndarray
     Kst: np.ndarray
-    MJ: np.ndarray                  # T^T M T_J T (Coriolis, omega_z' terms)
-    ML: tuple                       # T^T M lift(E_ij) T for the four unit 2x2 maps (centripetal)
     unb_a: np.ndarray
     unb_b: np.ndarray
     frequencies_hz: np.ndarray      # the retained fixed-interface modes
@@ -52,12 +49,6 @@ class ReducedModel:
     @property
     def n(self) -> int:
         return self.T.shape[1]
-
-    def project(self, X: np.ndarray) -> np.ndarray:
-        return self.T.T @ X @ self.T
-
-    def load(self, f: np.ndarray) -> np.ndarray:
-        return self.T.T @ f
 
 
 def craig_bampton(model: RotorModel, boundary_dofs: np.ndarray, C_full: np.ndarray, unb_a: np.ndarray,
@@ -83,11 +74,5 @@ def craig_bampton(model: RotorModel, boundary_dofs: np.ndarray, C_full: np.ndarr
     def proj(X):
         return T.T @ X @ T
 
-    units = []
-    for r in range(2):
-        for c in range(2):
-            E = np.zeros((2, 2))
-            E[r, c] = 1.0
-            units.append(proj(M @ lift(model, E)))
     return ReducedModel(T, keep, cutoff_hz, b, proj(M), proj(K), proj(C_full), proj(model.G), proj(model.Kst),
-                        proj(M @ lift(model, J_PLANE)), tuple(units), T.T @ unb_a, T.T @ unb_b, f[:keep])
+                        T.T @ unb_a, T.T @ unb_b, f[:keep])

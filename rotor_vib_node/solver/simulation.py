@@ -11,8 +11,8 @@ import numpy as np
 from ..batches import BearingBatch, DiskBatch
 from ..model.assembly import NODE_DOF, RotorModel
 from .decimate import Decimator
-from .newmark import InputFn, NewmarkSolver, RotorState, SolverSettings
-from .system import RotorSystem
+from .newmark import InputFn, RotorState, SolverSettings
+from .stepper import Stepper, make_stepper
 
 
 def internal_step(output_rate_hz: float, requested_step_s: float) -> tuple[float, int]:
@@ -50,7 +50,6 @@ class OutputLayout:
                             model.journal_dofs.reshape(-1, 2), model.ring_dofs.reshape(-1, 2), disk_dofs)
 
 
-ENGINES = ("reduced", "full", "reference")
 FRAME_S = 1e-3   # the compiled engines hold the maneuver and interpolate the speed over frames this long
 
 
@@ -59,55 +58,34 @@ class Simulation:
 
     ``engine``: "reduced" (Craig-Bampton model, compiled kernel: the real-time engine, default),
     "full" (full-order model, compiled kernel) or "reference" (full-order, :class:`NewmarkSolver` step by
-    step, inputs evaluated at every step: the validated reference the others are tested against).
+    step, inputs evaluated at every step: the validated reference the others are tested against); all
+    three behind the interface of :mod:`.stepper`, advanced in frames of ``FRAME_S``.
     """
 
     def __init__(self, model: RotorModel, inputs: InputFn, output_rate_hz: float, requested_step_s: float,
                  maneuver_model: str = "consistent", origin_offset_m=(0.0, 0.0, 0.0),
                  settings: SolverSettings | None = None, unbalance_scale: float = 1.0, t0: float = 0.0,
                  engine: str = "reduced", cutoff_hz: float | None = None):
-        if engine not in ENGINES:
-            raise ValueError(f"engine must be one of {', '.join(ENGINES)}, got {engine!r}")
         self.model = model
         self.engine_kind = engine
         self.inputs = inputs
         self.h, self.factor = internal_step(output_rate_hz, requested_step_s)
         self.output_rate_hz = output_rate_hz
         self.layout = OutputLayout.of(model)
-        self.decimator = Decimator(self.factor, self.layout.n_filtered, 1)
-        if engine == "reference":
-            self.system = RotorSystem(model, maneuver_model, origin_offset_m)
-            self.system.unb_a = self.system.unb_a * unbalance_scale
-            self.system.unb_b = self.system.unb_b * unbalance_scale
-            self.solver = NewmarkSolver(self.system, settings)
-            self.engine = None
-            self.state: RotorState = self.solver.initial_state(inputs(t0), t0)
-        else:
-            from .engine import Engine
-            from .reduced import DEFAULT_CUTOFF_HZ
+        self.engine: Stepper = make_stepper(engine, model, self.h, maneuver_model, origin_offset_m, settings,
+                                            unbalance_scale, self.layout.index, cutoff_hz)
+        self.system = self.engine.system
+        self.reset(t0)
 
-            self.engine = Engine(model, self.h, maneuver_model, origin_offset_m, settings, reduced=engine == "reduced",
-                                 cutoff_hz=cutoff_hz or DEFAULT_CUTOFF_HZ, unbalance_scale=unbalance_scale,
-                                 output_index=self.layout.index)
-            self.system = self.engine.system
-            self.solver = None
-            self.state = self.engine.initial_state(inputs(t0), t0)
+    def reset(self, t0: float = 0.0) -> None:
+        """Start again from rest at ``t0`` with output index 0, keeping the prepared engine."""
+        self.state: RotorState = self.engine.initial_state(self.inputs(t0), t0)
+        self.decimator = Decimator(self.factor, self.layout.n_filtered, 1)
         self.t0 = t0              # time of output index `index_offset` (the current stream's origin)
         self.t_origin = t0        # time of output index 0
         self.index_offset = 0     # output index of the current stream's first sample (jumps after a skip)
         self._fresh = True        # the next push starts a stream with the current state as its sample 0
         self._stream_steps = 0    # internal steps pushed into the current stream
-
-    def reset(self, t0: float = 0.0) -> None:
-        """Start again from rest at ``t0`` with output index 0, keeping the prepared engine."""
-        inp = self.inputs(t0)
-        self.state = (self.solver.initial_state(inp, t0) if self.engine is None
-                      else self.engine.initial_state(inp, t0))
-        self.decimator = Decimator(self.factor, self.layout.n_filtered, 1)
-        self.t0 = self.t_origin = t0
-        self.index_offset = 0
-        self._fresh = True
-        self._stream_steps = 0
 
     def skip(self, n_steps: int) -> int:
         """Advance the clock by about ``n_steps`` internal steps without computing them (the live node's
@@ -132,15 +110,23 @@ class Simulation:
 
     @property
     def iterations(self) -> int:
-        return self.engine.iterations if self.engine is not None else self.solver.stats.iterations
+        return self.engine.iterations
 
     @property
     def halvings(self) -> int:
-        return self.engine.halvings if self.engine is not None else self.solver.stats.halvings
+        return self.engine.halvings
+
+    @property
+    def max_iterations_seen(self) -> int:
+        return self.engine.max_iterations_seen
+
+    def prepare(self, max_speed_rad_s: float) -> None:
+        """Prepare the engine up to ``max_speed_rad_s`` and load its compiled code, off the real-time path."""
+        self.engine.prepare(max_speed_rad_s)
+        self.engine.warm_up(self.state, self.inputs)
 
     def _sample(self, st: RotorState, out_f: np.ndarray, out_r: np.ndarray, row: int) -> None:
-        q = st.q if self.engine is None else self.engine.T @ st.q
-        out_f[row, :-1] = q[self.layout.index]
+        out_f[row, :-1] = self.engine.outputs(st)
         out_f[row, -1] = st.speed_rad_s
         out_r[row, 0] = st.spin_angle_rad
 
@@ -160,23 +146,16 @@ class Simulation:
             r = np.concatenate([r0, r])
             start = 1
             self._fresh = False
-        if self.engine is None:
-            for k in range(n_steps):
-                st = self.solver.step(st, self.h, self.inputs)
-                self._sample(st, f, r, start + k)
-                if progress is not None:
-                    progress(1)
-        else:
-            frame = max(1, int(round(FRAME_S / self.h)))
-            k = 0
-            while k < n_steps:
-                m = min(frame, n_steps - k)
-                out = self.engine.advance(st, m, self.inputs)
-                f[start + k:start + k + m] = out[:, :-1]
-                r[start + k:start + k + m, 0] = out[:, -1]
-                k += m
-                if progress is not None:
-                    progress(m)
+        frame = max(1, int(round(FRAME_S / self.h)))
+        k = 0
+        while k < n_steps:
+            m = min(frame, n_steps - k)
+            out = self.engine.advance(st, m, self.inputs)
+            f[start + k:start + k + m] = out[:, :-1]
+            r[start + k:start + k + m, 0] = out[:, -1]
+            k += m
+            if progress is not None:
+                progress(m)
         self.state = st
         self._stream_steps += n_steps
         out_f, out_r, first = self.decimator.push(f, r)

@@ -1,0 +1,121 @@
+"""The one stepping interface the simulation, the node and the benchmarks use, and its three engines.
+
+A :class:`Stepper` owns the operators of one rotor and advances a :class:`RotorState` in place:
+
+* ``initial_state(inputs, t0)``: at rest, with the acceleration the equation of motion gives at t0;
+* ``advance(state, n_steps, inputs)``: ``n_steps`` internal steps of ``h``; returns an array
+  (n_steps, n_out + 2): the output channels (``output_index`` of the full-order DOF vector), the
+  speed (rad/s) and the spin angle (rad) after each step; raises ``SolverFailure`` if a step does not
+  converge even with halved steps;
+* ``outputs(state)``: the output channels of a state (the sample at a stream's start);
+* ``prepare(max_speed_rad_s)``: do now what would otherwise be done when a speed is first reached
+  (the compiled engines factorise their Jacobian speed grid); returns how many are prepared;
+* ``warm_up(inputs)``: load or compile what the first real frame would otherwise pay for;
+* counters ``iterations``, ``max_iterations_seen``, ``halvings``; ``n`` (DOF stepped) and ``system``.
+
+Engines (:func:`make_stepper`): "reduced" and "full" are :class:`~rotor_vib_node.solver.engine.Engine`
+(compiled kernel, Craig-Bampton model or full order); "reference" is :class:`ReferenceEngine`
+(:class:`~rotor_vib_node.solver.newmark.NewmarkSolver` step by step, inputs evaluated at every step:
+the validated reference the others are tested against).
+"""
+from __future__ import annotations
+
+from dataclasses import fields
+
+import numpy as np
+
+from ..model.assembly import RotorModel
+from .newmark import InputFn, Inputs, NewmarkSolver, RotorState, SolverSettings
+from .system import RotorSystem
+
+ENGINES = ("reduced", "full", "reference")
+
+
+class Stepper:
+    """Base of the engines (module docstring)."""
+
+    system: RotorSystem
+    h: float
+    n: int
+    iterations: int
+    max_iterations_seen: int
+    halvings: int
+
+    def initial_state(self, inputs: Inputs, t0: float = 0.0) -> RotorState:
+        raise NotImplementedError
+
+    def advance(self, st: RotorState, n_steps: int, inputs: InputFn) -> np.ndarray:
+        raise NotImplementedError
+
+    def outputs(self, st: RotorState) -> np.ndarray:
+        raise NotImplementedError
+
+    def prepare(self, max_speed_rad_s: float) -> int:
+        return 0
+
+    def warm_up(self, st: RotorState, inputs: InputFn) -> None:
+        """Run a few steps on a copy of ``st`` (the state is not changed)."""
+        self.advance(st.copy(), 10, inputs)
+
+
+class ReferenceEngine(Stepper):
+    """:class:`NewmarkSolver` behind the stepping interface: full order, inputs evaluated at every step,
+    Jacobians factorised when the speed moves (nothing to prepare)."""
+
+    def __init__(self, model: RotorModel, h: float, maneuver_model: str = "consistent",
+                 origin_offset_m=(0.0, 0.0, 0.0), settings: SolverSettings | None = None,
+                 unbalance_scale: float = 1.0, output_index: np.ndarray | None = None):
+        self.system = RotorSystem(model, maneuver_model, origin_offset_m)
+        self.system.unb_a = self.system.unb_a * unbalance_scale
+        self.system.unb_b = self.system.unb_b * unbalance_scale
+        self.solver = NewmarkSolver(self.system, settings)
+        self.h = float(h)
+        self.n = model.n_dof
+        self.index = np.arange(model.n_dof) if output_index is None else np.asarray(output_index, dtype=int)
+        self.max_iterations_seen = 0
+
+    @property
+    def iterations(self) -> int:
+        return self.solver.stats.iterations
+
+    @property
+    def halvings(self) -> int:
+        return self.solver.stats.halvings
+
+    def initial_state(self, inputs: Inputs, t0: float = 0.0) -> RotorState:
+        return self.solver.initial_state(inputs, t0)
+
+    def outputs(self, st: RotorState) -> np.ndarray:
+        return st.q[self.index]
+
+    def advance(self, st: RotorState, n_steps: int, inputs: InputFn) -> np.ndarray:
+        out = np.empty((n_steps, len(self.index) + 2))
+        for k in range(n_steps):
+            new = self.solver.step(st, self.h, inputs)
+            for f in fields(st):
+                setattr(st, f.name, getattr(new, f.name))
+            self.max_iterations_seen = max(self.max_iterations_seen, st.iterations_last)
+            out[k, :-2] = st.q[self.index]
+            out[k, -2] = st.speed_rad_s
+            out[k, -1] = st.spin_angle_rad
+        return out
+
+    def warm_up(self, st: RotorState, inputs: InputFn) -> None:
+        """Nothing compiled beyond the force kernel, which the first step loads."""
+
+
+def make_stepper(engine: str, model: RotorModel, h: float, maneuver_model: str = "consistent",
+                 origin_offset_m=(0.0, 0.0, 0.0), settings: SolverSettings | None = None,
+                 unbalance_scale: float = 1.0, output_index: np.ndarray | None = None,
+                 cutoff_hz: float | None = None) -> Stepper:
+    """The engine named ``engine`` (one of ENGINES; module docstring)."""
+    if engine not in ENGINES:
+        raise ValueError(f"engine must be one of {', '.join(ENGINES)}, got {engine!r}")
+    if engine == "reference":
+        return ReferenceEngine(model, h, maneuver_model, origin_offset_m, settings, unbalance_scale, output_index)
+    from .engine import Engine
+    from .reduced import DEFAULT_CUTOFF_HZ
+
+    return Engine(model, h, maneuver_model, origin_offset_m, settings, reduced=engine == "reduced",
+                  cutoff_hz=cutoff_hz or DEFAULT_CUTOFF_HZ, unbalance_scale=unbalance_scale,
+                  output_index=output_index)
