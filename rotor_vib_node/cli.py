@@ -291,7 +291,7 @@ def _add_bag_repair(p):
 def _bag_repair(args) -> int:
     import json
 
-    from .ros.bag import repair_bag
+    from .io.repair import repair_bag
 
     result = repair_bag(args.bag, progress=(lambda m: print(m, file=sys.stderr)) if args.json else print)
     if args.json:

@@ -1,6 +1,6 @@
 """``rotor-vib simulate``: run a scenario as fast as the machine allows and write it to a bag.
 
-The bag has the node's topics and message types (see :data:`rotor_vib_node.ros.bag.TOPICS`): the
+The bag has the node's topics and message types (see :data:`rotor_vib_node.io.bag.TOPICS`): the
 output batches as the node publishes them, a RotorStatus every ``STATUS_PERIOD_S`` of simulated time,
 and the inputs (``/aircraft/twist``, ``/engine/spool_speed`` in rpm) at 100 Hz. Stamps are simulated
 time from 0 (as with ``use_sim_time``). The scenario and rotor files and the software version are in
@@ -41,8 +41,8 @@ def simulate_to_bag(sc: Scenario, out: str | Path, duration_s: float | None = No
     from rotor_vib_msgs.msg import RotorStatus
     from std_msgs.msg import Float64
 
-    from .ros import conversions as conv
-    from .ros.bag import BagWriter
+    from .io import conversions as conv
+    from .io.bag import BagWriter
 
     duration = sc.duration_s if duration_s is None else duration_s
     if not duration > 0:

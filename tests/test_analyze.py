@@ -50,7 +50,7 @@ def flight_bag(steady_bag, path, dropped):
 
     from rotor_vib_msgs.msg import BearingDisplacement
     from rotor_vib_node.analysis.bagread import STREAM_TOPICS, raw_messages
-    from rotor_vib_node.ros.bag import BagWriter
+    from rotor_vib_node.io.bag import BagWriter
 
     raw, _ = raw_messages(steady_bag, STREAM_TOPICS)
     per_topic = {}

@@ -7,7 +7,7 @@ from rclpy.qos import QoSProfile, ReliabilityPolicy
 
 from rotor_vib_msgs.msg import BearingDisplacement, DiskOrbit, RotorStatus
 from rotor_vib_node.batches import DiskBatch
-from rotor_vib_node.ros import conversions as conv
+from rotor_vib_node.io import conversions as conv
 from rosutil import spin_until
 from test_conversions import make_bearing_batch
 

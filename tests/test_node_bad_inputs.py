@@ -15,7 +15,7 @@ from std_msgs.msg import Float64
 
 from conftest import REPO
 from rotor_vib_msgs.msg import BearingDisplacement, RotorStatus
-from rotor_vib_node.ros import conversions as conv
+from rotor_vib_node.io import conversions as conv
 from rosutil import package_executable, spin_until, start_process, stop_process
 
 pytestmark = pytest.mark.dds

@@ -104,7 +104,7 @@ def test_sigkill_leaves_every_completed_chunk_readable(ros_context, node, tmp_pa
     os.kill(rec.pid, signal.SIGKILL)
     rec.communicate(timeout=10)
     from rotor_vib_node.analysis.bagread import raw_messages, read_streams
-    from rotor_vib_node.ros.bag import typestore
+    from rotor_vib_node.io.bag import typestore
 
     raw, truncated = raw_messages(bag, {"/rotor/bearing_displacement", "/rotor/status"})
     assert truncated                                   # it was killed mid-file: no summary, a cut chunk
@@ -163,7 +163,7 @@ def test_missing_destination_folder_and_unknown_topic_are_clear_errors(tmp_path)
 def test_split_by_size_writes_several_readable_files(tmp_path):
     from rosbags.rosbag2 import Reader
 
-    from rotor_vib_node.ros.bag import BagWriter
+    from rotor_vib_node.io.bag import BagWriter
 
     with BagWriter(tmp_path / "bag", {"/rotor/status": "rotor_vib_msgs/msg/RotorStatus"},
                    split_size_bytes=20_000) as bag:
@@ -183,7 +183,7 @@ def test_a_full_disk_is_reported_not_swallowed(tmp_path):
     import errno
 
     from rotor_vib_node.errors import RotorVibError
-    from rotor_vib_node.ros.bag import BagWriter
+    from rotor_vib_node.io.bag import BagWriter
 
     with BagWriter(tmp_path / "bag", {"/rotor/status": "rotor_vib_msgs/msg/RotorStatus"}) as bag:
         def full(_data):

@@ -10,6 +10,7 @@ import numpy as np
 import yaml
 
 from ..errors import RotorVibError
+from ..io.mcapread import raw_messages
 
 BEARING_TOPIC = "/rotor/bearing_displacement"
 DISK_TOPIC = "/rotor/disk_orbit"
@@ -52,74 +53,6 @@ class Streams:
         return slice(int(edges[k]), int(edges[k + 1]))
 
 
-def mcap_records(path: Path, damage: list[str]):
-    """Schema, Channel, Metadata and Message records of one MCAP file in file order, read as far as the
-    file is intact, with a streaming reader (no summary needed). Each chunk is decompressed and
-    CRC-checked on its own: a corrupt one is skipped and the reading goes on with the next; a file cut
-    short (a recorder killed) or garbled framing ends the reading there. What was lost is appended to
-    ``damage`` as a sentence naming the file, the place and the log-time range where it is known."""
-    from mcap.records import Chunk, Footer
-    from mcap.stream_reader import StreamReader, breakup_chunk
-
-    size = path.stat().st_size
-    n_messages, footer = 0, False
-    with open(path, "rb") as handle:
-        records = StreamReader(handle, skip_magic=False, emit_chunks=True).records
-        while True:
-            try:
-                record = next(records)
-            except StopIteration:
-                break
-            except Exception as err:  # noqa: BLE001 - damaged bytes raise anything (EOF, struct, magic)
-                damage.append(f"{path.name}: unreadable from about byte {handle.tell()} of {size} "
-                              f"({type(err).__name__}: {err}) after {n_messages} messages; the rest of the file is "
-                              f"lost (the recorder was killed, or the file was cut)")
-                break
-            if isinstance(record, Chunk):
-                try:
-                    inner = breakup_chunk(record, validate_crc=True)
-                except Exception as err:  # noqa: BLE001 - zstd, CRC or framing errors of one chunk
-                    damage.append(f"{path.name}: a corrupt chunk of log time {record.message_start_time * 1e-9:.3f}"
-                                  f"-{record.message_end_time * 1e-9:.3f} s was skipped ({type(err).__name__}: {err});"
-                                  f" its messages are lost")
-                    continue
-                for r in inner:
-                    n_messages += type(r).__name__ == "Message"
-                    yield r
-            else:
-                footer = footer or isinstance(record, Footer)
-                yield record
-    if not footer:
-        damage.append(f"{path.name}: no footer (the recorder did not close it): indexed readers (rosbags, "
-                      f"Foxglove) refuse the file; `rotor-vib bag-repair` rewrites it from what is readable")
-
-
-def raw_messages(bag: Path, topics: set[str]):
-    """(topic, schema name, CDR bytes, log time ns) of every readable message of ``topics`` in the bag's
-    MCAP files, in file order (:func:`mcap_records`: a bag whose recorder was killed, or with a corrupt
-    chunk, is read up to and past the damage). Returns the messages and the list of what was lost."""
-    from mcap.records import Channel, Message, Schema
-
-    meta = yaml.safe_load((bag / "metadata.yaml").read_text()).get("rosbag2_bagfile_information", {})
-    files = meta.get("relative_file_paths") or sorted(p.name for p in bag.glob("*.mcap"))
-    out, damage = [], []
-    for name in files:
-        if not (bag / name).is_file():
-            damage.append(f"{name}: listed in metadata.yaml but missing")
-            continue
-        schemas, channels = {}, {}
-        for record in mcap_records(bag / name, damage):
-            if isinstance(record, Schema):
-                schemas[record.id] = record.name
-            elif isinstance(record, Channel):
-                channels[record.id] = (record.topic, schemas.get(record.schema_id, ""))
-            elif isinstance(record, Message):
-                topic, schema = channels.get(record.channel_id, ("", ""))
-                if topic in topics:
-                    out.append((topic, schema, record.data, record.log_time))
-    return out, damage
-
-
 def read_streams(bag: str | Path) -> Streams:
     """The rotor's output streams of ``bag`` (see :func:`read_bag` for the flight inputs too)."""
     bag = _bag_folder(bag)
@@ -149,7 +82,7 @@ def _bag_folder(bag: str | Path) -> Path:
 
 
 def _streams(bag: Path, raw: list, damage: list[str]) -> Streams:
-    from ..ros.bag import typestore
+    from ..io.bag import typestore
 
     store = typestore()
     bearings, disks = [], []
@@ -226,7 +159,7 @@ class FlightInputs:
 
 
 def _flight_inputs(raw: list) -> FlightInputs:
-    from ..ros.bag import typestore
+    from ..io.bag import typestore
 
     store = typestore()
     tw, sp, lf, mv = [], [], [], []

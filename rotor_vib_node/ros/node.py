@@ -3,7 +3,7 @@
 Started by ``ros2 run rotor_vib_node rotor_vib_node --ros-args --params-file <file>``. The node is a thin
 adapter: the physics is :class:`~rotor_vib_node.solver.simulation.Simulation` with the real-time
 engine (reduced model, compiled kernel); the input policy is :mod:`rotor_vib_node.live_inputs`;
-messages come from :mod:`rotor_vib_node.ros.conversions`.
+messages come from :mod:`rotor_vib_node.io.conversions`.
 
 Pacing. A timer every ``publish_period_s`` (ROS clock: wall time, or ``/clock`` with use_sim_time)
 integrates exactly the simulated time that has elapsed since the last tick, in fixed internal steps,
@@ -47,7 +47,7 @@ from ..live_inputs import LiveInputs
 from ..model.maneuver import body_to_rotor
 from ..params import DEFAULTS, NodeParams, validate_node_params
 from ..scenario import default_rotor_path
-from . import conversions as conv
+from ..io import conversions as conv
 from .diagnostics import DiagnosticsPublisher, node_health
 from .runner import wait_for_all_acked
 

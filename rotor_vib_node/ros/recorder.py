@@ -2,7 +2,7 @@
 
 ``ros2 run rotor_vib_node rotor_vib_recorder --ros-args -p bag_path:=flight1`` subscribes to the
 chosen topics (default: the node's outputs and inputs) and writes the raw serialized messages from
-the subscriptions, without decoding, to a bag (:class:`rotor_vib_node.ros.bag.BagWriter`: crash-safe,
+the subscriptions, without decoding, to a bag (:class:`rotor_vib_node.io.bag.BagWriter`: crash-safe,
 split by size or duration on request). The rotor YAML and the software version go into the bag's
 ``custom_data``. SIGINT and SIGTERM close the bag losing nothing; the log reports messages received
 and written per topic. An unwritable or full destination is an error with exit code 2, not a
@@ -21,7 +21,7 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 from .. import __version__
 from ..errors import ConfigError, RotorVibError
-from .bag import LATCHED, SENSOR_INPUTS, TOPICS, BagWriter
+from ..io.bag import LATCHED, SENSOR_INPUTS, TOPICS, BagWriter
 from .diagnostics import DiagnosticsPublisher, recorder_health
 from .runner import wait_for_all_acked
 

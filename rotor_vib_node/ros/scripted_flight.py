@@ -25,7 +25,7 @@ from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Float64
 
 from rotor_vib_msgs.msg import BearingDisplacement, DiskOrbit, RotorStatus
-from . import conversions as conv
+from ..io import conversions as conv
 
 
 @dataclass

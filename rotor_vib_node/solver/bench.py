@@ -169,19 +169,18 @@ def recorder_throughput(n_messages: int = 400) -> dict:
     one DiskOrbit (6 disks) every 20 ms."""
     import tempfile
 
-    from rclpy.serialization import serialize_message
-
     from ..batches import BearingBatch, DiskBatch
-    from ..ros import conversions as conv
-    from ..ros.bag import BagWriter
+    from ..io import conversions as conv
+    from ..io.bag import BagWriter
+    from ..io.cdr import serialize
 
     rng = np.random.default_rng(0)
     n = 500
     b = BearingBatch(0.0, 4e-5, 0, ["left", "right"], rng.uniform(2000, 2100, n), rng.uniform(0, 6.28, n),
                      rng.normal(0, 1e-4, (n, 2, 2)), rng.normal(0, 1e-4, (n, 2, 2)))
     d = DiskBatch(0.0, 4e-5, 0, [f"d{i}" for i in range(6)], list(range(6)), rng.normal(0, 1e-4, (n, 6, 2)))
-    raw_b = serialize_message(conv.bearing_msg(b, "rotor"))
-    raw_d = serialize_message(conv.disk_msg(d, "rotor"))
+    raw_b = serialize(conv.bearing_msg(b, "rotor"))
+    raw_d = serialize(conv.disk_msg(d, "rotor"))
     topics = {"/rotor/bearing_displacement": "rotor_vib_msgs/msg/BearingDisplacement",
               "/rotor/disk_orbit": "rotor_vib_msgs/msg/DiskOrbit"}
     with tempfile.TemporaryDirectory() as tmp:
