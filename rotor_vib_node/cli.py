@@ -12,6 +12,7 @@ from typing import Callable
 
 from . import __version__
 from .errors import RotorVibError
+from .units import RAD_S_PER_RPM
 
 # name -> (help, add_arguments(parser), run(args) -> exit code)
 COMMANDS: dict[str, tuple[str, Callable[[argparse.ArgumentParser], None], Callable[[argparse.Namespace], int]]] = {}
@@ -125,7 +126,7 @@ def _modal(args) -> int:
     from .analysis import linear
 
     model = _load(args)
-    per_speed = [linear.modes(model, s * linear.RAD_S_PER_RPM, n_modes=args.n_modes) for s in args.speeds_rpm]
+    per_speed = [linear.modes(model, s * RAD_S_PER_RPM, n_modes=args.n_modes) for s in args.speeds_rpm]
     lines = [f"{model.definition.name}: {model.n_nodes} nodes, {model.n_dof} DOF, {model.mass_kg:.2f} kg"]
     for s, ms in zip(args.speeds_rpm, per_speed):
         lines.append(f"  {s:8.0f} rpm: " + ", ".join(f"{m.frequency_hz:.1f} Hz {m.whirl[0].upper()} "
@@ -241,7 +242,7 @@ def _add_simulate(p):
 
 @command("simulate", "run a scenario offline and write a rosbag2 MCAP bag of the node's topics", _add_simulate)
 def _simulate(args) -> int:
-    from .offline import build_simulation, simulate_to_bag, summary_text
+    from .offline import simulate_to_bag, summary_text
     from .progress import Progress
     from .scenario import load_scenario
 
@@ -249,9 +250,8 @@ def _simulate(args) -> int:
     duration = sc.duration_s if args.duration is None else args.duration
     if duration <= 0:
         raise RotorVibError("--duration must be > 0")
-    steps = build_simulation(sc).steps_for(duration)
-    with Progress(f"simulate {sc.name}", steps) as progress:
-        summary = simulate_to_bag(sc, args.out, duration, progress=progress.advance)
+    with Progress(f"simulate {sc.name}", 1) as progress:
+        summary = simulate_to_bag(sc, args.out, duration, progress=progress.advance, on_start=progress.start)
     if args.json:
         print(summary_text(summary))
     else:

@@ -18,28 +18,34 @@ import numpy as np
 from . import __version__
 from .errors import RotorVibError
 from .model.assembly import load_model
-from .scenario import RAD_S_PER_RPM, PiecewiseLinear, Scenario
+from .scenario import Profiles, Scenario
 from .solver.newmark import SolverFailure
 from .solver.simulation import Simulation
+from .units import RPM_PER_RAD_S
 
 STATUS_PERIOD_S = 0.25
 INPUT_PERIOD_S = 0.01
 
 
-def build_simulation(sc: Scenario) -> Simulation:
-    model = load_model(sc.rotor_path)
+def build_simulation(sc: Scenario, profiles: Profiles | None = None) -> Simulation:
+    """The scenario's simulation (its rotor read once, its profiles built once unless given)."""
     from .model.maneuver import body_to_rotor
 
-    return Simulation(model, sc.inputs(), sc.output_sample_rate_hz, sc.time_step_s, sc.maneuver_model,
+    model = load_model(sc.rotor_path)
+    return Simulation(model, sc.inputs(profiles), sc.output_sample_rate_hz, sc.time_step_s, sc.maneuver_model,
                       body_to_rotor(sc.origin_offset_body_m), sc.solver, sc.unbalance_scale, engine=sc.engine)
 
 
 def simulate_to_bag(sc: Scenario, out: str | Path, duration_s: float | None = None, progress=None,
-                    frame_id: str = "rotor") -> dict:
-    """Simulate ``sc`` (``duration_s`` overrides its length) into the bag folder ``out``; returns a summary."""
+                    frame_id: str = "rotor", on_start=None) -> dict:
+    """Simulate ``sc`` (``duration_s`` overrides its length) into the bag folder ``out``; returns a summary.
+
+    ``on_start(total_steps)`` is called once the simulation is built (a progress display's total);
+    ``progress(n)`` as steps are done."""
     from geometry_msgs.msg import TwistStamped
-    from rotor_vib_msgs.msg import RotorStatus
     from std_msgs.msg import Float64
+
+    from .status import StatusPeriod
 
     from .io import conversions as conv
     from .io.bag import BagWriter
@@ -47,21 +53,21 @@ def simulate_to_bag(sc: Scenario, out: str | Path, duration_s: float | None = No
     duration = sc.duration_s if duration_s is None else duration_s
     if not duration > 0:
         raise RotorVibError(f"duration must be > 0 s, got {duration}")
-    sim = build_simulation(sc)
+    prof = sc.profiles()
+    sim = build_simulation(sc, prof)
+    if on_start is not None:
+        on_start(sim.steps_for(duration))
     custom = {"rotor_vib_version": __version__, "scenario_file": str(Path(sc.source).resolve()),
               "scenario_yaml": Path(sc.source).read_text() if Path(sc.source).is_file() else "",
-              "rotor_file": sc.rotor_path, "rotor_yaml": Path(sc.rotor_path).read_text(),
+              "rotor_file": sc.rotor_path, "rotor_yaml": sim.model.definition.text,
               "internal_step_s": repr(sim.h), "output_sample_rate_hz": repr(sc.output_sample_rate_hz)}
-    speed = PiecewiseLinear(sc.speed_times_s, sc.speeds_rpm)
-    omega = PiecewiseLinear(sc.maneuver_times_s, sc.angular_velocity_body) if sc.maneuver_times_s else None
-    vel = PiecewiseLinear(sc.maneuver_times_s, sc.velocity_body) if sc.maneuver_times_s else None
+    speed, omega, vel = prof.speed_rad_s, prof.angular_velocity_body, prof.velocity_body
     wall0 = time.monotonic()
     next_input = 0.0
     next_status = STATUS_PERIOD_S
-    window = []
+    period = StatusPeriod(sim, wall0)
     failure = None
     n_out = 0
-    last_wall, last_t = wall0, 0.0
     with BagWriter(out, custom_data=custom) as bag:
         try:
             for bb, db in sim.run(duration, progress=progress):
@@ -76,24 +82,20 @@ def simulate_to_bag(sc: Scenario, out: str | Path, duration_s: float | None = No
                         tw.twist.angular.x, tw.twist.angular.y, tw.twist.angular.z = map(float, w)
                         tw.twist.linear.x, tw.twist.linear.y, tw.twist.linear.z = map(float, v)
                     bag.write("/aircraft/twist", tw, ns)
-                    bag.write("/engine/spool_speed", Float64(data=float(speed(next_input)[0])), ns)
+                    bag.write("/engine/spool_speed", Float64(data=float(speed(next_input)[0]) * RPM_PER_RAD_S), ns)
                     next_input += INPUT_PERIOD_S
                 ns = int(round(bb.start_time_s * 1e9))
                 bag.write("/rotor/bearing_displacement", conv.bearing_msg(bb, frame_id), ns)
                 bag.write("/rotor/disk_orbit", conv.disk_msg(db, frame_id), ns)
                 n_out += bb.n_samples
-                window.append(bb)
+                period.add(bb)
                 if t_end >= next_status - 1e-12:
-                    now = time.monotonic()
-                    bag.write("/rotor/status", _status(sim, window, t_end, (t_end - last_t) / max(now - last_wall, 1e-9),
-                                                       frame_id, RotorStatus, conv), int(round(t_end * 1e9)))
-                    last_wall, last_t = now, t_end
-                    window = []
+                    status = conv.status_msg(period.close(sim, time.monotonic()), t_end, frame_id)
+                    bag.write("/rotor/status", status, int(round(t_end * 1e9)))
                     next_status += STATUS_PERIOD_S
-            if window:
-                bag.write("/rotor/status", _status(sim, window, t_end, (t_end - last_t) / max(time.monotonic() - last_wall,
-                                                                                         1e-9), frame_id, RotorStatus, conv),
-                          int(round(t_end * 1e9)))
+            if period.batches:
+                status = conv.status_msg(period.close(sim, time.monotonic()), t_end, frame_id)
+                bag.write("/rotor/status", status, int(round(t_end * 1e9)))
         except SolverFailure as err:
             failure = str(err)
     wall = time.monotonic() - wall0
@@ -105,22 +107,6 @@ def simulate_to_bag(sc: Scenario, out: str | Path, duration_s: float | None = No
     if failure:
         raise RotorVibError(f"{failure}; the bag {out} holds everything up to t = {sim.state.t:.6f} s")
     return summary
-
-
-def _status(sim, window, t_end, rtf, frame_id, RotorStatus, conv):
-    msg = RotorStatus()
-    msg.header.stamp = conv.time_msg(t_end)
-    msg.header.frame_id = frame_id
-    msg.spool_speed = float(sim.state.speed_rad_s)
-    msg.spool_speed_rpm = float(sim.state.speed_rad_s / RAD_S_PER_RPM)
-    msg.simulated_time = float(t_end)
-    msg.real_time_factor = float(rtf)
-    msg.steps_total = int(sim.state.steps)
-    msg.newton_iterations_max = int(sim.state.iterations_last)
-    msg.newton_iterations_mean = float(sim.iterations / max(sim.state.steps, 1))
-    msg.solver_failures = int(sim.state.failures)
-    conv.fill_bearing_summary(msg, sim.layout.bearing_names, window)
-    return msg
 
 
 def summary_text(summary: dict) -> str:

@@ -14,6 +14,7 @@ from typing import Any, Mapping
 
 from .errors import ConfigError
 from .validation import check_number, check_text
+from .units import RAD_S_PER_RPM
 
 SPOOL_SPEED_UNITS = ("rpm", "rad_s", "percent")
 SPOOL_SPEED_SOURCES = ("float64", "joint_state")
@@ -46,7 +47,7 @@ class NodeParams:
 
     @property
     def rated_speed_rad_s(self) -> float:
-        return self.rated_speed_rpm * 2.0 * math.pi / 60.0
+        return self.rated_speed_rpm * RAD_S_PER_RPM
 
 
 DEFAULTS: dict[str, Any] = {f.name: (list(f.default_factory()) if f.default is MISSING else f.default)

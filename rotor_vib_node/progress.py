@@ -22,6 +22,12 @@ class Progress:
     def __enter__(self):
         return self
 
+    def start(self, total: int) -> None:
+        """Set the total once it is known (after set-up work) and start the clock of the estimate."""
+        self.total = max(int(total), 1)
+        self.done = 0
+        self.t0 = time.monotonic()
+
     def advance(self, n: int = 1) -> None:
         self.done = min(self.done + n, self.total)
         if not self.enabled:

@@ -34,8 +34,8 @@ from .errors import ConfigError
 from .model.maneuver import GRAVITY_M_S2, ManeuverState
 from .solver.newmark import Inputs, SolverSettings
 from .validation import Fields, check_number, load_yaml
+from .units import RAD_S_PER_RPM
 
-RAD_S_PER_RPM = 2.0 * math.pi / 60.0
 
 
 class PiecewiseLinear:
@@ -79,14 +79,19 @@ class Scenario:
     unbalance_scale: float = 1.0
     engine: str = "reduced"          # reduced | full | reference (solver/simulation.py)
 
-    def inputs(self):
-        """A function t -> :class:`Inputs` (speed, its rate, maneuver state in the rotor frame)."""
+    def profiles(self) -> "Profiles":
+        """The scenario's time profiles, built once: what the solver evaluates (:meth:`inputs`) and what
+        ``simulate`` records as the node's inputs."""
         speed = PiecewiseLinear(self.speed_times_s, np.asarray(self.speeds_rpm) * RAD_S_PER_RPM)
         if self.maneuver_times_s:
-            omega = PiecewiseLinear(self.maneuver_times_s, self.angular_velocity_body)
-            vel = PiecewiseLinear(self.maneuver_times_s, self.velocity_body)
-        else:
-            omega = vel = None
+            return Profiles(speed, PiecewiseLinear(self.maneuver_times_s, self.angular_velocity_body),
+                            PiecewiseLinear(self.maneuver_times_s, self.velocity_body))
+        return Profiles(speed)
+
+    def inputs(self, profiles: "Profiles | None" = None):
+        """A function t -> :class:`Inputs` (speed, its rate, maneuver state in the rotor frame)."""
+        prof = profiles or self.profiles()
+        speed, omega, vel = prof.speed_rad_s, prof.angular_velocity_body, prof.velocity_body
         gravity = np.array([0.0, 0.0, -GRAVITY_M_S2]) if self.gravity else np.zeros(3)
 
         def at(t: float) -> Inputs:
@@ -101,6 +106,16 @@ class Scenario:
             return Inputs(w, wd, m)
 
         return at
+
+
+@dataclass(frozen=True)
+class Profiles:
+    """Piecewise-linear profiles of a scenario: spool speed (rad/s); body angular velocity (rad/s) and
+    velocity (m/s), REP-103 body frame, or None without a maneuver profile."""
+
+    speed_rad_s: PiecewiseLinear
+    angular_velocity_body: PiecewiseLinear | None = None
+    velocity_body: PiecewiseLinear | None = None
 
 
 def _rows(f: Fields, key: str, width: int) -> list[list[float]]:

@@ -36,10 +36,10 @@ import numpy as np
 from . import __version__
 from .errors import ConfigError, RotorVibError
 from .validation import Fields, check_number, load_yaml
+from .units import RAD_S_PER_RPM as RPM
 
 AXES = ("speed_rpm", "roll_rate_rad_s", "pitch_rate_rad_s", "yaw_rate_rad_s", "velocity_m_s", "unbalance_scale",
         "maneuver_model")
-RPM = 2 * math.pi / 60
 
 
 def load_sweep(path: str | Path) -> dict:

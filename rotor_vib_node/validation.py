@@ -32,19 +32,30 @@ _Loader.add_implicit_resolver(
     list("-+0123456789."))
 
 
-def load_yaml(path: str) -> Any:
-    """Parse a YAML file; a missing file or a syntax error becomes a ConfigError naming the file."""
+def read_text(path: str) -> str:
+    """A configuration file's text; a missing file or a folder becomes a ConfigError naming it."""
     try:
         with open(path, encoding="utf-8") as handle:
-            return yaml.load(handle, Loader=_Loader)  # noqa: S506 (a SafeLoader)
+            return handle.read()
     except FileNotFoundError:
         raise ConfigError(str(path), "", "no such file") from None
     except IsADirectoryError:
         raise ConfigError(str(path), "", "is a folder, expected a YAML file") from None
+
+
+def parse_yaml(text: str, source: str) -> Any:
+    """Parse YAML text (numbers as YAML 1.2 reads them); a syntax error becomes a ConfigError naming ``source``."""
+    try:
+        return yaml.load(text, Loader=_Loader)  # noqa: S506 (a SafeLoader)
     except yaml.YAMLError as err:
         mark = getattr(err, "problem_mark", None)
         where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-        raise ConfigError(str(path), "", f"not valid YAML{where}: {getattr(err, 'problem', err)}") from None
+        raise ConfigError(str(source), "", f"not valid YAML{where}: {getattr(err, 'problem', err)}") from None
+
+
+def load_yaml(path: str) -> Any:
+    """Parse a YAML file; a missing file or a syntax error becomes a ConfigError naming the file."""
+    return parse_yaml(read_text(path), str(path))
 
 
 def check_number(source: str, field: str, value: Any, *, positive: bool = False, nonnegative: bool = False,

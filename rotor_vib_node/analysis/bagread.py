@@ -190,11 +190,11 @@ def bearing_lines_hz(custom: dict, speed_rad_s: float) -> dict[str, float]:
     text = custom.get("rotor_yaml")
     if not text:
         return {}
-    from ..model.supports.ball_bearing import cage_ratio
     from ..model.definition import parse_rotor
-    from ..validation import _Loader
+    from ..model.supports.ball_bearing import cage_ratio
+    from ..validation import parse_yaml
 
-    defn = parse_rotor(yaml.load(text, Loader=_Loader), "bag rotor")  # noqa: S506 (a SafeLoader)
+    defn = parse_rotor(parse_yaml(text, "bag rotor"), "bag rotor")
     f_rot = speed_rad_s / (2 * math.pi)
     lines = {}
     for s in defn.supports:

@@ -20,8 +20,8 @@ import scipy.linalg
 import scipy.optimize
 
 from ..model.assembly import NODE_DOF, RotorModel
+from ..units import RAD_S_PER_RPM
 
-RAD_S_PER_RPM = 2.0 * math.pi / 60.0
 # Modes damped more than this are overdamped in all but name (the stiff, short elements' modes under
 # Rayleigh damping beta K; spin gives them a vanishing imaginary part) and are left out.
 MAX_DAMPING_RATIO = 0.99

@@ -20,8 +20,8 @@ import numpy as np
 from ..errors import RotorVibError
 from .bagread import FlightInputs, Streams, bearing_lines_hz, read_bag
 from .signals import amplitude_spectrum, once_per_rev, order_track, spectral_peaks, sweep_maxima, waterfall
+from ..units import RAD_S_PER_RPM as RPM
 
-RPM = 2 * math.pi / 60
 
 
 def channel(streams: Streams, name: str | None) -> tuple[str, np.ndarray]:

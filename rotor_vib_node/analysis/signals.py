@@ -8,6 +8,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..units import RPM_PER_RAD_S
+
 
 def amplitude_spectrum(x: np.ndarray, fs_hz: float) -> tuple[np.ndarray, np.ndarray]:
     """Single-sided amplitude spectrum (same unit as x) with a Hann window, amplitude-corrected: a
@@ -106,7 +108,7 @@ def order_track(t: np.ndarray, psi: np.ndarray, speed_rad_s: np.ndarray, x: np.n
         if sel.sum() < 8:
             continue
         xs = x[sel] - x[sel].mean()
-        speeds.append(float(np.mean(speed_rad_s[sel]) * 60 / (2 * math.pi)))
+        speeds.append(float(np.mean(speed_rad_s[sel]) * RPM_PER_RAD_S))
         for o in orders:
             amps[o].append(float(2 * abs(np.mean(xs * np.exp(-1j * o * unwrapped[sel])))))
     return np.array(speeds), {o: np.array(v) for o, v in amps.items()}
@@ -146,5 +148,5 @@ def waterfall(x: np.ndarray, fs_hz: float, speed_rad_s: np.ndarray, segment_s: f
     for start in range(0, len(x) - n + 1, step):
         f, a = amplitude_spectrum(x[start:start + n], fs_hz)
         rows.append(a)
-        speeds.append(float(np.mean(speed_rad_s[start:start + n]) * 60 / (2 * math.pi)))
+        speeds.append(float(np.mean(speed_rad_s[start:start + n]) * RPM_PER_RAD_S))
     return (f if rows else np.zeros(0)), np.array(speeds), np.array(rows)

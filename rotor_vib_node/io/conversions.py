@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 from builtin_interfaces.msg import Time
-from rotor_vib_msgs.msg import BearingDisplacement, DiskOrbit
+from rotor_vib_msgs.msg import BearingDisplacement, DiskOrbit, RotorStatus
 
 from ..batches import BearingBatch, DiskBatch
 
@@ -94,15 +94,31 @@ def bearing_batch(msg: BearingDisplacement) -> BearingBatch:
     )
 
 
-def fill_bearing_summary(status, bearing_names, batches) -> None:
-    """Per-bearing RMS and once-per-revolution amplitude/phase of ``batches`` into a RotorStatus."""
-    from ..status import bearing_summary
+def status_msg(summary, stamp_s: float, frame_id: str) -> RotorStatus:
+    """A RotorStatus from a :class:`rotor_vib_node.status.StatusSummary`, stamped ``stamp_s``."""
+    from ..units import RPM_PER_RAD_S
 
-    rms, amp, phase = bearing_summary(batches)
-    status.bearing_names = list(bearing_names)
-    status.bearing_rms = float64_array(rms)
-    status.once_per_rev_amplitude = float64_array(amp)
-    status.once_per_rev_phase = float64_array(phase)
+    msg = RotorStatus()
+    msg.header.stamp = time_msg(stamp_s)
+    msg.header.frame_id = frame_id
+    msg.spool_speed = summary.spool_speed_rad_s
+    msg.spool_speed_rpm = summary.spool_speed_rad_s * RPM_PER_RAD_S
+    msg.simulated_time = summary.simulated_time_s
+    msg.real_time_factor = summary.real_time_factor
+    msg.steps_total = summary.steps_total
+    msg.newton_iterations_max = summary.newton_iterations_max
+    msg.newton_iterations_mean = summary.newton_iterations_mean
+    msg.solver_failures = summary.solver_failures
+    msg.late_steps = summary.late_steps
+    msg.dropped_steps = summary.dropped_steps
+    msg.state_resets = summary.state_resets
+    msg.inputs_stale = summary.inputs_stale
+    msg.message = summary.message
+    msg.bearing_names = list(summary.bearing_names)
+    msg.bearing_rms = float64_array(summary.bearing_rms_m)
+    msg.once_per_rev_amplitude = float64_array(summary.once_per_rev_amplitude_m)
+    msg.once_per_rev_phase = float64_array(summary.once_per_rev_phase_rad)
+    return msg
 
 
 def disk_msg(batch: DiskBatch, frame_id: str) -> DiskOrbit:

@@ -18,7 +18,7 @@ from typing import Any, Union
 
 from ..errors import ConfigError
 from ..units import MM
-from ..validation import Fields, load_yaml
+from ..validation import Fields, parse_yaml, read_text
 from .supports import SupportElement, parse_elements
 from .supports.ball_bearing import BallBearing
 from .supports.squeeze_film_damper import SqueezeFilmDamper
@@ -147,6 +147,7 @@ class RotorDefinition:
     rotary_inertia: bool = True
     max_element_length_m: float | None = None   # subdivide longer elements (mesh refinement)
     grid_merge_tolerance_m: float = 0.0          # merge section ends closer than this into one node
+    text: str = ""                               # the YAML text it was read from ("" if built from data)
 
 
 def _material(value: Any, materials: dict[str, Material], source: str, path: str) -> Material:
@@ -336,7 +337,8 @@ def parse_rotor(data: Any, source: str = "<rotor>") -> RotorDefinition:
 
 
 def load_rotor(path: str | Path) -> RotorDefinition:
-    """Read and validate a rotor YAML file."""
-    return parse_rotor(load_yaml(str(path)), str(path))
+    """Read (once) and validate a rotor YAML file; the definition keeps the text (``text``)."""
+    text = read_text(str(path))
+    return replace(parse_rotor(parse_yaml(text, str(path)), str(path)), text=text)
 
 

@@ -50,9 +50,10 @@ from ..scenario import default_rotor_path
 from ..io import conversions as conv
 from .diagnostics import DiagnosticsPublisher, node_health
 from .runner import wait_for_all_acked
+from ..status import StatusPeriod
+from ..units import RAD_S_PER_RPM
 
 NODE_NAME = "rotor_vib_node"
-RPM_PER_RAD_S = 60.0 / (2.0 * math.pi)
 RUNTIME_PARAMETERS = {"stale_timeout_s", "maneuver_model", "output_sample_rate_hz"}
 OUTPUT_QOS = QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE)
 MAX_CATCHUP_S = 0.5          # backlog computed late (caught up at RTF ~2 in ~0.4 s); beyond it, skipped
@@ -62,7 +63,7 @@ INTERNAL_STEP_S = 2e-5       # the real-time engine's step (passes the time-step
 def spool_speed_rad_s(value: float, unit: str, rated_speed_rad_s: float) -> float:
     """A spool-speed reading in ``unit`` (rpm, rad_s or percent of rated) converted to rad/s."""
     if unit == "rpm":
-        return value / RPM_PER_RAD_S
+        return value * RAD_S_PER_RPM
     if unit == "rad_s":
         return value
     if unit == "percent":
@@ -91,10 +92,7 @@ class RotorVibNode(Node):
         self._build_simulation()
         self._origin = None          # ROS time (s) of simulated time 0
         self._last_now = None
-        self._window = []            # bearing batches since the last status
-        self._status_wall = time.monotonic()
-        self._status_sim_t = 0.0
-        self._iter_mark = (0, 0)
+        self._period = StatusPeriod(self.sim, time.monotonic())   # what the next RotorStatus summarises
 
         self.bearing_pub = self.create_publisher(BearingDisplacement, "rotor/bearing_displacement", OUTPUT_QOS)
         self.disk_pub = self.create_publisher(DiskOrbit, "rotor/disk_orbit", OUTPUT_QOS)
@@ -160,7 +158,7 @@ class RotorVibNode(Node):
         else:
             self.sim.reset()
         self._origin = None
-        self._window = []
+        self._period = StatusPeriod(self.sim, time.monotonic())
 
     def _tick(self) -> None:
         now = self._now_s()
@@ -204,7 +202,7 @@ class RotorVibNode(Node):
         frame = self.params.rotor_frame_id
         self.bearing_pub.publish(conv.bearing_msg(bb, frame))
         self.disk_pub.publish(conv.disk_msg(db, frame))
-        self._window.append(bb)
+        self._period.add(bb)
 
     # ------------------------------------------------------------------ inputs
     def _note_problem(self, problem: str | None) -> None:
@@ -244,35 +242,15 @@ class RotorVibNode(Node):
     # ------------------------------------------------------------------ status
     def _publish_status(self) -> None:
         now_wall = time.monotonic()
-        sim = self.sim
-        st = sim.state
-        status = RotorStatus()
-        status.header.stamp = self.get_clock().now().to_msg()
-        status.header.frame_id = self.params.rotor_frame_id
-        status.spool_speed = float(st.speed_rad_s)
-        status.spool_speed_rpm = float(st.speed_rad_s * RPM_PER_RAD_S)
-        status.simulated_time = float(st.t)
-        status.real_time_factor = float((st.t - self._status_sim_t) / max(now_wall - self._status_wall, 1e-9))
-        status.steps_total = int(st.steps)
-        its, steps = sim.iterations - self._iter_mark[0], st.steps - self._iter_mark[1]
-        status.newton_iterations_mean = float(its / steps) if steps > 0 else 0.0
-        status.newton_iterations_max = int(sim.max_iterations_seen)
-        status.solver_failures = self.counters["solver_failures"]
-        status.late_steps = self.counters["late_steps"]
-        status.dropped_steps = self.counters["dropped_steps"]
-        status.state_resets = self.counters["state_resets"]
         silent = self.inputs.silent(now_wall)
-        status.inputs_stale = self._inputs_stale(now_wall)
+        stale = self._inputs_stale(now_wall)
         events = list(self.events)
-        if status.inputs_stale:
+        if stale:
             why = f" (no {' or '.join(silent)} message for {self.inputs.silent_limit_s():g} s)" if silent else ""
             events.append(f"inputs stale{why}: holding the spool speed, body rates zero")
-        status.message = "; ".join(events)
-        conv.fill_bearing_summary(status, sim.layout.bearing_names, self._window)
+        summary = self._period.close(self.sim, now_wall, self.counters, stale, "; ".join(events))
+        status = conv.status_msg(summary, self._now_s(), self.params.rotor_frame_id)
         self.status_pub.publish(status)
-        self._window = []
-        self._status_wall, self._status_sim_t = now_wall, st.t
-        self._iter_mark = (sim.iterations, st.steps)
         self.events = []
 
     def _inputs_stale(self, now_wall: float) -> bool:

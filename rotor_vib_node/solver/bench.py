@@ -27,8 +27,8 @@ from ..model.definition import RotorDefinition, load_rotor
 from .engine import Engine
 from .newmark import Inputs, NewmarkSolver
 from .system import RotorSystem
+from ..units import RAD_S_PER_RPM as RPM
 
-RPM = 2 * math.pi / 60
 
 
 def peak_rss_mb() -> float:

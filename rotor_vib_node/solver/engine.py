@@ -20,6 +20,7 @@ from .newmark import InputFn, Inputs, RotorState, SolverFailure, SolverSettings
 from .reduced import DEFAULT_CUTOFF_HZ, craig_bampton
 from .stepper import Stepper
 from .system import RotorSystem
+from ..units import RPM_PER_RAD_S
 
 SPEED_GRID_STEP_REL = 0.005     # Jacobian speed grid: 0.5 % steps (refactor tolerance of the reference solver: 0.2 %)
 
@@ -255,6 +256,6 @@ class Batch:
         finally:
             numba.set_num_threads(old)
         if np.any(self.CODES):
-            bad = ", ".join(f"{x * 60 / (2 * math.pi):.0f}" for x in self.speeds[self.CODES != 0])
+            bad = ", ".join(f"{x * RPM_PER_RAD_S:.0f}" for x in self.speeds[self.CODES != 0])
             raise SolverFailure(f"batched stepping did not converge for speeds {bad} rpm")
         return out

@@ -84,7 +84,7 @@ class RotorState:
     speed_rad_s: float
     steps: int = 0
     failures: int = 0
-    iterations_last: int = 0
+    iterations_last: int = 0      # most Newton iterations of a step in the last step or advance call
 
     def copy(self) -> "RotorState":
         return copy.deepcopy(self)

@@ -75,6 +75,7 @@ class Simulation:
         self.engine: Stepper = make_stepper(engine, model, self.h, maneuver_model, origin_offset_m, settings,
                                             unbalance_scale, self.layout.index, cutoff_hz)
         self.system = self.engine.system
+        self._period_max_iterations = 0
         self.reset(t0)
 
     def reset(self, t0: float = 0.0) -> None:
@@ -120,6 +121,11 @@ class Simulation:
     def max_iterations_seen(self) -> int:
         return self.engine.max_iterations_seen
 
+    def period_max_iterations(self) -> int:
+        """Most Newton iterations of a step since the last call (RotorStatus's per-period maximum)."""
+        out, self._period_max_iterations = self._period_max_iterations, 0
+        return out
+
     def prepare(self, max_speed_rad_s: float) -> None:
         """Prepare the engine up to ``max_speed_rad_s`` and load its compiled code, off the real-time path."""
         self.engine.prepare(max_speed_rad_s)
@@ -151,6 +157,7 @@ class Simulation:
         while k < n_steps:
             m = min(frame, n_steps - k)
             out = self.engine.advance(st, m, self.inputs)
+            self._period_max_iterations = max(self._period_max_iterations, st.iterations_last)
             f[start + k:start + k + m] = out[:, :-1]
             r[start + k:start + k + m, 0] = out[:, -1]
             k += m

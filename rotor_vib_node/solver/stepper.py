@@ -90,14 +90,17 @@ class ReferenceEngine(Stepper):
 
     def advance(self, st: RotorState, n_steps: int, inputs: InputFn) -> np.ndarray:
         out = np.empty((n_steps, len(self.index) + 2))
+        most = 0
         for k in range(n_steps):
             new = self.solver.step(st, self.h, inputs)
             for f in fields(st):
                 setattr(st, f.name, getattr(new, f.name))
-            self.max_iterations_seen = max(self.max_iterations_seen, st.iterations_last)
+            most = max(most, st.iterations_last)
             out[k, :-2] = st.q[self.index]
             out[k, -2] = st.speed_rad_s
             out[k, -1] = st.spin_angle_rad
+        st.iterations_last = most          # as the compiled engines: the most of any step of the call
+        self.max_iterations_seen = max(self.max_iterations_seen, most)
         return out
 
     def warm_up(self, st: RotorState, inputs: InputFn) -> None:
