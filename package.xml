@@ -24,6 +24,7 @@
   <!-- flight_sim_bridge also needs JSBSim's Python module (pip: jsbsim, see requirements.txt): it has
        no rosdep key on Ubuntu 24.04 -->
 
+  <test_depend>ament_flake8</test_depend>
   <test_depend>python3-pytest</test_depend>
 
   <export>

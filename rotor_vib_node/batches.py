@@ -4,6 +4,7 @@ The same dataclasses are produced by the live node and by the offline simulator,
 :mod:`rotor_vib_node.io.conversions` turns into (and back from) ``rotor_vib_msgs`` messages.
 Arrays are numpy, SI units: metres, rad/s, rad, seconds.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -14,15 +15,15 @@ import numpy as np
 def _check(name: str, array: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
     array = np.asarray(array, dtype=np.float64)
     if array.shape != shape:
-        raise ValueError(f"{name}: expected shape {shape}, got {array.shape}")
+        raise ValueError(f'{name}: expected shape {shape}, got {array.shape}')
     return array
 
 
 def _check_timing(batch) -> None:
     if batch.first_sample_index < 0:
-        raise ValueError("first_sample_index must be >= 0")
+        raise ValueError('first_sample_index must be >= 0')
     if not batch.sample_period_s > 0.0:
-        raise ValueError("sample_period_s must be > 0")
+        raise ValueError('sample_period_s must be > 0')
 
 
 @dataclass
@@ -47,10 +48,10 @@ class BearingBatch:
     def __post_init__(self) -> None:
         n = int(np.shape(self.spool_speed_rad_s)[0])
         shape = (n, len(self.bearing_names), 2)
-        self.spool_speed_rad_s = _check("spool_speed_rad_s", self.spool_speed_rad_s, (n,))
-        self.shaft_angle_rad = _check("shaft_angle_rad", self.shaft_angle_rad, (n,))
-        self.journal_xy_m = _check("journal_xy_m", self.journal_xy_m, shape)
-        self.ring_xy_m = _check("ring_xy_m", self.ring_xy_m, shape)
+        self.spool_speed_rad_s = _check('spool_speed_rad_s', self.spool_speed_rad_s, (n,))
+        self.shaft_angle_rad = _check('shaft_angle_rad', self.shaft_angle_rad, (n,))
+        self.journal_xy_m = _check('journal_xy_m', self.journal_xy_m, shape)
+        self.ring_xy_m = _check('ring_xy_m', self.ring_xy_m, shape)
         _check_timing(self)
 
     @property
@@ -62,8 +63,8 @@ class BearingBatch:
 class DiskBatch:
     """``n`` consecutive samples of every disk centre.
 
-    node_indices: 0-based FE node of each disk. xy_m: shape (n, n_disks, 2), (x, y) in the rotor frame.
-    Timing fields as in :class:`BearingBatch`.
+    node_indices: 0-based FE node of each disk. xy_m: shape (n, n_disks, 2), (x, y) in the rotor
+    frame. Timing fields as in :class:`BearingBatch`.
     """
 
     start_time_s: float
@@ -75,9 +76,9 @@ class DiskBatch:
 
     def __post_init__(self) -> None:
         if len(self.node_indices) != len(self.disk_names):
-            raise ValueError("node_indices and disk_names differ in length")
+            raise ValueError('node_indices and disk_names differ in length')
         n = int(np.shape(self.xy_m)[0])
-        self.xy_m = _check("xy_m", self.xy_m, (n, len(self.disk_names), 2))
+        self.xy_m = _check('xy_m', self.xy_m, (n, len(self.disk_names), 2))
         _check_timing(self)
 
     @property

@@ -1,32 +1,39 @@
-"""``make demo``: the main job. A JSBSim flight through the node and the recorder, and its analysis.
+"""``make demo``: the main job.
 
-1. Linear rotordynamics of the paper's rotor (``config/gas_generator.yaml``): Campbell diagram with the
-   forward critical speeds, mode shapes and the linear unbalance response (PNG and JSON), the map for
-   reading the flight's response.
-2. The default maneuver script (``config/flights/default.yaml``: an F-16 in JSBSim, trimmed at
-   3048 m and 180 m/s, a full aileron roll, a 4 g pull-up, a throttle chop to idle through the rotor's
+A JSBSim flight through the node and the recorder, and its analysis.
+
+1. Linear rotordynamics of the paper's rotor (``config/gas_generator.yaml``): Campbell diagram with
+   the forward critical speeds, mode shapes and the linear unbalance response (PNG and JSON), the
+   map for reading the flight's response.
+2. The default maneuver script (``config/flights/default.yaml``: an F-16 in JSBSim, trimmed at 3048
+   m and 180 m/s, a full aileron roll, a 4 g pull-up, a throttle chop to idle through the rotor's
    second critical speed and back to full throttle) flown by ``flight_sim_bridge`` into
-   ``rotor_vib_node`` over DDS in real time, everything recorded by ``rotor_vib_recorder`` to an MCAP
-   bag: the three executables as ``ros2 run`` starts them (:mod:`rotor_vib_node.ros.flight_session`).
-3. The bag analysed (``rotor-vib analyze``): ``report/report.html`` with the flight's body rates, load
-   factor and spool speed next to the rotor response, per maneuver, and the spectra, orbit, waterfall,
-   bifurcation and order-tracking figures.
+   ``rotor_vib_node`` over DDS in real time, everything recorded by ``rotor_vib_recorder`` to an
+   MCAP bag: the three executables as ``ros2 run`` starts them
+   (:mod:`rotor_vib_node.ros.flight_session`).
+3. The bag analysed (``rotor-vib analyze``): ``report/report.html`` with the flight's body rates,
+   load factor and spool speed next to the rotor response, per maneuver, and the spectra, orbit,
+   waterfall, bifurcation and order-tracking figures.
 
-Results go to ``--out`` (``summary.json``, ``flight_bag/``, ``report/``, the figures). Everything printed
-is computed in this run.
+Results go to ``--out`` (``summary.json``, ``flight_bag/``, ``report/``, the figures). Everything
+printed is computed in this run.
 """
+
 from __future__ import annotations
 
 import argparse
 import json
 import os
+from pathlib import Path
 import shutil
 import sys
-from pathlib import Path
 
 
 def linear_analyses(out: Path) -> dict:
-    """Campbell diagram, critical speeds, mode shapes and unbalance response of the packaged rotor."""
+    """Campbell diagram, critical speeds.
+
+    Mode shapes and unbalance response of the packaged rotor.
+    """
     import numpy as np
 
     from .analysis import linear
@@ -39,70 +46,109 @@ def linear_analyses(out: Path) -> dict:
     speeds = np.linspace(0.0, 50000.0, 41)
     cb = linear.campbell(model, speeds)
     critical = linear.critical_speeds(model, 3000.0, 45000.0)
-    plot_campbell(cb, [c for c in critical], str(out / "campbell.png"), f"{model.definition.name}: Campbell diagram")
-    plot_mode_shapes(model, linear.modes(model, 0.0, n_modes=6), 0.0, str(out / "mode_shapes.png"))
+    plot_campbell(
+        cb,
+        list(critical),
+        str(out / 'campbell.png'),
+        f'{model.definition.name}: Campbell diagram',
+    )
+    plot_mode_shapes(model, linear.modes(model, 0.0, n_modes=6), 0.0, str(out / 'mode_shapes.png'))
     nodes = [model.resolve(loc) for loc in model.definition.response]
     labels = [loc.station for loc in model.definition.response]
     resp = linear.unbalance_response(model, np.linspace(1000.0, 50000.0, 491), nodes)
-    plot_unbalance_response(resp, labels, str(out / "unbalance_response.png"))
-    (out / "campbell.json").write_text(json.dumps({**cb.as_dict(), "critical_speeds_rpm": critical}))
-    return {"rotor": config, "nodes": model.n_nodes, "dof": model.n_dof, "mass_kg": model.mass_kg,
-            "critical_speeds_rpm": critical,
-            "modes_at_0_rpm_hz": [m.frequency_hz for m in linear.modes(model, 0.0, n_modes=6)]}
+    plot_unbalance_response(resp, labels, str(out / 'unbalance_response.png'))
+    (out / 'campbell.json').write_text(
+        json.dumps({**cb.as_dict(), 'critical_speeds_rpm': critical})
+    )
+    return {
+        'rotor': config,
+        'nodes': model.n_nodes,
+        'dof': model.n_dof,
+        'mass_kg': model.mass_kg,
+        'critical_speeds_rpm': critical,
+        'modes_at_0_rpm_hz': [m.frequency_hz for m in linear.modes(model, 0.0, n_modes=6)],
+    }
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Run the demo (``make demo``); returns the exit code."""
     from .analysis.report import analyze, maneuver_lines
     from .errors import RotorVibError
     from .flight.script import packaged_flight
     from .ros.flight_session import record_flight
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--out", default="demo_output", help="output folder")
-    parser.add_argument("--script", default=None, help="flight script (default: config/flights/default.yaml)")
+    parser.add_argument('--out', default='demo_output', help='output folder')
+    parser.add_argument(
+        '--script', default=None, help='flight script (default: config/flights/default.yaml)'
+    )
     args = parser.parse_args(argv)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
-    script = args.script or packaged_flight("default")
+    os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+    script = args.script or packaged_flight('default')
 
     print("[1/3] linear rotordynamics of the paper's rotor ...", flush=True)
     lin = linear_analyses(out)
-    print(f"      {lin['nodes']} nodes, {lin['dof']} DOF, {lin['mass_kg']:.2f} kg; forward critical speeds in "
-          f"3000-45000 rpm: " + ", ".join(f"{c:.0f} rpm" for c in lin["critical_speeds_rpm"]))
-    print(f"      figures: {out / 'campbell.png'}, {out / 'mode_shapes.png'}, {out / 'unbalance_response.png'}")
-    print(f"[2/3] flight {script}: JSBSim -> flight_sim_bridge -> rotor_vib_node -> rotor_vib_recorder, "
-          f"in real time ...", flush=True)
-    bag = out / "flight_bag"
+    print(
+        f'      {lin["nodes"]} nodes, {lin["dof"]} DOF, {lin["mass_kg"]:.2f} kg; forward critical '
+        'speeds in '
+        f'3000-45000 rpm: ' + ', '.join(f'{c:.0f} rpm' for c in lin['critical_speeds_rpm'])
+    )
+    print(
+        f'      figures: {out / "campbell.png"}, {out / "mode_shapes.png"}, '
+        f'{out / "unbalance_response.png"}'
+    )
+    print(
+        f'[2/3] flight {script}: JSBSim -> flight_sim_bridge -> rotor_vib_node -> '
+        'rotor_vib_recorder, '
+        f'in real time ...',
+        flush=True,
+    )
+    bag = out / 'flight_bag'
     shutil.rmtree(bag, ignore_errors=True)
     try:
         flight = record_flight(script, bag, progress=print)
     except RotorVibError as err:
-        print(f"demo: error: {err}", file=sys.stderr)
+        print(f'demo: error: {err}', file=sys.stderr)
         return 1
-    print(f"      {flight['recorder_log']}")
-    print(f"[3/3] analysis of the recorded bag -> {out / 'report'} ...", flush=True)
-    report = analyze(bag, out / "report", progress=lambda m: print("      " + m, flush=True))
+    print(f'      {flight["recorder_log"]}')
+    print(f'[3/3] analysis of the recorded bag -> {out / "report"} ...', flush=True)
+    report = analyze(bag, out / 'report', progress=lambda m: print('      ' + m, flush=True))
     for line in maneuver_lines(report):
-        print("      " + line)
-    sweeps = ", ".join(f"{m['sweep']} {m['amplitude_um']:.0f} um at {m['speed_rpm']:.0f} rpm"
-                       for m in report["critical_speed_peaks"]) or "none"
-    print(f"      {report['analysed_samples']} samples at {report['sample_rate_hz']:.0f} Hz, gaps: "
-          f"{len(report['gaps'])}; 1x maxima of the speed sweeps (order tracking): {sweeps}")
-    summary = {"linear": lin, "flight": flight, "report": report}
-    (out / "summary.json").write_text(json.dumps(summary, indent=2))
-    print(f"summary written to {out / 'summary.json'}; open {out / 'report' / 'report.html'}")
-    problems = [text for bad, text in (
-        (len(lin["critical_speeds_rpm"]) != 2, "expected two forward critical speeds"),
-        (report["analysed_samples"] == 0, "no samples analysed"),
-        (len(report["maneuvers"]) <= 1, "the report found no maneuvers"),
-        (bool(report["gaps"]), f"{len(report['gaps'])} gaps in the recorded streams: the node fell behind real "
-                               f"time (a busy machine?) and skipped simulation"),
-    ) if bad]
+        print('      ' + line)
+    sweeps = (
+        ', '.join(
+            f'{m["sweep"]} {m["amplitude_um"]:.0f} um at {m["speed_rpm"]:.0f} rpm'
+            for m in report['critical_speed_peaks']
+        )
+        or 'none'
+    )
+    print(
+        f'      {report["analysed_samples"]} samples at {report["sample_rate_hz"]:.0f} Hz, gaps: '
+        f'{len(report["gaps"])}; 1x maxima of the speed sweeps (order tracking): {sweeps}'
+    )
+    summary = {'linear': lin, 'flight': flight, 'report': report}
+    (out / 'summary.json').write_text(json.dumps(summary, indent=2))
+    print(f'summary written to {out / "summary.json"}; open {out / "report" / "report.html"}')
+    problems = [
+        text
+        for bad, text in (
+            (len(lin['critical_speeds_rpm']) != 2, 'expected two forward critical speeds'),
+            (report['analysed_samples'] == 0, 'no samples analysed'),
+            (len(report['maneuvers']) <= 1, 'the report found no maneuvers'),
+            (
+                bool(report['gaps']),
+                f'{len(report["gaps"])} gaps in the recorded streams: the node fell behind real '
+                f'time (a busy machine?) and skipped simulation',
+            ),
+        )
+        if bad
+    ]
     for text in problems:
-        print(f"demo: failed: {text}", file=sys.stderr)
+        print(f'demo: failed: {text}', file=sys.stderr)
     return 1 if problems else 0
 
 
-if __name__ == "__main__":
+if __name__ == '__main__':
     sys.exit(main())

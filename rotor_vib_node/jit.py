@@ -1,30 +1,34 @@
-"""numba, where it is installed: ``njit`` and ``parallel_njit`` with an on-disk cache that cannot go stale.
+"""numba, where it is installed.
 
-Without numba (or with ``ROTOR_VIB_NO_NUMBA=1``) both decorators return the function unchanged and the
-same code runs interpreted (tests compare the two).
+``njit`` and ``parallel_njit`` with an on-disk cache that cannot go stale.
+
+Without numba (or with ``ROTOR_VIB_NO_NUMBA=1``) both decorators return the function unchanged and
+the same code runs interpreted (tests compare the two).
 
 Why a cache directory of our own: numba keys a cached function on its own source file only. The
 stepping kernel (``solver/fastkernel.py``) calls the force functions of every support kind
-(``model/supports/*.py``) and the dispatch in ``solver/kernel.py``; editing one of those would leave
-the cached kernel with the old code inlined (numba issue #6845). So every compiled function of the
-package caches under a directory named by a hash of all files that hold compiled code: a change to any
-of them compiles afresh, and unchanged sources reuse the cache across clones and installs. The
-directory is ``$NUMBA_CACHE_DIR/rotor_vib-<hash>`` if the user set ``NUMBA_CACHE_DIR``, else
-``$XDG_CACHE_HOME/rotor_vib/numba-<hash>`` (``~/.cache``), else a temporary directory.
+(``model/supports/*.py``) and the dispatch in ``solver/kernel.py``; editing one of those would
+leave the cached kernel with the old code inlined (numba issue #6845). So every compiled function
+of the package caches under a directory named by a hash of all files that hold compiled code: a
+change to any of them compiles afresh, and unchanged sources reuse the cache across clones and
+installs. The directory is ``$NUMBA_CACHE_DIR/rotor_vib-<hash>`` if the user set
+``NUMBA_CACHE_DIR``, else ``$XDG_CACHE_HOME/rotor_vib/numba-<hash>`` (``~/.cache``), else a
+temporary directory.
 
-Import this module before defining any compiled function (the cache location is fixed when a function
-is decorated).
+Import this module before defining any compiled function (the cache location is fixed when a
+function is decorated).
 """
+
 from __future__ import annotations
 
 import hashlib
 import os
-import tempfile
 from pathlib import Path
+import tempfile
 
 _PACKAGE = Path(__file__).resolve().parent
 # every file that defines or is inlined into a compiled function
-COMPILED_SOURCES = ("jit.py", "solver/kernel.py", "solver/fastkernel.py", "model/supports/*.py")
+COMPILED_SOURCES = ('jit.py', 'solver/kernel.py', 'solver/fastkernel.py', 'model/supports/*.py')
 
 
 def source_hash() -> str:
@@ -38,14 +42,14 @@ def source_hash() -> str:
 
 
 def cache_dir(environ=os.environ) -> Path:
-    """The cache directory for the current sources (module docstring), created if needed."""
+    """Return the cache directory for the current sources (module docstring), created if needed."""
     tag = source_hash()
-    if environ.get("NUMBA_CACHE_DIR"):
-        candidates = [Path(environ["NUMBA_CACHE_DIR"]) / f"rotor_vib-{tag}"]
+    if environ.get('NUMBA_CACHE_DIR'):
+        candidates = [Path(environ['NUMBA_CACHE_DIR']) / f'rotor_vib-{tag}']
     else:
-        base = Path(environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
-        candidates = [base / "rotor_vib" / f"numba-{tag}"]
-    candidates.append(Path(tempfile.gettempdir()) / f"rotor_vib-numba-{os.getuid()}-{tag}")
+        base = Path(environ.get('XDG_CACHE_HOME') or Path.home() / '.cache')
+        candidates = [base / 'rotor_vib' / f'numba-{tag}']
+    candidates.append(Path(tempfile.gettempdir()) / f'rotor_vib-numba-{os.getuid()}-{tag}')
     for path in candidates:
         try:
             path.mkdir(parents=True, exist_ok=True)
@@ -53,11 +57,11 @@ def cache_dir(environ=os.environ) -> Path:
                 return path
         except OSError:
             continue
-    raise OSError(f"no writable numba cache directory among {', '.join(map(str, candidates))}")
+    raise OSError(f'no writable numba cache directory among {", ".join(map(str, candidates))}')
 
 
 try:  # pragma: no cover - exercised by whichever path is installed
-    if os.environ.get("ROTOR_VIB_NO_NUMBA") == "1":
+    if os.environ.get('ROTOR_VIB_NO_NUMBA') == '1':
         raise ImportError
     import numba
     from numba import njit as _njit
@@ -67,7 +71,8 @@ try:  # pragma: no cover - exercised by whichever path is installed
     _CACHE_DIR = str(cache_dir())
 
     def _cached(decorate, f):
-        # numba picks a function's cache location when it is decorated; set ours just for that moment
+        # numba picks a function's cache location when it is decorated; set ours just for that
+        # moment
         # so that other libraries' numba caches in the same process stay where they were
         old = numba.config.CACHE_DIR
         numba.config.CACHE_DIR = _CACHE_DIR

@@ -3,8 +3,8 @@
 Policy (documented in the README):
 
 * Between messages the node holds the latest value (zero-order hold); the engine ramps the spool
-  speed linearly from one frame to the next, so a step in the commanded speed becomes a ramp over one
-  publish period.
+  speed linearly from one frame to the next, so a step in the commanded speed becomes a ramp over
+  one publish period.
 * A value that is not finite, a negative spool speed, or one above ``MAX_SPEED_FACTOR`` x the rated
   speed is rejected (the previous value is kept) and counted; so is a message stamped before the
   previous one (out of order) while that stream is live; once a stream has gone stale the order
@@ -13,23 +13,25 @@ Policy (documented in the README):
   effect on arrival.
 * Inputs older than ``stale_timeout_s`` (node clock), or inputs that have not arrived for
   ``max(stale_timeout_s, WALL_STALE_MIN_S)`` of wall time (:meth:`LiveInputs.silent`: a simulator
-  driving ``/clock`` has stopped, so the node clock stopped too), are stale: the spool speed is held, the body rates go to
-  zero and the flight velocity is held (a stale twist must not keep the aircraft turning), and the
-  status says so. Body angular accelerations are not estimated from the twist messages.
+  driving ``/clock`` has stopped, so the node clock stopped too), are stale: the spool speed is
+  held, the body rates go to zero and the flight velocity is held (a stale twist must not keep the
+  aircraft turning), and the status says so. Body angular accelerations are not estimated from the
+  twist messages.
 * Flight loads from an inertial unit (``aircraft/accel``, geometry_msgs/AccelStamped, REP-103 body
-  frame at the CG): ``linear`` is the specific force in m/s^2 (what an accelerometer at the CG reads:
-  +9.81 up in level flight), ``angular`` the body angular acceleration in rad/s^2. While it is fresh,
-  the maneuver loads come from it and the body rates
-  (:meth:`~rotor_vib_node.model.maneuver.ManeuverState.from_specific_force`: gravity, thrust, drag, the
-  load factor pulled and the Euler terms of a roll onset, all in the measurement); the transport from
-  the CG to the engine is the maneuver model's (``engine_position_m``). Without the topic, or when it
-  is stale, the twist-derived loads apply as before. Rejected: non-finite fields,
+  frame at the CG): ``linear`` is the specific force in m/s^2 (what an accelerometer at the CG
+  reads: +9.81 up in level flight), ``angular`` the body angular acceleration in rad/s^2. While it
+  is fresh, the maneuver loads come from it and the body rates
+  (:meth:`~rotor_vib_node.model.maneuver.ManeuverState.from_specific_force`: gravity, thrust, drag,
+  the load factor pulled and the Euler terms of a roll onset, all in the measurement); the
+  transport from the CG to the engine is the maneuver model's (``engine_position_m``). Without the
+  topic, or when it is stale, the twist-derived loads apply as before. Rejected: non-finite fields,
   ``|linear| > MAX_SPECIFIC_FORCE_M_S2`` or ``|angular| > MAX_ANGULAR_ACCEL_RAD_S2``.
 """
+
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
+import math
 
 import numpy as np
 
@@ -37,36 +39,50 @@ from .model.maneuver import GRAVITY_M_S2, ManeuverState
 from .solver.newmark import Inputs
 
 MAX_SPEED_FACTOR = 1.5
-MAX_SPECIFIC_FORCE_M_S2 = 30 * GRAVITY_M_S2     # far beyond any airframe's load factor
+MAX_SPECIFIC_FORCE_M_S2 = 30 * GRAVITY_M_S2  # far beyond any airframe's load factor
 MAX_ANGULAR_ACCEL_RAD_S2 = 100.0
-WALL_STALE_MIN_S = 1.0      # inputs silent this long in wall time are stale even if the node clock stopped
+WALL_STALE_MIN_S = (
+    1.0  # inputs silent this long in wall time are stale even if the node clock stopped
+)
 
 
 @dataclass
 class InputEvents:
+    """Counts of what the input policy did with the messages it was given."""
+
     rejected: int = 0
     out_of_order: int = 0
-    last_problem: str = ""
+    last_problem: str = ''
 
 
 @dataclass
 class LiveInputs:
+    """The node's latest inputs and the policy for stale, bad and out-of-order ones."""
+
     rated_speed_rad_s: float
     stale_timeout_s: float
     speed_rad_s: float = 0.0
     omega_body: np.ndarray = field(default_factory=lambda: np.zeros(3))
     velocity_body: np.ndarray = field(default_factory=lambda: np.zeros(3))
     gravity: bool = False
-    speed_time_s: float | None = None      # arrival time (node clock) of the latest accepted message
+    speed_time_s: float | None = None  # arrival time (node clock) of the latest accepted message
     twist_time_s: float | None = None
-    speed_stamp_s: float | None = None     # header stamp of the latest accepted message (order check)
+    speed_stamp_s: float | None = None  # header stamp of the latest accepted message (order check)
     twist_stamp_s: float | None = None
-    specific_force_body: np.ndarray = field(default_factory=lambda: np.zeros(3))   # m/s^2, REP-103 at the CG
-    omega_dot_body: np.ndarray = field(default_factory=lambda: np.zeros(3))        # rad/s^2
-    accel_time_s: float | None = None      # arrival of the latest accepted aircraft/accel (None: never)
+    specific_force_body: np.ndarray = field(
+        default_factory=lambda: np.zeros(3)
+    )  # m/s^2, REP-103 at the CG
+    omega_dot_body: np.ndarray = field(default_factory=lambda: np.zeros(3))  # rad/s^2
+    accel_time_s: float | None = (
+        None  # arrival of the latest accepted aircraft/accel (None: never)
+    )
     accel_stamp_s: float | None = None
-    accel_enabled: bool = True             # False: the measured loads are ignored (the paper's maneuver model)
-    arrival_wall_s: dict = field(default_factory=lambda: {"twist": None, "speed": None})   # any message, accepted or not
+    accel_enabled: bool = (
+        True  # False: the measured loads are ignored (the paper's maneuver model)
+    )
+    arrival_wall_s: dict = field(
+        default_factory=lambda: {'twist': None, 'speed': None}
+    )  # any message, accepted or not
     events: InputEvents = field(default_factory=InputEvents)
 
     def _reject(self, why: str) -> str:
@@ -76,71 +92,108 @@ class LiveInputs:
 
     @staticmethod
     def _out_of_order(stamp_s: float | None, last_stamp_s: float | None, stale: bool) -> bool:
-        """Stamped before the previous message of a stream that is still live (after a stale gap the
-        order check starts afresh: a restarted simulator's stamps begin again)."""
-        return stamp_s is not None and last_stamp_s is not None and stamp_s < last_stamp_s and not stale
+        """Stamped before the previous message of a stream that is still live.
+
+        After a stale gap the order check starts afresh: a restarted simulator's stamps begin
+        again.
+        """
+        return (
+            stamp_s is not None
+            and last_stamp_s is not None
+            and stamp_s < last_stamp_s
+            and not stale
+        )
 
     def _late(self, stream: str) -> str:
         self.events.out_of_order += 1
-        self.events.last_problem = f"{stream} message out of order (ignored)"
+        self.events.last_problem = f'{stream} message out of order (ignored)'
         return self.events.last_problem
 
-    def set_speed(self, speed_rad_s: float, now_s: float, stamp_s: float | None = None,
-                  wall_s: float | None = None) -> str | None:
-        """Accept a spool speed (rad/s) that arrived at ``now_s`` (node clock) and ``wall_s`` (monotonic
-        wall time); returns the reason if rejected."""
-        self.arrival_wall_s["speed"] = wall_s
+    def set_speed(
+        self,
+        speed_rad_s: float,
+        now_s: float,
+        stamp_s: float | None = None,
+        wall_s: float | None = None,
+    ) -> str | None:
+        """Accept a spool speed (rad/s); returns the reason if rejected.
+
+        It arrived at ``now_s`` (node clock) and ``wall_s`` (monotonic wall time).
+        """
+        self.arrival_wall_s['speed'] = wall_s
         if not math.isfinite(speed_rad_s):
-            return self._reject(f"spool speed {speed_rad_s!r} is not finite")
+            return self._reject(f'spool speed {speed_rad_s!r} is not finite')
         if speed_rad_s < 0.0:
-            return self._reject(f"negative spool speed {speed_rad_s:.1f} rad/s")
+            return self._reject(f'negative spool speed {speed_rad_s:.1f} rad/s')
         if speed_rad_s > MAX_SPEED_FACTOR * self.rated_speed_rad_s:
-            return self._reject(f"spool speed {speed_rad_s:.1f} rad/s above {MAX_SPEED_FACTOR} x rated")
+            return self._reject(
+                f'spool speed {speed_rad_s:.1f} rad/s above {MAX_SPEED_FACTOR} x rated'
+            )
         if self._out_of_order(stamp_s, self.speed_stamp_s, self.speed_stale(now_s)):
-            return self._late("spool speed")
+            return self._late('spool speed')
         self.speed_rad_s = float(speed_rad_s)
         self.speed_time_s = now_s
         self.speed_stamp_s = stamp_s
         return None
 
-    def set_twist(self, omega_body, velocity_body, now_s: float, stamp_s: float | None = None,
-                  wall_s: float | None = None) -> str | None:
-        """Accept body rates (rad/s) and velocity (m/s), REP-103 body frame; returns the reason if rejected."""
-        self.arrival_wall_s["twist"] = wall_s
+    def set_twist(
+        self,
+        omega_body,
+        velocity_body,
+        now_s: float,
+        stamp_s: float | None = None,
+        wall_s: float | None = None,
+    ) -> str | None:
+        """Accept body rates (rad/s) and velocity (m/s), REP-103 body frame.
+
+        Returns the reason if rejected.
+        """
+        self.arrival_wall_s['twist'] = wall_s
         w = np.asarray(omega_body, dtype=float)
         v = np.asarray(velocity_body, dtype=float)
         if not (np.all(np.isfinite(w)) and np.all(np.isfinite(v))):
-            return self._reject("twist has a non-finite field")
+            return self._reject('twist has a non-finite field')
         if np.max(np.abs(w)) > 20.0 or np.max(np.abs(v)) > 1000.0:
-            return self._reject("twist out of range (|rate| > 20 rad/s or |velocity| > 1000 m/s)")
+            return self._reject('twist out of range (|rate| > 20 rad/s or |velocity| > 1000 m/s)')
         if self._out_of_order(stamp_s, self.twist_stamp_s, self.twist_stale(now_s)):
-            return self._late("twist")
+            return self._late('twist')
         self.omega_body = w
         self.velocity_body = v
         self.twist_time_s = now_s
         self.twist_stamp_s = stamp_s
         return None
 
-    def set_accel(self, specific_force_body, omega_dot_body, now_s: float, stamp_s: float | None = None) -> str | None:
-        """Accept the specific force (m/s^2) and body angular acceleration (rad/s^2) at the CG, REP-103 body
-        frame (aircraft/accel); returns the reason if rejected. An optional input: it does not count
-        toward staleness of the required inputs (:meth:`silent`)."""
+    def set_accel(
+        self, specific_force_body, omega_dot_body, now_s: float, stamp_s: float | None = None
+    ) -> str | None:
+        """Accept the specific force (m/s^2) and body angular acceleration (rad/s^2) at the CG.
+
+        REP-103 body frame (aircraft/accel); returns the reason if rejected. An optional input: it
+        does not count toward staleness of the required inputs (:meth:`silent`).
+        """
         f = np.asarray(specific_force_body, dtype=float)
         a = np.asarray(omega_dot_body, dtype=float)
         if not (np.all(np.isfinite(f)) and np.all(np.isfinite(a))):
-            return self._reject("accel has a non-finite field")
-        if np.linalg.norm(f) > MAX_SPECIFIC_FORCE_M_S2 or np.linalg.norm(a) > MAX_ANGULAR_ACCEL_RAD_S2:
-            return self._reject(f"accel out of range (|linear| > {MAX_SPECIFIC_FORCE_M_S2:.0f} m/s^2 or "
-                                f"|angular| > {MAX_ANGULAR_ACCEL_RAD_S2:g} rad/s^2)")
+            return self._reject('accel has a non-finite field')
+        if (
+            np.linalg.norm(f) > MAX_SPECIFIC_FORCE_M_S2
+            or np.linalg.norm(a) > MAX_ANGULAR_ACCEL_RAD_S2
+        ):
+            return self._reject(
+                f'accel out of range (|linear| > {MAX_SPECIFIC_FORCE_M_S2:.0f} m/s^2 or '
+                f'|angular| > {MAX_ANGULAR_ACCEL_RAD_S2:g} rad/s^2)'
+            )
         if self._out_of_order(stamp_s, self.accel_stamp_s, self.accel_stale(now_s)):
-            return self._late("accel")
+            return self._late('accel')
         self.specific_force_body, self.omega_dot_body = f, a
         self.accel_time_s, self.accel_stamp_s = now_s, stamp_s
         return None
 
     def forget_times(self) -> None:
-        """Forget arrival times and stamps (the node's clock jumped back): the held values stay, and
-        the inputs count as stale until new messages arrive."""
+        """Forget arrival times and stamps (the node's clock jumped back).
+
+        The held values stay, and the inputs count as stale until new messages arrive.
+        """
         self.speed_time_s = self.twist_time_s = self.speed_stamp_s = self.twist_stamp_s = None
         self.accel_time_s = self.accel_stamp_s = None
 
@@ -152,7 +205,7 @@ class LiveInputs:
         return max(self.stale_timeout_s, WALL_STALE_MIN_S)
 
     def silent(self, wall_now_s: float) -> list[str]:
-        """The inputs ("twist", "speed") from which no message arrived for :meth:`silent_limit_s` of wall time."""
+        """Return the inputs ("twist", "speed") silent for :meth:`silent_limit_s` of wall time."""
         limit = self.silent_limit_s()
         return [k for k, t in self.arrival_wall_s.items() if t is None or wall_now_s - t > limit]
 
@@ -166,14 +219,19 @@ class LiveInputs:
         return self._stale(self.accel_time_s, now_s)
 
     def loads_source(self, now_s: float) -> str:
-        """Where the maneuver loads come from now: "accel" (the measured specific force) or "twist"."""
-        return "accel" if self.accel_enabled and not self.accel_stale(now_s) else "twist"
+        """Where the maneuver loads come from now.
+
+        "accel" (the measured specific force) or "twist".
+        """
+        return 'accel' if self.accel_enabled and not self.accel_stale(now_s) else 'twist'
 
     def at(self, now_s: float) -> Inputs:
-        """The inputs the engine uses now, after the staleness policy."""
+        """Return the inputs the engine uses now, after the staleness policy."""
         omega = np.zeros(3) if self.twist_stale(now_s) else self.omega_body
-        if self.loads_source(now_s) == "accel":
-            m = ManeuverState.from_specific_force(omega, self.omega_dot_body, self.specific_force_body)
+        if self.loads_source(now_s) == 'accel':
+            m = ManeuverState.from_specific_force(
+                omega, self.omega_dot_body, self.specific_force_body
+            )
         else:
             gravity = np.array([0.0, 0.0, -GRAVITY_M_S2]) if self.gravity else np.zeros(3)
             m = ManeuverState.from_body(omega, self.velocity_body, gravity_body=gravity)

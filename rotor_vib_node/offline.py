@@ -1,17 +1,18 @@
 """``rotor-vib simulate``: run a scenario as fast as the machine allows and write it to a bag.
 
 The bag has the node's topics and message types (see :data:`rotor_vib_node.io.bag.TOPICS`): the
-output batches as the node publishes them, a RotorStatus every ``STATUS_PERIOD_S`` of simulated time,
-and the inputs (``/aircraft/twist``, ``/engine/spool_speed`` in rpm) at 100 Hz. Stamps are simulated
-time from 0 (as with ``use_sim_time``). The scenario and rotor files and the software version are in
-the bag's ``custom_data``, so the bag explains itself.
+output batches as the node publishes them, a RotorStatus every ``STATUS_PERIOD_S`` of simulated
+time, and the inputs (``/aircraft/twist``, ``/engine/spool_speed`` in rpm) at 100 Hz. Stamps are
+simulated time from 0 (as with ``use_sim_time``). The scenario and rotor files and the software
+version are in the bag's ``custom_data``, so the bag explains itself.
 """
+
 from __future__ import annotations
 
 import json
 import math
-import time
 from pathlib import Path
+import time
 
 import numpy as np
 
@@ -28,39 +29,64 @@ INPUT_PERIOD_S = 0.01
 
 
 def build_simulation(sc: Scenario, profiles: Profiles | None = None) -> Simulation:
-    """The scenario's simulation (its rotor read once, its profiles built once unless given)."""
+    """Return the scenario's simulation.
+
+    Its rotor read once, its profiles built once unless given.
+    """
     from .model.maneuver import body_to_rotor
 
     model = load_model(sc.rotor_path)
-    return Simulation(model, sc.inputs(profiles), sc.output_sample_rate_hz, sc.time_step_s, sc.maneuver_model,
-                      body_to_rotor(sc.origin_offset_body_m), sc.solver, sc.unbalance_scale, engine=sc.engine)
+    return Simulation(
+        model,
+        sc.inputs(profiles),
+        sc.output_sample_rate_hz,
+        sc.time_step_s,
+        sc.maneuver_model,
+        body_to_rotor(sc.origin_offset_body_m),
+        sc.solver,
+        sc.unbalance_scale,
+        engine=sc.engine,
+    )
 
 
-def simulate_to_bag(sc: Scenario, out: str | Path, duration_s: float | None = None, progress=None,
-                    frame_id: str = "rotor", on_start=None) -> dict:
-    """Simulate ``sc`` (``duration_s`` overrides its length) into the bag folder ``out``; returns a summary.
+def simulate_to_bag(
+    sc: Scenario,
+    out: str | Path,
+    duration_s: float | None = None,
+    progress=None,
+    frame_id: str = 'rotor',
+    on_start=None,
+) -> dict:
+    """Simulate ``sc`` (``duration_s`` overrides its length) into the bag folder ``out``.
+
+    Returns a summary.
 
     ``on_start(total_steps)`` is called once the simulation is built (a progress display's total);
-    ``progress(n)`` as steps are done."""
+    ``progress(n)`` as steps are done.
+    """
     from geometry_msgs.msg import TwistStamped
     from std_msgs.msg import Float64
 
-    from .status import StatusPeriod
-
     from .io import conversions as conv
     from .io.bag import BagWriter
+    from .status import StatusPeriod
 
     duration = sc.duration_s if duration_s is None else duration_s
     if not duration > 0:
-        raise RotorVibError(f"duration must be > 0 s, got {duration}")
+        raise RotorVibError(f'duration must be > 0 s, got {duration}')
     prof = sc.profiles()
     sim = build_simulation(sc, prof)
     if on_start is not None:
         on_start(sim.steps_for(duration))
-    custom = {"rotor_vib_version": __version__, "scenario_file": str(Path(sc.source).resolve()),
-              "scenario_yaml": Path(sc.source).read_text() if Path(sc.source).is_file() else "",
-              "rotor_file": sc.rotor_path, "rotor_yaml": sim.model.definition.text,
-              "internal_step_s": repr(sim.h), "output_sample_rate_hz": repr(sc.output_sample_rate_hz)}
+    custom = {
+        'rotor_vib_version': __version__,
+        'scenario_file': str(Path(sc.source).resolve()),
+        'scenario_yaml': Path(sc.source).read_text() if Path(sc.source).is_file() else '',
+        'rotor_file': sc.rotor_path,
+        'rotor_yaml': sim.model.definition.text,
+        'internal_step_s': repr(sim.h),
+        'output_sample_rate_hz': repr(sc.output_sample_rate_hz),
+    }
     speed, omega, vel = prof.speed_rad_s, prof.angular_velocity_body, prof.velocity_body
     wall0 = time.monotonic()
     next_input = 0.0
@@ -76,38 +102,57 @@ def simulate_to_bag(sc: Scenario, out: str | Path, duration_s: float | None = No
                     ns = int(round(next_input * 1e9))
                     tw = TwistStamped()
                     tw.header.stamp = conv.time_msg(next_input)
-                    tw.header.frame_id = "base_link"
+                    tw.header.frame_id = 'base_link'
                     if omega is not None:
                         w, v = omega(next_input), vel(next_input)
                         tw.twist.angular.x, tw.twist.angular.y, tw.twist.angular.z = map(float, w)
                         tw.twist.linear.x, tw.twist.linear.y, tw.twist.linear.z = map(float, v)
-                    bag.write("/aircraft/twist", tw, ns)
-                    bag.write("/engine/spool_speed", Float64(data=float(speed(next_input)[0]) * RPM_PER_RAD_S), ns)
+                    bag.write('/aircraft/twist', tw, ns)
+                    bag.write(
+                        '/engine/spool_speed',
+                        Float64(data=float(speed(next_input)[0]) * RPM_PER_RAD_S),
+                        ns,
+                    )
                     next_input += INPUT_PERIOD_S
                 ns = int(round(bb.start_time_s * 1e9))
-                bag.write("/rotor/bearing_displacement", conv.bearing_msg(bb, frame_id), ns)
-                bag.write("/rotor/disk_orbit", conv.disk_msg(db, frame_id), ns)
+                bag.write('/rotor/bearing_displacement', conv.bearing_msg(bb, frame_id), ns)
+                bag.write('/rotor/disk_orbit', conv.disk_msg(db, frame_id), ns)
                 n_out += bb.n_samples
                 period.add(bb)
                 if t_end >= next_status - 1e-12:
                     status = conv.status_msg(period.close(sim, time.monotonic()), t_end, frame_id)
-                    bag.write("/rotor/status", status, int(round(t_end * 1e9)))
+                    bag.write('/rotor/status', status, int(round(t_end * 1e9)))
                     next_status += STATUS_PERIOD_S
             if period.batches:
                 status = conv.status_msg(period.close(sim, time.monotonic()), t_end, frame_id)
-                bag.write("/rotor/status", status, int(round(t_end * 1e9)))
+                bag.write('/rotor/status', status, int(round(t_end * 1e9)))
         except SolverFailure as err:
             failure = str(err)
     wall = time.monotonic() - wall0
-    summary = {"bag": str(out), "scenario": sc.name, "simulated_s": min(sim.state.t, duration), "wall_s": wall,
-               "real_time_factor": sim.state.t / wall if wall > 0 else math.inf, "internal_step_s": sim.h,
-               "steps": sim.state.steps, "output_samples": n_out, "messages": bag.counts,
-               "newton_iterations": sim.iterations, "halvings": sim.halvings, "engine": sim.engine_kind,
-               "solver_failure": failure}
+    summary = {
+        'bag': str(out),
+        'scenario': sc.name,
+        'simulated_s': min(sim.state.t, duration),
+        'wall_s': wall,
+        'real_time_factor': sim.state.t / wall if wall > 0 else math.inf,
+        'internal_step_s': sim.h,
+        'steps': sim.state.steps,
+        'output_samples': n_out,
+        'messages': bag.counts,
+        'newton_iterations': sim.iterations,
+        'halvings': sim.halvings,
+        'engine': sim.engine_kind,
+        'solver_failure': failure,
+    }
     if failure:
-        raise RotorVibError(f"{failure}; the bag {out} holds everything up to t = {sim.state.t:.6f} s")
+        raise RotorVibError(
+            f'{failure}; the bag {out} holds everything up to t = {sim.state.t:.6f} s'
+        )
     return summary
 
 
 def summary_text(summary: dict) -> str:
-    return json.dumps(summary, indent=2, default=lambda o: o.tolist() if isinstance(o, np.ndarray) else str(o))
+    """Return a run summary as indented JSON."""
+    return json.dumps(
+        summary, indent=2, default=lambda o: o.tolist() if isinstance(o, np.ndarray) else str(o)
+    )

@@ -1,4 +1,8 @@
-"""Progress of long work on stderr: a bar that redraws on a terminal, a line every 10 % elsewhere."""
+"""Progress of long work on stderr.
+
+A bar that redraws on a terminal, a line every 10 % elsewhere.
+"""
+
 from __future__ import annotations
 
 import sys
@@ -6,16 +10,21 @@ import time
 
 
 class Progress:
-    """``with Progress("campbell", total) as p: ... p.advance()``; silent if ``enabled`` is false, and
-    silent for work that finishes within ``quiet_s`` seconds (nothing to watch)."""
+    """``with Progress("campbell", total) as p: ... p.advance()``.
 
-    def __init__(self, label: str, total: int, enabled: bool = True, stream=None, quiet_s: float = 1.5):
+    Silent if ``enabled`` is false, and silent for work that finishes within ``quiet_s`` seconds
+    (nothing to watch).
+    """
+
+    def __init__(
+        self, label: str, total: int, enabled: bool = True, stream=None, quiet_s: float = 1.5
+    ):
         self.label, self.total, self.enabled = label, max(int(total), 1), enabled
         self.stream = stream or sys.stderr
         self.done = 0
         self.t0 = time.monotonic()
         self._last_decile = -1
-        self._tty = hasattr(self.stream, "isatty") and self.stream.isatty()
+        self._tty = hasattr(self.stream, 'isatty') and self.stream.isatty()
         self.quiet_s = quiet_s
         self._shown = False
 
@@ -23,7 +32,10 @@ class Progress:
         return self
 
     def start(self, total: int) -> None:
-        """Set the total once it is known (after set-up work) and start the clock of the estimate."""
+        """Set the total once it is known and start the clock of the estimate.
+
+        Call it after set-up work whose length is not part of the total.
+        """
         self.total = max(int(total), 1)
         self.done = 0
         self.t0 = time.monotonic()
@@ -37,19 +49,22 @@ class Progress:
         if elapsed < self.quiet_s and not self._shown:
             return
         self._shown = True
-        eta = elapsed / frac - elapsed if frac > 0 else float("nan")
-        text = f"{self.label}: {self.done}/{self.total} ({100 * frac:3.0f} %, {elapsed:5.1f} s, ~{eta:4.0f} s left)"
+        eta = elapsed / frac - elapsed if frac > 0 else float('nan')
+        text = (
+            f'{self.label}: {self.done}/{self.total} ({100 * frac:3.0f} %, {elapsed:5.1f} s, '
+            f'~{eta:4.0f} s left)'
+        )
         if self._tty:
-            bar = "#" * int(30 * frac)
-            self.stream.write(f"\r[{bar:<30}] {text}")
+            bar = '#' * int(30 * frac)
+            self.stream.write(f'\r[{bar:<30}] {text}')
             self.stream.flush()
         elif int(10 * frac) > self._last_decile:
             self._last_decile = int(10 * frac)
-            self.stream.write(text + "\n")
+            self.stream.write(text + '\n')
             self.stream.flush()
 
     def __exit__(self, *exc):
         if self.enabled and self._tty and self._shown:
-            self.stream.write("\n")
+            self.stream.write('\n')
             self.stream.flush()
         return False

@@ -1,12 +1,14 @@
-"""Parameter sweeps on Dask: ``rotor-vib sweep SWEEP.yaml --out DIR`` and ``rotor-vib bifurcation``.
+"""Parameter sweeps on Dask.
+
+``rotor-vib sweep SWEEP.yaml --out DIR`` and ``rotor-vib bifurcation``.
 
 A sweep file names a base scenario and the axes to vary::
 
     name: smoke
     base_scenario: ../scenarios/steady_20000_roll_1.yaml   # relative to the sweep file
     duration_s: 0.1            # each case's length (default: the base scenario's)
-    transient_s: 0.05          # discarded before the outputs are taken (default: half the duration)
-    outputs: summary           # summary (Poincare samples + spectrum peaks, .npz + manifest) or bag
+    transient_s: 0.05          # discarded before the outputs are taken (default: half of it)
+    outputs: summary           # summary (Poincare samples, spectrum peaks: .npz, manifest) or bag
     sampling: grid             # grid (every combination) or random (n_cases draws, seeded)
     seed: 1
     n_cases: 10                # random only
@@ -16,93 +18,113 @@ A sweep file names a base scenario and the axes to vary::
       velocity_m_s: [50.0]             #   unbalance_scale, maneuver_model (a list of names)
 
 Every case writes its own output (``case_NNNN.npz`` or ``case_NNNN/`` bag) and a line to
-``manifest.jsonl`` (parameters, seed, status, timings, software version). A rerun of the same command
-skips the finished cases and retries the failed ones, so a sweep interrupted or with a crashed worker
-is completed by running it again; within a run, Dask reschedules the tasks of a worker that dies.
-Runs on a LocalCluster of all cores (started and stopped here) or on ``--scheduler ADDRESS``.
+``manifest.jsonl`` (parameters, seed, status, timings, software version). A rerun of the same
+command skips the finished cases and retries the failed ones, so a sweep interrupted or with a
+crashed worker is completed by running it again; within a run, Dask reschedules the tasks of a
+worker that dies. Runs on a LocalCluster of all cores (started and stopped here) or on
+``--scheduler ADDRESS``.
 """
+
 from __future__ import annotations
 
 import itertools
 import json
-import math
 import os
-import time
 from pathlib import Path
+import time
 from typing import Any
 
 import numpy as np
 
 from . import __version__
 from .errors import ConfigError, RotorVibError
-from .validation import Fields, check_number, load_yaml
 from .units import RAD_S_PER_RPM as RPM
+from .validation import check_number, Fields, load_yaml
 
-AXES = ("speed_rpm", "roll_rate_rad_s", "pitch_rate_rad_s", "yaw_rate_rad_s", "velocity_m_s", "unbalance_scale",
-        "maneuver_model")
+AXES = (
+    'speed_rpm',
+    'roll_rate_rad_s',
+    'pitch_rate_rad_s',
+    'yaw_rate_rad_s',
+    'velocity_m_s',
+    'unbalance_scale',
+    'maneuver_model',
+)
 
 
 def load_sweep(path: str | Path) -> dict:
     """Validate a sweep file; returns a plain dict (sent to the workers)."""
     path = str(path)
     f = Fields(load_yaml(path), path)
-    base = f.text("base_scenario")
+    base = f.text('base_scenario')
     base_path = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(path)), base))
     if not os.path.isfile(base_path):
-        raise ConfigError(path, "base_scenario", f"no such file: {base_path}")
-    sweep = {"name": f.text("name"), "source": path, "base_scenario": base_path,
-             "duration_s": f.number("duration_s", 0.0, nonnegative=True, maximum=600.0) or None,
-             "transient_s": f.number("transient_s", -1.0, minimum=-1.0),
-             "outputs": f.text("outputs", "summary", choices=("summary", "bag")),
-             "sampling": f.text("sampling", "grid", choices=("grid", "random")),
-             "seed": f.integer("seed", 0, minimum=0), "n_cases": f.integer("n_cases", 10, minimum=1, maximum=100000)}
-    axes = f.sub("axes")
+        raise ConfigError(path, 'base_scenario', f'no such file: {base_path}')
+    sweep = {
+        'name': f.text('name'),
+        'source': path,
+        'base_scenario': base_path,
+        'duration_s': f.number('duration_s', 0.0, nonnegative=True, maximum=600.0) or None,
+        'transient_s': f.number('transient_s', -1.0, minimum=-1.0),
+        'outputs': f.text('outputs', 'summary', choices=('summary', 'bag')),
+        'sampling': f.text('sampling', 'grid', choices=('grid', 'random')),
+        'seed': f.integer('seed', 0, minimum=0),
+        'n_cases': f.integer('n_cases', 10, minimum=1, maximum=100000),
+    }
+    axes = f.sub('axes')
     values: dict[str, Any] = {}
     for key in list(axes.data):
         if key not in AXES:
-            raise ConfigError(path, f"axes.{key}", f"unknown axis (known: {', '.join(AXES)})")
+            raise ConfigError(path, f'axes.{key}', f'unknown axis (known: {", ".join(AXES)})')
         raw = axes.raw(key)
-        if key == "maneuver_model":
+        if key == 'maneuver_model':
             items = raw if isinstance(raw, list) else [raw]
             for i, v in enumerate(items):
-                if v not in ("consistent", "paper"):
-                    raise ConfigError(path, f"axes.{key}[{i}]", f"expected consistent or paper, got {v!r}")
+                if v not in ('consistent', 'paper'):
+                    raise ConfigError(
+                        path, f'axes.{key}[{i}]', f'expected consistent or paper, got {v!r}'
+                    )
             values[key] = items
-        elif isinstance(raw, dict) and sweep["sampling"] == "grid":
-            raise ConfigError(path, f"axes.{key}", "a grid needs a list of values ({min, max} is for sampling: random)")
-        elif sweep["sampling"] == "random" and isinstance(raw, dict):
+        elif isinstance(raw, dict) and sweep['sampling'] == 'grid':
+            raise ConfigError(
+                path,
+                f'axes.{key}',
+                'a grid needs a list of values ({min, max} is for sampling: random)',
+            )
+        elif sweep['sampling'] == 'random' and isinstance(raw, dict):
             r = axes.sub(key)
-            lo, hi = r.number("min"), r.number("max")
+            lo, hi = r.number('min'), r.number('max')
             r.done()
             if hi < lo:
-                raise ConfigError(path, f"axes.{key}", "max must not be below min")
-            values[key] = {"min": lo, "max": hi}
+                raise ConfigError(path, f'axes.{key}', 'max must not be below min')
+            values[key] = {'min': lo, 'max': hi}
         else:
             values[key] = axes.numbers(key) if isinstance(raw, list) else [axes.number(key)]
     axes.done()
     if not values:
-        raise ConfigError(path, "axes", "no axis to vary")
+        raise ConfigError(path, 'axes', 'no axis to vary')
     f.done()
-    sweep["axes"] = values
-    sweep["cases"] = make_cases(sweep)
+    sweep['axes'] = values
+    sweep['cases'] = make_cases(sweep)
     return sweep
 
 
 def make_cases(sweep: dict) -> list[dict]:
-    axes = sweep["axes"]
-    if sweep["sampling"] == "grid":
+    """Return the cases of a validated sweep (grid or seeded random sampling)."""
+    axes = sweep['axes']
+    if sweep['sampling'] == 'grid':
         for k, v in axes.items():
             if isinstance(v, dict):
-                raise ConfigError(sweep["source"], f"axes.{k}", "a grid needs a list of values")
+                raise ConfigError(sweep['source'], f'axes.{k}', 'a grid needs a list of values')
         names = list(axes)
         return [dict(zip(names, combo)) for combo in itertools.product(*(axes[n] for n in names))]
-    rng = np.random.default_rng(sweep["seed"])
+    rng = np.random.default_rng(sweep['seed'])
     cases = []
-    for _ in range(sweep["n_cases"]):
+    for _ in range(sweep['n_cases']):
         c = {}
         for k, v in axes.items():
             if isinstance(v, dict):
-                c[k] = float(rng.uniform(v["min"], v["max"]))
+                c[k] = float(rng.uniform(v['min'], v['max']))
             else:
                 c[k] = v[int(rng.integers(len(v)))]
         cases.append(c)
@@ -110,57 +132,75 @@ def make_cases(sweep: dict) -> list[dict]:
 
 
 def case_scenario(base_path: str, case: dict, duration_s: float | None):
-    """The base scenario with a case's values: constant speed, a steady maneuver in REP-103 body rates."""
+    """Return the base scenario with a case's values.
+
+    Constant speed, a steady maneuver in REP-103 body rates.
+    """
     from .scenario import load_scenario
 
     sc = load_scenario(base_path)
-    bounds = {"speed_rpm": (0.0, 2e5), "roll_rate_rad_s": (-20.0, 20.0), "pitch_rate_rad_s": (-20.0, 20.0),
-              "yaw_rate_rad_s": (-20.0, 20.0), "velocity_m_s": (-1000.0, 1000.0), "unbalance_scale": (0.0, 1e3)}
+    bounds = {
+        'speed_rpm': (0.0, 2e5),
+        'roll_rate_rad_s': (-20.0, 20.0),
+        'pitch_rate_rad_s': (-20.0, 20.0),
+        'yaw_rate_rad_s': (-20.0, 20.0),
+        'velocity_m_s': (-1000.0, 1000.0),
+        'unbalance_scale': (0.0, 1e3),
+    }
     for key, (lo, hi) in bounds.items():
         if key in case:
-            check_number("case", key, case[key], minimum=lo, maximum=hi)
+            check_number('case', key, case[key], minimum=lo, maximum=hi)
     if duration_s:
         sc.duration_s = duration_s
-    if "speed_rpm" in case:
-        sc.speed_times_s, sc.speeds_rpm = [0.0], [float(case["speed_rpm"])]
-    if "unbalance_scale" in case:
-        sc.unbalance_scale = float(case["unbalance_scale"])
-    if "maneuver_model" in case:
-        sc.maneuver_model = case["maneuver_model"]
-    keys = ("roll_rate_rad_s", "pitch_rate_rad_s", "yaw_rate_rad_s", "velocity_m_s")
+    if 'speed_rpm' in case:
+        sc.speed_times_s, sc.speeds_rpm = [0.0], [float(case['speed_rpm'])]
+    if 'unbalance_scale' in case:
+        sc.unbalance_scale = float(case['unbalance_scale'])
+    if 'maneuver_model' in case:
+        sc.maneuver_model = case['maneuver_model']
+    keys = ('roll_rate_rad_s', 'pitch_rate_rad_s', 'yaw_rate_rad_s', 'velocity_m_s')
     if any(k in case for k in keys):
         w = list(sc.angular_velocity_body[0]) if sc.maneuver_times_s else [0.0, 0.0, 0.0]
         v = list(sc.velocity_body[0]) if sc.maneuver_times_s else [0.0, 0.0, 0.0]
-        if "roll_rate_rad_s" in case:
-            w[0] = float(case["roll_rate_rad_s"])
-        if "pitch_rate_rad_s" in case:
-            w[1] = -float(case["pitch_rate_rad_s"])     # a pull-up (nose up) is q < 0 in REP-103
-        if "yaw_rate_rad_s" in case:
-            w[2] = float(case["yaw_rate_rad_s"])
-        if "velocity_m_s" in case:
-            v[0] = float(case["velocity_m_s"])
+        if 'roll_rate_rad_s' in case:
+            w[0] = float(case['roll_rate_rad_s'])
+        if 'pitch_rate_rad_s' in case:
+            w[1] = -float(case['pitch_rate_rad_s'])  # a pull-up (nose up) is q < 0 in REP-103
+        if 'yaw_rate_rad_s' in case:
+            w[2] = float(case['yaw_rate_rad_s'])
+        if 'velocity_m_s' in case:
+            v[0] = float(case['velocity_m_s'])
         sc.maneuver_times_s, sc.angular_velocity_body, sc.velocity_body = [0.0], [w], [v]
     return sc
 
 
 def run_case(case_id: int, case: dict, sweep: dict, out: str) -> dict:
-    """Run one case and write its output; returns its manifest line (never raises: failures are reported)."""
+    """Run one case and write its output.
+
+    Returns its manifest line (never raises: failures are reported).
+    """
     t0 = time.time()
-    line = {"case": case_id, "params": case, "seed": sweep["seed"], "version": __version__, "worker_pid": os.getpid()}
+    line = {
+        'case': case_id,
+        'params': case,
+        'seed': sweep['seed'],
+        'version': __version__,
+        'worker_pid': os.getpid(),
+    }
     try:
-        sc = case_scenario(sweep["base_scenario"], case, sweep["duration_s"])
-        if sweep["outputs"] == "bag":
+        sc = case_scenario(sweep['base_scenario'], case, sweep['duration_s'])
+        if sweep['outputs'] == 'bag':
             from .offline import simulate_to_bag
 
-            s = simulate_to_bag(sc, Path(out) / f"case_{case_id:04d}")
-            line["result"] = {"output_samples": s["output_samples"]}
+            s = simulate_to_bag(sc, Path(out) / f'case_{case_id:04d}')
+            line['result'] = {'output_samples': s['output_samples']}
         else:
-            line["result"] = _summary_case(sc, sweep, Path(out) / f"case_{case_id:04d}.npz")
-        line["status"] = "done"
+            line['result'] = _summary_case(sc, sweep, Path(out) / f'case_{case_id:04d}.npz')
+        line['status'] = 'done'
     except Exception as err:  # noqa: BLE001 - a failing case is reported, the sweep goes on
-        line["status"] = "failed"
-        line["error"] = f"{type(err).__name__}: {err}"
-    line["wall_s"] = time.time() - t0
+        line['status'] = 'failed'
+        line['error'] = f'{type(err).__name__}: {err}'
+    line['wall_s'] = time.time() - t0
     return line
 
 
@@ -169,8 +209,11 @@ def _summary_case(sc, sweep: dict, npz: Path) -> dict:
     from .offline import build_simulation
 
     sim = build_simulation(sc)
-    transient = sweep["transient_s"] if sweep["transient_s"] >= 0 else 0.5 * sc.duration_s
-    parts = [(b.start_time_s, b.sample_period_s, b.shaft_angle_rad, d.xy_m[:, 0, :]) for b, d in sim.run(sc.duration_s)]
+    transient = sweep['transient_s'] if sweep['transient_s'] >= 0 else 0.5 * sc.duration_s
+    parts = [
+        (b.start_time_s, b.sample_period_s, b.shaft_angle_rad, d.xy_m[:, 0, :])
+        for b, d in sim.run(sc.duration_s)
+    ]
     t = np.concatenate([s + np.arange(len(p)) * dt for s, dt, p, _ in parts])
     psi = np.concatenate([p for _, _, p, _ in parts])
     xy = np.concatenate([x for *_, x in parts])
@@ -181,132 +224,225 @@ def _summary_case(sc, sweep: dict, npz: Path) -> dict:
     f_rot = sc.speeds_rpm[-1] / 60.0
     peaks = spectral_peaks(freqs, amp, n=6, rotation_hz=f_rot)
     np.savez(npz, poincare_x_m=xp, poincare_y_m=yp, spectrum_hz=freqs, spectrum_m=amp)
-    return {"poincare_points": int(len(xp)), "rms_x_um": float(np.std(xy[:, 0]) * 1e6),
-            "pp_x_um": float(np.ptp(xy[:, 0]) * 1e6),
-            "poincare_spread_um": float(np.hypot(np.ptp(xp), np.ptp(yp)) * 1e6) if len(xp) else 0.0,
-            "peaks": [{"frequency_hz": p.frequency_hz, "amplitude_um": p.amplitude * 1e6, "label": p.label}
-                      for p in peaks]}
+    return {
+        'poincare_points': int(len(xp)),
+        'rms_x_um': float(np.std(xy[:, 0]) * 1e6),
+        'pp_x_um': float(np.ptp(xy[:, 0]) * 1e6),
+        'poincare_spread_um': float(np.hypot(np.ptp(xp), np.ptp(yp)) * 1e6) if len(xp) else 0.0,
+        'peaks': [
+            {'frequency_hz': p.frequency_hz, 'amplitude_um': p.amplitude * 1e6, 'label': p.label}
+            for p in peaks
+        ],
+    }
 
 
 def read_manifest(out: Path) -> dict[int, dict]:
-    """The latest line of every case in the manifest."""
+    """Return the latest line of every case in the manifest."""
     lines = {}
-    path = out / "manifest.jsonl"
+    path = out / 'manifest.jsonl'
     if path.exists():
         for text in path.read_text().splitlines():
             if text.strip():
                 rec = json.loads(text)
-                lines[int(rec["case"])] = rec
+                lines[int(rec['case'])] = rec
     return lines
 
 
-def run_sweep(sweep: dict, out: str | Path, scheduler: str | None = None, n_workers: int | None = None,
-              progress=print) -> dict:
+def run_sweep(
+    sweep: dict,
+    out: str | Path,
+    scheduler: str | None = None,
+    n_workers: int | None = None,
+    progress=print,
+) -> dict:
     """Run the cases not yet done (module docstring); returns counts and timings."""
-    from distributed import Client, LocalCluster, as_completed
+    from distributed import as_completed, Client, LocalCluster
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    (out / "sweep.json").write_text(json.dumps({k: v for k, v in sweep.items() if k != "cases"}, indent=2))
-    done = {c for c, rec in read_manifest(out).items() if rec.get("status") == "done"}
-    pending = [(i, c) for i, c in enumerate(sweep["cases"]) if i not in done]
-    total = len(sweep["cases"])
-    progress(f"sweep {sweep['name']}: {total} cases, {len(done)} already done, {len(pending)} to run")
+    (out / 'sweep.json').write_text(
+        json.dumps({k: v for k, v in sweep.items() if k != 'cases'}, indent=2)
+    )
+    done = {c for c, rec in read_manifest(out).items() if rec.get('status') == 'done'}
+    pending = [(i, c) for i, c in enumerate(sweep['cases']) if i not in done]
+    total = len(sweep['cases'])
+    progress(
+        f'sweep {sweep["name"]}: {total} cases, {len(done)} already done, {len(pending)} to run'
+    )
     t0 = time.time()
-    counts = {"done": 0, "failed": 0}
+    counts = {'done': 0, 'failed': 0}
     if pending:
         cluster = None
         if scheduler is None:
-            cluster = LocalCluster(n_workers=n_workers or os.cpu_count() or 1, threads_per_worker=1, processes=True,
-                                   dashboard_address=None, silence_logs=40)
+            cluster = LocalCluster(
+                n_workers=n_workers or os.cpu_count() or 1,
+                threads_per_worker=1,
+                processes=True,
+                dashboard_address=None,
+                silence_logs=40,
+            )
         try:
             with Client(scheduler or cluster) as client:
-                futures = [client.submit(run_case, i, c, sweep, str(out), key=f"{sweep['name']}-case-{i}", pure=False)
-                           for i, c in pending]
-                with open(out / "manifest.jsonl", "a", encoding="utf-8") as manifest:
+                futures = [
+                    client.submit(
+                        run_case,
+                        i,
+                        c,
+                        sweep,
+                        str(out),
+                        key=f'{sweep["name"]}-case-{i}',
+                        pure=False,
+                    )
+                    for i, c in pending
+                ]
+                with open(out / 'manifest.jsonl', 'a', encoding='utf-8') as manifest:
                     for k, fut in enumerate(as_completed(futures), 1):
                         line = fut.result()
-                        manifest.write(json.dumps(line) + "\n")
+                        manifest.write(json.dumps(line) + '\n')
                         manifest.flush()
-                        counts[line["status"]] += 1
+                        counts[line['status']] += 1
                         rate = k / max(time.time() - t0, 1e-9)
-                        progress(f"  [{k}/{len(pending)}] case {line['case']} {line['status']}"
-                                 f"{' (' + line['error'] + ')' if line['status'] == 'failed' else ''}; "
-                                 f"{rate * 60:.1f} cases/min, ~{(len(pending) - k) / rate:.0f} s left")
+                        progress(
+                            f'  [{k}/{len(pending)}] case {line["case"]} {line["status"]}'
+                            f'{" (" + line["error"] + ")" if line["status"] == "failed" else ""}; '
+                            f'{rate * 60:.1f} cases/min, ~{(len(pending) - k) / rate:.0f} s left'
+                        )
         finally:
             if cluster is not None:
                 cluster.close()
     final = read_manifest(out)
-    return {"cases": total, "ran": len(pending), "done": counts["done"], "failed": counts["failed"],
-            "all_done": all(final.get(i, {}).get("status") == "done" for i in range(total)),
-            "wall_s": time.time() - t0}
+    return {
+        'cases': total,
+        'ran': len(pending),
+        'done': counts['done'],
+        'failed': counts['failed'],
+        'all_done': all(final.get(i, {}).get('status') == 'done' for i in range(total)),
+        'wall_s': time.time() - t0,
+    }
 
 
-def bifurcation(maneuver: str, rates, speeds_rpm, out: str | Path, duration_s: float = 0.6, transient_s: float = 0.4,
-                velocity_m_s: float = 50.0, scheduler: str | None = None, n_workers: int | None = None,
-                progress=print, batched: bool = False) -> dict:
-    """Figs. 9, 15, 21: Poincare samples of disk 1 x against speed for each maneuver rate; PNG + json.
+def bifurcation(
+    maneuver: str,
+    rates,
+    speeds_rpm,
+    out: str | Path,
+    duration_s: float = 0.6,
+    transient_s: float = 0.4,
+    velocity_m_s: float = 50.0,
+    scheduler: str | None = None,
+    n_workers: int | None = None,
+    progress=print,
+    batched: bool = False,
+) -> dict:
+    """Figs.
+
+    9, 15, 21: Poincare samples of disk 1 x against speed for each maneuver rate; PNG + json.
 
     ``batched``: all speeds of a rate stepped together in this process (:func:`poincare_batched`)
-    instead of one Dask task per speed."""
-    if maneuver not in ("roll", "pitch", "yaw"):
-        raise RotorVibError(f"maneuver must be roll, pitch or yaw, got {maneuver!r}")
+    instead of one Dask task per speed.
+    """
+    if maneuver not in ('roll', 'pitch', 'yaw'):
+        raise RotorVibError(f'maneuver must be roll, pitch or yaw, got {maneuver!r}')
     from .scenario import default_rotor_path
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    base = Path(default_rotor_path()).parent / "scenarios" / "steady_20000_roll_1.yaml"
+    base = Path(default_rotor_path()).parent / 'scenarios' / 'steady_20000_roll_1.yaml'
     figure = {}
     for rate in rates:
         if batched:
             t0 = time.time()
-            pts = poincare_batched(speeds_rpm, maneuver, float(rate), duration_s, transient_s, velocity_m_s,
-                                   threads=n_workers or 2)
+            pts = poincare_batched(
+                speeds_rpm,
+                maneuver,
+                float(rate),
+                duration_s,
+                transient_s,
+                velocity_m_s,
+                threads=n_workers or 2,
+            )
             figure[rate] = [(float(sp), xy[0]) for sp, xy in zip(speeds_rpm, pts)]
-            progress(f"{maneuver} {rate:g} rad/s: {len(speeds_rpm)} speeds batched in {time.time() - t0:.1f} s")
+            progress(
+                f'{maneuver} {rate:g} rad/s: {len(speeds_rpm)} speeds batched in '
+                f'{time.time() - t0:.1f} s'
+            )
             continue
-        sweep = {"name": f"bifurcation_{maneuver}_{rate:g}", "source": "bifurcation", "base_scenario": str(base),
-                 "duration_s": duration_s, "transient_s": transient_s, "outputs": "summary", "sampling": "grid",
-                 "seed": 0, "axes": {}}
-        sweep["cases"] = [{"speed_rpm": float(s), f"{maneuver}_rate_rad_s": float(rate), "velocity_m_s": velocity_m_s}
-                          for s in speeds_rpm]
-        case_dir = out / sweep["name"]
+        sweep = {
+            'name': f'bifurcation_{maneuver}_{rate:g}',
+            'source': 'bifurcation',
+            'base_scenario': str(base),
+            'duration_s': duration_s,
+            'transient_s': transient_s,
+            'outputs': 'summary',
+            'sampling': 'grid',
+            'seed': 0,
+            'axes': {},
+        }
+        sweep['cases'] = [
+            {
+                'speed_rpm': float(s),
+                f'{maneuver}_rate_rad_s': float(rate),
+                'velocity_m_s': velocity_m_s,
+            }
+            for s in speeds_rpm
+        ]
+        case_dir = out / sweep['name']
         summary = run_sweep(sweep, case_dir, scheduler, n_workers, progress)
-        if not summary["all_done"]:
-            raise RotorVibError(f"{sweep['name']}: some cases failed, see {case_dir / 'manifest.jsonl'}")
+        if not summary['all_done']:
+            raise RotorVibError(
+                f'{sweep["name"]}: some cases failed, see {case_dir / "manifest.jsonl"}'
+            )
         pts = []
-        for i, c in enumerate(sweep["cases"]):
-            with np.load(case_dir / f"case_{i:04d}.npz") as d:
-                pts.append((c["speed_rpm"], d["poincare_x_m"].copy()))
+        for i, c in enumerate(sweep['cases']):
+            with np.load(case_dir / f'case_{i:04d}.npz') as d:
+                pts.append((c['speed_rpm'], d['poincare_x_m'].copy()))
         figure[rate] = pts
     import matplotlib
 
-    matplotlib.use("Agg")
+    matplotlib.use('Agg')
     import matplotlib.pyplot as plt
 
     fig, axes = plt.subplots(len(rates), 1, figsize=(10, 3.6 * len(rates)), squeeze=False)
     for ax, rate in zip(axes[:, 0], rates):
         for speed, xs in figure[rate]:
-            ax.plot(np.full(len(xs), speed), xs * 1e6, "k.", ms=1.5)
-        ax.set_title(f"bifurcation diagram, {maneuver} {rate:g} rad/s, v = {velocity_m_s:g} m/s (disk 1, once per rev)")
-        ax.set_xlabel("speed (rpm)")
-        ax.set_ylabel("x (um)")
+            ax.plot(np.full(len(xs), speed), xs * 1e6, 'k.', ms=1.5)
+        ax.set_title(
+            f'bifurcation diagram, {maneuver} {rate:g} rad/s, v = {velocity_m_s:g} m/s (disk 1, '
+            'once per rev)'
+        )
+        ax.set_xlabel('speed (rpm)')
+        ax.set_ylabel('x (um)')
     fig.tight_layout()
-    png = out / f"bifurcation_{maneuver}.png"
+    png = out / f'bifurcation_{maneuver}.png'
     fig.savefig(png, dpi=120)
     plt.close(fig)
-    data = {str(rate): [{"speed_rpm": s, "poincare_x_um": (xs * 1e6).tolist()} for s, xs in figure[rate]]
-            for rate in rates}
-    (out / f"bifurcation_{maneuver}.json").write_text(json.dumps(data))
-    return {"figure": str(png), "rates": list(rates), "speeds": len(speeds_rpm)}
+    data = {
+        str(rate): [
+            {'speed_rpm': s, 'poincare_x_um': (xs * 1e6).tolist()} for s, xs in figure[rate]
+        ]
+        for rate in rates
+    }
+    (out / f'bifurcation_{maneuver}.json').write_text(json.dumps(data))
+    return {'figure': str(png), 'rates': list(rates), 'speeds': len(speeds_rpm)}
 
 
-def poincare_batched(speeds_rpm, maneuver: str, rate: float, duration_s: float, transient_s: float,
-                     velocity_m_s: float = 50.0, h: float = 1e-5, threads: int = 2, chunk_steps: int = 2000):
-    """Poincare samples of disk 1 (x, y) for many steady speeds stepped together in one process
-    (:func:`rotor_vib_node.solver.fastkernel.run_batch`, numba threads): one model, one reduction, one
-    kernel for all speeds, the maneuver matrices shared, a Jacobian per speed from the engine's grid.
-    Returns a list of (x, y) arrays, one per speed."""
+def poincare_batched(
+    speeds_rpm,
+    maneuver: str,
+    rate: float,
+    duration_s: float,
+    transient_s: float,
+    velocity_m_s: float = 50.0,
+    h: float = 1e-5,
+    threads: int = 2,
+    chunk_steps: int = 2000,
+):
+    """Return Poincare samples of disk 1 (x, y) for many steady speeds stepped together.
+
+    In one process (:func:`rotor_vib_node.solver.fastkernel.run_batch`, numba threads): one model,
+    one reduction, one kernel for all speeds, the maneuver matrices shared, a Jacobian per speed
+    from the engine's grid. Returns a list of (x, y) arrays, one per speed.
+    """
     from .analysis.signals import once_per_rev
     from .model.assembly import load_model
     from .model.maneuver import ManeuverState
@@ -316,9 +452,14 @@ def poincare_batched(speeds_rpm, maneuver: str, rate: float, duration_s: float, 
 
     model = load_model(default_rotor_path())
     disk = OutputLayout.of(model).disk_dofs[0]
-    body = {"roll": [rate, 0.0, 0.0], "pitch": [0.0, -rate, 0.0], "yaw": [0.0, 0.0, rate]}[maneuver]
-    batch = Batch(Engine(model, h, reduced=True, output_index=np.array(disk)), np.asarray(speeds_rpm, float) * RPM,
-                  ManeuverState.from_body(body, [velocity_m_s, 0.0, 0.0]))
+    body = {'roll': [rate, 0.0, 0.0], 'pitch': [0.0, -rate, 0.0], 'yaw': [0.0, 0.0, rate]}[
+        maneuver
+    ]
+    batch = Batch(
+        Engine(model, h, reduced=True, output_index=np.array(disk)),
+        np.asarray(speeds_rpm, float) * RPM,
+        ManeuverState.from_body(body, [velocity_m_s, 0.0, 0.0]),
+    )
     n_rot = len(batch.speeds)
     total = int(round(duration_s / h))
     keep_from = int(round(transient_s / h))

@@ -5,6 +5,7 @@ from, so ``Fields(data, "rotor.yaml").sub("layers[0]").number("length_mm", posit
 ``ConfigError("rotor.yaml", "layers[0].length_mm", "expected a number > 0, got -3")``. Unknown keys
 are rejected by :meth:`Fields.done`, so a typo is an error instead of a silently ignored entry.
 """
+
 from __future__ import annotations
 
 import math
@@ -19,93 +20,135 @@ _MISSING = object()
 
 
 class _Loader(yaml.SafeLoader):
-    """SafeLoader that reads ``1e8`` and ``2.06e11`` as numbers (YAML 1.2), not as strings (YAML 1.1)."""
+    """SafeLoader that reads ``1e8`` and ``2.06e11`` as numbers (YAML 1.2).
+
+    Not as strings (YAML 1.1).
+    """
 
 
 _Loader.add_implicit_resolver(
-    "tag:yaml.org,2002:float",
-    re.compile(r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
+    'tag:yaml.org,2002:float',
+    re.compile(
+        r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
                    |[-+]?(?:[0-9][0-9_]*)(?:[eE][-+]?[0-9]+)
                    |\.[0-9_]+(?:[eE][-+]?[0-9]+)?
                    |[-+]?\.(?:inf|Inf|INF)
-                   |\.(?:nan|NaN|NAN))$""", re.X),
-    list("-+0123456789."))
+                   |\.(?:nan|NaN|NAN))$""",
+        re.X,
+    ),
+    list('-+0123456789.'),
+)
 
 
 def read_text(path: str) -> str:
-    """A configuration file's text; a missing file or a folder becomes a ConfigError naming it."""
+    """Return a configuration file's text.
+
+    A missing file or a folder becomes a ConfigError naming it.
+    """
     try:
-        with open(path, encoding="utf-8") as handle:
+        with open(path, encoding='utf-8') as handle:
             return handle.read()
     except FileNotFoundError:
-        raise ConfigError(str(path), "", "no such file") from None
+        raise ConfigError(str(path), '', 'no such file') from None
     except IsADirectoryError:
-        raise ConfigError(str(path), "", "is a folder, expected a YAML file") from None
+        raise ConfigError(str(path), '', 'is a folder, expected a YAML file') from None
 
 
 def parse_yaml(text: str, source: str) -> Any:
-    """Parse YAML text (numbers as YAML 1.2 reads them); a syntax error becomes a ConfigError naming ``source``."""
+    """Parse YAML text (numbers as YAML 1.2 reads them).
+
+    A syntax error becomes a ConfigError naming ``source``.
+    """
     try:
         return yaml.load(text, Loader=_Loader)  # noqa: S506 (a SafeLoader)
     except yaml.YAMLError as err:
-        mark = getattr(err, "problem_mark", None)
-        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-        raise ConfigError(str(source), "", f"not valid YAML{where}: {getattr(err, 'problem', err)}") from None
+        mark = getattr(err, 'problem_mark', None)
+        where = f' at line {mark.line + 1}, column {mark.column + 1}' if mark else ''
+        raise ConfigError(
+            str(source), '', f'not valid YAML{where}: {getattr(err, "problem", err)}'
+        ) from None
 
 
 def load_yaml(path: str) -> Any:
-    """Parse a YAML file; a missing file or a syntax error becomes a ConfigError naming the file."""
+    """Parse a YAML file; a missing file or a syntax error becomes a ConfigError naming it."""
     return parse_yaml(read_text(path), str(path))
 
 
-def check_number(source: str, field: str, value: Any, *, positive: bool = False, nonnegative: bool = False,
-                 minimum: float | None = None, maximum: float | None = None, integer: bool = False) -> float:
-    """``value`` as a finite float (or int if ``integer``) within the stated bounds, else ConfigError."""
+def check_number(
+    source: str,
+    field: str,
+    value: Any,
+    *,
+    positive: bool = False,
+    nonnegative: bool = False,
+    minimum: float | None = None,
+    maximum: float | None = None,
+    integer: bool = False,
+) -> float:
+    """``value`` as a finite float (or int if ``integer``) within the stated bounds.
+
+    Else ConfigError.
+    """
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ConfigError(source, field, f"expected {'an integer' if integer else 'a number'}, got {value!r}")
+        raise ConfigError(
+            source, field, f'expected {"an integer" if integer else "a number"}, got {value!r}'
+        )
     if integer and (isinstance(value, float) and not value.is_integer()):
-        raise ConfigError(source, field, f"expected an integer, got {value!r}")
+        raise ConfigError(source, field, f'expected an integer, got {value!r}')
     number = float(value)
     if not math.isfinite(number):
-        raise ConfigError(source, field, f"expected a finite number, got {value!r}")
+        raise ConfigError(source, field, f'expected a finite number, got {value!r}')
     if positive and number <= 0.0:
-        raise ConfigError(source, field, f"expected a number > 0, got {value!r}")
+        raise ConfigError(source, field, f'expected a number > 0, got {value!r}')
     if nonnegative and number < 0.0:
-        raise ConfigError(source, field, f"expected a number >= 0, got {value!r}")
+        raise ConfigError(source, field, f'expected a number >= 0, got {value!r}')
     if minimum is not None and number < minimum:
-        raise ConfigError(source, field, f"expected a number >= {minimum:g}, got {value!r}")
+        raise ConfigError(source, field, f'expected a number >= {minimum:g}, got {value!r}')
     if maximum is not None and number > maximum:
-        raise ConfigError(source, field, f"expected a number <= {maximum:g}, got {value!r}")
+        raise ConfigError(source, field, f'expected a number <= {maximum:g}, got {value!r}')
     return int(number) if integer else number
 
 
-def check_text(source: str, field: str, value: Any, *, choices: Iterable[str] | None = None,
-               empty_ok: bool = False) -> str:
-    """``value`` as a string (non-empty unless ``empty_ok``, one of ``choices`` if given), else ConfigError."""
+def check_text(
+    source: str,
+    field: str,
+    value: Any,
+    *,
+    choices: Iterable[str] | None = None,
+    empty_ok: bool = False,
+) -> str:
+    """``value`` as a string (non-empty unless ``empty_ok``, one of ``choices`` if given).
+
+    Else ConfigError.
+    """
     if not isinstance(value, str):
-        raise ConfigError(source, field, f"expected a string, got {value!r}")
+        raise ConfigError(source, field, f'expected a string, got {value!r}')
     if not value and not empty_ok:
-        raise ConfigError(source, field, "must not be empty")
+        raise ConfigError(source, field, 'must not be empty')
     if choices is not None:
         choices = tuple(choices)
         if value not in choices:
-            raise ConfigError(source, field, f"expected one of {', '.join(choices)}, got {value!r}")
+            raise ConfigError(
+                source, field, f'expected one of {", ".join(choices)}, got {value!r}'
+            )
     return value
 
 
 class Fields:
     """One mapping of a configuration, with its source and dotted path, read field by field."""
 
-    def __init__(self, data: Any, source: str, path: str = ""):
+    def __init__(self, data: Any, source: str, path: str = ''):
         if not isinstance(data, Mapping):
-            raise ConfigError(source, path, f"expected a mapping (key: value entries), got {_kind(data)}")
+            raise ConfigError(
+                source, path, f'expected a mapping (key: value entries), got {_kind(data)}'
+            )
         self.data = data
         self.source = source
         self.path = path
         self._used: set[str] = set()
 
     def field(self, key: str) -> str:
-        return f"{self.path}.{key}" if self.path else key
+        return f'{self.path}.{key}' if self.path else key
 
     def has(self, key: str) -> bool:
         return key in self.data
@@ -114,7 +157,7 @@ class Fields:
         self._used.add(key)
         if key not in self.data or self.data[key] is None:
             if default is _MISSING:
-                raise ConfigError(self.source, self.field(key), "missing (required)")
+                raise ConfigError(self.source, self.field(key), 'missing (required)')
             return default
         return self.data[key]
 
@@ -131,41 +174,58 @@ class Fields:
     def boolean(self, key: str, default: Any = _MISSING) -> bool:
         value = self.raw(key, default)
         if not isinstance(value, bool):
-            raise ConfigError(self.source, self.field(key), f"expected true or false, got {value!r}")
+            raise ConfigError(
+                self.source, self.field(key), f'expected true or false, got {value!r}'
+            )
         return value
 
-    def numbers(self, key: str, length: int | None = None, default: Any = _MISSING, **bounds) -> list[float]:
+    def numbers(
+        self, key: str, length: int | None = None, default: Any = _MISSING, **bounds
+    ) -> list[float]:
         values = self.raw(key, default)
         if not isinstance(values, (list, tuple)):
-            raise ConfigError(self.source, self.field(key), f"expected a list of numbers, got {values!r}")
+            raise ConfigError(
+                self.source, self.field(key), f'expected a list of numbers, got {values!r}'
+            )
         if length is not None and len(values) != length:
-            raise ConfigError(self.source, self.field(key), f"expected {length} numbers, got {len(values)}")
-        return [check_number(self.source, f"{self.field(key)}[{i}]", v, **bounds) for i, v in enumerate(values)]
+            raise ConfigError(
+                self.source, self.field(key), f'expected {length} numbers, got {len(values)}'
+            )
+        return [
+            check_number(self.source, f'{self.field(key)}[{i}]', v, **bounds)
+            for i, v in enumerate(values)
+        ]
 
-    def sub(self, key: str, default: Any = _MISSING) -> "Fields":
+    def sub(self, key: str, default: Any = _MISSING) -> 'Fields':
         return Fields(self.raw(key, default), self.source, self.field(key))
 
-    def items(self, key: str, default: Any = _MISSING, allow_empty: bool = True) -> list[tuple[str, Any]]:
-        """The entries of the list ``key`` as (field path, value) pairs."""
+    def items(
+        self, key: str, default: Any = _MISSING, allow_empty: bool = True
+    ) -> list[tuple[str, Any]]:
+        """Return the entries of the list ``key`` as (field path, value) pairs."""
         values = self.raw(key, default)
         if not isinstance(values, list):
-            raise ConfigError(self.source, self.field(key), f"expected a list, got {_kind(values)}")
+            raise ConfigError(
+                self.source, self.field(key), f'expected a list, got {_kind(values)}'
+            )
         if not values and not allow_empty:
-            raise ConfigError(self.source, self.field(key), "must not be empty")
-        return [(f"{self.field(key)}[{i}]", v) for i, v in enumerate(values)]
+            raise ConfigError(self.source, self.field(key), 'must not be empty')
+        return [(f'{self.field(key)}[{i}]', v) for i, v in enumerate(values)]
 
-    def subs(self, key: str, default: Any = _MISSING, allow_empty: bool = True) -> list["Fields"]:
+    def subs(self, key: str, default: Any = _MISSING, allow_empty: bool = True) -> list['Fields']:
         return [Fields(v, self.source, path) for path, v in self.items(key, default, allow_empty)]
 
     def done(self) -> None:
         """Reject keys that were never read: they are typos or unsupported entries."""
         unknown = sorted(str(k) for k in self.data if k not in self._used)
         if unknown:
-            known = ", ".join(sorted(self._used))
-            raise ConfigError(self.source, self.field(unknown[0]), f"unknown entry (expected one of: {known})")
+            known = ', '.join(sorted(self._used))
+            raise ConfigError(
+                self.source, self.field(unknown[0]), f'unknown entry (expected one of: {known})'
+            )
 
 
 def _kind(value: Any) -> str:
     if value is None:
-        return "nothing"
-    return f"{type(value).__name__} {value!r}"[:80]
+        return 'nothing'
+    return f'{type(value).__name__} {value!r}'[:80]

@@ -159,8 +159,10 @@ def main(argv=None) -> int:
     summary["checks"]["rundown_shows_two_critical_peaks"] = {
         "passed": bool(peaks) and all(len(v) == 2 for v in peaks.values()),
         "linear_critical_speeds_rpm": critical,
-        "note": "two separated envelope maxima during the deceleration, each > 1.5 x the minimum between them; "
-                "their speeds differ from the linear critical speeds (bearings linearised at 1e8 N/m) because "
+        "note": "two separated envelope maxima during the deceleration, each > 1.5 x the minimum "
+        "between them; "
+                "their speeds differ from the linear critical speeds (bearings linearised at 1e8 "
+                "N/m) because "
                 "the ball-bearing clearance softens the supports and the damper film stiffens at large orbits"}
     lower = [peaks.get(f"rundown_dt{dt}", [])[-1:] for dt in (0.5, 1.0, 1.5)]
     upper = [peaks.get(f"rundown_dt{dt}", [])[:1] for dt in (0.5, 1.0, 1.5)]
@@ -169,7 +171,8 @@ def main(argv=None) -> int:
         "passed": None not in low_vals and low_vals[0] < low_vals[1] < low_vals[2],
         "lower_critical_peak_um": dict(zip(["0.5 s", "1.0 s", "1.5 s"], [v and v * 1e6 for v in low_vals])),
         "upper_critical_peak_um": dict(zip(["0.5 s", "1.0 s", "1.5 s"], [p[0][1] * 1e6 if p else None for p in upper])),
-        "note": "checked at the lower critical; at the upper one the orbit reaches the 0.2 mm damper clearance "
+        "note": "checked at the lower critical; at the upper one the orbit reaches the 0.2 mm "
+        "damper clearance "
                 "whatever the deceleration, so its peak is set by the clearance"}
 
     # ---- 3: maneuver orbit shifts

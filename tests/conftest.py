@@ -1,8 +1,9 @@
 """Shared test set-up: an isolated DDS domain on loopback, and helpers for ROS graph tests."""
+
 import os
+from pathlib import Path
 import random
 import sys
-from pathlib import Path
 
 import pytest
 
@@ -12,14 +13,14 @@ VENV = Path(sys.prefix)
 # Each test session gets its own DDS domain, and discovery stays on this machine's loopback, so
 # concurrent runs (a developer's and CI's) and other ROS graphs never see each other. Subprocesses
 # (the node executable) inherit these.
-os.environ.setdefault("ROS_DOMAIN_ID", str(random.Random(os.getpid()).randint(1, 100)))
-os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
-os.environ.pop("ROS_LOCALHOST_ONLY", None)
+os.environ.setdefault('ROS_DOMAIN_ID', str(random.Random(os.getpid()).randint(1, 100)))
+os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+os.environ.pop('ROS_LOCALHOST_ONLY', None)
 
 
 @pytest.fixture
 def ros_context():
-    """A fresh rclpy context, shut down after the test."""
+    """Return a fresh rclpy context, shut down after the test."""
     import rclpy
     from rclpy.context import Context
 

@@ -1,4 +1,5 @@
 """Helpers for tests that talk to ROS over real DDS."""
+
 from __future__ import annotations
 
 import os
@@ -8,11 +9,12 @@ import time
 from typing import Callable
 
 from rclpy.executors import SingleThreadedExecutor
-
 from rotor_vib_node.packaged import executable as package_executable  # noqa: F401 (for the tests)
 
 
-def spin_until(executor: SingleThreadedExecutor, done: Callable[[], bool], timeout_s: float) -> bool:
+def spin_until(
+    executor: SingleThreadedExecutor, done: Callable[[], bool], timeout_s: float
+) -> bool:
     """Spin ``executor`` until ``done()`` is true or ``timeout_s`` passes; return ``done()``."""
     deadline = time.monotonic() + timeout_s
     while time.monotonic() < deadline:
@@ -23,18 +25,28 @@ def spin_until(executor: SingleThreadedExecutor, done: Callable[[], bool], timeo
 
 
 def wait_for_node(node, name: str, executor, timeout_s: float = 20.0) -> bool:
-    """True once a node called ``name`` is in ``node``'s view of the ROS graph."""
+    """Return True once a node called ``name`` is in ``node``'s view of the ROS graph."""
     return spin_until(executor, lambda: name in node.get_node_names(), timeout_s)
 
 
 def start_process(cmd: list[str], **kwargs) -> subprocess.Popen:
     """Start ``cmd`` in its own process group with captured text output."""
-    return subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            start_new_session=True, env=kwargs.pop("env", os.environ.copy()), **kwargs)
+    return subprocess.Popen(
+        cmd,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,
+        env=kwargs.pop('env', os.environ.copy()),
+        **kwargs,
+    )
 
 
 def stop_process(proc: subprocess.Popen, sig: int = signal.SIGINT, timeout_s: float = 15.0):
-    """Send ``sig``, wait for the exit; return (returncode, stdout, stderr). Kills on timeout."""
+    """Send ``sig``, wait for the exit; return (returncode, stdout, stderr).
+
+    Kills on timeout.
+    """
     if proc.poll() is None:
         proc.send_signal(sig)
     try:
@@ -42,51 +54,72 @@ def stop_process(proc: subprocess.Popen, sig: int = signal.SIGINT, timeout_s: fl
     except subprocess.TimeoutExpired:
         os.killpg(proc.pid, signal.SIGKILL)
         out, err = proc.communicate()
-        raise AssertionError(f"process did not stop within {timeout_s} s after signal {sig}:\n{err}")
+        raise AssertionError(
+            f'process did not stop within {timeout_s} s after signal {sig}:\n{err}'
+        )
     return proc.returncode, out, err
 
 
-def check_node_runs(context, cmd: list[str], expected_params: dict, env=None, sig: int = signal.SIGINT,
-                    node_name: str = "rotor_vib_node", timeout_s: float = 30.0) -> str:
-    """Start the node executable ``cmd``; assert it joins the graph, holds ``expected_params`` (read back
-    over its parameter service), publishes rotor/status, and exits 0 without a traceback on ``sig``.
-    Returns the node's stderr (its log)."""
+def check_node_runs(
+    context,
+    cmd: list[str],
+    expected_params: dict,
+    env=None,
+    sig: int = signal.SIGINT,
+    node_name: str = 'rotor_vib_node',
+    timeout_s: float = 30.0,
+) -> str:
+    """Start the node executable ``cmd``.
+
+    Assert it joins the graph, holds ``expected_params`` (read back over its parameter service),
+    publishes rotor/status, and exits 0 without a traceback on ``sig``. Returns the node's stderr
+    (its log).
+    """
     from rclpy.node import Node
     from rclpy.parameter_client import AsyncParameterClient
     from rclpy.qos import QoSProfile
     from rotor_vib_msgs.msg import RotorStatus
 
     proc = start_process(cmd, env=env or os.environ.copy())
-    probe = Node("test_probe", context=context)
+    probe = Node('test_probe', context=context)
     executor = SingleThreadedExecutor(context=context)
     executor.add_node(probe)
     statuses = []
-    probe.create_subscription(RotorStatus, "rotor/status", statuses.append, QoSProfile(depth=10))
+    probe.create_subscription(RotorStatus, 'rotor/status', statuses.append, QoSProfile(depth=10))
     try:
         joined = wait_for_node(probe, node_name, executor, timeout_s)
-        assert joined, f"{node_name} did not join the graph; exit={proc.poll()} stderr={proc.stderr.read() if proc.poll() is not None else ''}"
+        assert joined, (
+            f'{node_name} did not join the graph; exit={proc.poll()} '
+            f'stderr={proc.stderr.read() if proc.poll() is not None else ""}'
+        )
         client = AsyncParameterClient(probe, node_name)
-        assert spin_until(executor, lambda: client.services_are_ready(), timeout_s), "no parameter service"
+        assert spin_until(executor, lambda: client.services_are_ready(), timeout_s), (
+            'no parameter service'
+        )
         future = client.get_parameters(list(expected_params))
-        assert spin_until(executor, future.done, timeout_s), "get_parameters timed out"
-        values = [v for v in future.result().values]
+        assert spin_until(executor, future.done, timeout_s), 'get_parameters timed out'
+        values = list(future.result().values)
         from rclpy.parameter import parameter_value_to_python
+
         got = dict(zip(expected_params, (parameter_value_to_python(v) for v in values)))
         assert got == expected_params
-        assert spin_until(executor, lambda: bool(statuses), timeout_s), "no rotor/status received"
+        assert spin_until(executor, lambda: bool(statuses), timeout_s), 'no rotor/status received'
     finally:
         executor.shutdown()
         probe.destroy_node()
         code, out, err = stop_process(proc, sig)
-    assert code == 0, f"exit code {code}\n{err}"
-    assert "Traceback" not in err and "Traceback" not in out, err
+    assert code == 0, f'exit code {code}\n{err}'
+    assert 'Traceback' not in err and 'Traceback' not in out, err
     return err
 
 
 def share_files_as_ros2_launch_walks(share_directory) -> dict[str, list[str]]:
-    """Every file name under a package's share directory with the paths it is found at, the way
-    ``ros2 launch PKG FILE`` looks (ros2launch.api.get_share_file_path_from_package: ``os.walk``, which
-    does not descend into symbolic links to folders; one match is required, none or two are errors)."""
+    """Every file name under a package's share directory with the paths it is found at.
+
+    The way ``ros2 launch PKG FILE`` looks (ros2launch.api.get_share_file_path_from_package:
+    ``os.walk``, which does not descend into symbolic links to folders; one match is required, none
+    or two are errors).
+    """
     found: dict[str, list[str]] = {}
     for root, _dirs, files in os.walk(share_directory):
         for name in files:
@@ -95,6 +128,9 @@ def share_files_as_ros2_launch_walks(share_directory) -> dict[str, list[str]]:
 
 
 def cpu_seconds(pid: int) -> float:
-    """User + system CPU time of process ``pid`` so far (Linux /proc), to tell contention from a defect."""
-    fields = open(f"/proc/{pid}/stat").read().rsplit(")", 1)[1].split()
-    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+    """User + system CPU time of process ``pid`` so far (Linux /proc).
+
+    To tell contention from a defect.
+    """
+    fields = open(f'/proc/{pid}/stat').read().rsplit(')', 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf('SC_CLK_TCK')

@@ -1,11 +1,14 @@
-"""The real-time engine: the compiled kernel against the reference solver, the reduced model against
-the full-order model on the paper's operating points, and the engine's bookkeeping."""
+"""The real-time engine: the compiled kernel against the reference solver.
+
+The reduced model against the full-order model on the paper's operating points, and the engine's
+bookkeeping.
+"""
+
 import math
 
+from conftest import REPO
 import numpy as np
 import pytest
-
-from conftest import REPO
 from rotor_vib_node.model.assembly import load_model
 from rotor_vib_node.model.maneuver import ManeuverState
 from rotor_vib_node.solver.engine import Engine
@@ -15,9 +18,9 @@ from rotor_vib_node.solver.simulation import Simulation
 RPM = 2 * math.pi / 60
 
 
-@pytest.fixture(scope="module")
+@pytest.fixture(scope='module')
 def paper():
-    return load_model(REPO / "config" / "gas_generator.yaml")
+    return load_model(REPO / 'config' / 'gas_generator.yaml')
 
 
 def histories(model, inputs, duration, engine, rate=25000.0, dt=1e-5, settings=None):
@@ -36,10 +39,13 @@ def steady(speed_rpm, maneuver=None):
 
 
 def test_full_order_kernel_equals_the_reference_solver(paper):
-    """Same model, same scheme: the compiled full-order kernel reproduces NewmarkSolver during a speed
-    ramp under a steady maneuver (speed linear per frame, as the reference sees it). The iterates differ
-    (stale damper tangents within a step, grid Jacobians), so agreement is to the solver tolerance
-    accumulated over the run, not to the last bit."""
+    """Same model, same scheme.
+
+    The compiled full-order kernel reproduces NewmarkSolver during a speed ramp under a steady
+    maneuver (speed linear per frame, as the reference sees it). The iterates differ (stale damper
+    tangents within a step, grid Jacobians), so agreement is to the solver tolerance accumulated
+    over the run, not to the last bit.
+    """
     m = ManeuverState.from_body([0.0, -3.0, 0.0], [50.0, 0, 0])
     rate = -2e4
 
@@ -48,8 +54,10 @@ def test_full_order_kernel_equals_the_reference_solver(paper):
 
     from rotor_vib_node.solver.newmark import SolverSettings
 
-    ref, _ = histories(paper, inputs, 0.006, "reference")
-    fast, _ = histories(paper, inputs, 0.006, "full", settings=SolverSettings())   # the reference's tolerances
+    ref, _ = histories(paper, inputs, 0.006, 'reference')
+    fast, _ = histories(
+        paper, inputs, 0.006, 'full', settings=SolverSettings()
+    )  # the reference's tolerances
     np.testing.assert_allclose(fast, ref, rtol=0, atol=2e-5 * np.abs(ref).max())
 
 
@@ -60,24 +68,34 @@ def spectrum_peak(x, rate):
 
 
 CASES = {
-    "20000 rpm": (steady(20000), 0.04),
-    "27000 rpm": (steady(27000), 0.04),
-    "45000 rpm": (steady(45000), 0.03),
-    "45000 rpm pitch 5 rad/s": (steady(45000, ManeuverState.from_body([0, -5.0, 0], [50.0, 0, 0])), 0.03),
-    "run-down 30000->24000 rpm": (lambda t: Inputs(30000 * RPM - 6000 * RPM / 0.04 * t, -6000 * RPM / 0.04), 0.04),
+    '20000 rpm': (steady(20000), 0.04),
+    '27000 rpm': (steady(27000), 0.04),
+    '45000 rpm': (steady(45000), 0.03),
+    '45000 rpm pitch 5 rad/s': (
+        steady(45000, ManeuverState.from_body([0, -5.0, 0], [50.0, 0, 0])),
+        0.03,
+    ),
+    'run-down 30000->24000 rpm': (
+        lambda t: Inputs(30000 * RPM - 6000 * RPM / 0.04 * t, -6000 * RPM / 0.04),
+        0.04,
+    ),
 }
 
 
-@pytest.mark.parametrize("case", list(CASES))
+@pytest.mark.parametrize('case', list(CASES))
 def test_reduced_model_matches_the_full_order_model(paper, case):
-    """Peak-to-peak and RMS (about the mean) at the response node and both bearings within 1 %, and
-    the dominant spectral peak at the same frequency, over the second half of the run."""
+    """Peak-to-peak, RMS and the dominant spectral peak agree within 1 %.
+
+    Peak-to-peak and RMS (about the mean) at the response node and both bearings, and the dominant
+    spectral peak at the same frequency, over the second half of the run.
+    """
     inputs, duration = CASES[case]
     # at the real-time step (20 us, which passes the time-step convergence test at 45000 rpm)
-    full, _ = histories(paper, inputs, duration, "full", dt=2e-5)
-    red, sim = histories(paper, inputs, duration, "reduced", dt=2e-5)
+    full, _ = histories(paper, inputs, duration, 'full', dt=2e-5)
+    red, sim = histories(paper, inputs, duration, 'reduced', dt=2e-5)
     assert sim.engine.n < 40
-    # the modified Newton iteration (grid Jacobians, no film position derivative) stays fast: about 2
+    # the modified Newton iteration (grid Jacobians, no film position derivative) stays fast: about
+    # 2
     # per step in steady operation, up to 3.6 in these start-up transients
     assert sim.iterations / sim.state.steps < 4.0
     half = len(full) // 2
@@ -85,18 +103,20 @@ def test_reduced_model_matches_the_full_order_model(paper, case):
         f, r = full[half:, k], red[half:, k]
         assert np.ptp(r) == pytest.approx(np.ptp(f), rel=0.01), k
         assert np.std(r) == pytest.approx(np.std(f), rel=0.01), k
-        assert spectrum_peak(r, 25000.0) == pytest.approx(spectrum_peak(f, 25000.0), abs=25000.0 / (len(f) - half))
+        assert spectrum_peak(r, 25000.0) == pytest.approx(
+            spectrum_peak(f, 25000.0), abs=25000.0 / (len(f) - half)
+        )
 
 
 def test_reduced_model_size_and_cutoff(paper):
     e = Engine(paper, 1e-5, reduced=True)
     rom = e.rom
-    assert e.n == rom.n_modes + 8                    # modes + the 8 nonlinear DOFs kept exactly
+    assert e.n == rom.n_modes + 8  # modes + the 8 nonlinear DOFs kept exactly
     assert rom.frequencies_hz.max() <= rom.cutoff_hz
     assert e.n <= 30
     # the nonlinear DOFs are physical coordinates of the reduced model
     np.testing.assert_array_equal(rom.T[rom.boundary_dofs][:, rom.n_modes:], np.eye(8))
-    np.testing.assert_array_equal(rom.T[rom.boundary_dofs][:, :rom.n_modes], 0.0)
+    np.testing.assert_array_equal(rom.T[rom.boundary_dofs][:, : rom.n_modes], 0.0)
 
 
 def test_speed_grid_is_prepared_ahead_and_shared(paper):
@@ -105,7 +125,7 @@ def test_speed_grid_is_prepared_ahead_and_shared(paper):
     assert prepared > 100
     e.factors(30000 * RPM)
     e.factors(12345 * RPM)
-    assert len(e._factors) == prepared               # nothing factorised on the hot path
+    assert len(e._factors) == prepared  # nothing factorised on the hot path
     assert abs(e.grid_speed(e.grid_index(20000 * RPM)) / (20000 * RPM) - 1) < 0.003
 
 
@@ -114,41 +134,54 @@ def test_python_fallback_gives_the_same_numbers(paper, tmp_path):
     import subprocess
     import sys
 
-    code = ("import numpy as np, math\n"
-            "from rotor_vib_node.model.assembly import load_model\n"
-            "from rotor_vib_node.solver.engine import Engine\n"
-            "from rotor_vib_node.solver.newmark import Inputs\n"
-            f"m = load_model(r'{REPO / 'config' / 'gas_generator.yaml'}')\n"
-            "e = Engine(m, 1e-5, reduced=True, output_index=np.arange(8))\n"
-            "w = 27000 * 2 * math.pi / 60\n"
-            "st = e.initial_state(Inputs(w))\n"
-            "out = e.advance(st, 30, lambda t: Inputs(w))\n"
-            "np.save(r'%s', out)\n")
+    code = (
+        'import numpy as np, math\n'
+        'from rotor_vib_node.model.assembly import load_model\n'
+        'from rotor_vib_node.solver.engine import Engine\n'
+        'from rotor_vib_node.solver.newmark import Inputs\n'
+        f"m = load_model(r'{REPO / 'config' / 'gas_generator.yaml'}')\n"
+        'e = Engine(m, 1e-5, reduced=True, output_index=np.arange(8))\n'
+        'w = 27000 * 2 * math.pi / 60\n'
+        'st = e.initial_state(Inputs(w))\n'
+        'out = e.advance(st, 30, lambda t: Inputs(w))\n'
+        "np.save(r'%s', out)\n"
+    )
     results = []
-    for flag in ("0", "1"):
-        path = tmp_path / f"out{flag}.npy"
-        env = {**__import__("os").environ, "ROTOR_VIB_NO_NUMBA": flag}
-        r = subprocess.run([sys.executable, "-c", code % path], env=env, capture_output=True, text=True, timeout=300)
+    for flag in ('0', '1'):
+        path = tmp_path / f'out{flag}.npy'
+        env = {**__import__('os').environ, 'ROTOR_VIB_NO_NUMBA': flag}
+        r = subprocess.run(
+            [sys.executable, '-c', code % path],
+            env=env,
+            capture_output=True,
+            text=True,
+            timeout=300,
+        )
         assert r.returncode == 0, r.stderr
         results.append(np.load(path))
     np.testing.assert_allclose(results[0], results[1], rtol=1e-9, atol=1e-15)
 
 
 def test_state_saved_and_restored_continues_identically(paper, tmp_path):
-    """Stepping in increments of any length, with a save/restore in between, continues the same motion
-    (to the solver tolerance: each call restarts the first-guess extrapolation and the residual scale)."""
+    """Stepping in increments of any length, with a save/restore in between.
+
+    Continues the same motion (to the solver tolerance: each call restarts the first-guess
+    extrapolation and the residual scale).
+    """
     from rotor_vib_node.solver.newmark import RotorState
 
     w = 27000 * RPM
     a = Engine(paper, 2e-5, reduced=True, output_index=np.arange(8))
     st = a.initial_state(Inputs(w))
     a.advance(st, 37, lambda t: Inputs(w))
-    st.save(tmp_path / "state.npz")
+    st.save(tmp_path / 'state.npz')
     straight = a.advance(st, 63, lambda t: Inputs(w))
     b = Engine(paper, 2e-5, reduced=True, output_index=np.arange(8))
-    restored = RotorState.load(tmp_path / "state.npz")
+    restored = RotorState.load(tmp_path / 'state.npz')
     parts = [b.advance(restored, n, lambda t: Inputs(w)) for n in (1, 20, 42)]
-    np.testing.assert_allclose(np.concatenate(parts), straight, rtol=0, atol=1e-6 * np.abs(straight).max())
+    np.testing.assert_allclose(
+        np.concatenate(parts), straight, rtol=0, atol=1e-6 * np.abs(straight).max()
+    )
     assert restored.steps == st.steps and restored.t == pytest.approx(st.t)
 
 
@@ -157,16 +190,20 @@ def test_bench_command_prints_the_documented_json():
     import subprocess
     import sys
 
-    r = subprocess.run([sys.executable, "-m", "rotor_vib_node.cli", "bench", "--quick", "--json"],
-                       capture_output=True, text=True, timeout=600)
+    r = subprocess.run(
+        [sys.executable, '-m', 'rotor_vib_node.cli', 'bench', '--quick', '--json'],
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     assert r.returncode == 0, r.stderr
     data = json.loads(r.stdout)
-    assert data["dt_s"] == 2e-5
-    assert [v["name"] for v in data["variants"]] == ["naive", "full", "reduced"]
-    for v in data["variants"]:
-        assert set(v) >= {"name", "steps_per_s", "rtf", "ratio_to_baseline", "peak_rss_mb"}
-        assert v["steps_per_s"] > 0 and v["rtf"] == pytest.approx(v["steps_per_s"] * 2e-5)
-    assert data["variants"][0]["ratio_to_baseline"] == 1.0
-    assert {"median_ms", "p99_ms", "max_ms"} <= set(data["frames"])
-    assert [r["case"] for r in data["scaling"]] == ["paper mesh", "mesh 2x", "mesh 4x", "2x balls"]
-    assert data["scaling"][1]["dof"] > data["scaling"][0]["dof"]
+    assert data['dt_s'] == 2e-5
+    assert [v['name'] for v in data['variants']] == ['naive', 'full', 'reduced']
+    for v in data['variants']:
+        assert set(v) >= {'name', 'steps_per_s', 'rtf', 'ratio_to_baseline', 'peak_rss_mb'}
+        assert v['steps_per_s'] > 0 and v['rtf'] == pytest.approx(v['steps_per_s'] * 2e-5)
+    assert data['variants'][0]['ratio_to_baseline'] == 1.0
+    assert {'median_ms', 'p99_ms', 'max_ms'} <= set(data['frames'])
+    assert [r['case'] for r in data['scaling']] == ['paper mesh', 'mesh 2x', 'mesh 4x', '2x balls']
+    assert data['scaling'][1]['dof'] > data['scaling'][0]['dof']

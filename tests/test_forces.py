@@ -1,39 +1,51 @@
-"""Nonlinear support forces against independent references: quadrature, Hertz's closed form,
-classic short-bearing damper results, and finite-difference tangents."""
+"""Nonlinear support forces against independent references.
+
+Quadrature, Hertz's closed form, classic short-bearing damper results, and finite-difference
+tangents.
+"""
+
 import math
 
 import numpy as np
 import pytest
-from scipy.integrate import quad
-
 from rotor_vib_node.model.supports import ball_bearing as bearings
 from rotor_vib_node.model.supports import squeeze_film_damper as sfd
+from scipy.integrate import quad
 
 
-@pytest.mark.parametrize("eps", [0.0, 1e-6, 0.1, 0.5, 0.9, 0.97])
-@pytest.mark.parametrize("theta1", [-2.9, -0.4, 0.0, 1.3, math.pi, 4.4, 7.0])
+@pytest.mark.parametrize('eps', [0.0, 1e-6, 0.1, 0.5, 0.9, 0.97])
+@pytest.mark.parametrize('theta1', [-2.9, -0.4, 0.0, 1.3, math.pi, 4.4, 7.0])
 def test_closed_form_sommerfeld_integrals_match_quadrature(eps, theta1):
     theta2 = theta1 + math.pi
     got = sfd.sommerfeld_integrals(eps, theta1, theta2)
-    for g, num in zip(got, (lambda t: math.cos(t) ** 2, lambda t: math.sin(t) * math.cos(t),
-                            lambda t: math.sin(t) ** 2)):
+    for g, num in zip(
+        got,
+        (
+            lambda t: math.cos(t) ** 2,
+            lambda t: math.sin(t) * math.cos(t),
+            lambda t: math.sin(t) ** 2,
+        ),
+    ):
         ref = quad(lambda t: num(t) / (1 + eps * math.cos(t)) ** 3, theta1, theta2, limit=200)[0]
         assert g == pytest.approx(ref, rel=1e-9, abs=1e-12)
 
 
-@pytest.mark.parametrize("eps", [0.05, 0.3, 0.6, 0.8])
+@pytest.mark.parametrize('eps', [0.05, 0.3, 0.6, 0.8])
 def test_circular_centred_orbit_pi_film_classics(eps):
-    """epsilon' = 0, phi' > 0: I3 = pi / (2 (1 - e^2)^1.5), I2 = 2 e / (1 - e^2)^2 (Vance, Rotordynamics
-    of Turbomachinery, 1988, ch. 6; San Andres, short-length open-end SFD)."""
-    theta1 = math.atan2(1.0, 0.0) + math.pi / 2   # = pi: the quadrant-correct start of the film
+    """Circular centred whirl: epsilon' = 0, phi' > 0.
+
+    I3 = pi / (2 (1 - e^2)^1.5), I2 = 2 e / (1 - e^2)^2 (Vance, Rotordynamics of Turbomachinery,
+    1988, ch. 6; San Andres, short-length open-end SFD).
+    """
+    theta1 = math.atan2(1.0, 0.0) + math.pi / 2  # = pi: the quadrant-correct start of the film
     i1, i2, i3 = sfd.sommerfeld_integrals(eps, theta1, theta1 + math.pi)
-    assert i3 == pytest.approx(math.pi / (2 * (1 - eps ** 2) ** 1.5), rel=1e-12)
-    assert i2 == pytest.approx(2 * eps / (1 - eps ** 2) ** 2, rel=1e-12)
+    assert i3 == pytest.approx(math.pi / (2 * (1 - eps**2) ** 1.5), rel=1e-12)
+    assert i2 == pytest.approx(2 * eps / (1 - eps**2) ** 2, rel=1e-12)
 
 
 def test_printed_arctan_of_eq_17_picks_the_wrong_film_for_forward_whirl():
     eps, e_dot, phi_dot = 0.5, 0.0, 100.0
-    printed = math.atan(-e_dot / (eps * phi_dot))          # eq. (17) as printed: 0
+    printed = math.atan(-e_dot / (eps * phi_dot))  # eq. (17) as printed: 0
     i_printed = sfd.sommerfeld_integrals(eps, printed, printed + math.pi)
     # the film on the printed half would push the whirl forward (negative damping): I3 * phi' term
     # is the same but I2 flips sign, giving a destabilising radial force
@@ -52,12 +64,12 @@ R, L, C, MU = 0.03985, 0.011, 2e-4, 0.015
 
 def test_sfd_at_the_centre_is_the_linear_damper():
     c = sfd.linear_damping(R, L, C, MU)
-    assert c == pytest.approx(math.pi * MU * R * L ** 3 / (2 * C ** 3))
-    assert c == pytest.approx(156.2, rel=1e-3)   # the value stated in config/gas_generator.yaml
+    assert c == pytest.approx(math.pi * MU * R * L**3 / (2 * C**3))
+    assert c == pytest.approx(156.2, rel=1e-3)  # the value stated in config/gas_generator.yaml
     for v in [(0.01, 0.0), (0.0, -0.02), (0.003, 0.004)]:
         fx, fy = sfd.sfd_force(0.0, 0.0, *v, R, L, C, MU)
         assert (fx, fy) == pytest.approx((-c * v[0], -c * v[1]), rel=1e-9)
-        fx2, fy2 = sfd.sfd_force(1e-12, -1e-12, *v, R, L, C, MU)   # continuous off the centre
+        fx2, fy2 = sfd.sfd_force(1e-12, -1e-12, *v, R, L, C, MU)  # continuous off the centre
         assert (fx2, fy2) == pytest.approx((fx, fy), abs=1e-6 * math.hypot(fx, fy))
 
 
@@ -69,16 +81,19 @@ def test_sfd_circular_whirl_damps_and_is_rotation_invariant():
         fx, fy = sfd.sfd_force(x, y, vx, vy, R, L, C, MU)
         ft = -fx * math.sin(phi) + fy * math.cos(phi)
         fr = fx * math.cos(phi) + fy * math.sin(phi)
-        scale = MU * R * L ** 3 / C ** 2
-        assert ft == pytest.approx(-scale * math.pi / (2 * (1 - eps ** 2) ** 1.5) * eps * w, rel=1e-9)
-        assert fr == pytest.approx(-scale * 2 * eps / (1 - eps ** 2) ** 2 * eps * w, rel=1e-9)
+        scale = MU * R * L**3 / C**2
+        assert ft == pytest.approx(
+            -scale * math.pi / (2 * (1 - eps**2) ** 1.5) * eps * w, rel=1e-9
+        )
+        assert fr == pytest.approx(-scale * 2 * eps / (1 - eps**2) ** 2 * eps * w, rel=1e-9)
 
 
 def test_sfd_is_finite_and_smooth_up_to_and_beyond_the_clearance():
     es = np.linspace(0.0, 1.3, 2601) * C
     f = np.array([sfd.sfd_force(e, 0.0, 0.0, 1.0, R, L, C, MU) for e in es])
     assert np.all(np.isfinite(f))
-    # no jumps: successive differences stay small relative to the local level (C0 + C1 at knee/contact)
+    # no jumps: successive differences stay small relative to the local level (C0 + C1 at
+    # knee/contact)
     df = np.abs(np.diff(f[:, 1]))
     assert df.max() < 0.02 * np.abs(f[:, 1]).max()
     radial = np.array([sfd.sfd_force(e, 0.0, 0.0, 0.0, R, L, C, MU)[0] for e in es])
@@ -88,8 +103,8 @@ def test_sfd_is_finite_and_smooth_up_to_and_beyond_the_clearance():
 def test_hertz_sphere_on_flat_limit():
     """R_y -> R_x (alpha = 1): W = 4/3 E* sqrt(R_eq) delta^1.5 with 1/E* = 2 (1 - nu^2) / E."""
     E, nu, r = 2.06e11, 0.3, 0.005
-    K = bearings.contact_stiffness(r, r, E, nu)   # sphere of radius r on a flat: R_x = R_y = r
-    e_star = E / (2 * (1 - nu ** 2))
+    K = bearings.contact_stiffness(r, r, E, nu)  # sphere of radius r on a flat: R_x = R_y = r
+    e_star = E / (2 * (1 - nu**2))
     assert K == pytest.approx(4.0 / 3.0 * e_star * math.sqrt(r), rel=1e-12)
 
 
@@ -98,17 +113,21 @@ def test_paper_bearing_contact_stiffness_is_of_the_usual_order():
     cb_right = bearings.ball_bearing_stiffness(0.050, 0.0734)
     # published values for deep-groove bearings of 8-14 mm balls are 7e9 to 2e10 N/m^1.5
     assert 5e9 < cb_left < 3e10 and 5e9 < cb_right < 3e10
-    # and the linearised stiffness at the rotor's weight share is of order 1e8 N/m, as stated in the config
+    # and the linearised stiffness at the rotor's weight share is of order 1e8 N/m, as stated in
+    # the config
     k = bearings.linearised_radial_stiffness(80.0, 17, 2e-5, cb_left)
     assert 2e7 < k < 3e8
 
 
 def test_hertz_force_tangent_matches_finite_differences_and_clearance():
     cb, n, gap = 1.2e10, 17, 2e-5
-    assert bearings.hertz_force(1.5e-5, 0.0, 0.3, n, gap, cb)[:2] == (0.0, 0.0)  # inside the clearance
+    assert bearings.hertz_force(1.5e-5, 0.0, 0.3, n, gap, cb)[:2] == (
+        0.0,
+        0.0,
+    )  # inside the clearance
     x, y, cage = 3.1e-5, -1.2e-5, 0.37
     fx, fy, t = bearings.hertz_force(x, y, cage, n, gap, cb)
-    assert fx < 0 and fy > 0   # restoring
+    assert fx < 0 and fy > 0  # restoring
     h = 1e-11
     for j, (dx, dy) in enumerate([(h, 0.0), (0.0, h)]):
         fp = bearings.hertz_force(x + dx, y + dy, cage, n, gap, cb)
@@ -120,7 +139,8 @@ def test_hertz_force_tangent_matches_finite_differences_and_clearance():
 def test_cage_ratio_and_varying_compliance_frequency():
     ratio = bearings.cage_ratio(0.046, 0.0737)
     assert ratio == pytest.approx(46 / 119.7)
-    # the force pattern repeats when the cage advances one ball pitch: period 2 pi / N_b of the cage angle
+    # the force pattern repeats when the cage advances one ball pitch: period 2 pi / N_b of the
+    # cage angle
     args = (3e-5, 1e-5)
     f0 = bearings.hertz_force(*args, 0.1, 17, 2e-5, 1e10)[:2]
     f1 = bearings.hertz_force(*args, 0.1 + 2 * math.pi / 17, 17, 2e-5, 1e10)[:2]

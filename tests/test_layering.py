@@ -1,15 +1,18 @@
-"""The package's layering: only ``ros/`` imports rclpy, the physics imports no ROS at all, and the CDR
-that code outside ``ros/`` writes is what rclpy reads."""
+"""The package's layering.
+
+Only ``ros/`` imports rclpy, the physics imports no ROS at all, and the CDR that code outside
+``ros/`` writes is what rclpy reads.
+"""
+
 import ast
 import subprocess
 import sys
 
+from conftest import REPO
 import numpy as np
 import pytest
 
-from conftest import REPO
-
-PACKAGE = REPO / "rotor_vib_node"
+PACKAGE = REPO / 'rotor_vib_node'
 
 
 def _imports(path):
@@ -17,50 +20,74 @@ def _imports(path):
     names = set()
     for node in ast.walk(ast.parse(path.read_text(), str(path))):
         if isinstance(node, ast.Import):
-            names.update(a.name.split(".")[0] for a in node.names)
+            names.update(a.name.split('.')[0] for a in node.names)
         elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
-            names.add(node.module.split(".")[0])
+            names.add(node.module.split('.')[0])
     return names
 
 
 def _modules(outside=()):
-    return [p for p in sorted(PACKAGE.rglob("*.py")) if p.relative_to(PACKAGE).parts[0] not in outside]
+    return [
+        p for p in sorted(PACKAGE.rglob('*.py')) if p.relative_to(PACKAGE).parts[0] not in outside
+    ]
 
 
 def test_only_ros_imports_rclpy():
-    offenders = [str(p.relative_to(REPO)) for p in _modules(outside=("ros",)) if "rclpy" in _imports(p)]
+    offenders = [
+        str(p.relative_to(REPO)) for p in _modules(outside=('ros',)) if 'rclpy' in _imports(p)
+    ]
     assert offenders == []
-    assert any("rclpy" in _imports(p) for p in (PACKAGE / "ros").glob("*.py"))   # the scan sees imports
+    assert any(
+        'rclpy' in _imports(p) for p in (PACKAGE / 'ros').glob('*.py')
+    )  # the scan sees imports
 
 
 def test_the_physics_imports_no_ros():
-    ros = {"rclpy", "rosbags", "mcap", "rotor_vib_msgs", "geometry_msgs", "std_msgs", "builtin_interfaces",
-           "ament_index_python", "sensor_msgs", "diagnostic_msgs"}
-    physics = [p for p in _modules() if p.relative_to(PACKAGE).parts[0] in ("model", "solver")]
+    ros = {
+        'rclpy',
+        'rosbags',
+        'mcap',
+        'rotor_vib_msgs',
+        'geometry_msgs',
+        'std_msgs',
+        'builtin_interfaces',
+        'ament_index_python',
+        'sensor_msgs',
+        'diagnostic_msgs',
+    }
+    physics = [p for p in _modules() if p.relative_to(PACKAGE).parts[0] in ('model', 'solver')]
     assert physics
-    offenders = {str(p.relative_to(REPO)): sorted(_imports(p) & ros) for p in physics if _imports(p) & ros}
+    offenders = {
+        str(p.relative_to(REPO)): sorted(_imports(p) & ros) for p in physics if _imports(p) & ros
+    }
     assert offenders == {}
 
 
 def test_simulating_to_a_bag_loads_no_rclpy(tmp_path):
     """Executed, not only scanned: the offline CLI path imports no rclpy module."""
-    code = ("import sys\n"
-            "from rotor_vib_node import cli, offline\n"
-            "from rotor_vib_node.io import bag, cdr, conversions, repair\n"
-            "from rotor_vib_node.analysis import bagread, report\n"
-            "from rotor_vib_node.solver import bench\n"
-            "print(sorted(m for m in sys.modules if m.split('.')[0] == 'rclpy'))\n")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120, cwd=tmp_path)
+    code = (
+        'import sys\n'
+        'from rotor_vib_node import cli, offline\n'
+        'from rotor_vib_node.io import bag, cdr, conversions, repair\n'
+        'from rotor_vib_node.analysis import bagread, report\n'
+        'from rotor_vib_node.solver import bench\n'
+        "print(sorted(m for m in sys.modules if m.split('.')[0] == 'rclpy'))\n"
+    )
+    out = subprocess.run(
+        [sys.executable, '-c', code], capture_output=True, text=True, timeout=120, cwd=tmp_path
+    )
     assert out.returncode == 0, out.stderr
-    assert out.stdout.strip() == "[]"
+    assert out.stdout.strip() == '[]'
 
 
-@pytest.mark.parametrize("fill", [False, True])
+@pytest.mark.parametrize('fill', [False, True])
 def test_cdr_without_rclpy_is_what_rclpy_reads(fill):
-    """Every type the bags hold, serialised by io.cdr, deserialised by rclpy (Fast CDR) and by rosbags into
-    the same values; empty and filled sequences."""
-    from rclpy.serialization import deserialize_message, serialize_message
+    """Every type the bags hold, serialised by io.cdr.
 
+    Deserialised by rclpy (Fast CDR) and by rosbags into the same values; empty and filled
+    sequences.
+    """
+    from rclpy.serialization import deserialize_message, serialize_message
     from rotor_vib_node.io import cdr
     from rotor_vib_node.io.bag import TOPICS, typestore
     from rotor_vib_node.ros.recorder import message_class
@@ -75,28 +102,31 @@ def test_cdr_without_rclpy_is_what_rclpy_reads(fill):
         data = cdr.serialize(msg)
         assert deserialize_message(data, cls) == msg, topic
         a = store.deserialize_cdr(data, typename)
-        b = store.deserialize_cdr(serialize_message(msg), typename) if fill else a   # rosbags: see below
+        b = (
+            store.deserialize_cdr(serialize_message(msg), typename) if fill else a
+        )  # rosbags: see below
         assert repr(a) == repr(b), topic
-    # rclpy pads an empty float64 sequence to 8 bytes, which rosbags then refuses; ours does not pad, and
+    # rclpy pads an empty float64 sequence to 8 bytes, which rosbags then refuses; ours does not
+    # pad, and
     # rclpy reads ours (above), so bags written without rclpy are read by both
 
 
 def _fill(msg, rng):
     for name, kind in msg.get_fields_and_field_types().items():
         value = getattr(msg, name)
-        if hasattr(value, "get_fields_and_field_types"):
+        if hasattr(value, 'get_fields_and_field_types'):
             _fill(value, rng)
-        elif kind == "string":
-            setattr(msg, name, "frame" + str(rng.integers(100)))
-        elif kind in ("double", "float"):
+        elif kind == 'string':
+            setattr(msg, name, 'frame' + str(rng.integers(100)))
+        elif kind in ('double', 'float'):
             setattr(msg, name, float(rng.normal()))
-        elif kind.startswith(("uint", "int")):
+        elif kind.startswith(('uint', 'int')):
             setattr(msg, name, int(rng.integers(0, 100)))
-        elif kind == "boolean":
+        elif kind == 'boolean':
             setattr(msg, name, True)
-        elif kind == "sequence<double>":
+        elif kind == 'sequence<double>':
             setattr(msg, name, rng.normal(size=4).tolist())
-        elif kind == "sequence<uint32>":
+        elif kind == 'sequence<uint32>':
             setattr(msg, name, [1, 2, 3, 4])
-        elif kind == "sequence<string>":
-            setattr(msg, name, ["left", "right"])
+        elif kind == 'sequence<string>':
+            setattr(msg, name, ['left', 'right'])

@@ -1,45 +1,65 @@
-"""Bad input never crashes the node or poisons its state: each case is sent over DDS to the running
-executable, which must keep publishing finite values and report the event."""
+"""Bad input never crashes the node or poisons its state.
+
+Each case is sent over DDS to the running executable, which must keep publishing finite values and
+report the event.
+"""
+
 import math
 import time
 
+from builtin_interfaces.msg import Time
+from conftest import REPO
+from geometry_msgs.msg import TwistStamped
 import numpy as np
 import pytest
-from builtin_interfaces.msg import Time
-from geometry_msgs.msg import TwistStamped
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
-from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
+from rclpy.qos import qos_profile_sensor_data, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
-from std_msgs.msg import Float64
-
-from conftest import REPO
+from rosutil import package_executable, spin_until, start_process, stop_process
 from rotor_vib_msgs.msg import BearingDisplacement, RotorStatus
 from rotor_vib_node.io import conversions as conv
-from rosutil import package_executable, spin_until, start_process, stop_process
+from std_msgs.msg import Float64
 
 pytestmark = pytest.mark.dds
 
 
 def node_cmd(*extra):
-    exe = package_executable("rotor_vib_node")
-    return [exe, "--ros-args", "--params-file", str(REPO / "config" / "rotor_vib_node.yaml"),
-            "-p", "status_rate_hz:=10.0", *extra]
+    exe = package_executable('rotor_vib_node')
+    return [
+        exe,
+        '--ros-args',
+        '--params-file',
+        str(REPO / 'config' / 'rotor_vib_node.yaml'),
+        '-p',
+        'status_rate_hz:=10.0',
+        *extra,
+    ]
 
 
 class Probe:
+    """Publishes the node's inputs and collects its statuses."""
+
     def __init__(self, context):
-        self.node = Node("test_bad_inputs", context=context)
+        self.node = Node('test_bad_inputs', context=context)
         self.ex = SingleThreadedExecutor(context=context)
         self.ex.add_node(self.node)
         self.batches, self.statuses = [], []
         qos = QoSProfile(depth=200, reliability=ReliabilityPolicy.RELIABLE)
-        self.node.create_subscription(BearingDisplacement, "rotor/bearing_displacement",
-                                      lambda m: self.batches.append(conv.bearing_batch(m)), qos)
-        self.node.create_subscription(RotorStatus, "rotor/status", self.statuses.append, 10)
-        self.speed = self.node.create_publisher(Float64, "engine/spool_speed", qos_profile_sensor_data)
-        self.twist = self.node.create_publisher(TwistStamped, "aircraft/twist", qos_profile_sensor_data)
-        self.clock = self.node.create_publisher(Clock, "/clock", 10)
+        self.node.create_subscription(
+            BearingDisplacement,
+            'rotor/bearing_displacement',
+            lambda m: self.batches.append(conv.bearing_batch(m)),
+            qos,
+        )
+        self.node.create_subscription(RotorStatus, 'rotor/status', self.statuses.append, 10)
+        self.speed = self.node.create_publisher(
+            Float64, 'engine/spool_speed', qos_profile_sensor_data
+        )
+        self.twist = self.node.create_publisher(
+            TwistStamped, 'aircraft/twist', qos_profile_sensor_data
+        )
+        self.clock = self.node.create_publisher(Clock, '/clock', 10)
 
     def spin(self, seconds):
         end = time.monotonic() + seconds
@@ -62,7 +82,7 @@ class Probe:
             self.spin(0.02)
 
     def messages(self):
-        return " | ".join(s.message for s in self.statuses if s.message)
+        return ' | '.join(s.message for s in self.statuses if s.message)
 
     def close(self):
         self.ex.shutdown()
@@ -71,14 +91,16 @@ class Probe:
 
 def assert_finite_and_flowing(probe, since):
     new = [b for b in probe.batches if b.first_sample_index >= since]
-    assert new, "the node stopped publishing"
+    assert new, 'the node stopped publishing'
     for b in new:
         assert np.all(np.isfinite(b.journal_xy_m)) and np.all(np.isfinite(b.ring_xy_m))
         assert np.all(np.isfinite(b.spool_speed_rad_s))
 
 
 def last_index(probe):
-    return probe.batches[-1].first_sample_index + probe.batches[-1].n_samples if probe.batches else 0
+    return (
+        probe.batches[-1].first_sample_index + probe.batches[-1].n_samples if probe.batches else 0
+    )
 
 
 def test_bad_messages_are_rejected_and_reported(ros_context):
@@ -87,23 +109,40 @@ def test_bad_messages_are_rejected_and_reported(ros_context):
     try:
         probe.fly(20, 15000.0, (0.0, -1.0, 0.0))
         cases = [
-            ("nan twist", lambda: probe.send_twist((math.nan, 0.0, 0.0)), "non-finite"),
-            ("inf velocity", lambda: probe.send_twist((0.0, 0.0, 0.0), (math.inf, 0.0, 0.0)), "non-finite"),
-            ("negative speed", lambda: probe.speed.publish(Float64(data=-500.0)), "negative spool speed"),
-            ("absurd speed", lambda: probe.speed.publish(Float64(data=1e9)), "above"),
-            ("nan speed", lambda: probe.speed.publish(Float64(data=math.nan)), "not finite"),
-            # out of order while the twist stream is live (a fresh good message first); after a stale
+            ('nan twist', lambda: probe.send_twist((math.nan, 0.0, 0.0)), 'non-finite'),
+            (
+                'inf velocity',
+                lambda: probe.send_twist((0.0, 0.0, 0.0), (math.inf, 0.0, 0.0)),
+                'non-finite',
+            ),
+            (
+                'negative speed',
+                lambda: probe.speed.publish(Float64(data=-500.0)),
+                'negative spool speed',
+            ),
+            ('absurd speed', lambda: probe.speed.publish(Float64(data=1e9)), 'above'),
+            ('nan speed', lambda: probe.speed.publish(Float64(data=math.nan)), 'not finite'),
+            # out of order while the twist stream is live (a fresh good message first); after a
+            # stale
             # gap the order check starts afresh (tests/test_live_inputs.py)
-            ("out of order", lambda: (probe.send_twist((0.0, -1.0, 0.0)),
-                                      probe.send_twist((0.0, -1.0, 0.0), stamp=Time(sec=1, nanosec=0))), "out of order"),
+            (
+                'out of order',
+                lambda: (
+                    probe.send_twist((0.0, -1.0, 0.0)),
+                    probe.send_twist((0.0, -1.0, 0.0), stamp=Time(sec=1, nanosec=0)),
+                ),
+                'out of order',
+            ),
         ]
         for name, send, phrase in cases:
             probe.statuses.clear()
             mark = last_index(probe)
             send()
-            # the status that reports it, and output computed after it (waited for, with a deadline)
-            assert spin_until(probe.ex, lambda: phrase in probe.messages() and last_index(probe) > mark, 20.0), \
-                (name, probe.messages())
+            # the status that reports it, and output computed after it (waited for, with a
+            # deadline)
+            assert spin_until(
+                probe.ex, lambda: phrase in probe.messages() and last_index(probe) > mark, 20.0
+            ), (name, probe.messages())
             assert_finite_and_flowing(probe, mark)
         # a message stamped in the future takes effect on arrival; a burst of thousands is absorbed
         mark = last_index(probe)
@@ -113,31 +152,40 @@ def test_bad_messages_are_rejected_and_reported(ros_context):
         for _ in range(5000):
             probe.speed.publish(Float64(data=16000.0))
         probe.statuses.clear()
-        assert spin_until(probe.ex, lambda: probe.statuses and last_index(probe) > mark
-                          and probe.statuses[-1].spool_speed_rpm == pytest.approx(16000.0, rel=1e-6), 20.0), \
-            [s.spool_speed_rpm for s in probe.statuses]
+        assert spin_until(
+            probe.ex,
+            lambda: (
+                probe.statuses
+                and last_index(probe) > mark
+                and probe.statuses[-1].spool_speed_rpm == pytest.approx(16000.0, rel=1e-6)
+            ),
+            20.0,
+        ), [s.spool_speed_rpm for s in probe.statuses]
         assert_finite_and_flowing(probe, mark)
         # the speed was never poisoned: it stayed within the range the inputs allowed
         assert all(0.0 <= b.spool_speed_rad_s.max() < 2000.0 for b in probe.batches)
     finally:
         probe.close()
         code, _, err = stop_process(proc)
-    assert code == 0 and "Traceback" not in err, err
+    assert code == 0 and 'Traceback' not in err, err
 
 
 def test_stale_inputs_are_reported(ros_context):
-    # 1 s: longer than a busy machine holds up the probe's 50 Hz inputs, shorter than the wait below
-    proc = start_process(node_cmd("-p", "stale_timeout_s:=1.0"))
+    # 1 s: longer than a busy machine holds up the probe's 50 Hz inputs, shorter than the wait
+    # below
+    proc = start_process(node_cmd('-p', 'stale_timeout_s:=1.0'))
     probe = Probe(ros_context)
     try:
         probe.fly(50, 10000.0, (0.0, -2.0, 0.0))
         assert not probe.statuses[-1].inputs_stale
         probe.statuses.clear()
-        quiet_since = time.monotonic()            # the simulator goes quiet
-        assert spin_until(probe.ex, lambda: probe.statuses and probe.statuses[-1].inputs_stale, 20.0)
-        assert time.monotonic() - quiet_since >= 1.0 - 0.05      # not before the timeout
-        assert "stale" in probe.statuses[-1].message
-        assert probe.statuses[-1].spool_speed_rpm == pytest.approx(10000.0)   # speed held
+        quiet_since = time.monotonic()  # the simulator goes quiet
+        assert spin_until(
+            probe.ex, lambda: probe.statuses and probe.statuses[-1].inputs_stale, 20.0
+        )
+        assert time.monotonic() - quiet_since >= 1.0 - 0.05  # not before the timeout
+        assert 'stale' in probe.statuses[-1].message
+        assert probe.statuses[-1].spool_speed_rpm == pytest.approx(10000.0)  # speed held
     finally:
         probe.close()
         code, _, err = stop_process(proc)
@@ -145,12 +193,15 @@ def test_stale_inputs_are_reported(ros_context):
 
 
 def test_clock_jumping_back_resets_the_state(ros_context):
-    proc = start_process(node_cmd("-p", "use_sim_time:=true"))
+    proc = start_process(node_cmd('-p', 'use_sim_time:=true'))
     probe = Probe(ros_context)
     t = [100.0]
 
     def advance(until, timeout_s=30.0, step=0.005):
-        """Run the simulator's clock on (``step`` per round) until ``until()`` holds; False at the deadline."""
+        """Run the simulator's clock on (``step`` per round) until ``until()`` holds.
+
+        False at the deadline.
+        """
         end = time.monotonic() + timeout_s
         while time.monotonic() < end:
             if until():
@@ -163,33 +214,45 @@ def test_clock_jumping_back_resets_the_state(ros_context):
         return until()
 
     try:
-        assert spin_until(probe.ex, lambda: "rotor_vib_node" in probe.node.get_node_names(), 30.0)
-        assert advance(lambda: len(probe.batches) >= 3), "no output under sim time"
+        assert spin_until(probe.ex, lambda: 'rotor_vib_node' in probe.node.get_node_names(), 30.0)
+        assert advance(lambda: len(probe.batches) >= 3), 'no output under sim time'
         stamp = probe.batches[-1].start_time_s
-        assert 100.0 < stamp < t[0]                       # stamps follow /clock
-        t[0] -= 1.0                                       # the simulator rewinds
+        assert 100.0 < stamp < t[0]  # stamps follow /clock
+        t[0] -= 1.0  # the simulator rewinds
         probe.statuses.clear()
-        assert advance(lambda: any(s.state_resets >= 1 for s in probe.statuses)
-                       and "clock jumped back" in probe.messages())
-        # a simulator that runs far ahead (2 s in one /clock step): the node computes at most 0.5 s of
+        assert advance(
+            lambda: (
+                any(s.state_resets >= 1 for s in probe.statuses)
+                and 'clock jumped back' in probe.messages()
+            )
+        )
+        # a simulator that runs far ahead (2 s in one /clock step): the node computes at most 0.5 s
+        # of
         # backlog, skips the rest, counts it and leaves a gap in first_sample_index
         n = len(probe.batches)
-        assert advance(lambda: len(probe.batches) >= n + 3 and probe.statuses)      # running again
+        assert advance(lambda: len(probe.batches) >= n + 3 and probe.statuses)  # running again
         before = last_index(probe)
         dropped_before = probe.statuses[-1].dropped_steps
         t[0] += 2.0
         probe.statuses.clear()
 
         def gap_marked():
-            starts = [b.first_sample_index for b in probe.batches if b.first_sample_index >= before]
+            starts = [
+                b.first_sample_index for b in probe.batches if b.first_sample_index >= before
+            ]
             ends = [b.first_sample_index + b.n_samples for b in probe.batches]
             return any(s0 not in ends for s0 in starts)
 
-        assert advance(lambda: probe.statuses and probe.statuses[-1].dropped_steps > dropped_before
-                       and "fell behind" in probe.messages()), probe.messages()
-        assert advance(gap_marked), "no gap marked in first_sample_index"
+        assert advance(
+            lambda: (
+                probe.statuses
+                and probe.statuses[-1].dropped_steps > dropped_before
+                and 'fell behind' in probe.messages()
+            )
+        ), probe.messages()
+        assert advance(gap_marked), 'no gap marked in first_sample_index'
         assert_finite_and_flowing(probe, before)
     finally:
         probe.close()
         code, _, err = stop_process(proc)
-    assert code == 0 and "Traceback" not in err, err
+    assert code == 0 and 'Traceback' not in err, err

@@ -1,43 +1,61 @@
 """Signal analysis on synthetic signals with known answers."""
+
 import math
 
 import numpy as np
 import pytest
-
-from rotor_vib_node.analysis.signals import (amplitude_spectrum, once_per_rev, order_track, spectral_peaks,
-                                            sweep_maxima, waterfall)
+from rotor_vib_node.analysis.signals import (
+    amplitude_spectrum,
+    once_per_rev,
+    order_track,
+    spectral_peaks,
+    sweep_maxima,
+    waterfall,
+)
 
 
 def test_sum_of_sinusoids_amplitudes_frequencies_and_labels():
     fs, T = 25000.0, 1.0
     t = np.arange(int(fs * T)) / fs
     f_rot = 333.3
-    x = 40e-6 * np.cos(2 * math.pi * f_rot * t) + 8e-6 * np.sin(2 * math.pi * 2 * f_rot * t) \
-        + 5e-6 * np.cos(2 * math.pi * f_rot / 2 * t + 0.3) + 3e-6 * np.cos(2 * math.pi * 1873.0 * t)
+    x = (
+        40e-6 * np.cos(2 * math.pi * f_rot * t)
+        + 8e-6 * np.sin(2 * math.pi * 2 * f_rot * t)
+        + 5e-6 * np.cos(2 * math.pi * f_rot / 2 * t + 0.3)
+        + 3e-6 * np.cos(2 * math.pi * 1873.0 * t)
+    )
     f, a = amplitude_spectrum(x, fs)
-    peaks = spectral_peaks(f, a, n=4, rotation_hz=f_rot, extra_lines={"VC left": 1873.0})
+    peaks = spectral_peaks(f, a, n=4, rotation_hz=f_rot, extra_lines={'VC left': 1873.0})
     got = {p.label: p for p in peaks}
-    assert set(got) == {"1x", "2x", "1/2x", "VC left"}
-    for label, freq, amp in (("1x", f_rot, 40e-6), ("2x", 2 * f_rot, 8e-6), ("1/2x", f_rot / 2, 5e-6),
-                             ("VC left", 1873.0, 3e-6)):
+    assert set(got) == {'1x', '2x', '1/2x', 'VC left'}
+    for label, freq, amp in (
+        ('1x', f_rot, 40e-6),
+        ('2x', 2 * f_rot, 8e-6),
+        ('1/2x', f_rot / 2, 5e-6),
+        ('VC left', 1873.0, 3e-6),
+    ):
         assert got[label].frequency_hz == pytest.approx(freq, abs=0.2)
-        assert got[label].amplitude == pytest.approx(amp, rel=0.03)   # off-bin Hann estimate: within 3 %
+        assert got[label].amplitude == pytest.approx(
+            amp, rel=0.03
+        )  # off-bin Hann estimate: within 3 %
 
 
 def test_chirp_through_a_resonance_order_tracking_finds_it():
-    """A run-up 100 -> 400 rev/s through a single-degree resonance at 250 Hz (zeta 5 %): the 1x order
-    amplitude must peak at 250 * 60 = 15000 rpm, and follow |H| of the oscillator."""
+    """A run-up 100 -> 400 rev/s through a single-degree resonance at 250 Hz (zeta 5 %).
+
+    The 1x order amplitude must peak at 250 * 60 = 15000 rpm, and follow |H| of the oscillator.
+    """
     fs = 50000.0
     T = 3.0
     t = np.arange(int(fs * T)) / fs
     f0, f1 = 100.0, 400.0
     freq = f0 + (f1 - f0) * t / T
-    psi = 2 * math.pi * (f0 * t + 0.5 * (f1 - f0) * t ** 2 / T)
+    psi = 2 * math.pi * (f0 * t + 0.5 * (f1 - f0) * t**2 / T)
     fn, zeta = 250.0, 0.05
     r = freq / fn
-    H = 1.0 / np.sqrt((1 - r ** 2) ** 2 + (2 * zeta * r) ** 2)
-    phase = np.arctan2(2 * zeta * r, 1 - r ** 2)
-    x = 1e-6 * H * np.cos(psi - phase)            # quasi-steady response, slow sweep
+    H = 1.0 / np.sqrt((1 - r**2) ** 2 + (2 * zeta * r) ** 2)
+    phase = np.arctan2(2 * zeta * r, 1 - r**2)
+    x = 1e-6 * H * np.cos(psi - phase)  # quasi-steady response, slow sweep
     speeds, amps = order_track(t, np.mod(psi, 2 * math.pi), 2 * math.pi * freq, x, orders=(1, 2))
     k = int(np.argmax(amps[1]))
     assert speeds[k] == pytest.approx(15000.0, rel=0.01)
@@ -46,30 +64,46 @@ def test_chirp_through_a_resonance_order_tracking_finds_it():
 
 
 def test_sweep_maxima_finds_the_resonance_of_each_run_and_ignores_plateaus():
-    """A flight's speed history: a plateau, a run-down through a resonance at 15000 rpm, a plateau at
-    idle (constant, large response: no sweep there), a run-up through it again, a plateau. One maximum
-    per sweep, at the resonance, with its direction; the plateaus contribute nothing."""
+    """A flight's speed history.
+
+    A plateau, a run-down through a resonance at 15000 rpm, a plateau at idle (constant, large
+    response: no sweep there), a run-up through it again, a plateau. One maximum per sweep, at the
+    resonance, with its direction; the plateaus contribute nothing.
+    """
     fn, zeta = 15000.0, 0.05
 
     def response(rpm):
         r = rpm / fn
-        return 1.0 / np.sqrt((1 - r ** 2) ** 2 + (2 * zeta * r) ** 2)
+        return 1.0 / np.sqrt((1 - r**2) ** 2 + (2 * zeta * r) ** 2)
 
-    speed = np.concatenate([np.full(50, 30000.0), np.linspace(30000, 12000, 400), np.full(80, 12000.0),
-                            np.linspace(12000, 30000, 300), np.full(50, 30000.0)])
+    speed = np.concatenate(
+        [
+            np.full(50, 30000.0),
+            np.linspace(30000, 12000, 400),
+            np.full(80, 12000.0),
+            np.linspace(12000, 30000, 300),
+            np.full(50, 30000.0),
+        ]
+    )
     found = sweep_maxima(speed, response(speed))
-    assert [m["direction"] for m in found] == ["run-down", "run-up"]
+    assert [m['direction'] for m in found] == ['run-down', 'run-up']
     for m in found:
-        assert m["speed_rpm"] == pytest.approx(fn, rel=0.01)
-        assert m["amplitude"] == pytest.approx(1 / (2 * zeta), rel=0.01)
-    # a monotonic sweep whose maximum is at its end (no resonance inside) and a short sweep: nothing
+        assert m['speed_rpm'] == pytest.approx(fn, rel=0.01)
+        assert m['amplitude'] == pytest.approx(1 / (2 * zeta), rel=0.01)
+    # a monotonic sweep whose maximum is at its end (no resonance inside) and a short sweep:
+    # nothing
     assert sweep_maxima(np.linspace(1000, 9000, 100), response(np.linspace(1000, 9000, 100))) == []
-    assert sweep_maxima(np.linspace(14800, 15200, 50), response(np.linspace(14800, 15200, 50))) == []
+    assert (
+        sweep_maxima(np.linspace(14800, 15200, 50), response(np.linspace(14800, 15200, 50))) == []
+    )
 
 
 def test_quasi_periodic_motion_closes_a_curve_in_the_poincare_section():
-    """x = cos(w1 t) + 0.5 cos(w2 t) with w2 / w1 irrational: once per revolution of w1 the samples
-    lie on the closed curve traced by the second frequency (a circle of radius 0.5 about (1, 0))."""
+    """Quasi-periodic x = cos(w1 t) + 0.5 cos(w2 t) with w2 / w1 irrational.
+
+    Once per revolution of w1 the samples lie on the closed curve traced by the second frequency (a
+    circle of radius 0.5 about (1, 0)).
+    """
     fs = 20000.0
     t = np.arange(int(fs * 20.0)) / fs
     w1 = 2 * math.pi * 50.0
@@ -79,9 +113,9 @@ def test_quasi_periodic_motion_closes_a_curve_in_the_poincare_section():
     ts, xs, ys = once_per_rev(t, np.mod(w1 * t, 2 * math.pi), x, y)
     assert len(ts) > 900
     radius = np.hypot(xs - 1.0, ys)
-    assert np.allclose(radius, 0.5, atol=2e-3)                  # on the closed curve
+    assert np.allclose(radius, 0.5, atol=2e-3)  # on the closed curve
     angles = np.sort(np.arctan2(ys, xs - 1.0))
-    assert np.max(np.diff(angles)) < 0.1                         # and filling it (not a few points)
+    assert np.max(np.diff(angles)) < 0.1  # and filling it (not a few points)
     # a periodic (single-frequency) motion gives one point instead
     ts1, xs1, ys1 = once_per_rev(t, np.mod(w1 * t, 2 * math.pi), np.cos(w1 * t), np.sin(w1 * t))
     assert np.ptp(xs1) < 1e-3 and np.ptp(ys1) < 1e-3

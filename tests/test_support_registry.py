@@ -1,8 +1,11 @@
-"""The registry of support element kinds: every kind's compiled force against its documented reference,
-one dispatch branch per kind, the kernel table, and the compiled-code cache keyed on the sources."""
+"""The registry of support element kinds.
+
+Every kind's compiled force against its documented reference, one dispatch branch per kind, the
+kernel table, and the compiled-code cache keyed on the sources.
+"""
+
 import numpy as np
 import pytest
-
 from rotor_vib_node import jit
 from rotor_vib_node.model.assembly import assemble
 from rotor_vib_node.model.definition import parse_rotor
@@ -13,8 +16,8 @@ from rotors import small_nonlinear
 
 
 def test_every_kind_is_dispatched_and_its_kernel_matches_its_reference():
-    system = RotorSystem(assemble(parse_rotor(small_nonlinear(), "small")))
-    assert {e.kind.key for e in system.elements} == set(BY_KEY)   # the test rotor uses every kind
+    system = RotorSystem(assemble(parse_rotor(small_nonlinear(), 'small')))
+    assert {e.kind.key for e in system.elements} == set(BY_KEY)  # the test rotor uses every kind
     kernel.check_dispatch()
     ek, ed, ep, ea, en = system.kernel_args
     trig = np.empty((len(ek), 2, max(1, en.max())))
@@ -27,54 +30,66 @@ def test_every_kind_is_dispatched_and_its_kernel_matches_its_reference():
             d_dot = rng.normal(size=2) * 0.05
             out = kernel.element_force(ek[i], ep[i], trig[i], d[0], d[1], d_dot[0], d_dot[1])
             angle = 0.0 if e.angle_slot is None else angles[e.angle_slot]
-            F, t_pos = e.kind.reference_force(e.params, d, d_dot, angle, 0.0, position_tangent=False)
-            _, t_vel = e.kind.reference_force(e.params, d, d_dot, angle, 1.0, position_tangent=False)
+            F, t_pos = e.kind.reference_force(
+                e.params, d, d_dot, angle, 0.0, position_tangent=False
+            )
+            _, t_vel = e.kind.reference_force(
+                e.params, d, d_dot, angle, 1.0, position_tangent=False
+            )
             np.testing.assert_allclose(out[:2], F, rtol=1e-12, atol=1e-12 * np.abs(F).max())
             K = np.array(out[2:6]).reshape(2, 2)
             C = np.array(out[6:]).reshape(2, 2)
             scale = max(np.abs(K).max(), 1.0)
             np.testing.assert_allclose(K, t_pos, rtol=1e-5, atol=1e-5 * scale)
-            np.testing.assert_allclose(C, t_vel - t_pos, rtol=1e-5, atol=1e-5 * max(np.abs(C).max(), 1e-12))
+            np.testing.assert_allclose(
+                C, t_vel - t_pos, rtol=1e-5, atol=1e-5 * max(np.abs(C).max(), 1e-12)
+            )
 
 
 def test_the_kernel_table_follows_the_elements():
-    system = RotorSystem(assemble(parse_rotor(small_nonlinear(), "small")))
+    system = RotorSystem(assemble(parse_rotor(small_nonlinear(), 'small')))
     ek, ed, ep, ea, en = system.kernel_args
     pos = {int(d): i for i, d in enumerate(system.nl_dofs)}
     for i, e in enumerate(system.elements):
         assert ek[i] == e.kind.code and list(ed[i, :2]) == [pos[d] for d in e.a]
         assert (list(ed[i, 2:]) == [-1, -1]) == (e.b is None) == (e.kind.between[1] == GROUND)
-        assert list(ep[i, :e.kind.n_columns]) == pytest.approx(e.kind.pack(e.params))
+        assert list(ep[i, : e.kind.n_columns]) == pytest.approx(e.kind.pack(e.params))
         assert (ea[i] >= 0) == (e.kind.angle_ratio(e.params) is not None)
         assert en[i] == (e.kind.rolling_elements(e.params) if ea[i] >= 0 else 0)
 
 
 def test_a_kind_without_a_kernel_branch_is_refused():
     class Unknown(type(KINDS[0])):
-        key = "unknown"
+        key = 'unknown'
         code = 99
 
-    system = RotorSystem(assemble(parse_rotor(small_nonlinear(), "small")))
+    system = RotorSystem(assemble(parse_rotor(small_nonlinear(), 'small')))
     e = system.elements[0]
     bad = type(e)(Unknown(), e.params, e.support, e.a, e.b, e.angle_slot)
-    with pytest.raises(RuntimeError, match="no branch"):
+    with pytest.raises(RuntimeError, match='no branch'):
         kernel.pack([bad], system.nl_dofs)
 
 
 def test_compiled_code_cache_is_keyed_on_every_compiled_source(tmp_path, monkeypatch):
     import shutil
 
-    pkg = tmp_path / "rotor_vib_node"
-    shutil.copytree(jit._PACKAGE, pkg, ignore=shutil.ignore_patterns("__pycache__"))
-    monkeypatch.setattr(jit, "_PACKAGE", pkg)
+    pkg = tmp_path / 'rotor_vib_node'
+    shutil.copytree(jit._PACKAGE, pkg, ignore=shutil.ignore_patterns('__pycache__'))
+    monkeypatch.setattr(jit, '_PACKAGE', pkg)
     before = jit.source_hash()
     assert before == jit.source_hash()
-    sfd = pkg / "model" / "supports" / "squeeze_film_damper.py"       # called from the stepping kernel
-    sfd.write_text(sfd.read_text() + "\n# changed\n")
+    sfd = pkg / 'model' / 'supports' / 'squeeze_film_damper.py'  # called from the stepping kernel
+    sfd.write_text(sfd.read_text() + '\n# changed\n')
     assert jit.source_hash() != before
-    other = pkg / "cli.py"                                            # no compiled code
+    other = pkg / 'cli.py'  # no compiled code
     changed = jit.source_hash()
-    other.write_text(other.read_text() + "\n# changed\n")
+    other.write_text(other.read_text() + '\n# changed\n')
     assert jit.source_hash() == changed
-    assert jit.cache_dir({"NUMBA_CACHE_DIR": str(tmp_path / "nb")}) == tmp_path / "nb" / f"rotor_vib-{changed}"
-    assert jit.cache_dir({"XDG_CACHE_HOME": str(tmp_path / "xdg")}) == tmp_path / "xdg" / "rotor_vib" / f"numba-{changed}"
+    assert (
+        jit.cache_dir({'NUMBA_CACHE_DIR': str(tmp_path / 'nb')})
+        == tmp_path / 'nb' / f'rotor_vib-{changed}'
+    )
+    assert (
+        jit.cache_dir({'XDG_CACHE_HOME': str(tmp_path / 'xdg')})
+        == tmp_path / 'xdg' / 'rotor_vib' / f'numba-{changed}'
+    )

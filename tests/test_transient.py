@@ -1,13 +1,15 @@
-"""The transient solver against independent checks: an implicit reference integrator, energy
-conservation, time-step convergence, the kernel against the documented force functions, and the
-bearings' varying-compliance frequency in the spectrum of a balanced rotor."""
+"""The transient solver against independent checks.
+
+An implicit reference integrator, energy conservation, time-step convergence, the kernel against
+the documented force functions, and the bearings' varying-compliance frequency in the spectrum of a
+balanced rotor.
+"""
+
 import math
 
+from conftest import REPO
 import numpy as np
 import pytest
-from scipy.integrate import solve_ivp
-
-from conftest import REPO
 from rotor_vib_node.model.assembly import assemble, load_model
 from rotor_vib_node.model.definition import parse_rotor
 from rotor_vib_node.model.maneuver import ManeuverState
@@ -15,32 +17,39 @@ from rotor_vib_node.solver.newmark import Inputs, NewmarkSolver, SolverSettings
 from rotor_vib_node.solver.simulation import Simulation
 from rotor_vib_node.solver.system import RotorSystem
 from rotors import friswell_5_9_1, small_nonlinear
+from scipy.integrate import solve_ivp
 
 RPM = 2 * math.pi / 60
 
 
 def test_kernel_matches_the_documented_force_functions():
-    model = assemble(parse_rotor(small_nonlinear(), "small"))
+    model = assemble(parse_rotor(small_nonlinear(), 'small'))
     system = RotorSystem(model)
     rng = np.random.default_rng(4)
     for _ in range(20):
-        q = rng.normal(size=model.n_dof) * 2.5e-5   # rings inside the damper clearance (no contact penalty)
+        q = (
+            rng.normal(size=model.n_dof) * 2.5e-5
+        )  # rings inside the damper clearance (no contact penalty)
         v = rng.normal(size=model.n_dof) * 0.05
         cages = rng.uniform(0, 6.3, 2)
         f1, t1 = system.nonlinear(q, v, cages, 3e4)
-        # the kernel's damper tangent is analytic in velocity and leaves out the film's position derivative
+        # the kernel's damper tangent is analytic in velocity and leaves out the film's position
+        # derivative
         f2, t2 = system.nonlinear_reference(q, v, cages, 3e4, damper_position_tangent=False)
         np.testing.assert_allclose(f1, f2, rtol=1e-12, atol=1e-12 * np.abs(f2).max())
         np.testing.assert_allclose(t1, t2, rtol=1e-5, atol=1e-5 * np.abs(t2).max())
 
 
 def test_agrees_with_scipy_lsoda_on_a_small_nonlinear_rotor():
-    """The full nonlinear model (Hertz bearings, pi-film dampers, unbalance, gyroscopics) at 6000 rpm,
-    integrated by scipy's LSODA (ODEPACK: stiff BDF / Adams, switching) on the first-order form with the
-    reference force functions, against Newmark-NR at 2 us."""
-    model = assemble(parse_rotor(small_nonlinear(), "small"))
+    """The full nonlinear model agrees with scipy's LSODA.
+
+    Hertz bearings, pi-film dampers, unbalance, gyroscopics at 6000 rpm, integrated by scipy's
+    LSODA (ODEPACK: stiff BDF / Adams, switching) on the first-order form with the reference force
+    functions, against Newmark-NR at 2 us.
+    """
+    model = assemble(parse_rotor(small_nonlinear(), 'small'))
     speed = 6000 * RPM
-    sim = Simulation(model, lambda t: Inputs(speed), 50000.0, 2e-6, engine="reference")
+    sim = Simulation(model, lambda t: Inputs(speed), 50000.0, 2e-6, engine='reference')
     system = sim.system
     n = model.n_dof
     Minv = np.linalg.inv(system.M)
@@ -67,8 +76,17 @@ def test_agrees_with_scipy_lsoda_on_a_small_nonlinear_rotor():
         return np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ (Kt + dq), -Minv @ (D + dv)]])
 
     T = 0.015
-    ref = solve_ivp(rhs, (0, T), np.zeros(2 * n), method="LSODA", jac=jac, rtol=1e-9, atol=1e-13,
-                    dense_output=True, max_step=2e-5)
+    ref = solve_ivp(
+        rhs,
+        (0, T),
+        np.zeros(2 * n),
+        method='LSODA',
+        jac=jac,
+        rtol=1e-9,
+        atol=1e-13,
+        dense_output=True,
+        max_step=2e-5,
+    )
     assert ref.success
     times, xs = [], []
     for b, d in sim.run(T):
@@ -78,18 +96,20 @@ def test_agrees_with_scipy_lsoda_on_a_small_nonlinear_rotor():
     x = np.concatenate(xs)
     x_ref = ref.sol(t)[disk_x]
     peak = np.abs(x_ref).max()
-    assert peak > 5e-6   # a real response, with the bearings in and out of contact
+    assert peak > 5e-6  # a real response, with the bearings in and out of contact
     assert np.abs(x - x_ref).max() < 0.01 * peak
 
 
 def test_energy_is_conserved_by_average_acceleration_on_the_undamped_linear_rotor():
-    model = assemble(parse_rotor(friswell_5_9_1(), "friswell"))
+    model = assemble(parse_rotor(friswell_5_9_1(), 'friswell'))
     system = RotorSystem(model)
     assert not np.any(system.C)
     solver = NewmarkSolver(system)
     speed = 3000 * RPM
     st = solver.initial_state(Inputs(speed))
-    st.q = np.linalg.solve(model.K, np.ones(model.n_dof) * 10.0)   # released from a static deflection
+    st.q = np.linalg.solve(
+        model.K, np.ones(model.n_dof) * 10.0
+    )  # released from a static deflection
     st.a = np.linalg.solve(model.M, -model.K @ st.q)
 
     def energy(s):
@@ -104,17 +124,19 @@ def test_energy_is_conserved_by_average_acceleration_on_the_undamped_linear_roto
 
 
 def _disk1_history(dt, duration, speed_rpm):
-    model = load_model(REPO / "config" / "gas_generator.yaml")
-    sim = Simulation(model, lambda t: Inputs(speed_rpm * RPM), 25000.0, dt, engine="reference")
+    model = load_model(REPO / 'config' / 'gas_generator.yaml')
+    sim = Simulation(model, lambda t: Inputs(speed_rpm * RPM), 25000.0, dt, engine='reference')
     out = np.concatenate([d.xy_m[:, 0, :] for _, d in sim.run(duration)])
     return out, sim
 
 
-@pytest.mark.parametrize("coarse_dt", [2e-5, 1e-5])
+@pytest.mark.parametrize('coarse_dt', [2e-5, 1e-5])
 def test_time_step_convergence_at_45000_rpm(coarse_dt):
-    """Halving the internal step (20 -> 10 us, 10 -> 5 us) changes the disk-1 response by less than 2 % of
-    its peak over the first 6 ms of a start at 45000 rpm (both bearings and dampers active). 20 us is
-    the real-time engine's step (rotor-vib bench)."""
+    """Halving the internal step changes the response by less than 2 % of its peak.
+
+    20 -> 10 us, 10 -> 5 us: the disk-1 response over the first 6 ms of a start at 45000 rpm (both
+    bearings and dampers active). 20 us is the real-time engine's step (rotor-vib bench).
+    """
     coarse, sim = _disk1_history(coarse_dt, 0.006, 45000.0)
     fine, _ = _disk1_history(coarse_dt / 2, 0.006, 45000.0)
     assert sim.h == pytest.approx(coarse_dt)
@@ -124,14 +146,27 @@ def test_time_step_convergence_at_45000_rpm(coarse_dt):
 
 
 def test_varying_compliance_frequency_of_a_balanced_rotor():
-    """No unbalance, gravity on, 3000 rpm: the only excitation of the (loaded) bearings is the balls
-    passing the load zone, at N_b * f_cage of each bearing; the two strongest peaks of the journal's
-    spectrum between 100 Hz and 1 kHz are those two frequencies."""
+    """No unbalance, gravity on, 3000 rpm.
+
+    The only excitation of the (loaded) bearings is the balls passing the load zone, at N_b *
+    f_cage of each bearing; the two strongest peaks of the journal's spectrum between 100 Hz and 1
+    kHz are those two frequencies.
+    """
     from rotor_vib_node.scenario import parse_scenario
 
-    sc = parse_scenario({"name": "vc", "rotor": str(REPO / "config" / "gas_generator.yaml"), "duration_s": 0.25,
-                         "time_step_s": 2.5e-5, "output_sample_rate_hz": 5000.0, "speed_profile_rpm": [[0, 3000]],
-                         "unbalance_scale": 0.0, "maneuver": {"gravity": True}}, "vc")
+    sc = parse_scenario(
+        {
+            'name': 'vc',
+            'rotor': str(REPO / 'config' / 'gas_generator.yaml'),
+            'duration_s': 0.25,
+            'time_step_s': 2.5e-5,
+            'output_sample_rate_hz': 5000.0,
+            'speed_profile_rpm': [[0, 3000]],
+            'unbalance_scale': 0.0,
+            'maneuver': {'gravity': True},
+        },
+        'vc',
+    )
     from rotor_vib_node.offline import build_simulation
 
     sim = build_simulation(sc)
@@ -143,22 +178,31 @@ def test_varying_compliance_frequency_of_a_balanced_rotor():
     band = np.nonzero((freqs > 100) & (freqs < 1000))[0]
     local_max = [i for i in band if spec[i] >= spec[i - 1] and spec[i] >= spec[i + 1]]
     two = sorted(sorted(local_max, key=lambda i: spec[i])[-2:])
-    f_left = 17 * 50.0 * 46 / (46 + 73.7)     # 326.6 Hz
-    f_right = 18 * 50.0 * 50 / (50 + 73.4)    # 364.7 Hz: the stiffer right support shows at the left too
+    f_left = 17 * 50.0 * 46 / (46 + 73.7)  # 326.6 Hz
+    f_right = (
+        18 * 50.0 * 50 / (50 + 73.4)
+    )  # 364.7 Hz: the stiffer right support shows at the left too
     assert abs(freqs[two[0]] - f_left) < 10.0 and abs(freqs[two[1]] - f_right) < 10.0, freqs[two]
     assert min(spec[two]) > 10 * np.median(spec[band])
-    assert np.mean(ys) < -1e-5   # gravity sits the journal low in the clearance
+    assert np.mean(ys) < -1e-5  # gravity sits the journal low in the clearance
 
 
 def test_unbalance_phase_is_the_integral_of_speed_during_a_ramp():
-    """During a linear run-up, psi = integral(Omega dt) = Omega0 t + alpha t^2 / 2, not Omega(t) t."""
-    model = assemble(parse_rotor(small_nonlinear(), "small"))
+    """During a linear run-up, psi = integral(Omega dt) = Omega0 t + alpha t^2 / 2.
+
+    Not Omega(t) t.
+    """
+    model = assemble(parse_rotor(small_nonlinear(), 'small'))
     alpha = 2000.0
-    sim = Simulation(model, lambda t: Inputs(100.0 + alpha * t, alpha), 20000.0, 5e-6, engine="reference")
+    sim = Simulation(
+        model, lambda t: Inputs(100.0 + alpha * t, alpha), 20000.0, 5e-6, engine='reference'
+    )
     batches = [b for b, _ in sim.run(0.01)]
-    t = np.concatenate([b.start_time_s + np.arange(b.n_samples) * b.sample_period_s for b in batches])
+    t = np.concatenate(
+        [b.start_time_s + np.arange(b.n_samples) * b.sample_period_s for b in batches]
+    )
     psi = np.concatenate([b.shaft_angle_rad for b in batches])
-    expected = np.mod(100.0 * t + 0.5 * alpha * t ** 2, 2 * math.pi)
+    expected = np.mod(100.0 * t + 0.5 * alpha * t**2, 2 * math.pi)
     diff = np.angle(np.exp(1j * (psi - expected)))
     assert np.abs(diff).max() < 1e-9
 
@@ -166,12 +210,14 @@ def test_unbalance_phase_is_the_integral_of_speed_during_a_ramp():
 def test_failure_is_reported_and_the_state_is_kept():
     from rotor_vib_node.solver.newmark import SolverFailure
 
-    model = assemble(parse_rotor(small_nonlinear(), "small"))
-    solver = NewmarkSolver(RotorSystem(model), SolverSettings(max_iterations=2, max_halvings=1, rtol=1e-30,
-                                                              qtol=1e-30))
+    model = assemble(parse_rotor(small_nonlinear(), 'small'))
+    solver = NewmarkSolver(
+        RotorSystem(model),
+        SolverSettings(max_iterations=2, max_halvings=1, rtol=1e-30, qtol=1e-30),
+    )
     st = solver.initial_state(Inputs(3000.0))
     before = st.q.copy()
-    with pytest.raises(SolverFailure, match="did not converge"):
+    with pytest.raises(SolverFailure, match='did not converge'):
         solver.step(st, 1e-5, lambda t: Inputs(3000.0))
     np.testing.assert_array_equal(st.q, before)
     assert st.failures == 1 and np.all(np.isfinite(st.q))

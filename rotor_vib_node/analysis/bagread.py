@@ -1,9 +1,13 @@
-"""Reading a rotor_vib bag (from ``rotor-vib simulate`` or a recording of the node) back into
-continuous signals, checking ``first_sample_index`` for gaps."""
+"""Read a rotor_vib bag back into continuous signals, checking for gaps.
+
+The bag comes from ``rotor-vib simulate`` or a recording of the node; gaps are jumps in
+``first_sample_index``.
+"""
+
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
+import math
 from pathlib import Path
 
 import numpy as np
@@ -12,41 +16,46 @@ import yaml
 from ..errors import RotorVibError
 from ..io.mcapread import raw_messages
 
-BEARING_TOPIC = "/rotor/bearing_displacement"
-DISK_TOPIC = "/rotor/disk_orbit"
-TWIST_TOPIC = "/aircraft/twist"
-SPEED_TOPIC = "/engine/spool_speed"
-LOAD_TOPIC = "/aircraft/load_factor"
-MANEUVER_TOPIC = "/aircraft/maneuver"
+BEARING_TOPIC = '/rotor/bearing_displacement'
+DISK_TOPIC = '/rotor/disk_orbit'
+TWIST_TOPIC = '/aircraft/twist'
+SPEED_TOPIC = '/engine/spool_speed'
+LOAD_TOPIC = '/aircraft/load_factor'
+MANEUVER_TOPIC = '/aircraft/maneuver'
 STREAM_TOPICS = {BEARING_TOPIC, DISK_TOPIC}
 FLIGHT_TOPICS = {TWIST_TOPIC, SPEED_TOPIC, LOAD_TOPIC, MANEUVER_TOPIC}
 
 
 @dataclass
 class Streams:
-    """Samples in index order. ``gaps``: (first missing index, count) for every jump in the index."""
+    """Samples in index order.
+
+    ``gaps``: (first missing index, count) for every jump in the index.
+    """
 
     index: np.ndarray
-    t: np.ndarray                 # s (header stamps)
+    t: np.ndarray  # s (header stamps)
     sample_period_s: float
     speed_rad_s: np.ndarray
     shaft_angle_rad: np.ndarray
     bearing_names: list[str]
-    journal_xy_m: np.ndarray      # (n, nb, 2)
+    journal_xy_m: np.ndarray  # (n, nb, 2)
     ring_xy_m: np.ndarray
     disk_names: list[str]
-    disk_xy_m: np.ndarray         # (n, nd, 2), aligned with index (NaN where a disk sample is missing)
+    disk_xy_m: np.ndarray  # (n, nd, 2), aligned with index (NaN where a disk sample is missing)
     gaps: list = field(default_factory=list)
     custom_data: dict = field(default_factory=dict)
-    truncated: bool = False       # the bag is damaged: a file cut short (recorder killed), no footer, a bad chunk
-    damage: list = field(default_factory=list)    # what was lost, one sentence each (mcap_records)
+    truncated: bool = (
+        False  # the bag is damaged: a file cut short (recorder killed), no footer, a bad chunk
+    )
+    damage: list = field(default_factory=list)  # what was lost, one sentence each (mcap_records)
 
     @property
     def fs_hz(self) -> float:
         return 1.0 / self.sample_period_s
 
     def longest_segment(self) -> slice:
-        """The longest run of samples without a gap."""
+        """Return the longest run of samples without a gap."""
         breaks = np.nonzero(np.diff(self.index) != 1)[0]
         edges = np.concatenate([[0], breaks + 1, [len(self.index)]])
         k = int(np.argmax(np.diff(edges)))
@@ -54,14 +63,20 @@ class Streams:
 
 
 def read_streams(bag: str | Path) -> Streams:
-    """The rotor's output streams of ``bag`` (see :func:`read_bag` for the flight inputs too)."""
+    """Return the rotor's output streams of ``bag``.
+
+    See :func:`read_bag` for the flight inputs too.
+    """
     bag = _bag_folder(bag)
     raw, damage = raw_messages(bag, STREAM_TOPICS)
     return _streams(bag, raw, damage)
 
 
 def read_flight_inputs(bag: str | Path) -> FlightInputs:
-    """The node's inputs (and the bridge's extra topics) recorded in ``bag``, time-ordered."""
+    """Return the node's inputs (and the bridge's extra topics) recorded in ``bag``.
+
+    Time-ordered.
+    """
     raw, _ = raw_messages(_bag_folder(bag), FLIGHT_TOPICS)
     return _flight_inputs(raw)
 
@@ -70,14 +85,16 @@ def read_bag(bag: str | Path) -> tuple[Streams, FlightInputs]:
     """Streams and flight inputs of ``bag`` from one pass over its files."""
     bag = _bag_folder(bag)
     raw, damage = raw_messages(bag, STREAM_TOPICS | FLIGHT_TOPICS)
-    return (_streams(bag, [r for r in raw if r[0] in STREAM_TOPICS], damage),
-            _flight_inputs([r for r in raw if r[0] in FLIGHT_TOPICS]))
+    return (
+        _streams(bag, [r for r in raw if r[0] in STREAM_TOPICS], damage),
+        _flight_inputs([r for r in raw if r[0] in FLIGHT_TOPICS]),
+    )
 
 
 def _bag_folder(bag: str | Path) -> Path:
     bag = Path(bag)
-    if not (bag / "metadata.yaml").is_file():
-        raise RotorVibError(f"{bag}: not a rosbag2 bag folder (no metadata.yaml)")
+    if not (bag / 'metadata.yaml').is_file():
+        raise RotorVibError(f'{bag}: not a rosbag2 bag folder (no metadata.yaml)')
     return bag
 
 
@@ -90,7 +107,7 @@ def _streams(bag: Path, raw: list, damage: list[str]) -> Streams:
         msg = store.deserialize_cdr(data, schema)
         (bearings if topic == BEARING_TOPIC else disks).append(msg)
     if not bearings:
-        raise RotorVibError(f"{bag}: no {BEARING_TOPIC} messages")
+        raise RotorVibError(f'{bag}: no {BEARING_TOPIC} messages')
     bearings.sort(key=lambda m: m.first_sample_index)
     disks.sort(key=lambda m: m.first_sample_index)
     nb = len(bearings[0].bearing_names)
@@ -103,14 +120,23 @@ def _streams(bag: Path, raw: list, damage: list[str]) -> Streams:
             if m.first_sample_index > expected:
                 gaps.append((int(expected), int(m.first_sample_index - expected)))
             else:
-                continue   # a duplicate or overlapping batch: keep the first
+                continue  # a duplicate or overlapping batch: keep the first
         t0 = m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec
         idx.append(m.first_sample_index + np.arange(n))
         t.append(t0 + np.arange(n) * m.sample_period)
         speed.append(np.asarray(m.spool_speed))
         psi.append(np.asarray(m.shaft_angle))
-        journal.append(np.stack([np.asarray(m.journal_x).reshape(n, nb), np.asarray(m.journal_y).reshape(n, nb)], -1))
-        ring.append(np.stack([np.asarray(m.ring_x).reshape(n, nb), np.asarray(m.ring_y).reshape(n, nb)], -1))
+        journal.append(
+            np.stack(
+                [np.asarray(m.journal_x).reshape(n, nb), np.asarray(m.journal_y).reshape(n, nb)],
+                -1,
+            )
+        )
+        ring.append(
+            np.stack(
+                [np.asarray(m.ring_x).reshape(n, nb), np.asarray(m.ring_y).reshape(n, nb)], -1
+            )
+        )
         expected = m.first_sample_index + n
     index = np.concatenate(idx)
     disk_names = list(disks[0].disk_names) if disks else []
@@ -124,27 +150,43 @@ def _streams(bag: Path, raw: list, damage: list[str]) -> Streams:
         for k, r in enumerate(rows):
             if r is not None:
                 disk_xy[r] = xy[k]
-    meta = yaml.safe_load((bag / "metadata.yaml").read_text())
-    custom = (meta.get("rosbag2_bagfile_information", {}) or {}).get("custom_data") or {}
-    return Streams(index, np.concatenate(t), period, np.concatenate(speed), np.concatenate(psi),
-                   list(bearings[0].bearing_names), np.concatenate(journal), np.concatenate(ring), disk_names,
-                   disk_xy, gaps, custom, bool(damage), list(damage))
+    meta = yaml.safe_load((bag / 'metadata.yaml').read_text())
+    custom = (meta.get('rosbag2_bagfile_information', {}) or {}).get('custom_data') or {}
+    return Streams(
+        index,
+        np.concatenate(t),
+        period,
+        np.concatenate(speed),
+        np.concatenate(psi),
+        list(bearings[0].bearing_names),
+        np.concatenate(journal),
+        np.concatenate(ring),
+        disk_names,
+        disk_xy,
+        gaps,
+        custom,
+        bool(damage),
+        list(damage),
+    )
 
 
 @dataclass
 class FlightInputs:
-    """What a flight simulator published during the recording (empty arrays where a topic is absent).
-    Times in s: header stamps for twist and load factor, the recorder's receive time for the spool speed
-    (std_msgs/Float64 has no header) and the maneuver labels; the same clock as :attr:`Streams.t`."""
+    """What a flight simulator published during the recording.
+
+    Empty arrays where a topic is absent. Times in s: header stamps for twist and load factor, the
+    recorder's receive time for the spool speed (std_msgs/Float64 has no header) and the maneuver
+    labels; the same clock as :attr:`Streams.t`.
+    """
 
     twist_t: np.ndarray
-    rates_rad_s: np.ndarray       # (n, 3) REP-103 body angular velocity
-    velocity_m_s: np.ndarray      # (n, 3)
+    rates_rad_s: np.ndarray  # (n, 3) REP-103 body angular velocity
+    velocity_m_s: np.ndarray  # (n, 3)
     speed_t: np.ndarray
     speed_rpm: np.ndarray
     load_t: np.ndarray
-    load_factor_g: np.ndarray     # (n, 3) REP-103 body axes
-    maneuvers: list               # (t, label)
+    load_factor_g: np.ndarray  # (n, 3) REP-103 body axes
+    maneuvers: list  # (t, label)
 
     @property
     def empty(self) -> bool:
@@ -152,8 +194,11 @@ class FlightInputs:
 
     @property
     def start_s(self) -> float:
-        """Time of the first stamped input or spool speed (the labels' receive times are left out: a
-        recorder on /clock stamps a latched label it got before its first clock message with 0)."""
+        """Time of the first stamped input or spool speed.
+
+        The labels' receive times are left out: a recorder on /clock stamps a latched label it got
+        before its first clock message with 0.
+        """
         firsts = [float(a[0]) for a in (self.twist_t, self.speed_t, self.load_t) if len(a)]
         return min(firsts) if firsts else math.inf
 
@@ -177,7 +222,9 @@ def _flight_inputs(raw: list) -> FlightInputs:
     tw = np.array(sorted(tw)).reshape(-1, 7)
     sp = np.array(sorted(sp)).reshape(-1, 2)
     lf = np.array(sorted(lf)).reshape(-1, 4)
-    return FlightInputs(tw[:, 0], tw[:, 1:4], tw[:, 4:7], sp[:, 0], sp[:, 1], lf[:, 0], lf[:, 1:4], sorted(mv))
+    return FlightInputs(
+        tw[:, 0], tw[:, 1:4], tw[:, 4:7], sp[:, 0], sp[:, 1], lf[:, 0], lf[:, 1:4], sorted(mv)
+    )
 
 
 def _stamp(header) -> float:
@@ -185,21 +232,23 @@ def _stamp(header) -> float:
 
 
 def bearing_lines_hz(custom: dict, speed_rad_s: float) -> dict[str, float]:
-    """Cage and varying-compliance (ball-pass) frequencies of each bearing at a speed, from the rotor
-    YAML recorded in the bag (empty if the bag has none)."""
-    text = custom.get("rotor_yaml")
+    """Cage and varying-compliance (ball-pass) frequencies of each bearing at a speed.
+
+    From the rotor YAML recorded in the bag (empty if the bag has none).
+    """
+    text = custom.get('rotor_yaml')
     if not text:
         return {}
     from ..model.definition import parse_rotor
     from ..model.supports.ball_bearing import cage_ratio
     from ..validation import parse_yaml
 
-    defn = parse_rotor(parse_yaml(text, "bag rotor"), "bag rotor")
+    defn = parse_rotor(parse_yaml(text, 'bag rotor'), 'bag rotor')
     f_rot = speed_rad_s / (2 * math.pi)
     lines = {}
     for s in defn.supports:
         bb = s.ball_bearing
         f_cage = cage_ratio(bb.inner_race_diameter_m, bb.outer_race_diameter_m) * f_rot
-        lines[f"cage {s.name}"] = f_cage
-        lines[f"VC {s.name}"] = bb.n_balls * f_cage
+        lines[f'cage {s.name}'] = f_cage
+        lines[f'VC {s.name}'] = bb.n_balls * f_cage
     return lines

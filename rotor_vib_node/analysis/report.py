@@ -4,24 +4,31 @@ For a chosen channel (a disk or a bearing journal; default: the first disk, the 
 time history with envelope and speed (Figs. 7-8), shaft orbit (Fig. 11a), amplitude spectrum with
 1x, harmonics, subharmonics and the bearing lines labelled (Fig. 11b), waterfall against speed
 (Fig. 10), bifurcation diagram from once-per-revolution samples against speed (Fig. 9), order
-tracking (orders against speed, for run-ups and run-downs). PNGs, ``summary.json`` and a single-page
-``report.html``. mm / um and rpm at this edge.
+tracking (orders against speed, for run-ups and run-downs). PNGs, ``summary.json`` and a
+single-page ``report.html``. mm / um and rpm at this edge.
 """
+
 from __future__ import annotations
 
 import html
 import json
 import math
-import sys
 from pathlib import Path
+import sys
 
 import numpy as np
 
+from .bagread import bearing_lines_hz, FlightInputs, read_bag, Streams
+from .signals import (
+    amplitude_spectrum,
+    once_per_rev,
+    order_track,
+    spectral_peaks,
+    sweep_maxima,
+    waterfall,
+)
 from ..errors import RotorVibError
-from .bagread import FlightInputs, Streams, bearing_lines_hz, read_bag
-from .signals import amplitude_spectrum, once_per_rev, order_track, spectral_peaks, sweep_maxima, waterfall
 from ..units import RAD_S_PER_RPM as RPM
-
 
 
 def channel(streams: Streams, name: str | None) -> tuple[str, np.ndarray]:
@@ -29,29 +36,35 @@ def channel(streams: Streams, name: str | None) -> tuple[str, np.ndarray]:
     if name is None:
         name = streams.disk_names[0] if streams.disk_names else streams.bearing_names[0]
     if name in streams.disk_names:
-        return f"disk {name}", streams.disk_xy_m[:, streams.disk_names.index(name), :]
+        return f'disk {name}', streams.disk_xy_m[:, streams.disk_names.index(name), :]
     if name in streams.bearing_names:
-        return f"journal {name}", streams.journal_xy_m[:, streams.bearing_names.index(name), :]
-    raise RotorVibError(f"no channel {name!r} in the bag (disks: {', '.join(streams.disk_names)}; "
-                        f"bearings: {', '.join(streams.bearing_names)})")
+        return f'journal {name}', streams.journal_xy_m[:, streams.bearing_names.index(name), :]
+    raise RotorVibError(
+        f'no channel {name!r} in the bag (disks: {", ".join(streams.disk_names)}; '
+        f'bearings: {", ".join(streams.bearing_names)})'
+    )
 
 
 def _warn(message: str) -> None:
-    print(f"warning: {message}", file=sys.stderr, flush=True)
+    print(f'warning: {message}', file=sys.stderr, flush=True)
 
 
-def analyze(bag: str | Path, out: str | Path, channel_name: str | None = None, progress=print, warn=_warn) -> dict:
-    """The report of ``bag`` in ``out``; returns the summary. A damaged bag (a file cut short, no footer,
-    a corrupt chunk) is analysed up to and past the damage; ``warn`` is told what was lost, and so are
-    the summary (``damage``) and the HTML page."""
+def analyze(
+    bag: str | Path, out: str | Path, channel_name: str | None = None, progress=print, warn=_warn
+) -> dict:
+    """Return the report of ``bag`` in ``out``; returns the summary.
+
+    A damaged bag (a file cut short, no footer, a corrupt chunk) is analysed up to and past the
+    damage; ``warn`` is told what was lost, and so are the summary (``damage``) and the HTML page.
+    """
     import matplotlib
 
-    matplotlib.use("Agg")
+    matplotlib.use('Agg')
     import matplotlib.pyplot as plt
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    progress("reading the bag ...")
+    progress('reading the bag ...')
     s, flight = read_bag(bag)
     for line in s.damage:
         warn(line)
@@ -65,7 +78,7 @@ def analyze(bag: str | Path, out: str | Path, channel_name: str | None = None, p
     psi = s.shaft_angle_rad[seg][ok]
     fs = s.fs_hz
     if len(t) < 64:
-        raise RotorVibError(f"{bag}: too few samples to analyse ({len(t)})")
+        raise RotorVibError(f'{bag}: too few samples to analyse ({len(t)})')
     um = 1e6
     figs = {}
 
@@ -73,33 +86,35 @@ def analyze(bag: str | Path, out: str | Path, channel_name: str | None = None, p
         fig.tight_layout()
         fig.savefig(out / name, dpi=110)
         plt.close(fig)
-        figs[name.rsplit(".", 1)[0]] = name
+        figs[name.rsplit('.', 1)[0]] = name
 
-    progress("time history and orbit ...")
+    progress('time history and orbit ...')
     fig, ax = plt.subplots(figsize=(10, 4))
-    ax.plot(t, xy[:, 0] * um, lw=0.4, label="x")
+    ax.plot(t, xy[:, 0] * um, lw=0.4, label='x')
     n_env = max(1, int(0.005 * fs))
     k = len(t) // n_env
     if k > 1:
-        env = np.abs(xy[:k * n_env, 0]).reshape(k, n_env).max(axis=1)
-        ax.plot(t[:k * n_env].reshape(k, n_env).mean(axis=1), env * um, "k", lw=1, label="envelope")
-    ax.set_xlabel("time (s)")
-    ax.set_ylabel(f"{label} x (um)")
+        env = np.abs(xy[: k * n_env, 0]).reshape(k, n_env).max(axis=1)
+        ax.plot(
+            t[: k * n_env].reshape(k, n_env).mean(axis=1), env * um, 'k', lw=1, label='envelope'
+        )
+    ax.set_xlabel('time (s)')
+    ax.set_ylabel(f'{label} x (um)')
     ax2 = ax.twinx()
-    ax2.plot(t, speed / RPM, "r", lw=1)
-    ax2.set_ylabel("speed (rpm)", color="r")
-    ax.legend(loc="upper left")
-    save(fig, "time_history.png")
+    ax2.plot(t, speed / RPM, 'r', lw=1)
+    ax2.set_ylabel('speed (rpm)', color='r')
+    ax.legend(loc='upper left')
+    save(fig, 'time_history.png')
     tail = slice(max(0, len(t) - int(0.1 * fs)), len(t))
     fig, ax = plt.subplots(figsize=(5, 5))
     ax.plot(xy[tail, 0] * um, xy[tail, 1] * um, lw=0.6)
-    ax.set_xlabel("x (um)")
-    ax.set_ylabel("y (um)")
-    ax.set_title(f"{label} orbit, last {min(0.1, t[-1]):.2f} s")
-    ax.set_aspect("equal", adjustable="datalim")
-    save(fig, "orbit.png")
+    ax.set_xlabel('x (um)')
+    ax.set_ylabel('y (um)')
+    ax.set_title(f'{label} orbit, last {min(0.1, t[-1]):.2f} s')
+    ax.set_aspect('equal', adjustable='datalim')
+    save(fig, 'orbit.png')
 
-    progress("spectrum ...")
+    progress('spectrum ...')
     half = slice(len(t) // 2, len(t))
     f_rot = float(np.median(speed[half])) / (2 * math.pi)
     lines = bearing_lines_hz(s.custom_data, float(np.median(speed[half])))
@@ -108,87 +123,132 @@ def analyze(bag: str | Path, out: str | Path, channel_name: str | None = None, p
     fig, ax = plt.subplots(figsize=(10, 4))
     ax.semilogy(freqs, amp * um + 1e-9, lw=0.7)
     for p in peaks:
-        ax.annotate(p.label or f"{p.frequency_hz:.0f} Hz", (p.frequency_hz, p.amplitude * um), fontsize=8,
-                    textcoords="offset points", xytext=(0, 6), ha="center")
+        ax.annotate(
+            p.label or f'{p.frequency_hz:.0f} Hz',
+            (p.frequency_hz, p.amplitude * um),
+            fontsize=8,
+            textcoords='offset points',
+            xytext=(0, 6),
+            ha='center',
+        )
     for name, f in lines.items():
-        if name.startswith("VC") and f < freqs[-1]:
-            ax.axvline(f, color="g", ls=":", lw=0.8)
+        if name.startswith('VC') and f < freqs[-1]:
+            ax.axvline(f, color='g', ls=':', lw=0.8)
     ax.set_xlim(0, min(freqs[-1], max(10 * f_rot, 1.2 * max(lines.values(), default=0), 100)))
-    ax.set_xlabel("frequency (Hz)")
-    ax.set_ylabel("amplitude of x (um)")
-    ax.set_title(f"{label}: spectrum of the second half ({f_rot * 60:.0f} rpm; green: varying compliance)")
-    save(fig, "spectrum.png")
+    ax.set_xlabel('frequency (Hz)')
+    ax.set_ylabel('amplitude of x (um)')
+    ax.set_title(
+        f'{label}: spectrum of the second half ({f_rot * 60:.0f} rpm; green: varying compliance)'
+    )
+    save(fig, 'spectrum.png')
 
-    progress("waterfall, bifurcation and order tracking ...")
+    progress('waterfall, bifurcation and order tracking ...')
     wf, ws, rows = waterfall(xy[:, 0], fs, speed, segment_s=min(0.05, t[-1] / 4))
     if len(rows) >= 2:
         fig, ax = plt.subplots(figsize=(10, 5))
         fmax = min(wf[-1], max(5 * f_rot, 500.0))
         keep = wf <= fmax
         extent = [wf[0], fmax, 0, len(rows)]
-        ax.imshow(np.log10(rows[:, keep] * um + 1e-6), aspect="auto", origin="lower", extent=extent, cmap="viridis")
+        ax.imshow(
+            np.log10(rows[:, keep] * um + 1e-6),
+            aspect='auto',
+            origin='lower',
+            extent=extent,
+            cmap='viridis',
+        )
         ticks = np.linspace(0, len(rows) - 1, min(6, len(rows))).astype(int)
         ax.set_yticks(ticks + 0.5)
-        ax.set_yticklabels([f"{ws[i]:.0f}" for i in ticks])
-        ax.set_xlabel("frequency (Hz)")
-        ax.set_ylabel("speed (rpm) of the segment")
-        ax.set_title("waterfall (log10 amplitude, um)")
-        save(fig, "waterfall.png")
+        ax.set_yticklabels([f'{ws[i]:.0f}' for i in ticks])
+        ax.set_xlabel('frequency (Hz)')
+        ax.set_ylabel('speed (rpm) of the segment')
+        ax.set_title('waterfall (log10 amplitude, um)')
+        save(fig, 'waterfall.png')
     tp, xp, yp, sp = once_per_rev(t, psi, xy[:, 0], xy[:, 1], speed)
     fig, ax = plt.subplots(figsize=(10, 4))
-    ax.plot(sp / RPM, xp * um, ".", ms=2)
-    ax.set_xlabel("speed (rpm)")
-    ax.set_ylabel(f"{label} x once per revolution (um)")
-    ax.set_title("bifurcation diagram (Poincare samples)")
-    save(fig, "bifurcation.png")
+    ax.plot(sp / RPM, xp * um, '.', ms=2)
+    ax.set_xlabel('speed (rpm)')
+    ax.set_ylabel(f'{label} x once per revolution (um)')
+    ax.set_title('bifurcation diagram (Poincare samples)')
+    save(fig, 'bifurcation.png')
     o_speed, orders = order_track(t, psi, speed, xy[:, 0])
     critical = []
     if len(o_speed) > 4 and np.ptp(o_speed) > 1000:
         fig, ax = plt.subplots(figsize=(10, 4))
         for o, a in orders.items():
-            ax.plot(o_speed, a * um, label=f"{o:g}x")
-        critical = [{"speed_rpm": m["speed_rpm"], "amplitude_um": m["amplitude"] * um, "sweep": m["direction"]}
-                    for m in sweep_maxima(o_speed, orders[1])]
-        ax.set_xlabel("speed (rpm)")
-        ax.set_ylabel("order amplitude (um)")
-        ax.set_title("order tracking")
+            ax.plot(o_speed, a * um, label=f'{o:g}x')
+        critical = [
+            {
+                'speed_rpm': m['speed_rpm'],
+                'amplitude_um': m['amplitude'] * um,
+                'sweep': m['direction'],
+            }
+            for m in sweep_maxima(o_speed, orders[1])
+        ]
+        ax.set_xlabel('speed (rpm)')
+        ax.set_ylabel('order amplitude (um)')
+        ax.set_title('order tracking')
         ax.legend()
-        save(fig, "order_tracking.png")
+        save(fig, 'order_tracking.png')
 
     maneuvers = []
     if not flight.empty:
         # the whole recording, not only the longest stretch without a gap that the spectra need: a
         # node that fell behind for a moment must not cut maneuvers out of the flight's table
-        progress("flight inputs next to the rotor response ...")
-        # ... nor the start of the flight, if the node's output began after it (a node that started late)
+        progress('flight inputs next to the rotor response ...')
+        # ... nor the start of the flight, if the node's output began after it (a node that started
+        # late)
         whole = np.all(np.isfinite(xy_all), axis=1)
         t0 = min(float(s.t[0]), flight.start_s)
         t_all = s.t - t0
-        fig, maneuvers = flight_figure(flight, t0, t_all[whole], xy_all[whole], s.speed_rad_s[whole], label,
-                                       gaps=gap_spans(s, t_all))
-        save(fig, "flight.png")
+        fig, maneuvers = flight_figure(
+            flight,
+            t0,
+            t_all[whole],
+            xy_all[whole],
+            s.speed_rad_s[whole],
+            label,
+            gaps=gap_spans(s, t_all),
+        )
+        save(fig, 'flight.png')
 
     summary = {
-        "bag": str(bag), "channel": label, "samples": int(len(s.index)), "analysed_samples": int(len(t)),
-        "sample_rate_hz": fs, "gaps": [{"first_missing_index": g[0], "missing": g[1]} for g in s.gaps],
-        "truncated_bag": s.truncated, "damage": s.damage,
-        "duration_s": float(t[-1]), "speed_rpm_range": [float(speed.min() / RPM), float(speed.max() / RPM)],
-        "rms_um": float(np.std(xy[half, 0]) * um), "peak_to_peak_um": float(np.ptp(xy[half, 0]) * um),
-        "peaks": [{"frequency_hz": p.frequency_hz, "amplitude_um": p.amplitude * um, "label": p.label} for p in peaks],
-        "bearing_lines_hz": lines, "critical_speed_peaks": critical, "maneuvers": maneuvers, "figures": figs,
+        'bag': str(bag),
+        'channel': label,
+        'samples': int(len(s.index)),
+        'analysed_samples': int(len(t)),
+        'sample_rate_hz': fs,
+        'gaps': [{'first_missing_index': g[0], 'missing': g[1]} for g in s.gaps],
+        'truncated_bag': s.truncated,
+        'damage': s.damage,
+        'duration_s': float(t[-1]),
+        'speed_rpm_range': [float(speed.min() / RPM), float(speed.max() / RPM)],
+        'rms_um': float(np.std(xy[half, 0]) * um),
+        'peak_to_peak_um': float(np.ptp(xy[half, 0]) * um),
+        'peaks': [
+            {'frequency_hz': p.frequency_hz, 'amplitude_um': p.amplitude * um, 'label': p.label}
+            for p in peaks
+        ],
+        'bearing_lines_hz': lines,
+        'critical_speed_peaks': critical,
+        'maneuvers': maneuvers,
+        'figures': figs,
     }
-    (out / "summary.json").write_text(json.dumps(summary, indent=2))
-    (out / "report.html").write_text(_html(summary))
-    progress(f"report: {out / 'report.html'}")
+    (out / 'summary.json').write_text(json.dumps(summary, indent=2))
+    (out / 'report.html').write_text(_html(summary))
+    progress(f'report: {out / "report.html"}')
     return summary
 
 
-def maneuver_segments(flight: FlightInputs, t0: float, t_end: float) -> list[tuple[str, float, float]]:
-    """(label, start, end) in seconds after ``t0`` of the recorded maneuver labels within [0, t_end]
-    (one "recording" segment if the bag has no labels)."""
+def maneuver_segments(
+    flight: FlightInputs, t0: float, t_end: float
+) -> list[tuple[str, float, float]]:
+    """Return (label, start, end) in seconds after ``t0`` of the maneuver labels in [0, t_end].
+
+    One "recording" segment if the bag has no labels.
+    """
     marks = [(t - t0, text) for t, text in flight.maneuvers]
     if not marks:
-        return [("recording", 0.0, t_end)]
+        return [('recording', 0.0, t_end)]
     out = []
     for k, (start, text) in enumerate(marks):
         end = marks[k + 1][0] if k + 1 < len(marks) else t_end
@@ -199,53 +259,74 @@ def maneuver_segments(flight: FlightInputs, t0: float, t_end: float) -> list[tup
 
 
 def gap_spans(s: Streams, t) -> list[tuple[float, float]]:
-    """(start, end) on the time axis ``t`` (one entry per sample of ``s``) of every gap in the streams."""
+    """Return (start, end) on the time axis ``t`` of every gap in the streams.
+
+    ``t`` has one entry per sample of ``s``.
+    """
     breaks = np.nonzero(np.diff(s.index) != 1)[0]
     return [(float(t[k] + s.sample_period_s), float(t[k + 1])) for k in breaks]
 
 
 def flight_figure(flight: FlightInputs, t0: float, t, xy, speed, label: str, gaps=()):
-    """Body rates, load factor and spool speed the flight simulator sent, above the rotor's response, on
-    one time axis; and per maneuver segment the figures of both (the paper's scenario table, flown).
-    ``gaps``: (start, end) spans without rotor output (the node fell behind), shaded."""
+    """Body rates, load factor and spool speed the flight simulator sent.
+
+    Above the rotor's response, on one time axis; and per maneuver segment the figures of both (the
+    paper's scenario table, flown). ``gaps``: (start, end) spans without rotor output (the node
+    fell behind), shaded.
+    """
     import matplotlib.pyplot as plt
 
     um = 1e6
     radial = np.hypot(xy[:, 0], xy[:, 1]) * um
     n_env = max(1, len(t) // 2000)
     k = len(t) // n_env
-    t_env = t[:k * n_env].reshape(k, n_env).mean(axis=1)
-    env = radial[:k * n_env].reshape(k, n_env).max(axis=1)
+    t_env = t[: k * n_env].reshape(k, n_env).mean(axis=1)
+    env = radial[: k * n_env].reshape(k, n_env).max(axis=1)
     segments = maneuver_segments(flight, t0, float(t[-1]))
     rows = 4 if len(flight.load_t) else 3
     fig, axes = plt.subplots(rows, 1, figsize=(10, 2.2 * rows + 0.6), sharex=True)
     tt = flight.twist_t - t0
-    for i, name in enumerate(("p (x, roll)", "q (y, left)", "r (z, up)")):
+    for i, name in enumerate(('p (x, roll)', 'q (y, left)', 'r (z, up)')):
         axes[0].plot(tt, flight.rates_rad_s[:, i], lw=1, label=name)
-    axes[0].set_ylabel("body rate (rad/s)")
-    axes[0].legend(loc="upper right", fontsize=8, ncol=3)
+    axes[0].set_ylabel('body rate (rad/s)')
+    axes[0].legend(loc='upper right', fontsize=8, ncol=3)
     ax = 1
     if len(flight.load_t):
-        axes[1].plot(flight.load_t - t0, flight.load_factor_g[:, 2], "k", lw=1)
-        axes[1].set_ylabel("load factor n_z (g)")
+        axes[1].plot(flight.load_t - t0, flight.load_factor_g[:, 2], 'k', lw=1)
+        axes[1].set_ylabel('load factor n_z (g)')
         ax = 2
-    axes[ax].plot(flight.speed_t - t0, flight.speed_rpm, lw=1.5, label="engine/spool_speed (input)")
-    axes[ax].plot(t[::max(1, len(t) // 4000)], speed[::max(1, len(t) // 4000)] / RPM, "--", lw=1,
-                  label="rotor speed (simulated)")
-    axes[ax].set_ylabel("spool speed (rpm)")
-    axes[ax].legend(loc="lower left", fontsize=8)
-    axes[-1].plot(t_env, env, "r", lw=1)
+    axes[ax].plot(
+        flight.speed_t - t0, flight.speed_rpm, lw=1.5, label='engine/spool_speed (input)'
+    )
+    axes[ax].plot(
+        t[:: max(1, len(t) // 4000)],
+        speed[:: max(1, len(t) // 4000)] / RPM,
+        '--',
+        lw=1,
+        label='rotor speed (simulated)',
+    )
+    axes[ax].set_ylabel('spool speed (rpm)')
+    axes[ax].legend(loc='lower left', fontsize=8)
+    axes[-1].plot(t_env, env, 'r', lw=1)
     for k, (g0, g1) in enumerate(gaps):
-        axes[-1].axvspan(g0, g1, color="0.85", label="no rotor output (node fell behind)" if k == 0 else None)
+        axes[-1].axvspan(
+            g0, g1, color='0.85', label='no rotor output (node fell behind)' if k == 0 else None
+        )
     if gaps:
-        axes[-1].legend(loc="upper right", fontsize=8)
-    axes[-1].set_ylabel(f"{label}\nradial peak (um)")
-    axes[-1].set_xlabel("time (s)")
+        axes[-1].legend(loc='upper right', fontsize=8)
+    axes[-1].set_ylabel(f'{label}\nradial peak (um)')
+    axes[-1].set_xlabel('time (s)')
     for text, start, _ in segments:
         for a in axes:
-            a.axvline(start, color="0.6", lw=0.6, ls=":")
-        axes[0].annotate(text, (start, 1.0), xycoords=("data", "axes fraction"), fontsize=7, rotation=20,
-                         va="bottom")
+            a.axvline(start, color='0.6', lw=0.6, ls=':')
+        axes[0].annotate(
+            text,
+            (start, 1.0),
+            xycoords=('data', 'axes fraction'),
+            fontsize=7,
+            rotation=20,
+            va='bottom',
+        )
     axes[-1].set_xlim(0, float(t[-1]))
     table = []
     for text, start, end in segments:
@@ -253,71 +334,108 @@ def flight_figure(flight: FlightInputs, t0: float, t, xy, speed, label: str, gap
         rsel = (t >= start) & (t < end)
         ssel = (flight.speed_t - t0 >= start) & (flight.speed_t - t0 < end)
         lsel = (flight.load_t - t0 >= start) & (flight.load_t - t0 < end)
-        row = {"maneuver": text, "start_s": round(start, 3), "end_s": round(end, 3)}
+        row = {'maneuver': text, 'start_s': round(start, 3), 'end_s': round(end, 3)}
         if sel.any():
             rates = flight.rates_rad_s[sel]
-            row["body_rate_peak_rad_s"] = [float(v) for v in rates[np.argmax(np.abs(rates), axis=0), [0, 1, 2]]]
+            row['body_rate_peak_rad_s'] = [
+                float(v) for v in rates[np.argmax(np.abs(rates), axis=0), [0, 1, 2]]
+            ]
         if lsel.any():
-            row["load_factor_max_g"] = float(flight.load_factor_g[lsel, 2].max())
+            row['load_factor_max_g'] = float(flight.load_factor_g[lsel, 2].max())
         if ssel.any():
-            row["spool_speed_rpm"] = [float(flight.speed_rpm[ssel].min()), float(flight.speed_rpm[ssel].max())]
+            row['spool_speed_rpm'] = [
+                float(flight.speed_rpm[ssel].min()),
+                float(flight.speed_rpm[ssel].max()),
+            ]
         if rsel.any():
-            row["radial_peak_um"] = float(radial[rsel].max())
-            row["radial_mean_um"] = float(radial[rsel].mean())
-            row["centre_um"] = [float(v) for v in (xy[rsel].mean(axis=0) * um)]
+            row['radial_peak_um'] = float(radial[rsel].max())
+            row['radial_mean_um'] = float(radial[rsel].mean())
+            row['centre_um'] = [float(v) for v in (xy[rsel].mean(axis=0) * um)]
         table.append(row)
     return fig, table
 
 
 def maneuver_lines(summary: dict) -> list[str]:
-    """The per-maneuver table of an analysis summary as text lines (for a terminal)."""
-    rows = summary.get("maneuvers") or []
+    """Return the per-maneuver table of an analysis summary as text lines (for a terminal)."""
+    rows = summary.get('maneuvers') or []
     if not rows:
         return []
-    lines = [f"{'maneuver':<28} {'time (s)':>11} {'peak p, q, r (rad/s)':>22} {'n_z max':>7} "
-             f"{'spool speed (rpm)':>17} {'peak radial':>11}  {summary['channel']}"]
+    lines = [
+        f'{"maneuver":<28} {"time (s)":>11} {"peak p, q, r (rad/s)":>22} {"n_z max":>7} '
+        f'{"spool speed (rpm)":>17} {"peak radial":>11}  {summary["channel"]}'
+    ]
     for r in rows:
-        rates = ", ".join(f"{v:5.2f}" for v in r.get("body_rate_peak_rad_s", [])) or "-"
-        speed = "-".join(f"{v:.0f}" for v in r.get("spool_speed_rpm", [])) or "-"
-        nz = f"{r['load_factor_max_g']:.2f}" if "load_factor_max_g" in r else "-"
-        peak = f"{r['radial_peak_um']:.1f} um" if "radial_peak_um" in r else "-"
-        lines.append(f"{r['maneuver'][:28]:<28} {r['start_s']:5.1f}-{r['end_s']:<5.1f} {rates:>22} {nz:>7} "
-                     f"{speed:>17} {peak:>11}")
+        rates = ', '.join(f'{v:5.2f}' for v in r.get('body_rate_peak_rad_s', [])) or '-'
+        speed = '-'.join(f'{v:.0f}' for v in r.get('spool_speed_rpm', [])) or '-'
+        nz = f'{r["load_factor_max_g"]:.2f}' if 'load_factor_max_g' in r else '-'
+        peak = f'{r["radial_peak_um"]:.1f} um' if 'radial_peak_um' in r else '-'
+        lines.append(
+            f'{r["maneuver"][:28]:<28} {r["start_s"]:5.1f}-{r["end_s"]:<5.1f} {rates:>22} {nz:>7} '
+            f'{speed:>17} {peak:>11}'
+        )
     return lines
 
 
 def _maneuver_table(rows: list) -> str:
     if not rows:
-        return ""
+        return ''
 
-    def fmt(values, f="{:.2f}"):
-        return ", ".join(f.format(v) for v in values) if values is not None else "-"
+    def fmt(values, f='{:.2f}'):
+        return ', '.join(f.format(v) for v in values) if values is not None else '-'
 
-    body = "".join(
-        f"<tr><td>{html.escape(r['maneuver'])}</td><td>{r['start_s']:.1f}-{r['end_s']:.1f}</td>"
-        f"<td>{fmt(r.get('body_rate_peak_rad_s'))}</td><td>{fmt([r['load_factor_max_g']]) if 'load_factor_max_g' in r else '-'}</td>"
-        f"<td>{fmt(r.get('spool_speed_rpm'), '{:.0f}')}</td><td>{fmt([r['radial_peak_um']], '{:.1f}') if 'radial_peak_um' in r else '-'}</td>"
-        f"<td>{fmt(r.get('centre_um'), '{:.1f}')}</td></tr>" for r in rows)
-    return ("<h2>flight and rotor response per maneuver</h2><table border='1' cellpadding='4'><tr><th>maneuver</th>"
-            "<th>time (s)</th><th>peak body rate p, q, r (rad/s, REP-103)</th><th>max n_z (g)</th>"
-            "<th>spool speed (rpm)</th><th>peak radial (um)</th><th>orbit centre x, y (um)</th></tr>"
-            f"{body}</table>")
+    body = ''.join(
+        f'<tr><td>{html.escape(r["maneuver"])}</td><td>{r["start_s"]:.1f}-{r["end_s"]:.1f}</td>'
+        f'<td>{fmt(r.get("body_rate_peak_rad_s"))}</td>'
+        f'<td>{fmt([r["load_factor_max_g"]]) if "load_factor_max_g" in r else "-"}</td>'
+        f'<td>{fmt(r.get("spool_speed_rpm"), "{:.0f}")}</td>'
+        f'<td>{fmt([r["radial_peak_um"]], "{:.1f}") if "radial_peak_um" in r else "-"}</td>'
+        f'<td>{fmt(r.get("centre_um"), "{:.1f}")}</td></tr>'
+        for r in rows
+    )
+    return (
+        "<h2>flight and rotor response per maneuver</h2><table border='1' "
+        "cellpadding='4'><tr><th>maneuver</th>"
+        '<th>time (s)</th><th>peak body rate p, q, r (rad/s, REP-103)</th><th>max n_z (g)</th>'
+        '<th>spool speed (rpm)</th><th>peak radial (um)</th><th>orbit centre x, y (um)</th></tr>'
+        f'{body}</table>'
+    )
 
 
 def _html(summary: dict) -> str:
-    rows = "".join(f"<tr><td>{p['frequency_hz']:.1f}</td><td>{p['amplitude_um']:.3f}</td>"
-                   f"<td>{html.escape(p['label'])}</td></tr>" for p in summary["peaks"])
-    imgs = "".join(f"<h2>{html.escape(k.replace('_', ' '))}</h2><img src='{html.escape(v)}' style='max-width:100%'>"
-                   for k, v in summary["figures"].items())
-    gaps = ", ".join(f"{g['missing']} at {g['first_missing_index']}" for g in summary["gaps"]) or "none"
-    damage = "".join(f"<li>{html.escape(d)}</li>" for d in summary.get("damage", []))
-    damage = (f"<div style='border:2px solid #c00;padding:4px 12px'><b>The bag is damaged; analysed up to and "
-              f"past the damage. Lost:</b><ul>{damage}</ul></div>") if damage else ""
-    return (f"<!doctype html><html><head><meta charset='utf-8'><title>rotor_vib report</title></head><body "
-            f"style='font-family:sans-serif;max-width:1100px;margin:auto'><h1>rotor_vib report: "
-            f"{html.escape(summary['channel'])}</h1>{damage}<p>bag {html.escape(summary['bag'])}; "
-            f"{summary['analysed_samples']} samples at {summary['sample_rate_hz']:.0f} Hz; speed "
-            f"{summary['speed_rpm_range'][0]:.0f}-{summary['speed_rpm_range'][1]:.0f} rpm; gaps: {gaps}; "
-            f"RMS {summary['rms_um']:.2f} um, peak-to-peak {summary['peak_to_peak_um']:.2f} um (second half)</p>"
-            f"<table border='1' cellpadding='4'><tr><th>Hz</th><th>um</th><th>line</th></tr>{rows}</table>"
-            f"{_maneuver_table(summary.get('maneuvers', []))}{imgs}</body></html>")
+    rows = ''.join(
+        f'<tr><td>{p["frequency_hz"]:.1f}</td><td>{p["amplitude_um"]:.3f}</td>'
+        f'<td>{html.escape(p["label"])}</td></tr>'
+        for p in summary['peaks']
+    )
+    imgs = ''.join(
+        f"<h2>{html.escape(k.replace('_', ' '))}</h2><img src='{html.escape(v)}' "
+        "style='max-width:100%'>"
+        for k, v in summary['figures'].items()
+    )
+    gaps = (
+        ', '.join(f'{g["missing"]} at {g["first_missing_index"]}' for g in summary['gaps'])
+        or 'none'
+    )
+    damage = ''.join(f'<li>{html.escape(d)}</li>' for d in summary.get('damage', []))
+    damage = (
+        (
+            "<div style='border:2px solid #c00;padding:4px 12px'><b>The bag is damaged; analysed "
+            f'up to and past the damage. Lost:</b><ul>{damage}</ul></div>'
+        )
+        if damage
+        else ''
+    )
+    return (
+        "<!doctype html><html><head><meta charset='utf-8'><title>rotor_vib report</title>"
+        '</head><body '
+        f"style='font-family:sans-serif;max-width:1100px;margin:auto'><h1>rotor_vib report: "
+        f'{html.escape(summary["channel"])}</h1>{damage}<p>bag {html.escape(summary["bag"])}; '
+        f'{summary["analysed_samples"]} samples at {summary["sample_rate_hz"]:.0f} Hz; speed '
+        f'{summary["speed_rpm_range"][0]:.0f}-{summary["speed_rpm_range"][1]:.0f} rpm; gaps: '
+        f'{gaps}; '
+        f'RMS {summary["rms_um"]:.2f} um, peak-to-peak {summary["peak_to_peak_um"]:.2f} um '
+        '(second half)</p>'
+        "<table border='1' "
+        f"cellpadding='4'><tr><th>Hz</th><th>um</th><th>line</th></tr>{rows}</table>"
+        f'{_maneuver_table(summary.get("maneuvers", []))}{imgs}</body></html>'
+    )

@@ -1,10 +1,13 @@
-"""Signal analysis for recorded rotor streams: spectra with orders labelled, Poincare sections,
-order tracking and waterfalls. Pure numpy; time in s, angles in rad, displacements in m.
+"""Signal analysis for recorded rotor streams.
+
+Spectra with orders labelled, Poincare sections, order tracking and waterfalls. Pure numpy; time in
+s, angles in rad, displacements in m.
 """
+
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
+import math
 
 import numpy as np
 
@@ -12,8 +15,10 @@ from ..units import RPM_PER_RAD_S
 
 
 def amplitude_spectrum(x: np.ndarray, fs_hz: float) -> tuple[np.ndarray, np.ndarray]:
-    """Single-sided amplitude spectrum (same unit as x) with a Hann window, amplitude-corrected: a
-    sinusoid of amplitude A at a bin frequency shows a peak of A."""
+    """Single-sided amplitude spectrum (same unit as x) with a Hann window, amplitude-corrected.
+
+    A sinusoid of amplitude A at a bin frequency shows a peak of A.
+    """
     x = np.asarray(x, dtype=float)
     x = x - x.mean()
     w = np.hanning(len(x))
@@ -23,18 +28,28 @@ def amplitude_spectrum(x: np.ndarray, fs_hz: float) -> tuple[np.ndarray, np.ndar
 
 @dataclass
 class Peak:
+    """A spectral peak: frequency, amplitude and its label (an order or a named line)."""
+
     frequency_hz: float
     amplitude: float
-    label: str           # "1x", "2x", "1/2x", "VC left", or "" when it is none of those
+    label: str  # "1x", "2x", "1/2x", "VC left", or "" when it is none of those
 
 
-def spectral_peaks(freqs: np.ndarray, amp: np.ndarray, n: int = 8, min_separation_hz: float | None = None,
-                   rotation_hz: float | None = None, extra_lines: dict[str, float] | None = None,
-                   tolerance: float = 0.02) -> list[Peak]:
-    """The ``n`` largest local maxima (refined by log-parabolic interpolation: frequency to a fraction of a
-    bin, amplitude within 3 % between bins), labelled as orders of the
-    rotation frequency (integer harmonics kx, subharmonics 1/kx for k <= 4) or named lines within
-    ``tolerance`` (relative)."""
+def spectral_peaks(
+    freqs: np.ndarray,
+    amp: np.ndarray,
+    n: int = 8,
+    min_separation_hz: float | None = None,
+    rotation_hz: float | None = None,
+    extra_lines: dict[str, float] | None = None,
+    tolerance: float = 0.02,
+) -> list[Peak]:
+    """Return the ``n`` largest local maxima, labelled.
+
+    Refined by log-parabolic interpolation (frequency to a fraction of a bin, amplitude within 3 %
+    between bins), labelled as orders of the rotation frequency (integer harmonics kx, subharmonics
+    1/kx for k <= 4) or named lines within ``tolerance`` (relative).
+    """
     df = freqs[1] - freqs[0]
     sep = min_separation_hz or 3 * df
     idx = [i for i in range(1, len(amp) - 1) if amp[i] >= amp[i - 1] and amp[i] > amp[i + 1]]
@@ -54,32 +69,50 @@ def spectral_peaks(freqs: np.ndarray, amp: np.ndarray, n: int = 8, min_separatio
         d = 0.5 * (a - c) / denom if denom != 0 else 0.0
         f = freqs[i] + d * df
         peak_amp = math.exp(b - 0.25 * (a - c) * d)
-        out.append(Peak(float(f), float(peak_amp), label_line(f, rotation_hz, extra_lines, tolerance, 1.5 * df)))
+        out.append(
+            Peak(
+                float(f),
+                float(peak_amp),
+                label_line(f, rotation_hz, extra_lines, tolerance, 1.5 * df),
+            )
+        )
     return out
 
 
-def label_line(f: float, rotation_hz: float | None, extra: dict[str, float] | None, tol: float,
-               resolution_hz: float = 0.0) -> str:
-    """The name of the line at ``f``: within ``tol`` (relative) or the spectral resolution, whichever is wider."""
+def label_line(
+    f: float,
+    rotation_hz: float | None,
+    extra: dict[str, float] | None,
+    tol: float,
+    resolution_hz: float = 0.0,
+) -> str:
+    """Return the name of the line at ``f``.
+
+    Within ``tol`` (relative) or the spectral resolution, whichever is wider.
+    """
+
     def near(line):
         return abs(f - line) <= max(tol * line, resolution_hz)
 
     if rotation_hz:
         for k in range(1, 9):
             if near(k * rotation_hz):
-                return f"{k}x"
+                return f'{k}x'
         for k in range(2, 5):
             if near(rotation_hz / k):
-                return f"1/{k}x"
+                return f'1/{k}x'
     for name, line in (extra or {}).items():
         if line > 0 and near(line):
             return name
-    return ""
+    return ''
 
 
 def once_per_rev(t: np.ndarray, psi: np.ndarray, *signals: np.ndarray) -> tuple[np.ndarray, ...]:
-    """Poincare (once-per-revolution) samples: the signals at the instants the wrapped shaft angle
-    passes 0, linearly interpolated. Returns (times, *samples)."""
+    """Poincare (once-per-revolution) samples.
+
+    The signals at the instants the wrapped shaft angle passes 0, linearly interpolated. Returns
+    (times, *samples).
+    """
     unwrapped = np.unwrap(psi)
     turns = np.floor(unwrapped / (2 * math.pi))
     cross = np.nonzero(np.diff(turns) > 0)[0]
@@ -94,12 +127,20 @@ def once_per_rev(t: np.ndarray, psi: np.ndarray, *signals: np.ndarray) -> tuple[
     return tuple(out)
 
 
-def order_track(t: np.ndarray, psi: np.ndarray, speed_rad_s: np.ndarray, x: np.ndarray, orders=(0.5, 1, 2, 3),
-                revolutions: int = 8):
-    """Amplitude of each order vs speed: over blocks of ``revolutions`` shaft turns, the component
-    ``A cos(order psi + phase)`` by projection of x on exp(-i order psi) (the order's phase follows the
-    measured shaft angle, so it tracks through run-ups and run-downs). Returns (speed_rpm per block,
-    {order: amplitudes})."""
+def order_track(
+    t: np.ndarray,
+    psi: np.ndarray,
+    speed_rad_s: np.ndarray,
+    x: np.ndarray,
+    orders=(0.5, 1, 2, 3),
+    revolutions: int = 8,
+):
+    """Amplitude of each order vs speed.
+
+    Over blocks of ``revolutions`` shaft turns, the component ``A cos(order psi + phase)`` by
+    projection of x on exp(-i order psi) (the order's phase follows the measured shaft angle, so it
+    tracks through run-ups and run-downs). Returns (speed_rpm per block, {order: amplitudes}).
+    """
     unwrapped = np.unwrap(psi)
     turns = np.floor((unwrapped - unwrapped[0]) / (2 * math.pi * revolutions)).astype(int)
     speeds, amps = [], {o: [] for o in orders}
@@ -114,14 +155,22 @@ def order_track(t: np.ndarray, psi: np.ndarray, speed_rad_s: np.ndarray, x: np.n
     return np.array(speeds), {o: np.array(v) for o, v in amps.items()}
 
 
-def sweep_maxima(speed_rpm: np.ndarray, amplitude: np.ndarray, min_span_rpm: float = 1000.0,
-                 plateau_rpm: float = 1.0, prominence: float = 1.5) -> list[dict]:
-    """The largest amplitude inside each monotonic speed sweep (a run-up or a run-down) of an order
-    track in time order: a list of {speed_rpm, amplitude, direction}. Sweeps are split where the speed
-    turns or stays within ``plateau_rpm`` between blocks; a sweep counts if it spans ``min_span_rpm``,
-    and its maximum if it is inside the sweep (not at an end) and ``prominence`` x the sweep's median.
-    Through a critical speed that maximum is the resonance; with a nonlinear support it can also be the
-    speed where the response jumps down from a large-orbit branch."""
+def sweep_maxima(
+    speed_rpm: np.ndarray,
+    amplitude: np.ndarray,
+    min_span_rpm: float = 1000.0,
+    plateau_rpm: float = 1.0,
+    prominence: float = 1.5,
+) -> list[dict]:
+    """Return the largest amplitude inside each monotonic speed sweep of an order track.
+
+    A sweep is a run-up or a run-down, in time order; the result is a list of {speed_rpm,
+    amplitude, direction}. Sweeps are split where the speed turns or stays within ``plateau_rpm``
+    between blocks; a sweep counts if it spans ``min_span_rpm``, and its maximum if it is inside
+    the sweep (not at an end) and ``prominence`` x the sweep's median. Through a critical speed
+    that maximum is the resonance; with a nonlinear support it can also be the speed where the
+    response jumps down from a large-orbit branch.
+    """
     speed_rpm = np.asarray(speed_rpm, dtype=float)
     amplitude = np.asarray(amplitude, dtype=float)
     step = np.diff(speed_rpm)
@@ -130,23 +179,42 @@ def sweep_maxima(speed_rpm: np.ndarray, amplitude: np.ndarray, min_span_rpm: flo
     for i in range(1, len(sign) + 1):
         if i == len(sign) or sign[i] != sign[start]:
             if sign[start] != 0:
-                seg = slice(start, i + 1)          # blocks start .. i (step k joins blocks k and k + 1)
+                seg = slice(start, i + 1)  # blocks start .. i (step k joins blocks k and k + 1)
                 s, a = speed_rpm[seg], amplitude[seg]
                 k = int(np.argmax(a))
-                if np.ptp(s) >= min_span_rpm and len(a) >= 5 and 0 < k < len(a) - 1 and a[k] > prominence * np.median(a):
-                    out.append({"speed_rpm": float(s[k]), "amplitude": float(a[k]),
-                                "direction": "run-up" if sign[start] > 0 else "run-down"})
+                if (
+                    np.ptp(s) >= min_span_rpm
+                    and len(a) >= 5
+                    and 0 < k < len(a) - 1
+                    and a[k] > prominence * np.median(a)
+                ):
+                    out.append(
+                        {
+                            'speed_rpm': float(s[k]),
+                            'amplitude': float(a[k]),
+                            'direction': 'run-up' if sign[start] > 0 else 'run-down',
+                        }
+                    )
             start = i
     return out
 
 
-def waterfall(x: np.ndarray, fs_hz: float, speed_rad_s: np.ndarray, segment_s: float = 0.05, overlap: float = 0.5):
-    """Spectra of overlapping segments against the mean speed of each: (freqs, speeds_rpm, amplitudes (n_seg, n_freq))."""
+def waterfall(
+    x: np.ndarray,
+    fs_hz: float,
+    speed_rad_s: np.ndarray,
+    segment_s: float = 0.05,
+    overlap: float = 0.5,
+):
+    """Return spectra of overlapping segments against the mean speed of each.
+
+    Returns (freqs, speeds_rpm, amplitudes (n_seg, n_freq)).
+    """
     n = max(16, int(segment_s * fs_hz))
     step = max(1, int(n * (1 - overlap)))
     rows, speeds = [], []
     for start in range(0, len(x) - n + 1, step):
-        f, a = amplitude_spectrum(x[start:start + n], fs_hz)
+        f, a = amplitude_spectrum(x[start: start + n], fs_hz)
         rows.append(a)
-        speeds.append(float(np.mean(speed_rad_s[start:start + n]) * RPM_PER_RAD_S))
+        speeds.append(float(np.mean(speed_rad_s[start: start + n]) * RPM_PER_RAD_S))
     return (f if rows else np.zeros(0)), np.array(speeds), np.array(rows)

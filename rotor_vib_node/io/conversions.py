@@ -7,28 +7,32 @@ rclpy represents ``float64[]`` fields as ``array.array('d')``; assigning one bui
 Array layout in the messages is row-major ``[sample][bearing]`` (``[sample][disk]``), documented in
 the .msg files: element ``k * n_bearings + b`` is bearing ``b`` at sample ``k``.
 """
+
 from __future__ import annotations
 
 import array
 import math
 
-import numpy as np
 from builtin_interfaces.msg import Time
+import numpy as np
 from rotor_vib_msgs.msg import BearingDisplacement, DiskOrbit, RotorStatus
 
 from ..batches import BearingBatch, DiskBatch
 
 
 def float64_array(values) -> array.array:
-    """A contiguous float64 copy of ``values`` (any shape, flattened row-major) as ``array.array('d')``."""
-    out = array.array("d")
+    """Return a contiguous float64 copy of ``values`` as ``array.array('d')``.
+
+    Any shape, flattened row-major.
+    """
+    out = array.array('d')
     out.frombytes(np.ascontiguousarray(values, dtype=np.float64).tobytes())
     return out
 
 
 def uint32_array(values) -> array.array:
     """``values`` as ``array.array('I')`` (uint32), for ``uint32[]`` fields."""
-    out = array.array("I")
+    out = array.array('I')
     out.frombytes(np.ascontiguousarray(values, dtype=np.uint32).tobytes())
     return out
 
@@ -43,11 +47,12 @@ def time_msg(seconds: float) -> Time:
 
 
 def time_from_msg(stamp: Time) -> float:
+    """Return a ``builtin_interfaces/Time`` in seconds."""
     return stamp.sec + 1e-9 * stamp.nanosec
 
 
 def _fill_timing(msg, batch, frame_id: str):
-    """The timing fields shared by BearingDisplacement and DiskOrbit."""
+    """Return the timing fields shared by BearingDisplacement and DiskOrbit."""
     msg.header.stamp = time_msg(batch.start_time_s)
     msg.header.frame_id = frame_id
     msg.sample_period = float(batch.sample_period_s)
@@ -57,7 +62,7 @@ def _fill_timing(msg, batch, frame_id: str):
 
 
 def bearing_msg(batch: BearingBatch, frame_id: str) -> BearingDisplacement:
-    """The ``BearingDisplacement`` message of one batch."""
+    """Return the ``BearingDisplacement`` message of one batch."""
     msg = _fill_timing(BearingDisplacement(), batch, frame_id)
     msg.spool_speed = float64_array(batch.spool_speed_rad_s)
     msg.shaft_angle = float64_array(batch.shaft_angle_rad)
@@ -72,30 +77,43 @@ def bearing_msg(batch: BearingBatch, frame_id: str) -> BearingDisplacement:
 def _as_matrix(field, n: int, m: int, name: str) -> np.ndarray:
     values = np.frombuffer(field, dtype=np.float64) if len(field) else np.zeros(0)
     if values.size != n * m:
-        raise ValueError(f"{name}: expected {n}x{m} = {n * m} values, got {values.size}")
+        raise ValueError(f'{name}: expected {n}x{m} = {n * m} values, got {values.size}')
     return values.reshape(n, m)
 
 
 def bearing_batch(msg: BearingDisplacement) -> BearingBatch:
-    """Inverse of :func:`bearing_msg`; raises ValueError if the array sizes disagree with the header."""
+    """Inverse of :func:`bearing_msg`.
+
+    Raises ValueError if the array sizes disagree with the header.
+    """
     n, b = int(msg.n_samples), len(msg.bearing_names)
-    journal = np.stack([_as_matrix(msg.journal_x, n, b, "journal_x"),
-                        _as_matrix(msg.journal_y, n, b, "journal_y")], axis=-1)
-    ring = np.stack([_as_matrix(msg.ring_x, n, b, "ring_x"), _as_matrix(msg.ring_y, n, b, "ring_y")], axis=-1)
+    journal = np.stack(
+        [
+            _as_matrix(msg.journal_x, n, b, 'journal_x'),
+            _as_matrix(msg.journal_y, n, b, 'journal_y'),
+        ],
+        axis=-1,
+    )
+    ring = np.stack(
+        [_as_matrix(msg.ring_x, n, b, 'ring_x'), _as_matrix(msg.ring_y, n, b, 'ring_y')], axis=-1
+    )
     return BearingBatch(
         start_time_s=time_from_msg(msg.header.stamp),
         sample_period_s=msg.sample_period,
         first_sample_index=int(msg.first_sample_index),
         bearing_names=list(msg.bearing_names),
-        spool_speed_rad_s=_as_matrix(msg.spool_speed, n, 1, "spool_speed")[:, 0].copy(),
-        shaft_angle_rad=_as_matrix(msg.shaft_angle, n, 1, "shaft_angle")[:, 0].copy(),
+        spool_speed_rad_s=_as_matrix(msg.spool_speed, n, 1, 'spool_speed')[:, 0].copy(),
+        shaft_angle_rad=_as_matrix(msg.shaft_angle, n, 1, 'shaft_angle')[:, 0].copy(),
         journal_xy_m=journal,
         ring_xy_m=ring,
     )
 
 
 def status_msg(summary, stamp_s: float, frame_id: str) -> RotorStatus:
-    """A RotorStatus from a :class:`rotor_vib_node.status.StatusSummary`, stamped ``stamp_s``."""
+    """Return a RotorStatus from a :class:`rotor_vib_node.status.StatusSummary`.
+
+    Stamped ``stamp_s``.
+    """
     from ..units import RPM_PER_RAD_S
 
     msg = RotorStatus()
@@ -122,7 +140,7 @@ def status_msg(summary, stamp_s: float, frame_id: str) -> RotorStatus:
 
 
 def disk_msg(batch: DiskBatch, frame_id: str) -> DiskOrbit:
-    """The ``DiskOrbit`` message of one batch."""
+    """Return the ``DiskOrbit`` message of one batch."""
     msg = _fill_timing(DiskOrbit(), batch, frame_id)
     msg.disk_names = list(batch.disk_names)
     msg.node_indices = uint32_array(batch.node_indices)
@@ -134,7 +152,7 @@ def disk_msg(batch: DiskBatch, frame_id: str) -> DiskOrbit:
 def disk_batch(msg: DiskOrbit) -> DiskBatch:
     """Inverse of :func:`disk_msg`."""
     n, d = int(msg.n_samples), len(msg.disk_names)
-    xy = np.stack([_as_matrix(msg.x, n, d, "x"), _as_matrix(msg.y, n, d, "y")], axis=-1)
+    xy = np.stack([_as_matrix(msg.x, n, d, 'x'), _as_matrix(msg.y, n, d, 'y')], axis=-1)
     return DiskBatch(
         start_time_s=time_from_msg(msg.header.stamp),
         sample_period_s=msg.sample_period,

@@ -1,1 +1,4 @@
-"""The rotor model: definition (YAML), finite elements, assembly. No ROS here."""
+"""The rotor model: definition (YAML), finite elements, assembly.
+
+No ROS here.
+"""

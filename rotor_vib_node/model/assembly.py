@@ -1,9 +1,9 @@
 """Assembly of a :class:`~rotor_vib_node.model.definition.RotorDefinition` into global matrices.
 
-DOF layout (eq. 11): the 4 DOF of every shaft node first, node by node,
-``q[4 i : 4 i + 4] = (x_i, y_i, theta_x_i, theta_y_i)``, then ``(x, y)`` of each support's damper ring,
-in the order of the supports. Coaxial layers (the disc-drum and the tie rod) share the nodes of the
-common grid, so their elements add up node by node.
+DOF layout (eq. 11): the 4 DOF of every shaft node first, node by node, ``q[4 i : 4 i + 4] = (x_i,
+y_i, theta_x_i, theta_y_i)``, then ``(x, y)`` of each support's damper ring, in the order of the
+supports. Coaxial layers (the disc-drum and the tie rod) share the nodes of the common grid, so
+their elements add up node by node.
 
 Matrices (dense; the largest rotors here have a few hundred DOF)::
 
@@ -11,18 +11,19 @@ Matrices (dense; the largest rotors here have a few hundred DOF)::
     K        stiffness: shaft elements, centering springs ring-to-ground (eq. 10), linear bearings
     G        gyroscopic, multiplied by Omega (rad/s) in  M q'' + (C + Omega G) q' + K q = F
     Kst      angular-acceleration term, multiplied by dOmega/dt
-    K_bearing  the supports' nonlinear elements linearised (the ball bearings between journal and
-             ring; linear analyses only: the transient model replaces it by the elements' forces, e.g.
-             the Hertz forces of eq. 15)
+    K_bearing  the supports' nonlinear elements linearised (the ball bearings between journal
+             and ring; linear analyses only: the transient model replaces it by the elements'
+             forces, e.g. the Hertz forces of eq. 15)
     C_support  the supports' linear damping ring-to-ground (linear analyses; the transient model
              replaces it by the squeeze-film forces of eqs. 16-17 where a damper is defined)
     C_bearing  damping of the linear bearings
     C_rayleigh alpha M + beta (K + K_bearing), eqs. 13-14, from two modes of the linearised,
              non-rotating, undamped rotor
 
-``K_linear = K + K_bearing`` and ``C_linear = C_rayleigh + C_support + C_bearing`` describe the rotor
-for the linear analyses (modal, Campbell, critical speeds, unbalance response).
+``K_linear = K + K_bearing`` and ``C_linear = C_rayleigh + C_support + C_bearing`` describe the
+rotor for the linear analyses (modal, Campbell, critical speeds, unbalance response).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -30,10 +31,10 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.linalg
 
-from ..errors import ConfigError
 from .definition import Location, RotorDefinition
 from .elements import disk_matrices, timoshenko_shaft_element
 from .supports import GROUND, JOURNAL, RING
+from ..errors import ConfigError
 
 NODE_DOF = 4
 GRID_TOLERANCE_M = 1e-9
@@ -43,8 +44,8 @@ def node_grid(defn: RotorDefinition) -> np.ndarray:
     """Axial positions (m) of the nodes, ascending: the union of section ends and stations.
 
     Points closer than ``defn.grid_merge_tolerance_m`` are merged into one node, keeping a station
-    (or a position given by ``{z_mm: ...}``) over a section end, and an end of an earlier layer over
-    one of a later layer; sections then snap to the nearest node. Intervals longer than
+    (or a position given by ``{z_mm: ...}``) over a section end, and an end of an earlier layer
+    over one of a later layer; sections then snap to the nearest node. Intervals longer than
     ``defn.max_element_length_m`` (if set) are split into equal elements.
     """
     candidates = [(z, 0) for z in defn.stations.values()]
@@ -78,21 +79,26 @@ def _all_locations(defn: RotorDefinition):
 
 
 def rayleigh_coefficients(w1: float, w2: float, xi1: float, xi2: float) -> tuple[float, float]:
-    """alpha, beta of C = alpha M + beta K giving damping ratios xi1, xi2 at w1, w2 (rad/s), eq. (14).
+    """alpha, beta of C = alpha M + beta K giving damping ratios xi1, xi2 at w1, w2 (rad/s).
 
-    From xi_i = alpha / (2 w_i) + beta w_i / 2 for i = 1, 2. The paper's form
-    ``alpha = 2 (xi2/w2 - xi1/w1) / (1/w2^2 - 1/w1^2)``, ``beta = 2 (xi2 w2 - xi1 w1) / (w2^2 - w1^2)``
-    is this solution (multiply alpha's numerator and denominator by w1^2 w2^2).
+    Eq. (14).
+
+    From xi_i = alpha / (2 w_i) + beta w_i / 2 for i = 1, 2. The paper's form ``alpha = 2 (xi2/w2 -
+    xi1/w1) / (1/w2^2 - 1/w1^2)``, ``beta = 2 (xi2 w2 - xi1 w1) / (w2^2 - w1^2)`` is this solution
+    (multiply alpha's numerator and denominator by w1^2 w2^2).
     """
     if w1 <= 0 or w2 <= 0 or w1 == w2:
-        raise ValueError("Rayleigh damping needs two distinct positive frequencies")
-    alpha = 2.0 * (xi2 / w2 - xi1 / w1) / (1.0 / w2 ** 2 - 1.0 / w1 ** 2)
-    beta = 2.0 * (xi2 * w2 - xi1 * w1) / (w2 ** 2 - w1 ** 2)
+        raise ValueError('Rayleigh damping needs two distinct positive frequencies')
+    alpha = 2.0 * (xi2 / w2 - xi1 / w1) / (1.0 / w2**2 - 1.0 / w1**2)
+    beta = 2.0 * (xi2 * w2 - xi1 * w1) / (w2**2 - w1**2)
     return alpha, beta
 
 
 def distinct_frequencies(omegas: np.ndarray, rel_tol: float = 1e-2) -> np.ndarray:
-    """Ascending frequencies with near-equal values (the x/y pairs of an isotropic rotor) merged."""
+    """Return ascending frequencies with near-equal values merged.
+
+    Near-equal values are the x/y pairs of an isotropic rotor.
+    """
     out: list[float] = []
     for w in np.sort(omegas):
         if not out or w > out[-1] * (1.0 + rel_tol):
@@ -140,12 +146,15 @@ class RotorModel:
     def mass_kg(self) -> float:
         """Total mass: sum of the x-translation row of M against a unit x translation."""
         ux = np.zeros(self.n_dof)
-        ux[0:NODE_DOF * self.n_nodes:NODE_DOF] = 1.0
-        ux[NODE_DOF * self.n_nodes::2] = 1.0
+        ux[0: NODE_DOF * self.n_nodes: NODE_DOF] = 1.0
+        ux[NODE_DOF * self.n_nodes:: 2] = 1.0
         return float(ux @ self.M @ ux)
 
     def node_dof(self, node: int, which: int = 0) -> int:
-        """Global index of DOF ``which`` (0 x, 1 y, 2 theta_x, 3 theta_y) of shaft node ``node``."""
+        """Return the global index of DOF ``which`` of shaft node ``node``.
+
+        ``which``: 0 x, 1 y, 2 theta_x, 3 theta_y.
+        """
         return NODE_DOF * node + which
 
     def ring_dof(self, support: int, which: int = 0) -> int:
@@ -155,13 +164,17 @@ class RotorModel:
     @property
     def journal_dofs(self) -> np.ndarray:
         """(n_supports, 2) global x/y DOF of the shaft journal at each support (nonlinear DOF)."""
-        return np.array([[self.node_dof(n, 0), self.node_dof(n, 1)] for n in self.support_nodes], dtype=int)
+        return np.array(
+            [[self.node_dof(n, 0), self.node_dof(n, 1)] for n in self.support_nodes], dtype=int
+        )
 
     @property
     def ring_dofs(self) -> np.ndarray:
         """(n_supports, 2) global x/y DOF of each damper ring (nonlinear DOF)."""
-        return np.array([[self.ring_dof(i, 0), self.ring_dof(i, 1)] for i in range(len(self.support_nodes))],
-                        dtype=int)
+        return np.array(
+            [[self.ring_dof(i, 0), self.ring_dof(i, 1)] for i in range(len(self.support_nodes))],
+            dtype=int,
+        )
 
     @property
     def nonlinear_dofs(self) -> np.ndarray:
@@ -173,9 +186,9 @@ class RotorModel:
     def unbalance_vector(self) -> tuple[np.ndarray, np.ndarray]:
         """Unbalance as (cos, sin) force shape vectors per unit Omega^2.
 
-        The force of unbalance ``m e`` at phase ``phi`` and shaft angle ``psi`` is
-        ``m e Omega^2 (cos(psi + phi), sin(psi + phi))``; so ``F = Omega^2 (a cos psi + b sin psi)`` with
-        ``a = m e (cos phi, sin phi)`` and ``b = m e (-sin phi, cos phi)`` on the node's (x, y).
+        The force of unbalance ``m e`` at phase ``phi`` and shaft angle ``psi`` is ``m e Omega^2
+        (cos(psi + phi), sin(psi + phi))``; so ``F = Omega^2 (a cos psi + b sin psi)`` with ``a = m
+        e (cos phi, sin phi)`` and ``b = m e (-sin phi, cos phi)`` on the node's (x, y).
         """
         a = np.zeros(self.n_dof)
         b = np.zeros(self.n_dof)
@@ -194,18 +207,26 @@ def resolve_location(defn: RotorDefinition, z_nodes: np.ndarray, loc: Location) 
     """Node index of a location (station name, node index or axial position)."""
     if loc.node is not None:
         if loc.node >= len(z_nodes):
-            raise ConfigError(defn.source, loc.field, f"node {loc.node} does not exist (nodes 0..{len(z_nodes) - 1})")
+            raise ConfigError(
+                defn.source,
+                loc.field,
+                f'node {loc.node} does not exist (nodes 0..{len(z_nodes) - 1})',
+            )
         return loc.node
     if loc.station is not None:
         if loc.station not in defn.stations:
-            raise ConfigError(defn.source, loc.field, f"unknown station {loc.station!r} "
-                                                      f"(defined: {', '.join(sorted(defn.stations)) or 'none'})")
+            raise ConfigError(
+                defn.source,
+                loc.field,
+                f'unknown station {loc.station!r} '
+                f'(defined: {", ".join(sorted(defn.stations)) or "none"})',
+            )
         z = defn.stations[loc.station]
     else:
         z = loc.z_m
     i = int(np.argmin(np.abs(z_nodes - z)))
     if abs(z_nodes[i] - z) > GRID_TOLERANCE_M:
-        raise ConfigError(defn.source, loc.field, f"z = {z * 1e3:g} mm is not on the rotor")
+        raise ConfigError(defn.source, loc.field, f'z = {z * 1e3:g} mm is not on the rotor')
     return i
 
 
@@ -213,11 +234,18 @@ def _on_shaft(defn: RotorDefinition, z: np.ndarray, node: int, field_name: str) 
     zn = z[node]
     tol = max(defn.grid_merge_tolerance_m, GRID_TOLERANCE_M)
     if not any(s.z_start_m - tol <= zn <= s.z_end_m + tol for s in defn.sections):
-        raise ConfigError(defn.source, field_name, f"node {node} (z = {zn * 1e3:g} mm) is not on any shaft section")
+        raise ConfigError(
+            defn.source,
+            field_name,
+            f'node {node} (z = {zn * 1e3:g} mm) is not on any shaft section',
+        )
 
 
 def assemble(defn: RotorDefinition) -> RotorModel:
-    """Global matrices of the rotor (module docstring), with Rayleigh damping if the definition asks for it."""
+    """Global matrices of the rotor (module docstring).
+
+    With Rayleigh damping if the definition asks for it.
+    """
     z = node_grid(defn)
     n_nodes = len(z)
     n_sup = len(defn.supports)
@@ -228,12 +256,23 @@ def assemble(defn: RotorDefinition) -> RotorModel:
     Kst = np.zeros((n, n))
 
     for sec in defn.sections:
-        first, last = int(np.argmin(np.abs(z - sec.z_start_m))), int(np.argmin(np.abs(z - sec.z_end_m)))
+        first, last = (
+            int(np.argmin(np.abs(z - sec.z_start_m))),
+            int(np.argmin(np.abs(z - sec.z_end_m))),
+        )
         for a, b in zip(range(first, last), range(first + 1, last + 1)):
-            Me, Ke, Ge = timoshenko_shaft_element(z[b] - z[a], sec.outer_diameter_m, sec.inner_diameter_m,
-                                                  sec.material.E_Pa, sec.material.nu, sec.material.rho_kg_m3,
-                                                  sec.material.G_Pa, defn.shear, defn.rotary_inertia)
-            dofs = np.r_[NODE_DOF * a:NODE_DOF * a + 4, NODE_DOF * b:NODE_DOF * b + 4]
+            Me, Ke, Ge = timoshenko_shaft_element(
+                z[b] - z[a],
+                sec.outer_diameter_m,
+                sec.inner_diameter_m,
+                sec.material.E_Pa,
+                sec.material.nu,
+                sec.material.rho_kg_m3,
+                sec.material.G_Pa,
+                defn.shear,
+                defn.rotary_inertia,
+            )
+            dofs = np.r_[NODE_DOF * a: NODE_DOF * a + 4, NODE_DOF * b: NODE_DOF * b + 4]
             ix = np.ix_(dofs, dofs)
             M[ix] += Me
             K[ix] += Ke
@@ -244,7 +283,10 @@ def assemble(defn: RotorDefinition) -> RotorModel:
         node = resolve_location(defn, z, disk.at)
         _on_shaft(defn, z, node, disk.at.field)
         Md, Gd, Kd = disk_matrices(disk.mass_kg, disk.Jd_kg_m2, disk.Jp_kg_m2)
-        ix = np.ix_(range(NODE_DOF * node, NODE_DOF * node + 4), range(NODE_DOF * node, NODE_DOF * node + 4))
+        ix = np.ix_(
+            range(NODE_DOF * node, NODE_DOF * node + 4),
+            range(NODE_DOF * node, NODE_DOF * node + 4),
+        )
         M[ix] += Md
         G[ix] += Gd
         Kst[ix] += Kd
@@ -267,9 +309,11 @@ def assemble(defn: RotorDefinition) -> RotorModel:
             for el in sup.elements:
                 k = el.kind.linear_stiffness_N_m(el.params)
                 if k:
-                    _add_spring(K_bearing, points[el.kind.between[0]], points[el.kind.between[1]], k)
+                    _add_spring(
+                        K_bearing, points[el.kind.between[0]], points[el.kind.between[1]], k
+                    )
     if len(set(support_nodes)) != len(support_nodes):
-        raise ConfigError(defn.source, "supports", "two supports at the same node")
+        raise ConfigError(defn.source, 'supports', 'two supports at the same node')
 
     for brg in defn.linear_bearings:
         node = resolve_location(defn, z, brg.at)
@@ -285,15 +329,27 @@ def assemble(defn: RotorDefinition) -> RotorModel:
     for loc in [u.at for u in defn.unbalance] + list(defn.response):
         _on_shaft(defn, z, resolve_location(defn, z, loc), loc.field)
 
-    model = RotorModel(defn, z, M, K, G, Kst, K_bearing, C_support, C_bearing, np.zeros((n, n)),
-                       support_nodes=support_nodes, disk_nodes=disk_nodes)
+    model = RotorModel(
+        defn,
+        z,
+        M,
+        K,
+        G,
+        Kst,
+        K_bearing,
+        C_support,
+        C_bearing,
+        np.zeros((n, n)),
+        support_nodes=support_nodes,
+        disk_nodes=disk_nodes,
+    )
     if defn.rayleigh is not None:
         _apply_rayleigh(model)
     return model
 
 
 def _add_spring(K: np.ndarray, a: int, b: int | None, k: float) -> None:
-    """A spring k between DOF a and DOF b (None: ground)."""
+    """Return a spring k between DOF a and DOF b (None: ground)."""
     K[a, a] += k
     if b is not None:
         K[b, b] += k
@@ -310,10 +366,15 @@ def undamped_frequencies_rad_s(M: np.ndarray, K: np.ndarray) -> np.ndarray:
 def _apply_rayleigh(model: RotorModel) -> None:
     r = model.definition.rayleigh
     omegas = distinct_frequencies(undamped_frequencies_rad_s(model.M, model.K_linear))
-    omegas = omegas[omegas > 1e-6 * max(omegas.max(), 1.0)]  # rigid-body modes carry no Rayleigh damping
+    omegas = omegas[
+        omegas > 1e-6 * max(omegas.max(), 1.0)
+    ]  # rigid-body modes carry no Rayleigh damping
     if max(r.modes) > len(omegas):
-        raise ConfigError(model.definition.source, "damping.rayleigh.modes",
-                          f"the rotor has only {len(omegas)} distinct non-zero modes")
+        raise ConfigError(
+            model.definition.source,
+            'damping.rayleigh.modes',
+            f'the rotor has only {len(omegas)} distinct non-zero modes',
+        )
     w1, w2 = omegas[r.modes[0] - 1], omegas[r.modes[1] - 1]
     alpha, beta = rayleigh_coefficients(w1, w2, r.ratios[0], r.ratios[1])
     model.rayleigh_alpha, model.rayleigh_beta = alpha, beta

@@ -1,32 +1,36 @@
 """Rotor description: YAML in, validated plain data (SI units) out.
 
-The YAML schema (lengths in mm at this edge; everything else SI, units in the key names) can describe
-any axisymmetric rotor. See ``config/gas_generator.yaml`` for a commented example and the README
-for the full schema. Errors name the file and the field::
+The YAML schema (lengths in mm at this edge; everything else SI, units in the key names) can
+describe any axisymmetric rotor. See ``config/gas_generator.yaml`` for a commented example and the
+README for the full schema. Errors name the file and the field::
 
     config/x.yaml: layers[0].sections[3].outer_diameter_mm: expected a number > 0, got -1
 
 Positions (``at:``) are a named station (``stations: {name: z_mm}``), a 0-based node index, or
 ``{z_mm: value}``. The node grid is the union of all section boundaries and stations.
 """
+
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field, replace
+import math
 from pathlib import Path
 from typing import Any, Union
 
+from .supports import parse_elements, SupportElement
+from .supports.ball_bearing import BallBearing
+from .supports.squeeze_film_damper import SqueezeFilmDamper
 from ..errors import ConfigError
 from ..units import MM
 from ..validation import Fields, parse_yaml, read_text
-from .supports import SupportElement, parse_elements
-from .supports.ball_bearing import BallBearing
-from .supports.squeeze_film_damper import SqueezeFilmDamper
-STEEL = {"E_Pa": 2.06e11, "nu": 0.3, "rho_kg_m3": 7850.0}
+
+STEEL = {'E_Pa': 2.06e11, 'nu': 0.3, 'rho_kg_m3': 7850.0}
 
 
 @dataclass(frozen=True)
 class Material:
+    """An isotropic elastic material, SI."""
+
     name: str
     E_Pa: float
     nu: float
@@ -57,11 +61,13 @@ class Location:
     station: str | None = None
     node: int | None = None
     z_m: float | None = None
-    field: str = ""
+    field: str = ''
 
 
 @dataclass(frozen=True)
 class Disk:
+    """A rigid disk at a node: mass, diametral and polar moments of inertia."""
+
     name: str
     at: Location
     mass_kg: float
@@ -71,35 +77,46 @@ class Disk:
 
 @dataclass(frozen=True)
 class Support:
-    """Elastic support with a damper ring (eqs. 10-11): journal -- bearing -- ring -- spring/SFD -- ground.
+    """Elastic support with a damper ring (eqs. 10-11).
+
+    Journal -- bearing -- ring -- spring/SFD -- ground.
 
     The ring's mass, centering spring and linear damping are linear; the nonlinear elements between
-    journal, ring and ground (the ball bearing, a squeeze-film damper, ...) are ``elements``, one per
-    kind of :mod:`rotor_vib_node.model.supports`."""
+    journal, ring and ground (the ball bearing, a squeeze-film damper, ...) are ``elements``, one
+    per kind of :mod:`rotor_vib_node.model.supports`.
+    """
 
     name: str
     at: Location
     ring_mass_kg: float
-    centering_stiffness_N_m: tuple[float, float]   # (kx, ky), ring to ground
-    damping_N_s_m: tuple[float, float]             # (cx, cy), ring to ground, linear analyses
+    centering_stiffness_N_m: tuple[float, float]  # (kx, ky), ring to ground
+    damping_N_s_m: tuple[float, float]  # (cx, cy), ring to ground, linear analyses
     elements: tuple[SupportElement, ...]
 
     def element(self, key: str):
         """Parameters of this support's element of kind ``key`` (e.g. "ball_bearing"), or None."""
         return next((e.params for e in self.elements if e.key == key), None)
 
-    def with_element(self, key: str, **changes) -> "Support":
-        """A copy with the parameters of element ``key`` changed (``dataclasses.replace`` semantics)."""
-        return replace(self, elements=tuple(SupportElement(e.kind, replace(e.params, **changes)) if e.key == key
-                                            else e for e in self.elements))
+    def with_element(self, key: str, **changes) -> 'Support':
+        """Return a copy with the parameters of element ``key`` changed.
+
+        ``dataclasses.replace`` semantics.
+        """
+        return replace(
+            self,
+            elements=tuple(
+                SupportElement(e.kind, replace(e.params, **changes)) if e.key == key else e
+                for e in self.elements
+            ),
+        )
 
     @property
     def ball_bearing(self) -> BallBearing:
-        return self.element("ball_bearing")
+        return self.element('ball_bearing')
 
     @property
     def squeeze_film_damper(self) -> SqueezeFilmDamper | None:
-        return self.element("squeeze_film_damper")
+        return self.element('squeeze_film_damper')
 
 
 @dataclass(frozen=True)
@@ -118,6 +135,8 @@ class LinearBearing:
 
 @dataclass(frozen=True)
 class Unbalance:
+    """An unbalance ``m e`` (kg m) at a node, at a phase relative to the shaft angle."""
+
     at: Location
     magnitude_kg_m: float
     phase_rad: float
@@ -127,12 +146,16 @@ class Unbalance:
 class RayleighDamping:
     """C = alpha M + beta K with modal damping ratios at two modes (eqs. 13-14)."""
 
-    modes: tuple[int, int]      # 1-based indices of the modes (undamped, non-rotating, linearised supports)
+    modes: tuple[
+        int, int
+    ]  # 1-based indices of the modes (undamped, non-rotating, linearised supports)
     ratios: tuple[float, float]
 
 
 @dataclass(frozen=True)
 class RotorDefinition:
+    """A validated rotor description (SI): everything :func:`~.assembly.assemble` needs."""
+
     name: str
     source: str
     sections: list[ShaftSection]
@@ -145,27 +168,31 @@ class RotorDefinition:
     response: list[Location] = field(default_factory=list)
     shear: bool = True
     rotary_inertia: bool = True
-    max_element_length_m: float | None = None   # subdivide longer elements (mesh refinement)
-    grid_merge_tolerance_m: float = 0.0          # merge section ends closer than this into one node
-    text: str = ""                               # the YAML text it was read from ("" if built from data)
+    max_element_length_m: float | None = None  # subdivide longer elements (mesh refinement)
+    grid_merge_tolerance_m: float = 0.0  # merge section ends closer than this into one node
+    text: str = ''  # the YAML text it was read from ("" if built from data)
 
 
 def _material(value: Any, materials: dict[str, Material], source: str, path: str) -> Material:
     if isinstance(value, str):
         if value not in materials:
-            raise ConfigError(source, path, f"unknown material {value!r} (defined: {', '.join(sorted(materials))})")
+            raise ConfigError(
+                source,
+                path,
+                f'unknown material {value!r} (defined: {", ".join(sorted(materials))})',
+            )
         return materials[value]
-    return _read_material(Fields(value, source, path), "(inline)")
+    return _read_material(Fields(value, source, path), '(inline)')
 
 
 def _read_material(f: Fields, name: str) -> Material:
-    E = f.number("E_Pa", positive=True)
-    rho = f.number("rho_kg_m3", positive=True)
-    if f.has("G_Pa"):
-        G = f.number("G_Pa", positive=True)
-        nu = f.number("nu", E / (2.0 * G) - 1.0, minimum=-0.99, maximum=0.5)
+    E = f.number('E_Pa', positive=True)
+    rho = f.number('rho_kg_m3', positive=True)
+    if f.has('G_Pa'):
+        G = f.number('G_Pa', positive=True)
+        nu = f.number('nu', E / (2.0 * G) - 1.0, minimum=-0.99, maximum=0.5)
     else:
-        nu = f.number("nu", minimum=-0.99, maximum=0.5)
+        nu = f.number('nu', minimum=-0.99, maximum=0.5)
         G = E / (2.0 * (1.0 + nu))
     f.done()
     return Material(name, E, nu, rho, G)
@@ -173,23 +200,27 @@ def _read_material(f: Fields, name: str) -> Material:
 
 def _location(value: Any, source: str, path: str) -> Location:
     if isinstance(value, bool):
-        raise ConfigError(source, path, f"expected a station name, node index or {{z_mm: ...}}, got {value!r}")
+        raise ConfigError(
+            source, path, f'expected a station name, node index or {{z_mm: ...}}, got {value!r}'
+        )
     if isinstance(value, str):
         return Location(station=value, field=path)
     if isinstance(value, int):
         if value < 0:
-            raise ConfigError(source, path, f"node index must be >= 0, got {value}")
+            raise ConfigError(source, path, f'node index must be >= 0, got {value}')
         return Location(node=value, field=path)
     if isinstance(value, dict):
         f = Fields(value, source, path)
-        z = f.number("z_mm") * MM
+        z = f.number('z_mm') * MM
         f.done()
         return Location(z_m=z, field=path)
-    raise ConfigError(source, path, f"expected a station name, node index or {{z_mm: ...}}, got {value!r}")
+    raise ConfigError(
+        source, path, f'expected a station name, node index or {{z_mm: ...}}, got {value!r}'
+    )
 
 
 def _pair(f: Fields, key: str, **bounds) -> tuple[float, float]:
-    """A value for x and y: one number (isotropic) or [x, y]."""
+    """Return a value for x and y: one number (isotropic) or [x, y]."""
     value = f.raw(key)
     if isinstance(value, (list, tuple)):
         a, b = f.numbers(key, length=2, **bounds)
@@ -198,147 +229,189 @@ def _pair(f: Fields, key: str, **bounds) -> tuple[float, float]:
     return (v, v)
 
 
-def parse_rotor(data: Any, source: str = "<rotor>") -> RotorDefinition:
+def parse_rotor(data: Any, source: str = '<rotor>') -> RotorDefinition:
     """Validate a rotor description (already parsed YAML) and return it in SI units."""
     top = Fields(data, source)
-    name = top.text("name")
+    name = top.text('name')
 
-    materials = {"steel": Material("steel", STEEL["E_Pa"], STEEL["nu"], STEEL["rho_kg_m3"],
-                                   STEEL["E_Pa"] / (2 * (1 + STEEL["nu"])))}
-    if top.has("materials"):
-        mats = top.sub("materials")
+    materials = {
+        'steel': Material(
+            'steel',
+            STEEL['E_Pa'],
+            STEEL['nu'],
+            STEEL['rho_kg_m3'],
+            STEEL['E_Pa'] / (2 * (1 + STEEL['nu'])),
+        )
+    }
+    if top.has('materials'):
+        mats = top.sub('materials')
         for key in list(mats.data):
             materials[str(key)] = _read_material(mats.sub(str(key)), str(key))
         mats.done()
 
     stations: dict[str, float] = {}
-    if top.has("stations"):
-        st = top.sub("stations")
+    if top.has('stations'):
+        st = top.sub('stations')
         for key in list(st.data):
             stations[str(key)] = st.number(str(key)) * MM
         st.done()
 
     sections: list[ShaftSection] = []
     layer_names = set()
-    for layer in top.subs("layers", allow_empty=False):
-        lname = layer.text("name")
+    for layer in top.subs('layers', allow_empty=False):
+        lname = layer.text('name')
         if lname in layer_names:
-            raise ConfigError(source, layer.field("name"), f"duplicate layer name {lname!r}")
+            raise ConfigError(source, layer.field('name'), f'duplicate layer name {lname!r}')
         layer_names.add(lname)
-        default_material = layer.raw("material", "steel")
-        z = layer.number("start_z_mm", 0.0) * MM
-        for sec in layer.subs("sections", allow_empty=False):
-            length = sec.number("length_mm", positive=True) * MM
-            di = sec.number("inner_diameter_mm", 0.0, nonnegative=True) * MM
-            do = sec.number("outer_diameter_mm", positive=True) * MM
+        default_material = layer.raw('material', 'steel')
+        z = layer.number('start_z_mm', 0.0) * MM
+        for sec in layer.subs('sections', allow_empty=False):
+            length = sec.number('length_mm', positive=True) * MM
+            di = sec.number('inner_diameter_mm', 0.0, nonnegative=True) * MM
+            do = sec.number('outer_diameter_mm', positive=True) * MM
             if di >= do:
-                raise ConfigError(source, sec.field("inner_diameter_mm"),
-                                  f"must be smaller than outer_diameter_mm ({do / MM:g}), got {di / MM:g}")
-            mat = _material(sec.raw("material", default_material), materials, source, sec.field("material"))
+                raise ConfigError(
+                    source,
+                    sec.field('inner_diameter_mm'),
+                    f'must be smaller than outer_diameter_mm ({do / MM:g}), got {di / MM:g}',
+                )
+            mat = _material(
+                sec.raw('material', default_material), materials, source, sec.field('material')
+            )
             sec.done()
             sections.append(ShaftSection(lname, z, z + length, di, do, mat))
             z += length
         layer.done()
 
     disks = []
-    for d in top.subs("disks", []):
-        dname = d.text("name")
-        at = _location(d.raw("at"), source, d.field("at"))
-        if d.has("geometry"):
+    for d in top.subs('disks', []):
+        dname = d.text('name')
+        at = _location(d.raw('at'), source, d.field('at'))
+        if d.has('geometry'):
             from .elements import disk_from_geometry
 
-            g = d.sub("geometry")
-            di = g.number("inner_diameter_mm", 0.0, nonnegative=True) * MM
-            do = g.number("outer_diameter_mm", positive=True) * MM
-            w = g.number("width_mm", positive=True) * MM
+            g = d.sub('geometry')
+            di = g.number('inner_diameter_mm', 0.0, nonnegative=True) * MM
+            do = g.number('outer_diameter_mm', positive=True) * MM
+            w = g.number('width_mm', positive=True) * MM
             if di >= do:
-                raise ConfigError(source, g.field("inner_diameter_mm"), "must be smaller than outer_diameter_mm")
-            mat = _material(g.raw("material", "steel"), materials, source, g.field("material"))
+                raise ConfigError(
+                    source, g.field('inner_diameter_mm'), 'must be smaller than outer_diameter_mm'
+                )
+            mat = _material(g.raw('material', 'steel'), materials, source, g.field('material'))
             g.done()
             m, jd, jp = disk_from_geometry(di, do, w, mat.rho_kg_m3)
         else:
-            m = d.number("mass_kg", positive=True)
-            jp = d.number("Jp_kg_m2", nonnegative=True)
-            jd = d.number("Jd_kg_m2", nonnegative=True)
+            m = d.number('mass_kg', positive=True)
+            jp = d.number('Jp_kg_m2', nonnegative=True)
+            jd = d.number('Jd_kg_m2', nonnegative=True)
         d.done()
         disks.append(Disk(dname, at, m, jd, jp))
 
     supports = []
-    for s in top.subs("supports", []):
-        supports.append(Support(
-            name=s.text("name"),
-            at=_location(s.raw("at"), source, s.field("at")),
-            ring_mass_kg=s.number("ring_mass_kg", positive=True),
-            centering_stiffness_N_m=_pair(s, "centering_stiffness_N_m", positive=True),
-            damping_N_s_m=_pair(s, "damping_N_s_m", nonnegative=True) if s.has("damping_N_s_m") else (0.0, 0.0),
-            elements=parse_elements(s),
-        ))
-        s.raw("damping_N_s_m", None)
+    for s in top.subs('supports', []):
+        supports.append(
+            Support(
+                name=s.text('name'),
+                at=_location(s.raw('at'), source, s.field('at')),
+                ring_mass_kg=s.number('ring_mass_kg', positive=True),
+                centering_stiffness_N_m=_pair(s, 'centering_stiffness_N_m', positive=True),
+                damping_N_s_m=_pair(s, 'damping_N_s_m', nonnegative=True)
+                if s.has('damping_N_s_m')
+                else (0.0, 0.0),
+                elements=parse_elements(s),
+            )
+        )
+        s.raw('damping_N_s_m', None)
         s.done()
 
     bearings = []
-    for b in top.subs("linear_bearings", []):
-        bearings.append(LinearBearing(
-            name=b.text("name"), at=_location(b.raw("at"), source, b.field("at")),
-            kxx_N_m=b.number("kxx_N_m", nonnegative=True), kyy_N_m=b.number("kyy_N_m", nonnegative=True),
-            kxy_N_m=b.number("kxy_N_m", 0.0), kyx_N_m=b.number("kyx_N_m", 0.0),
-            cxx_N_s_m=b.number("cxx_N_s_m", 0.0, nonnegative=True),
-            cyy_N_s_m=b.number("cyy_N_s_m", 0.0, nonnegative=True)))
+    for b in top.subs('linear_bearings', []):
+        bearings.append(
+            LinearBearing(
+                name=b.text('name'),
+                at=_location(b.raw('at'), source, b.field('at')),
+                kxx_N_m=b.number('kxx_N_m', nonnegative=True),
+                kyy_N_m=b.number('kyy_N_m', nonnegative=True),
+                kxy_N_m=b.number('kxy_N_m', 0.0),
+                kyx_N_m=b.number('kyx_N_m', 0.0),
+                cxx_N_s_m=b.number('cxx_N_s_m', 0.0, nonnegative=True),
+                cyy_N_s_m=b.number('cyy_N_s_m', 0.0, nonnegative=True),
+            )
+        )
         b.done()
 
     unbalance = []
-    for u in top.subs("unbalance", []):
-        unbalance.append(Unbalance(at=_location(u.raw("at"), source, u.field("at")),
-                                   magnitude_kg_m=u.number("magnitude_kg_m", nonnegative=True),
-                                   phase_rad=math.radians(u.number("phase_deg", 0.0))))
+    for u in top.subs('unbalance', []):
+        unbalance.append(
+            Unbalance(
+                at=_location(u.raw('at'), source, u.field('at')),
+                magnitude_kg_m=u.number('magnitude_kg_m', nonnegative=True),
+                phase_rad=math.radians(u.number('phase_deg', 0.0)),
+            )
+        )
         u.done()
 
     rayleigh = None
-    if top.has("damping"):
-        dmp = top.sub("damping")
-        if dmp.has("rayleigh"):
-            r = dmp.sub("rayleigh")
-            modes = r.numbers("modes", length=2, integer=True, minimum=1)
-            ratios = r.numbers("ratios", length=2, nonnegative=True, maximum=1.0)
+    if top.has('damping'):
+        dmp = top.sub('damping')
+        if dmp.has('rayleigh'):
+            r = dmp.sub('rayleigh')
+            modes = r.numbers('modes', length=2, integer=True, minimum=1)
+            ratios = r.numbers('ratios', length=2, nonnegative=True, maximum=1.0)
             if modes[0] == modes[1]:
-                raise ConfigError(source, r.field("modes"), "the two modes must differ")
+                raise ConfigError(source, r.field('modes'), 'the two modes must differ')
             r.done()
             rayleigh = RayleighDamping((int(modes[0]), int(modes[1])), (ratios[0], ratios[1]))
-        dmp.raw("rayleigh", None)
+        dmp.raw('rayleigh', None)
         dmp.done()
 
-    response = [_location(v, source, p) for p, v in top.items("response", [])]
-    options = top.sub("element_options", {}) if top.has("element_options") else None
+    response = [_location(v, source, p) for p, v in top.items('response', [])]
+    options = top.sub('element_options', {}) if top.has('element_options') else None
     shear = rotary = True
     max_len = None
     merge = 0.0
     if options is not None:
-        shear = options.boolean("shear", True)
-        rotary = options.boolean("rotary_inertia", True)
-        if options.has("max_element_length_mm"):
-            max_len = options.number("max_element_length_mm", positive=True) * MM
-        options.raw("max_element_length_mm", None)
-        merge = options.number("grid_merge_tolerance_mm", 0.0, nonnegative=True, maximum=10.0) * MM
+        shear = options.boolean('shear', True)
+        rotary = options.boolean('rotary_inertia', True)
+        if options.has('max_element_length_mm'):
+            max_len = options.number('max_element_length_mm', positive=True) * MM
+        options.raw('max_element_length_mm', None)
+        merge = options.number('grid_merge_tolerance_mm', 0.0, nonnegative=True, maximum=10.0) * MM
         options.done()
-    top.raw("element_options", None)
-    top.raw("materials", None)
-    top.raw("stations", None)
-    top.raw("damping", None)
+    top.raw('element_options', None)
+    top.raw('materials', None)
+    top.raw('stations', None)
+    top.raw('damping', None)
     top.done()
 
     if not supports and not bearings:
-        raise ConfigError(source, "supports", "the rotor needs at least one support or linear bearing")
+        raise ConfigError(
+            source, 'supports', 'the rotor needs at least one support or linear bearing'
+        )
     names = [x.name for x in disks] + [x.name for x in supports] + [x.name for x in bearings]
     dup = sorted({n for n in names if names.count(n) > 1})
     if dup:
-        raise ConfigError(source, "disks/supports/linear_bearings", f"duplicate name {dup[0]!r}")
-    return RotorDefinition(name, source, sections, stations, disks, supports, bearings, unbalance, rayleigh,
-                           response, shear, rotary, max_len, merge)
+        raise ConfigError(source, 'disks/supports/linear_bearings', f'duplicate name {dup[0]!r}')
+    return RotorDefinition(
+        name,
+        source,
+        sections,
+        stations,
+        disks,
+        supports,
+        bearings,
+        unbalance,
+        rayleigh,
+        response,
+        shear,
+        rotary,
+        max_len,
+        merge,
+    )
 
 
 def load_rotor(path: str | Path) -> RotorDefinition:
     """Read (once) and validate a rotor YAML file; the definition keeps the text (``text``)."""
     text = read_text(str(path))
     return replace(parse_rotor(parse_yaml(text, str(path)), str(path)), text=text)
-
-

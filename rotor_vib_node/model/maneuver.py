@@ -3,39 +3,44 @@
 Frames. REP-103 body frame ``base_link``: x forward, y left, z up. Rotor frame o-xyz (the paper's):
 z along the spin axis, pointing forward; y up; x = y cross z, pointing left. So
 
-    rotor (x, y, z) = body (y, z, x)        roll rate p -> omega_z, pitch rate q -> omega_x, yaw rate r -> omega_y
+    rotor (x, y, z) = body (y, z, x)        roll rate p -> omega_z, pitch rate q -> omega_x, yaw
+    rate r -> omega_y
 
 A pull-up is a negative q in REP-103 (positive q about +y, the left axis, turns the nose down); the
-body then accelerates upward and the rotor is loaded toward the floor (-y), as a person in the seat is.
+body then accelerates upward and the rotor is loaded toward the floor (-y), as a person in the seat
+is.
 
-Consistent model (default), derived from eqs. (1)-(2). A rotor mass point at ``r = r0 + d`` in the body
-frame (``r0``: rotor-frame origin relative to the aircraft's centre of rotation; ``d`` the lateral
-displacement plus the axial position) has inertial acceleration
-``a_B + omega' x r + omega x (omega x r) + 2 omega x d' + d''`` with ``a_B = v' + omega x v``. Moving the
-frame terms to the load side:
+Consistent model (default), derived from eqs. (1)-(2). A rotor mass point at ``r = r0 + d`` in the
+body frame (``r0``: rotor-frame origin relative to the aircraft's centre of rotation; ``d`` the
+lateral displacement plus the axial position) has inertial acceleration ``a_B + omega' x r + omega
+x (omega x r) + 2 omega x d' + d''`` with ``a_B = v' + omega x v``. Moving the frame terms to the
+load side:
 
-* Coriolis ``2 omega x d'`` -> ``C_B = 2 omega_z M T_J`` (eq. 5 for a lumped mass: [[0, -2m wz], [2m wz, 0]]),
+* Coriolis ``2 omega x d'`` -> ``C_B = 2 omega_z M T_J`` (eq. 5 for a lumped mass: [[0, -2m wz],
+  [2m wz, 0]]),
 * centripetal and angular acceleration on the displacement -> ``K_B = M T_P + omega_z' M T_J`` with
-  ``P = [[-(wy^2 + wz^2), wx wy], [wx wy, -(wx^2 + wz^2)]]``. Eq. (6) as printed has ``omega_z`` in the
-  off-diagonal slots: dimensionally wrong (rad/s against rad^2/s^2); the term that belongs there is the
-  angular acceleration ``omega_z'`` of ``omega' x d``.
-* the rigid-frame acceleration of every point of the rotor's axis, ``A(z) = a_B + omega' x (r0 + z e_z)
-  + omega x (omega x (r0 + z e_z))``, a field linear in z, applied through the consistent mass matrix:
-  ``F = -M q_A`` (q_A: that field's lateral components and slopes). Eq. (7) gives the roll load as
-  ``2 m omega_z v``; with the flight velocity along the spin axis ``omega_z x v = 0``: roll produces no
-  translational load on a rotor on the roll axis (only through r0), which is what the derivation gives.
-* the gyroscopic moment of the spinning rotor turned by the aircraft, ``-Omega G u_omega`` (u_omega: the
-  rigid tilt-rate field of the body rates), i.e. ``(-Jp Omega omega_y, +Jp Omega omega_x)`` on a disk's
-  (theta_x, theta_y): the ``J omega omega_x`` terms of eqs. (8)-(9).
+  ``P = [[-(wy^2 + wz^2), wx wy], [wx wy, -(wx^2 + wz^2)]]``. Eq. (6) as printed has ``omega_z`` in
+  the off-diagonal slots: dimensionally wrong (rad/s against rad^2/s^2); the term that belongs
+  there is the angular acceleration ``omega_z'`` of ``omega' x d``.
+* the rigid-frame acceleration of every point of the rotor's axis, ``A(z) = a_B + omega' x (r0 + z
+  e_z) + omega x (omega x (r0 + z e_z))``, a field linear in z, applied through the consistent mass
+  matrix: ``F = -M q_A`` (q_A: that field's lateral components and slopes). Eq. (7) gives the roll
+  load as ``2 m omega_z v``; with the flight velocity along the spin axis ``omega_z x v = 0``: roll
+  produces no translational load on a rotor on the roll axis (only through r0), which is what the
+  derivation gives.
+* the gyroscopic moment of the spinning rotor turned by the aircraft, ``-Omega G u_omega``
+  (u_omega: the rigid tilt-rate field of the body rates), i.e. ``(-Jp Omega omega_y, +Jp Omega
+  omega_x)`` on a disk's (theta_x, theta_y): the ``J omega omega_x`` terms of eqs. (8)-(9).
 * gravity (optional): ``+M q_g``, q_g the uniform field of the gravity vector in the rotor frame.
 
 ``T_J`` and ``T_P`` lift a 2x2 map of the lateral plane to all DOF: ``(x, y) -> P (x, y)`` on
 displacements, and on the slopes (theta_y = dx/dz, theta_x = -dy/dz) accordingly (:func:`lift`).
 
 ``maneuver_model: paper`` applies eqs. (5)-(9) as printed instead (lumped nodal masses, eq. 6 with
-omega_z in the off-diagonals, eqs. 7-9 with the slots read from the printed vectors), so the paper's
-figures can be compared.
+omega_z in the off-diagonals, eqs. 7-9 with the slots read from the printed vectors), so the
+paper's figures can be compared.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -48,53 +53,87 @@ GRAVITY_M_S2 = 9.80665
 
 
 def body_to_rotor(vec_body) -> np.ndarray:
-    """A REP-103 body-frame vector (x fwd, y left, z up) in the rotor frame (x left, y up, z fwd)."""
+    """Return a REP-103 body-frame vector (x fwd, y left, z up) in the rotor frame.
+
+    X left, y up, z fwd.
+    """
     v = np.asarray(vec_body, dtype=float)
     return np.array([v[1], v[2], v[0]])
 
 
 def rotor_to_body(vec_rotor) -> np.ndarray:
+    """Return a rotor-frame vector in the REP-103 body frame (inverse of body_to_rotor)."""
     v = np.asarray(vec_rotor, dtype=float)
     return np.array([v[2], v[0], v[1]])
 
 
 @dataclass
 class ManeuverState:
-    """The aircraft's motion in the rotor frame (SI): angular velocity and its rate, velocity and its rate."""
+    """The aircraft's motion in the rotor frame (SI).
+
+    Angular velocity and its rate, velocity and its rate.
+    """
 
     omega_rad_s: np.ndarray = field(default_factory=lambda: np.zeros(3))
     omega_dot_rad_s2: np.ndarray = field(default_factory=lambda: np.zeros(3))
     velocity_m_s: np.ndarray = field(default_factory=lambda: np.zeros(3))
-    accel_m_s2: np.ndarray = field(default_factory=lambda: np.zeros(3))   # d(velocity)/dt in the body frame
-    gravity_m_s2: np.ndarray = field(default_factory=lambda: np.zeros(3))  # gravity vector, rotor frame
+    accel_m_s2: np.ndarray = field(
+        default_factory=lambda: np.zeros(3)
+    )  # d(velocity)/dt in the body frame
+    gravity_m_s2: np.ndarray = field(
+        default_factory=lambda: np.zeros(3)
+    )  # gravity vector, rotor frame
 
     @staticmethod
-    def from_body(omega_body, velocity_body, omega_dot_body=(0, 0, 0), accel_body=(0, 0, 0),
-                  gravity_body=(0, 0, 0)) -> "ManeuverState":
-        return ManeuverState(body_to_rotor(omega_body), body_to_rotor(omega_dot_body), body_to_rotor(velocity_body),
-                             body_to_rotor(accel_body), body_to_rotor(gravity_body))
+    def from_body(
+        omega_body,
+        velocity_body,
+        omega_dot_body=(0, 0, 0),
+        accel_body=(0, 0, 0),
+        gravity_body=(0, 0, 0),
+    ) -> 'ManeuverState':
+        return ManeuverState(
+            body_to_rotor(omega_body),
+            body_to_rotor(omega_dot_body),
+            body_to_rotor(velocity_body),
+            body_to_rotor(accel_body),
+            body_to_rotor(gravity_body),
+        )
 
     @staticmethod
-    def from_specific_force(omega_body, omega_dot_body, specific_force_body) -> "ManeuverState":
-        """The state from what an inertial unit at the aircraft's CG measures (REP-103 body frame): body
-        rates, body angular acceleration and the specific force ``f`` (m/s^2, what an accelerometer reads:
-        +9.81 up in level flight).
+    def from_specific_force(omega_body, omega_dot_body, specific_force_body) -> 'ManeuverState':
+        """Return the state from what an inertial unit at the aircraft's CG measures.
 
-        Derivation: the load on a rotor mass point is ``-m (a - g)``, ``a`` its inertial acceleration. At the
-        CG, ``a_CG - g = v' + omega x v - g = f`` by the definition of the specific force, so the measured
-        ``f`` replaces the three terms the twist-derived model builds (``v'`` unknown to it, ``omega x v``,
-        gravity). :meth:`ManeuverLoads.force` forms ``a_origin = accel + omega x v + omega' x r0 +
-        omega x (omega x r0)`` and adds ``+M q_g``; with ``accel = f``, ``v = 0`` and ``g = 0`` that is
-        ``f`` transported from the CG to the rotor's origin ``r0`` (rigid body: Euler and centripetal
-        terms), which is ``a - g`` there. Velocity enters nothing else of the consistent model (the paper's
-        printed eqs. 7-9 use it: with a specific force use the consistent model)."""
-        return ManeuverState(body_to_rotor(omega_body), body_to_rotor(omega_dot_body), np.zeros(3),
-                             body_to_rotor(specific_force_body), np.zeros(3))
+        REP-103 body frame: body rates, body angular acceleration and the specific force ``f``
+        (m/s^2, what an accelerometer reads: +9.81 up in level flight).
+
+        Derivation: the load on a rotor mass point is ``-m (a - g)``, ``a`` its inertial
+        acceleration. At the CG, ``a_CG - g = v' + omega x v - g = f`` by the definition of the
+        specific force, so the measured ``f`` replaces the three terms the twist-derived model
+        builds (``v'`` unknown to it, ``omega x v``, gravity). :meth:`ManeuverLoads.force` forms
+        ``a_origin = accel + omega x v + omega' x r0 + omega x (omega x r0)`` and adds ``+M q_g``;
+        with ``accel = f``, ``v = 0`` and ``g = 0`` that is ``f`` transported from the CG to the
+        rotor's origin ``r0`` (rigid body: Euler and centripetal terms), which is ``a - g`` there.
+        Velocity enters nothing else of the consistent model (the paper's printed eqs. 7-9 use it:
+        with a specific force use the consistent model).
+        """
+        return ManeuverState(
+            body_to_rotor(omega_body),
+            body_to_rotor(omega_dot_body),
+            np.zeros(3),
+            body_to_rotor(specific_force_body),
+            np.zeros(3),
+        )
 
     @property
     def is_zero(self) -> bool:
-        return not (np.any(self.omega_rad_s) or np.any(self.omega_dot_rad_s2) or np.any(self.velocity_m_s)
-                    or np.any(self.accel_m_s2) or np.any(self.gravity_m_s2))
+        return not (
+            np.any(self.omega_rad_s)
+            or np.any(self.omega_dot_rad_s2)
+            or np.any(self.velocity_m_s)
+            or np.any(self.accel_m_s2)
+            or np.any(self.gravity_m_s2)
+        )
 
 
 def lift(model: RotorModel, P: np.ndarray) -> np.ndarray:
@@ -102,20 +141,19 @@ def lift(model: RotorModel, P: np.ndarray) -> np.ndarray:
     n = model.n_dof
     T = np.zeros((n, n))
     (p11, p12), (p21, p22) = P
-    node_block = np.array([[p11, p12, 0.0, 0.0],
-                           [p21, p22, 0.0, 0.0],
-                           [0.0, 0.0, p22, -p21],
-                           [0.0, 0.0, -p12, p11]])
+    node_block = np.array(
+        [[p11, p12, 0.0, 0.0], [p21, p22, 0.0, 0.0], [0.0, 0.0, p22, -p21], [0.0, 0.0, -p12, p11]]
+    )
     for i in range(model.n_nodes):
         s = slice(NODE_DOF * i, NODE_DOF * i + 4)
         T[s, s] = node_block
     for k in range(len(model.support_nodes)):
         r = model.ring_dof(k, 0)
-        T[r:r + 2, r:r + 2] = P
+        T[r: r + 2, r: r + 2] = P
     return T
 
 
-J_PLANE = np.array([[0.0, -1.0], [1.0, 0.0]])   # (x, y) -> (-y, x): e_z cross
+J_PLANE = np.array([[0.0, -1.0], [1.0, 0.0]])  # (x, y) -> (-y, x): e_z cross
 
 
 def _z_of_dofs(model: RotorModel) -> tuple[np.ndarray, np.ndarray]:
@@ -124,13 +162,16 @@ def _z_of_dofs(model: RotorModel) -> tuple[np.ndarray, np.ndarray]:
 
 
 def rigid_field(model: RotorModel, value0: np.ndarray, slope: np.ndarray) -> np.ndarray:
-    """DOF vector of the lateral field ``(fx, fy)(z) = value0 + slope * z`` (value0, slope: 2-vectors)."""
+    """DOF vector of the lateral field ``(fx, fy)(z) = value0 + slope * z``.
+
+    Value0, slope: 2-vectors.
+    """
     z_nodes, z_rings = _z_of_dofs(model)
     q = np.zeros(model.n_dof)
-    q[0:NODE_DOF * model.n_nodes:NODE_DOF] = value0[0] + slope[0] * z_nodes
-    q[1:NODE_DOF * model.n_nodes:NODE_DOF] = value0[1] + slope[1] * z_nodes
-    q[2:NODE_DOF * model.n_nodes:NODE_DOF] = -slope[1]      # theta_x = -dy/dz
-    q[3:NODE_DOF * model.n_nodes:NODE_DOF] = slope[0]       # theta_y = dx/dz
+    q[0: NODE_DOF * model.n_nodes: NODE_DOF] = value0[0] + slope[0] * z_nodes
+    q[1: NODE_DOF * model.n_nodes: NODE_DOF] = value0[1] + slope[1] * z_nodes
+    q[2: NODE_DOF * model.n_nodes: NODE_DOF] = -slope[1]  # theta_x = -dy/dz
+    q[3: NODE_DOF * model.n_nodes: NODE_DOF] = slope[0]  # theta_y = dx/dz
     for k in range(len(model.support_nodes)):
         r = model.ring_dof(k, 0)
         q[r] = value0[0] + slope[0] * z_rings[k]
@@ -141,8 +182,10 @@ def rigid_field(model: RotorModel, value0: np.ndarray, slope: np.ndarray) -> np.
 class ManeuverLoads:
     """Precomputed pieces of the maneuver terms of one rotor; evaluated per state."""
 
-    def __init__(self, model: RotorModel, model_kind: str = "consistent", origin_offset_m=(0.0, 0.0, 0.0)):
-        if model_kind not in ("consistent", "paper"):
+    def __init__(
+        self, model: RotorModel, model_kind: str = 'consistent', origin_offset_m=(0.0, 0.0, 0.0)
+    ):
+        if model_kind not in ('consistent', 'paper'):
             raise ValueError(f"maneuver model must be 'consistent' or 'paper', got {model_kind!r}")
         self.model = model
         self.kind = model_kind
@@ -155,7 +198,7 @@ class ManeuverLoads:
         self.G_tilt_y = model.G @ self.u_tilt_y
         # paper model: lumped translational mass per node / ring and polar inertia of the disks
         ux = rigid_field(model, np.array([1.0, 0.0]), np.zeros(2))
-        self.lumped_x = model.M @ ux          # row sums of the x-translation: the nodal masses
+        self.lumped_x = model.M @ ux  # row sums of the x-translation: the nodal masses
         self.disk_jp = np.zeros(model.n_nodes)
         for disk, node in zip(model.definition.disks, model.disk_nodes):
             self.disk_jp[node] += disk.Jp_kg_m2
@@ -164,7 +207,7 @@ class ManeuverLoads:
     def matrices(self, s: ManeuverState) -> tuple[np.ndarray, np.ndarray]:
         """(C_B, K_B) for the state."""
         wx, wy, wz = s.omega_rad_s
-        if self.kind == "paper":
+        if self.kind == 'paper':
             return self._paper_matrices(s)
         P = np.array([[-(wy * wy + wz * wz), wx * wy], [wx * wy, -(wx * wx + wz * wz)]])
         C_B = 2.0 * wz * self.MJ
@@ -172,11 +215,19 @@ class ManeuverLoads:
         return C_B, K_B
 
     def force(self, s: ManeuverState, speed_rad_s: float) -> np.ndarray:
-        """F_B: the load vector of the frame's motion (and gravity) at spin speed ``speed_rad_s``."""
-        if self.kind == "paper":
+        """Return F_B, the load vector of the frame's motion and gravity.
+
+        At spin speed ``speed_rad_s``.
+        """
+        if self.kind == 'paper':
             return self._paper_force(s, speed_rad_s)
         w, wd = s.omega_rad_s, s.omega_dot_rad_s2
-        a_origin = s.accel_m_s2 + np.cross(w, s.velocity_m_s) + np.cross(wd, self.r0) + np.cross(w, np.cross(w, self.r0))
+        a_origin = (
+            s.accel_m_s2
+            + np.cross(w, s.velocity_m_s)
+            + np.cross(wd, self.r0)
+            + np.cross(w, np.cross(w, self.r0))
+        )
         ez = np.array([0.0, 0.0, 1.0])
         a_slope = np.cross(wd, ez) + np.cross(w, np.cross(w, ez))
         q_acc = rigid_field(self.model, a_origin[:2], a_slope[:2])
@@ -194,9 +245,15 @@ class ManeuverLoads:
         K_B = np.zeros((m.n_dof, m.n_dof))
         for ix in self._translation_dofs():
             mi = self.lumped_x[ix]
-            C_B[ix, ix + 1], C_B[ix + 1, ix] = -2 * mi * wz, 2 * mi * wz                   # eq. (5)
-            K_B[ix, ix], K_B[ix + 1, ix + 1] = -mi * (wy ** 2 + wz ** 2), -mi * (wx ** 2 + wz ** 2)  # eq. (6)
-            K_B[ix, ix + 1], K_B[ix + 1, ix] = mi * (wx * wy - wz), mi * (wx * wy + wz)     # as printed
+            C_B[ix, ix + 1], C_B[ix + 1, ix] = -2 * mi * wz, 2 * mi * wz  # eq. (5)
+            K_B[ix, ix], K_B[ix + 1, ix + 1] = (
+                -mi * (wy**2 + wz**2),
+                -mi * (wx**2 + wz**2),
+            )  # eq. (6)
+            K_B[ix, ix + 1], K_B[ix + 1, ix] = (
+                mi * (wx * wy - wz),
+                mi * (wx * wy + wz),
+            )  # as printed
         return C_B, K_B
 
     def _paper_force(self, s: ManeuverState, speed_rad_s: float) -> np.ndarray:
@@ -208,13 +265,13 @@ class ManeuverLoads:
         for i in range(m.n_nodes):
             ix = NODE_DOF * i
             mi = self.lumped_x[ix]
-            F[ix] += 2 * mi * wz * v + mi * wx * v + mi * wy * v                      # eqs. (7), (8), (9)
-            F[ix + 2] += self.disk_jp[i] * speed_rad_s * (wx + wy)                   # J omega omega_x / omega_y
+            F[ix] += 2 * mi * wz * v + mi * wx * v + mi * wy * v  # eqs. (7), (8), (9)
+            F[ix + 2] += self.disk_jp[i] * speed_rad_s * (wx + wy)  # J omega omega_x / omega_y
         for k in range(len(m.support_nodes)):
             rx = m.ring_dof(k, 0)
             ms = self.lumped_x[rx]
-            F[rx] += 2 * ms * wz * v + ms * wx * v                                    # rings: eqs. (7), (8)
-            F[rx + 1] += ms * wy * v                                                  # ring, eq. (9)
+            F[rx] += 2 * ms * wz * v + ms * wx * v  # rings: eqs. (7), (8)
+            F[rx + 1] += ms * wy * v  # ring, eq. (9)
         return F
 
     def _translation_dofs(self):

@@ -1,34 +1,41 @@
-"""Fly a maneuver script through JSBSim, the node and the recorder, as ``ros2 launch rotor_vib_node
-rotor_vib.launch.py flight:=true record:=true`` does, from Python: ``make demo``, ``rotor-vib fly`` and
-``scripts/paper_flights.py`` use it.
+"""Fly a maneuver script through JSBSim, the node and the recorder.
 
-The three executables are started the way ``ros2 run`` starts them (``<prefix>/lib/rotor_vib_node/``)
-with the packaged parameters (the node starting at the spool speed of the script's trim point); the
-bridge holds the flight until the node and the recorder subscribe
-(``wait_for_subscribers: 2``), so the bag has the whole flight. The bridge's maneuver log is relayed as
-progress. When the script ends the bridge exits; the node is stopped with SIGINT (it waits until the
-recorder has acknowledged its last batches), then the recorder (it writes what has arrived and closes
-the bag, losing nothing). Off real
-time (``real_time_factor`` other than 1) node and recorder follow the bridge's ``/clock``.
+As ``ros2 launch rotor_vib_node rotor_vib.launch.py flight:=true record:=true`` does, from Python:
+``make demo``, ``rotor-vib fly`` and ``scripts/paper_flights.py`` use it.
+
+The three executables are started the way ``ros2 run`` starts them
+(``<prefix>/lib/rotor_vib_node/``) with the packaged parameters (the node starting at the spool
+speed of the script's trim point); the bridge holds the flight until the node and the recorder
+subscribe (``wait_for_subscribers: 2``), so the bag has the whole flight. The bridge's maneuver log
+is relayed as progress. When the script ends the bridge exits; the node is stopped with SIGINT (it
+waits until the recorder has acknowledged its last batches), then the recorder (it writes what has
+arrived and closes the bag, losing nothing). Off real time (``real_time_factor`` other than 1) node
+and recorder follow the bridge's ``/clock``.
 """
+
 from __future__ import annotations
 
+from pathlib import Path
 import signal
 import subprocess
 import threading
 import time
-from pathlib import Path
 
 from ..errors import RotorVibError
 from ..packaged import config_path, executable
 
 
 class _Process:
-    """A child process whose stderr is collected (and optionally relayed line by line) in a thread."""
+    """A child process whose stderr is collected in a thread.
+
+    Optionally relayed line by line.
+    """
 
     def __init__(self, cmd: list[str], relay=None):
         self.cmd = cmd
-        self.proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        self.proc = subprocess.Popen(
+            cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True
+        )
         self.lines: list[str] = []
         self._relay = relay
         self._thread = threading.Thread(target=self._read, daemon=True)
@@ -52,67 +59,114 @@ class _Process:
         return self.proc.returncode
 
     def log_tail(self, n: int = 3) -> str:
-        return " / ".join(self.lines[-n:])
+        return ' / '.join(self.lines[-n:])
 
 
-def record_flight(script: str | Path, bag: str | Path, real_time_factor: float = 1.0, node_args=(),
-                  progress=print, start_timeout_s: float = 60.0) -> dict:
-    """Fly ``script`` into the node and record everything to ``bag``; returns exit codes and log tails.
+def record_flight(
+    script: str | Path,
+    bag: str | Path,
+    real_time_factor: float = 1.0,
+    node_args=(),
+    progress=print,
+    start_timeout_s: float = 60.0,
+) -> dict:
+    """Fly ``script`` into the node and record everything to ``bag``.
+
+    Returns exit codes and log tails.
 
     Raises :class:`RotorVibError` (with the failing process's last log lines) if a process fails to
-    start or exits with an error, after stopping the others; whatever was recorded stays in the bag.
+    start or exits with an error, after stopping the others; whatever was recorded stays in the
+    bag.
     """
-    from ..flight.script import load_flight_script
-
+    from .bridge import BRIDGE_DEFAULTS
     from ..flight import frames
     from ..flight.jsbsim_flight import Flight
-    from .bridge import BRIDGE_DEFAULTS
+    from ..flight.script import load_flight_script
 
-    flight = load_flight_script(script)        # a bad script is a clear error before anything starts
+    flight = load_flight_script(script)  # a bad script is a clear error before anything starts
     # the trim point's spool speed (JSBSim trims in milliseconds): the node starts spinning at it
     # instead of spinning up from rest when the first message arrives
     trim = Flight(flight)
     trim.start()
-    trim_rpm = frames.spool_speed_rpm(trim.sample().n2_percent, BRIDGE_DEFAULTS["rated_speed_rpm"])
+    trim_rpm = frames.spool_speed_rpm(trim.sample().n2_percent, BRIDGE_DEFAULTS['rated_speed_rpm'])
     bag = Path(bag)
     if bag.exists():
-        raise RotorVibError(f"{bag} exists: choose a new bag folder")
-    sim_time = ["-p", "use_sim_time:=true"] if real_time_factor != 1.0 else []
-    node = _Process([executable("rotor_vib_node"), "--ros-args", "--params-file", config_path("rotor_vib_node.yaml"),
-                     "-p", f"initial_speed_rpm:={trim_rpm:.1f}", *sim_time, *node_args])
-    recorder = _Process([executable("rotor_vib_recorder"), "--ros-args", "-p", f"bag_path:={bag}", *sim_time])
+        raise RotorVibError(f'{bag} exists: choose a new bag folder')
+    sim_time = ['-p', 'use_sim_time:=true'] if real_time_factor != 1.0 else []
+    node = _Process(
+        [
+            executable('rotor_vib_node'),
+            '--ros-args',
+            '--params-file',
+            config_path('rotor_vib_node.yaml'),
+            '-p',
+            f'initial_speed_rpm:={trim_rpm:.1f}',
+            *sim_time,
+            *node_args,
+        ]
+    )
+    recorder = _Process(
+        [executable('rotor_vib_recorder'), '--ros-args', '-p', f'bag_path:={bag}', *sim_time]
+    )
 
     def relay(line: str) -> None:
-        if ": t = " in line or "error" in line or "finished" in line:
-            progress("      bridge " + line.split("] ", 2)[-1])
+        if ': t = ' in line or 'error' in line or 'finished' in line:
+            progress('      bridge ' + line.split('] ', 2)[-1])
 
     bridge = None
     try:
-        bridge = _Process([executable("flight_sim_bridge"), "--ros-args", "-p", f"script:={script}",
-                           "-p", f"real_time_factor:={real_time_factor}", "-p", "wait_for_subscribers:=2",
-                           "-p", f"wait_timeout_s:={start_timeout_s}"], relay)
+        bridge = _Process(
+            [
+                executable('flight_sim_bridge'),
+                '--ros-args',
+                '-p',
+                f'script:={script}',
+                '-p',
+                f'real_time_factor:={real_time_factor}',
+                '-p',
+                'wait_for_subscribers:=2',
+                '-p',
+                f'wait_timeout_s:={start_timeout_s}',
+            ],
+            relay,
+        )
         deadline = time.monotonic() + start_timeout_s + flight.duration_s / real_time_factor + 60.0
         while bridge.proc.poll() is None and time.monotonic() < deadline:
-            for p, name in ((node, "rotor_vib_node"), (recorder, "rotor_vib_recorder")):
+            for p, name in ((node, 'rotor_vib_node'), (recorder, 'rotor_vib_recorder')):
                 if p.proc.poll() is not None:
-                    raise RotorVibError(f"{name} exited with code {p.proc.returncode} during the flight: "
-                                        f"{p.log_tail()}")
+                    raise RotorVibError(
+                        f'{name} exited with code {p.proc.returncode} during the flight: '
+                        f'{p.log_tail()}'
+                    )
             time.sleep(0.1)
         if bridge.proc.poll() is None:
-            raise RotorVibError(f"the flight did not finish in time: {bridge.log_tail()}")
+            raise RotorVibError(f'the flight did not finish in time: {bridge.log_tail()}')
     finally:
-        # the node first: on SIGINT it waits until the recorder has acknowledged its last batches; the
+        # the node first: on SIGINT it waits until the recorder has acknowledged its last batches;
+        # the
         # recorder then writes everything that has arrived before it closes the bag
         codes = {}
         if bridge is not None:
-            codes["flight_sim_bridge"] = bridge.stop()
-        codes["rotor_vib_node"] = node.stop()
-        codes["rotor_vib_recorder"] = recorder.stop()
+            codes['flight_sim_bridge'] = bridge.stop()
+        codes['rotor_vib_node'] = node.stop()
+        codes['rotor_vib_recorder'] = recorder.stop()
     failed = {k: v for k, v in codes.items() if v != 0}
     if failed:
-        logs = {"flight_sim_bridge": bridge, "rotor_vib_recorder": recorder, "rotor_vib_node": node}
+        logs = {
+            'flight_sim_bridge': bridge,
+            'rotor_vib_recorder': recorder,
+            'rotor_vib_node': node,
+        }
         name = next(iter(failed))
-        raise RotorVibError(f"{name} exited with code {failed[name]}: {logs[name].log_tail()}")
-    return {"bag": str(bag), "script": str(script), "aircraft": flight.aircraft, "duration_s": flight.duration_s,
-            "real_time_factor": real_time_factor, "exit_codes": codes, "trim_spool_speed_rpm": trim_rpm,
-            "recorder_log": recorder.log_tail(1), "node_log": node.log_tail(2)}
+        raise RotorVibError(f'{name} exited with code {failed[name]}: {logs[name].log_tail()}')
+    return {
+        'bag': str(bag),
+        'script': str(script),
+        'aircraft': flight.aircraft,
+        'duration_s': flight.duration_s,
+        'real_time_factor': real_time_factor,
+        'exit_codes': codes,
+        'trim_spool_speed_rpm': trim_rpm,
+        'recorder_log': recorder.log_tail(1),
+        'node_log': node.log_tail(2),
+    }

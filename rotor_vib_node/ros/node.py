@@ -1,83 +1,93 @@
-"""The ``rotor_vib_node`` executable: flight-simulator inputs in, real-time-paced simulation, streams out.
+"""The ``rotor_vib_node`` executable.
 
-Started by ``ros2 run rotor_vib_node rotor_vib_node --ros-args --params-file <file>``. The node is a thin
-adapter: the physics is :class:`~rotor_vib_node.solver.simulation.Simulation` with the real-time
-engine (reduced model, compiled kernel); the input policy is :mod:`rotor_vib_node.live_inputs`;
-messages come from :mod:`rotor_vib_node.io.conversions`.
+Flight-simulator inputs in, real-time-paced simulation, streams out.
+
+Started by ``ros2 run rotor_vib_node rotor_vib_node --ros-args --params-file <file>``. The node is
+a thin adapter: the physics is :class:`~rotor_vib_node.solver.simulation.Simulation` with the
+real-time engine (reduced model, compiled kernel); the input policy is
+:mod:`rotor_vib_node.live_inputs`; messages come from :mod:`rotor_vib_node.io.conversions`.
 
 Pacing. A timer every ``publish_period_s`` (ROS clock: wall time, or ``/clock`` with use_sim_time)
-integrates exactly the simulated time that has elapsed since the last tick, in fixed internal steps,
-and publishes the completed output samples as one BearingDisplacement and one DiskOrbit batch. If the
-computation falls behind, the backlog is caught up over the next ticks, at most three periods' worth
-per tick (those steps are late: computed after their deadline, counted in RotorStatus.late_steps); a
-backlog beyond ``MAX_CATCHUP_S`` (0.5 s) is skipped:
-the state is carried over, the output stream restarts with a jump in ``first_sample_index``, and the
-skipped steps are counted in RotorStatus.dropped_steps. The executor is never blocked for long.
-A clock that jumps backwards (a simulator restarted or rewound) resets the state, says so, and
-counts it in RotorStatus.state_resets and starts the inputs afresh.
+integrates exactly the simulated time that has elapsed since the last tick, in fixed internal
+steps, and publishes the completed output samples as one BearingDisplacement and one DiskOrbit
+batch. If the computation falls behind, the backlog is caught up over the next ticks, at most three
+periods' worth per tick (those steps are late: computed after their deadline, counted in
+RotorStatus.late_steps); a backlog beyond ``MAX_CATCHUP_S`` (0.5 s) is skipped: the state is
+carried over, the output stream restarts with a jump in ``first_sample_index``, and the skipped
+steps are counted in RotorStatus.dropped_steps. The executor is never blocked for long. A clock
+that jumps backwards (a simulator restarted or rewound) resets the state, says so, and counts it in
+RotorStatus.state_resets and starts the inputs afresh.
 
-Status comes on the steady clock at ``status_rate_hz``, also when a simulator that drives ``/clock``
-(use_sim_time) stops: inputs stale by ROS time or silent in wall time (:mod:`rotor_vib_node.live_inputs`)
-are reported (RotorStatus.inputs_stale and its message).
+Status comes on the steady clock at ``status_rate_hz``, also when a simulator that drives
+``/clock`` (use_sim_time) stops: inputs stale by ROS time or silent in wall time
+(:mod:`rotor_vib_node.live_inputs`) are reported (RotorStatus.inputs_stale and its message).
 
-Parameters (:mod:`rotor_vib_node.params`) are validated at start-up (exit code 2 and one line naming
-the parameter). At run time ``stale_timeout_s``, ``maneuver_model`` and ``output_sample_rate_hz`` can
-be changed through the parameter service (the last two restart the streams); other changes are
-rejected with a reason. SIGINT and SIGTERM end the node with exit code 0 after a last status.
+Parameters (:mod:`rotor_vib_node.params`) are validated at start-up (exit code 2 and one line
+naming the parameter). At run time ``stale_timeout_s``, ``maneuver_model`` and
+``output_sample_rate_hz`` can be changed through the parameter service (the last two restart the
+streams); other changes are rejected with a reason. SIGINT and SIGTERM end the node with exit code
+0 after a last status.
 """
+
 from __future__ import annotations
 
 import gc
-import math
 import sys
 import time
 
-import rclpy
 from geometry_msgs.msg import AccelStamped, TwistStamped
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
+import rclpy
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
-from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
+from rclpy.qos import qos_profile_sensor_data, QoSProfile, ReliabilityPolicy
 from rotor_vib_msgs.msg import BearingDisplacement, DiskOrbit, RotorStatus
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
 
+from .diagnostics import DiagnosticsPublisher, node_health
+from .runner import wait_for_all_acked
 from ..errors import RotorVibError
+from ..io import conversions as conv
 from ..live_inputs import LiveInputs
 from ..model.maneuver import body_to_rotor
 from ..params import DEFAULTS, NodeParams, validate_node_params
 from ..scenario import default_rotor_path
-from ..io import conversions as conv
-from .diagnostics import DiagnosticsPublisher, node_health
-from .runner import wait_for_all_acked
 from ..status import StatusPeriod
 from ..units import RAD_S_PER_RPM
 
-NODE_NAME = "rotor_vib_node"
-RUNTIME_PARAMETERS = {"stale_timeout_s", "maneuver_model", "output_sample_rate_hz"}
+NODE_NAME = 'rotor_vib_node'
+RUNTIME_PARAMETERS = {'stale_timeout_s', 'maneuver_model', 'output_sample_rate_hz'}
 OUTPUT_QOS = QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE)
-MAX_CATCHUP_S = 0.5          # backlog computed late (caught up at RTF ~2 in ~0.4 s); beyond it, skipped
-INTERNAL_STEP_S = 2e-5       # the real-time engine's step (passes the time-step convergence test)
+MAX_CATCHUP_S = 0.5  # backlog computed late (caught up at RTF ~2 in ~0.4 s); beyond it, skipped
+INTERNAL_STEP_S = 2e-5  # the real-time engine's step (passes the time-step convergence test)
 
 
 def spool_speed_rad_s(value: float, unit: str, rated_speed_rad_s: float) -> float:
-    """A spool-speed reading in ``unit`` (rpm, rad_s or percent of rated) converted to rad/s."""
-    if unit == "rpm":
+    """Return a spool-speed reading in ``unit`` converted to rad/s.
+
+    ``unit``: rpm, rad_s or percent of rated.
+    """
+    if unit == 'rpm':
         return value * RAD_S_PER_RPM
-    if unit == "rad_s":
+    if unit == 'rad_s':
         return value
-    if unit == "percent":
+    if unit == 'percent':
         return value / 100.0 * rated_speed_rad_s
-    raise ValueError(f"unknown spool speed unit {unit!r}")
+    raise ValueError(f'unknown spool speed unit {unit!r}')
 
 
 class RotorVibNode(Node):
-    """Reads parameters and inputs; steps the rotor in real time; publishes its streams and status."""
+    """Reads parameters and inputs; steps the rotor in real time.
+
+    Publishes its streams and status.
+    """
 
     def __init__(self, **kwargs):
         super().__init__(NODE_NAME, **kwargs)
         for name, default in DEFAULTS.items():
-            # dynamic typing: a params file may write 25000 for 25000.0; validate_node_params checks types.
+            # dynamic typing: a params file may write 25000 for 25000.0; validate_node_params
+            # checks types.
             self.declare_parameter(name, default, ParameterDescriptor(dynamic_typing=True))
         raw = {name: self.get_parameter(name).value for name in DEFAULTS}
         self.params: NodeParams = validate_node_params(raw)
@@ -85,57 +95,97 @@ class RotorVibNode(Node):
         from ..model.assembly import load_model
 
         self.model = load_model(p.rotor_config or default_rotor_path())
-        self.inputs = LiveInputs(p.rated_speed_rad_s, p.stale_timeout_s,
-                                 speed_rad_s=spool_speed_rad_s(p.initial_speed_rpm, "rpm", p.rated_speed_rad_s))
-        self.counters = {"late_steps": 0, "dropped_steps": 0, "state_resets": 0, "solver_failures": 0}
-        self.events: list[str] = []      # what happened since the last status (its message)
+        self.inputs = LiveInputs(
+            p.rated_speed_rad_s,
+            p.stale_timeout_s,
+            speed_rad_s=spool_speed_rad_s(p.initial_speed_rpm, 'rpm', p.rated_speed_rad_s),
+        )
+        self.counters = {
+            'late_steps': 0,
+            'dropped_steps': 0,
+            'state_resets': 0,
+            'solver_failures': 0,
+        }
+        self.events: list[str] = []  # what happened since the last status (its message)
         self._build_simulation()
-        self._origin = None          # ROS time (s) of simulated time 0
+        self._origin = None  # ROS time (s) of simulated time 0
         self._last_now = None
-        self._period = StatusPeriod(self.sim, time.monotonic())   # what the next RotorStatus summarises
+        self._period = StatusPeriod(
+            self.sim, time.monotonic()
+        )  # what the next RotorStatus summarises
 
-        self.bearing_pub = self.create_publisher(BearingDisplacement, "rotor/bearing_displacement", OUTPUT_QOS)
-        self.disk_pub = self.create_publisher(DiskOrbit, "rotor/disk_orbit", OUTPUT_QOS)
-        self.status_pub = self.create_publisher(RotorStatus, "rotor/status", 10)
+        self.bearing_pub = self.create_publisher(
+            BearingDisplacement, 'rotor/bearing_displacement', OUTPUT_QOS
+        )
+        self.disk_pub = self.create_publisher(DiskOrbit, 'rotor/disk_orbit', OUTPUT_QOS)
+        self.status_pub = self.create_publisher(RotorStatus, 'rotor/status', 10)
         self.step_timer = self.create_timer(p.publish_period_s, self._tick)
-        # status on the steady clock: it keeps coming (and says the inputs are stale) when a simulator
+        # status on the steady clock: it keeps coming (and says the inputs are stale) when a
+        # simulator
         # that drives /clock stops
-        self.status_timer = self.create_timer(1.0 / p.status_rate_hz, self._publish_status,
-                                              clock=Clock(clock_type=ClockType.STEADY_TIME))
+        self.status_timer = self.create_timer(
+            1.0 / p.status_rate_hz,
+            self._publish_status,
+            clock=Clock(clock_type=ClockType.STEADY_TIME),
+        )
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self.input_counts = {p.twist_topic: 0, p.spool_speed_topic: 0}
         self._diag_mark = self._diagnostic_mark()
         self.diagnostics = DiagnosticsPublisher(self, self._health)
         gc.collect()
-        gc.freeze()     # keep the start-up objects out of later collections (shorter pauses in the loop)
-        # the inputs last: a simulator that waits for its subscribers (flight_sim_bridge) starts when the
+        # keep the start-up objects out of later collections (shorter pauses in the loop)
+        gc.freeze()
+        # the inputs last: a simulator that waits for its subscribers (flight_sim_bridge) starts
+        # when the
         # node is ready to step, not while it is still setting up (its clock would start late)
-        self.create_subscription(TwistStamped, p.twist_topic, self._on_twist, qos_profile_sensor_data)
-        if p.accel_topic:        # measured flight loads (optional; see _build_simulation)
-            self.create_subscription(AccelStamped, p.accel_topic, self._on_accel, qos_profile_sensor_data)
-        if p.spool_speed_source == "float64":
-            self.create_subscription(Float64, p.spool_speed_topic, self._on_speed, qos_profile_sensor_data)
+        self.create_subscription(
+            TwistStamped, p.twist_topic, self._on_twist, qos_profile_sensor_data
+        )
+        if p.accel_topic:  # measured flight loads (optional; see _build_simulation)
+            self.create_subscription(
+                AccelStamped, p.accel_topic, self._on_accel, qos_profile_sensor_data
+            )
+        if p.spool_speed_source == 'float64':
+            self.create_subscription(
+                Float64, p.spool_speed_topic, self._on_speed, qos_profile_sensor_data
+            )
         else:
-            self.create_subscription(JointState, p.spool_speed_topic, self._on_joint_state,
-                                     qos_profile_sensor_data)
+            self.create_subscription(
+                JointState, p.spool_speed_topic, self._on_joint_state, qos_profile_sensor_data
+            )
         self.get_logger().info(
-            f"started: rotor {self.model.definition.name} ({self.sim.engine.n} DOF reduced from "
-            f"{self.model.n_dof}), output {p.output_sample_rate_hz:g} Hz in batches of "
-            f"{p.publish_period_s * 1e3:g} ms, internal step {self.sim.h * 1e6:g} us; inputs {p.twist_topic} "
-            f"and {p.spool_speed_topic} ({p.spool_speed_source}, {p.spool_speed_unit})"
-            + (f"; flight loads from {p.accel_topic} when published" if self.inputs.accel_enabled else ""))
+            f'started: rotor {self.model.definition.name} ({self.sim.engine.n} DOF reduced from '
+            f'{self.model.n_dof}), output {p.output_sample_rate_hz:g} Hz in batches of '
+            f'{p.publish_period_s * 1e3:g} ms, internal step {self.sim.h * 1e6:g} us; inputs '
+            f'{p.twist_topic} '
+            f'and {p.spool_speed_topic} ({p.spool_speed_source}, {p.spool_speed_unit})'
+            + (
+                f'; flight loads from {p.accel_topic} when published'
+                if self.inputs.accel_enabled
+                else ''
+            )
+        )
 
     # ------------------------------------------------------------------ simulation
     def _build_simulation(self) -> None:
         from ..solver.simulation import Simulation
 
         p = self.params
-        # the paper's printed equations take the twist only: measured loads with the consistent model
+        # the paper's printed equations take the twist only: measured loads with the consistent
+        # model
         # (maneuver_model can change at run time, which rebuilds the simulation here)
-        self.inputs.accel_enabled = bool(p.accel_topic) and p.maneuver_model == "consistent"
-        self.sim = Simulation(self.model, self._engine_inputs, p.output_sample_rate_hz, INTERNAL_STEP_S,
-                              p.maneuver_model, origin_offset_m=body_to_rotor(p.engine_position_m), engine="reduced")
-        # the Jacobians up to above the rated speed, and the compiled kernel (from numba's cache, or
+        self.inputs.accel_enabled = bool(p.accel_topic) and p.maneuver_model == 'consistent'
+        self.sim = Simulation(
+            self.model,
+            self._engine_inputs,
+            p.output_sample_rate_hz,
+            INTERNAL_STEP_S,
+            p.maneuver_model,
+            origin_offset_m=body_to_rotor(p.engine_position_m),
+            engine='reduced',
+        )
+        # the Jacobians up to above the rated speed, and the compiled kernel (from numba's cache,
+        # or
         # compiled) now, so that the first real frame does not pay for them
         self.sim.prepare(1.1 * max(p.rated_speed_rad_s, self.inputs.speed_rad_s))
 
@@ -150,7 +200,7 @@ class RotorVibNode(Node):
             self.events.append(text)
 
     def _reset(self, why: str, rebuild: bool = False) -> None:
-        self.counters["state_resets"] += 1
+        self.counters['state_resets'] += 1
         self._event(why)
         self.get_logger().warning(why)
         if rebuild:
@@ -164,7 +214,7 @@ class RotorVibNode(Node):
         now = self._now_s()
         if self._last_now is not None and now < self._last_now - 1e-9:
             self.inputs.forget_times()
-            self._reset(f"clock jumped back by {self._last_now - now:.3f} s: state reset")
+            self._reset(f'clock jumped back by {self._last_now - now:.3f} s: state reset')
         self._last_now = now
         if self._origin is None:
             self._origin = now
@@ -178,21 +228,24 @@ class RotorVibNode(Node):
         period_n = max(1, int(round(self.params.publish_period_s / sim.h)))
         if n > max_n:
             skipped = sim.skip(n - max_n)
-            self.counters["dropped_steps"] += skipped
-            self._event(f"fell behind by {backlog:.3f} s: skipped {skipped * sim.h:.3f} s of simulation")
+            self.counters['dropped_steps'] += skipped
+            self._event(
+                f'fell behind by {backlog:.3f} s: skipped {skipped * sim.h:.3f} s of simulation'
+            )
             n = int(((now - self._origin) - sim.state.t) / sim.h + 1e-9)
         if n <= 0:
             return
         if n > period_n:
-            self.counters["late_steps"] += n - period_n
-            # catch up over several ticks: at most three periods' worth per tick, so that the executor
+            self.counters['late_steps'] += n - period_n
+            # catch up over several ticks: at most three periods' worth per tick, so that the
+            # executor
             # (inputs, parameters, status) is never held for long
             n = min(n, 3 * period_n)
         try:
             bb, db = sim.run_steps(n)
         except RotorVibError as err:
-            self.counters["solver_failures"] += 1
-            self._reset(f"solver failure ({err}): state reset")
+            self.counters['solver_failures'] += 1
+            self._reset(f'solver failure ({err}): state reset')
             return
         if bb.n_samples == 0:
             return
@@ -216,19 +269,34 @@ class RotorVibNode(Node):
     def _on_twist(self, msg: TwistStamped) -> None:
         self.input_counts[self.params.twist_topic] += 1
         a, v = msg.twist.angular, msg.twist.linear
-        self._note_problem(self.inputs.set_twist((a.x, a.y, a.z), (v.x, v.y, v.z), self._now_s(),
-                                                 self._stamp_s(msg.header), time.monotonic()))
+        self._note_problem(
+            self.inputs.set_twist(
+                (a.x, a.y, a.z),
+                (v.x, v.y, v.z),
+                self._now_s(),
+                self._stamp_s(msg.header),
+                time.monotonic(),
+            )
+        )
 
     def _on_accel(self, msg: AccelStamped) -> None:
         f, a = msg.accel.linear, msg.accel.angular
-        self._note_problem(self.inputs.set_accel((f.x, f.y, f.z), (a.x, a.y, a.z), self._now_s(),
-                                                 self._stamp_s(msg.header)))
+        self._note_problem(
+            self.inputs.set_accel(
+                (f.x, f.y, f.z), (a.x, a.y, a.z), self._now_s(), self._stamp_s(msg.header)
+            )
+        )
 
     def _on_speed(self, msg: Float64) -> None:
         p = self.params
         self.input_counts[p.spool_speed_topic] += 1
-        self._note_problem(self.inputs.set_speed(spool_speed_rad_s(msg.data, p.spool_speed_unit, p.rated_speed_rad_s),
-                                                 self._now_s(), wall_s=time.monotonic()))
+        self._note_problem(
+            self.inputs.set_speed(
+                spool_speed_rad_s(msg.data, p.spool_speed_unit, p.rated_speed_rad_s),
+                self._now_s(),
+                wall_s=time.monotonic(),
+            )
+        )
 
     def _on_joint_state(self, msg: JointState) -> None:
         self.input_counts[self.params.spool_speed_topic] += 1
@@ -236,8 +304,14 @@ class RotorVibNode(Node):
         if self.params.spool_joint_name in names:
             i = names.index(self.params.spool_joint_name)
             if i < len(msg.velocity):
-                self._note_problem(self.inputs.set_speed(float(msg.velocity[i]), self._now_s(),
-                                                         self._stamp_s(msg.header), time.monotonic()))
+                self._note_problem(
+                    self.inputs.set_speed(
+                        float(msg.velocity[i]),
+                        self._now_s(),
+                        self._stamp_s(msg.header),
+                        time.monotonic(),
+                    )
+                )
 
     # ------------------------------------------------------------------ status
     def _publish_status(self) -> None:
@@ -246,67 +320,113 @@ class RotorVibNode(Node):
         stale = self._inputs_stale(now_wall)
         events = list(self.events)
         if stale:
-            why = f" (no {' or '.join(silent)} message for {self.inputs.silent_limit_s():g} s)" if silent else ""
-            events.append(f"inputs stale{why}: holding the spool speed, body rates zero")
-        summary = self._period.close(self.sim, now_wall, self.counters, stale, "; ".join(events))
+            why = (
+                f' (no {" or ".join(silent)} message for {self.inputs.silent_limit_s():g} s)'
+                if silent
+                else ''
+            )
+            events.append(f'inputs stale{why}: holding the spool speed, body rates zero')
+        summary = self._period.close(self.sim, now_wall, self.counters, stale, '; '.join(events))
         status = conv.status_msg(summary, self._now_s(), self.params.rotor_frame_id)
         self.status_pub.publish(status)
         self.events = []
 
     def _inputs_stale(self, now_wall: float) -> bool:
         now = self._now_s()
-        return self.inputs.twist_stale(now) or self.inputs.speed_stale(now) or bool(self.inputs.silent(now_wall))
+        return (
+            self.inputs.twist_stale(now)
+            or self.inputs.speed_stale(now)
+            or bool(self.inputs.silent(now_wall))
+        )
 
     # ------------------------------------------------------------------ diagnostics
     def _diagnostic_mark(self) -> dict:
-        return {"ros": self._now_s(), "wall": time.monotonic(), "sim_t": self.sim.state.t,
-                "counters": dict(self.counters), "inputs": dict(self.input_counts)}
+        return {
+            'ros': self._now_s(),
+            'wall': time.monotonic(),
+            'sim_t': self.sim.state.t,
+            'counters': dict(self.counters),
+            'inputs': dict(self.input_counts),
+        }
 
     def _health(self) -> dict:
-        """/diagnostics: this node's health over the period since the last call (ros/diagnostics.py)."""
+        """/diagnostics: this node's health over the period since the last call.
+
+        Ros/diagnostics.py.
+        """
         last, mark = self._diag_mark, self._diagnostic_mark()
         self._diag_mark = mark
-        dt_ros, dt_wall = mark["ros"] - last["ros"], max(mark["wall"] - last["wall"], 1e-9)
-        pace = (mark["sim_t"] - last["sim_t"]) / dt_ros if self._origin is not None and dt_ros > 0 else None
+        dt_ros, dt_wall = mark['ros'] - last['ros'], max(mark['wall'] - last['wall'], 1e-9)
+        pace = (
+            (mark['sim_t'] - last['sim_t']) / dt_ros
+            if self._origin is not None and dt_ros > 0
+            else None
+        )
         if pace is not None and pace < 0:
-            pace = None                   # the state was reset in the period
-        delta = {k: v - last["counters"].get(k, 0) for k, v in mark["counters"].items()}
-        rates = {t: (n - last["inputs"].get(t, 0)) / dt_wall for t, n in mark["inputs"].items()}
-        backlog = max(0.0, (mark["ros"] - self._origin) - mark["sim_t"]) if self._origin is not None else 0.0
-        health = node_health(pace, backlog, self.params.publish_period_s, delta["late_steps"], delta["dropped_steps"],
-                             delta["solver_failures"], self._inputs_stale(mark["wall"]), rates, dict(self.counters))
-        health.values["maneuver loads from"] = self.inputs.loads_source(mark["ros"])
-        return {f"{NODE_NAME}: simulation": health}
+            pace = None  # the state was reset in the period
+        delta = {k: v - last['counters'].get(k, 0) for k, v in mark['counters'].items()}
+        rates = {t: (n - last['inputs'].get(t, 0)) / dt_wall for t, n in mark['inputs'].items()}
+        backlog = (
+            max(0.0, (mark['ros'] - self._origin) - mark['sim_t'])
+            if self._origin is not None
+            else 0.0
+        )
+        health = node_health(
+            pace,
+            backlog,
+            self.params.publish_period_s,
+            delta['late_steps'],
+            delta['dropped_steps'],
+            delta['solver_failures'],
+            self._inputs_stale(mark['wall']),
+            rates,
+            dict(self.counters),
+        )
+        health.values['maneuver loads from'] = self.inputs.loads_source(mark['ros'])
+        return {f'{NODE_NAME}: simulation': health}
 
     # ------------------------------------------------------------------ parameters at run time
     def _on_set_parameters(self, parameters) -> SetParametersResult:
         changes = {p.name: p.value for p in parameters}
         fixed = sorted(set(changes) - RUNTIME_PARAMETERS)
         if fixed:
-            return SetParametersResult(successful=False, reason=f"{', '.join(fixed)} can only be set at start-up "
-                                                                f"(run-time: {', '.join(sorted(RUNTIME_PARAMETERS))})")
+            return SetParametersResult(
+                successful=False,
+                reason=f'{", ".join(fixed)} can only be set at start-up '
+                f'(run-time: {", ".join(sorted(RUNTIME_PARAMETERS))})',
+            )
         merged = {**{f: getattr(self.params, f) for f in DEFAULTS}, **changes}
         try:
             new = validate_node_params(merged)
         except RotorVibError as err:
             return SetParametersResult(successful=False, reason=str(err))
-        restart = (new.maneuver_model != self.params.maneuver_model
-                   or new.output_sample_rate_hz != self.params.output_sample_rate_hz)
+        restart = (
+            new.maneuver_model != self.params.maneuver_model
+            or new.output_sample_rate_hz != self.params.output_sample_rate_hz
+        )
         if new.output_sample_rate_hz * new.publish_period_s < 1.0:
-            return SetParametersResult(successful=False, reason="a batch must hold at least one sample")
+            return SetParametersResult(
+                successful=False, reason='a batch must hold at least one sample'
+            )
         self.params = new
         self.inputs.stale_timeout_s = new.stale_timeout_s
         if restart:
-            self._reset(f"parameters changed ({', '.join(sorted(changes))}): streams restarted", rebuild=True)
+            self._reset(
+                f'parameters changed ({", ".join(sorted(changes))}): streams restarted',
+                rebuild=True,
+            )
         return SetParametersResult(successful=True)
 
 
 def _finish(node: RotorVibNode, code: int) -> int:
     if rclpy.ok():
-        node._publish_status()     # a last status and health report with the final counters
+        node._publish_status()  # a last status and health report with the final counters
         node.diagnostics.publish()
-        # the streams are reliable: what was published reaches the recorder before the process exits
-        wait_for_all_acked((node.bearing_pub, node.disk_pub, node.status_pub, node.diagnostics.pub))
+        # the streams are reliable: what was published reaches the recorder before the process
+        # exits
+        wait_for_all_acked(
+            (node.bearing_pub, node.disk_pub, node.status_pub, node.diagnostics.pub)
+        )
     return code
 
 
@@ -317,5 +437,5 @@ def main(args: list[str] | None = None) -> int:
     return run(NODE_NAME, RotorVibNode, _finish, args)
 
 
-if __name__ == "__main__":
+if __name__ == '__main__':
     sys.exit(main())

@@ -1,18 +1,21 @@
-"""Running an rclpy node as an executable: one place for start-up errors, spinning, and a clean exit.
+"""Running an rclpy node as an executable.
 
-Signals. rclpy's own SIGINT/SIGTERM handlers are not installed (``SignalHandlerOptions.NO``): they shut
-the context down from inside the signal, so a second signal (a terminal's Ctrl-C reaches every process
-of the group, and ``ros2 launch`` forwards another SIGINT to each child) landed in the middle of the
-shutdown as a ``KeyboardInterrupt`` or worse. Here SIGINT and SIGTERM only *ask* for a stop (a flag);
-the spin loop sees it within ``POLL_S``, and the shutdown then runs once, in order, with the context
-still valid: take what has already arrived (``drain``), ``finish`` (last status, close the bag),
-destroy the node, shut rclpy down. Further signals while that runs are counted and otherwise ignored,
-so any number of them ends the process with exit code 0.
+One place for start-up errors, spinning, and a clean exit.
+
+Signals. rclpy's own SIGINT/SIGTERM handlers are not installed (``SignalHandlerOptions.NO``): they
+shut the context down from inside the signal, so a second signal (a terminal's Ctrl-C reaches every
+process of the group, and ``ros2 launch`` forwards another SIGINT to each child) landed in the
+middle of the shutdown as a ``KeyboardInterrupt`` or worse. Here SIGINT and SIGTERM only *ask* for
+a stop (a flag); the spin loop sees it within ``POLL_S``, and the shutdown then runs once, in
+order, with the context still valid: take what has already arrived (``drain``), ``finish`` (last
+status, close the bag), destroy the node, shut rclpy down. Further signals while that runs are
+counted and otherwise ignored, so any number of them ends the process with exit code 0.
 
 A :class:`~rotor_vib_node.errors.RotorVibError` (bad parameters, an unwritable bag) is one line on
-stderr and exit code 2. A node ends itself by setting its ``done`` attribute (the bridge at the end of
-its script): the same orderly shutdown follows.
+stderr and exit code 2. A node ends itself by setting its ``done`` attribute (the bridge at the end
+of its script): the same orderly shutdown follows.
 """
+
 from __future__ import annotations
 
 import signal
@@ -26,8 +29,8 @@ from rclpy.signals import SignalHandlerOptions
 
 from ..errors import RotorVibError
 
-POLL_S = 0.05            # how long a spin waits for work before it looks at the stop flag again
-DRAIN_LIMIT_S = 2.0      # at most this long taking messages that had arrived when the stop came
+POLL_S = 0.05  # how long a spin waits for work before it looks at the stop flag again
+DRAIN_LIMIT_S = 2.0  # at most this long taking messages that had arrived when the stop came
 
 
 class StopRequest:
@@ -51,14 +54,20 @@ class StopRequest:
         return self
 
     def __exit__(self, *exc) -> None:
-        # the process is about to exit: further signals stay harmless (no KeyboardInterrupt at exit)
+        # the process is about to exit: further signals stay harmless (no KeyboardInterrupt at
+        # exit)
         for sig in self.SIGNALS:
             signal.signal(sig, signal.SIG_IGN)
 
 
-def drain(executor: SingleThreadedExecutor, taken: Callable[[], int], limit_s: float = DRAIN_LIMIT_S) -> None:
-    """Spin until a wait of ``POLL_S`` brings nothing new (``taken()``, a count of handled messages,
-    stops growing), at most ``limit_s``: what had arrived before the stop is handled, not dropped."""
+def drain(
+    executor: SingleThreadedExecutor, taken: Callable[[], int], limit_s: float = DRAIN_LIMIT_S
+) -> None:
+    """Spin until a wait of ``POLL_S`` brings nothing new, at most ``limit_s``.
+
+    Nothing new: ``taken()``, a count of handled messages, stops growing. What had arrived before
+    the stop is handled, not dropped.
+    """
     deadline = time.monotonic() + limit_s
     before = taken()
     while time.monotonic() < deadline:
@@ -69,14 +78,20 @@ def drain(executor: SingleThreadedExecutor, taken: Callable[[], int], limit_s: f
         before = now
 
 
-ACK_LIMIT_S = 1.0        # at most this long, in all, for reliable subscribers to acknowledge on the way out
-# ros2 launch sends SIGKILL 5 s after SIGINT/SIGTERM (sigterm_timeout): the drain and the acknowledgements
+ACK_LIMIT_S = (
+    1.0  # at most this long, in all, for reliable subscribers to acknowledge on the way out
+)
+# ros2 launch sends SIGKILL 5 s after SIGINT/SIGTERM (sigterm_timeout): the drain and the
+# acknowledgements
 # together stay well inside that
 
 
 def wait_for_all_acked(publishers, limit_s: float = ACK_LIMIT_S) -> bool:
-    """Wait (``limit_s`` in all) until every reliable subscriber has acknowledged what each publisher sent,
-    so that the last messages are not lost when the process exits right after; True if they all did."""
+    """Wait until every reliable subscriber has acknowledged what each publisher sent.
+
+    ``limit_s`` in all, so that the last messages are not lost when the process exits right after;
+    True if they all did.
+    """
     from rclpy.duration import Duration
 
     deadline = time.monotonic() + limit_s
@@ -87,28 +102,38 @@ def wait_for_all_acked(publishers, limit_s: float = ACK_LIMIT_S) -> bool:
     return ok
 
 
-def run(name: str, make_node: Callable, finish: Callable | None = None, args: list[str] | None = None,
-        drained: Callable | None = None) -> int:
-    """Create the node with ``make_node()``, spin it until a signal asks for a stop (or the node sets
-    its ``done``), and on the way out call ``finish(node, code)`` (which returns the exit code)
-    before destroying it. ``drained(node)``: a count of the messages the node has handled; if given,
-    what has arrived when the stop comes is handled first (:func:`drain`). Returns the exit code."""
+def run(
+    name: str,
+    make_node: Callable,
+    finish: Callable | None = None,
+    args: list[str] | None = None,
+    drained: Callable | None = None,
+) -> int:
+    """Create the node with ``make_node()``.
+
+    Spin it until a signal asks for a stop (or the node sets its ``done``), and on the way out call
+    ``finish(node, code)`` (which returns the exit code) before destroying it. ``drained(node)``: a
+    count of the messages the node has handled; if given, what has arrived when the stop comes is
+    handled first (:func:`drain`). Returns the exit code.
+    """
     with StopRequest() as stop:
-        rclpy.init(args=sys.argv if args is None else args, signal_handler_options=SignalHandlerOptions.NO)
+        rclpy.init(
+            args=sys.argv if args is None else args, signal_handler_options=SignalHandlerOptions.NO
+        )
         node = None
         code = 0
         executor = SingleThreadedExecutor()
         try:
             node = make_node()
             executor.add_node(node)
-            while not stop.requested and not getattr(node, "done", False) and rclpy.ok():
+            while not stop.requested and not getattr(node, 'done', False) and rclpy.ok():
                 executor.spin_once(timeout_sec=POLL_S)
             if stop.requested and drained is not None and rclpy.ok():
                 drain(executor, lambda: drained(node))
         except ExternalShutdownException:
             pass
         except RotorVibError as err:
-            print(f"{name}: error: {err}", file=sys.stderr)
+            print(f'{name}: error: {err}', file=sys.stderr)
             code = 2
         finally:
             try:

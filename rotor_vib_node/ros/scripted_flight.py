@@ -1,74 +1,101 @@
-"""A scripted flight played into a running rotor_vib_node over DDS, with everything it publishes collected.
+"""A scripted flight played into a running rotor_vib_node over DDS.
+
+With everything it publishes collected.
 
 Used by the node's and the recorder's tests: phases of constant spool speed (rpm) and REP-103 body
 rates and velocity, published at ``rate_hz`` of simulated time with sensor-data QoS, as a flight
 simulator would. In real time by default (stamps are the ROS wall time); with ``real_time_factor``
-the flight runs off real time, on a ``/clock`` this publishes, which a node and a recorder started with
-``use_sim_time:=true`` follow: what is checked is then independent of how busy the machine is.
+the flight runs off real time, on a ``/clock`` this publishes, which a node and a recorder started
+with ``use_sim_time:=true`` follow: what is checked is then independent of how busy the machine is.
 
 Nothing is left to a fixed pause: the flight starts when the node has joined the graph, published a
-status and (``subscribers``) as many subscriptions as asked for listen to the twist topic; after the last
-phase its inputs are held until the node has published its output up to the end of the flight.
+status and (``subscribers``) as many subscriptions as asked for listen to the twist topic; after
+the last phase its inputs are held until the node has published its output up to the end of the
+flight.
 """
+
 from __future__ import annotations
 
-import time
 from dataclasses import dataclass, field
+import time
 
-import numpy as np
 from geometry_msgs.msg import AccelStamped, TwistStamped
+import numpy as np
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
-from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
+from rclpy.qos import qos_profile_sensor_data, QoSProfile, ReliabilityPolicy
 from rclpy.time import Time
 from rosgraph_msgs.msg import Clock
+from rotor_vib_msgs.msg import BearingDisplacement, DiskOrbit, RotorStatus
 from std_msgs.msg import Float64
 
-from rotor_vib_msgs.msg import BearingDisplacement, DiskOrbit, RotorStatus
 from ..io import conversions as conv
 
 
 @dataclass
 class Phase:
+    """One phase of a scripted flight: constant inputs for a duration, with a label."""
+
     name: str
     duration_s: float
     rpm: float
-    rates_body: tuple = (0.0, 0.0, 0.0)       # REP-103 p, q, r (rad/s)
+    rates_body: tuple = (0.0, 0.0, 0.0)  # REP-103 p, q, r (rad/s)
     velocity_body: tuple = (50.0, 0.0, 0.0)
-    # aircraft/accel at the CG (specific force m/s^2, angular acceleration rad/s^2); None: not published
+    # aircraft/accel at the CG (specific force m/s^2, angular acceleration rad/s^2); None: not
+    # published
     specific_force_body: tuple | None = None
     angular_accel_body: tuple = (0.0, 0.0, 0.0)
 
 
 @dataclass
 class Recording:
-    bearings: list = field(default_factory=list)   # (wall time received, BearingBatch)
+    """What a scripted flight received back from the node."""
+
+    bearings: list = field(default_factory=list)  # (wall time received, BearingBatch)
     disks: list = field(default_factory=list)
     statuses: list = field(default_factory=list)
-    phase_marks: list = field(default_factory=list)   # (phase name, first output index after its start)
+    phase_marks: list = field(
+        default_factory=list
+    )  # (phase name, first output index after its start)
 
 
-def play(context, phases: list[Phase], rate_hz: float = 100.0, node_name: str = "rotor_vib_node",
-         wait_s: float = 30.0, real_time_factor: float | None = None, subscribers: int = 1) -> Recording:
-    """Fly ``phases`` into the node; returns what it published. ``real_time_factor``: None for real time
-    (no /clock), else simulated seconds per wall second on a /clock published here (starting at 1 s)."""
-    node = Node("test_flight", context=context)
+def play(
+    context,
+    phases: list[Phase],
+    rate_hz: float = 100.0,
+    node_name: str = 'rotor_vib_node',
+    wait_s: float = 30.0,
+    real_time_factor: float | None = None,
+    subscribers: int = 1,
+) -> Recording:
+    """Fly ``phases`` into the node; returns what it published.
+
+    ``real_time_factor``: None for real time (no /clock), else simulated seconds per wall second on
+    a /clock published here (starting at 1 s).
+    """
+    node = Node('test_flight', context=context)
     ex = SingleThreadedExecutor(context=context)
     ex.add_node(node)
     rec = Recording()
     qos = QoSProfile(depth=200, reliability=ReliabilityPolicy.RELIABLE)
-    node.create_subscription(BearingDisplacement, "rotor/bearing_displacement",
-                             lambda m: rec.bearings.append((time.monotonic(), conv.bearing_batch(m))), qos)
-    node.create_subscription(DiskOrbit, "rotor/disk_orbit", lambda m: rec.disks.append(conv.disk_batch(m)), qos)
-    node.create_subscription(RotorStatus, "rotor/status", rec.statuses.append, 10)
-    speed = node.create_publisher(Float64, "engine/spool_speed", qos_profile_sensor_data)
-    twist = node.create_publisher(TwistStamped, "aircraft/twist", qos_profile_sensor_data)
-    accel = node.create_publisher(AccelStamped, "aircraft/accel", qos_profile_sensor_data)
-    clock = node.create_publisher(Clock, "/clock", 10) if real_time_factor else None
+    node.create_subscription(
+        BearingDisplacement,
+        'rotor/bearing_displacement',
+        lambda m: rec.bearings.append((time.monotonic(), conv.bearing_batch(m))),
+        qos,
+    )
+    node.create_subscription(
+        DiskOrbit, 'rotor/disk_orbit', lambda m: rec.disks.append(conv.disk_batch(m)), qos
+    )
+    node.create_subscription(RotorStatus, 'rotor/status', rec.statuses.append, 10)
+    speed = node.create_publisher(Float64, 'engine/spool_speed', qos_profile_sensor_data)
+    twist = node.create_publisher(TwistStamped, 'aircraft/twist', qos_profile_sensor_data)
+    accel = node.create_publisher(AccelStamped, 'aircraft/accel', qos_profile_sensor_data)
+    clock = node.create_publisher(Clock, '/clock', 10) if real_time_factor else None
     sim_t0 = 1.0
 
     def now_s() -> float:
-        """The flight's time base: ROS wall time, or the simulated time on /clock."""
+        """Return the flight's time base: ROS wall time, or the simulated time on /clock."""
         if clock is None:
             return node.get_clock().now().nanoseconds * 1e-9
         return sim_t0 + (time.monotonic() - wall0) * real_time_factor
@@ -80,15 +107,19 @@ def play(context, phases: list[Phase], rate_hz: float = 100.0, node_name: str = 
         speed.publish(Float64(data=float(ph.rpm)))
         msg = TwistStamped()
         msg.header.stamp = stamp
-        msg.header.frame_id = "base_link"
+        msg.header.frame_id = 'base_link'
         msg.twist.angular.x, msg.twist.angular.y, msg.twist.angular.z = map(float, ph.rates_body)
         msg.twist.linear.x, msg.twist.linear.y, msg.twist.linear.z = map(float, ph.velocity_body)
         twist.publish(msg)
         if ph.specific_force_body is not None:
             a = AccelStamped()
             a.header = msg.header
-            a.accel.linear.x, a.accel.linear.y, a.accel.linear.z = map(float, ph.specific_force_body)
-            a.accel.angular.x, a.accel.angular.y, a.accel.angular.z = map(float, ph.angular_accel_body)
+            a.accel.linear.x, a.accel.linear.y, a.accel.linear.z = map(
+                float, ph.specific_force_body
+            )
+            a.accel.angular.x, a.accel.angular.y, a.accel.angular.z = map(
+                float, ph.angular_accel_body
+            )
             accel.publish(a)
 
     def fly(ph: Phase, until, deadline_wall: float) -> None:
@@ -99,29 +130,46 @@ def play(context, phases: list[Phase], rate_hz: float = 100.0, node_name: str = 
                 publish(ph, t)
                 next_pub = t + 1.0 / rate_hz
             # wait for messages until the next sample is due (no busy loop: the node needs the CPU)
-            ex.spin_once(timeout_sec=min(max(next_pub - now_s(), 0.0) / (real_time_factor or 1.0), 0.01))
+            ex.spin_once(
+                timeout_sec=min(max(next_pub - now_s(), 0.0) / (real_time_factor or 1.0), 0.01)
+            )
 
     try:
         deadline = time.monotonic() + wait_s
         wall0 = time.monotonic()
-        ready = (lambda: node_name in node.get_node_names() and rec.statuses
-                 and twist.get_subscription_count() >= subscribers)
+
+        def ready():
+            return (
+                node_name in node.get_node_names()
+                and rec.statuses
+                and twist.get_subscription_count() >= subscribers
+            )
+
         while time.monotonic() < deadline and not ready():
             if clock is not None:
                 clock.publish(Clock(clock=Time(nanoseconds=int(sim_t0 * 1e9)).to_msg()))
             ex.spin_once(timeout_sec=0.05)
         if not ready():
-            raise RuntimeError(f"{node_name} did not join the ROS graph and publish its status, or "
-                               f"aircraft/twist has fewer than {subscribers} subscribers, within {wait_s:g} s")
+            raise RuntimeError(
+                f'{node_name} did not join the ROS graph and publish its status, or '
+                f'aircraft/twist has fewer than {subscribers} subscribers, within {wait_s:g} s'
+            )
         wall0 = time.monotonic()
         for ph in phases:
             rec.phase_marks.append((ph.name, _next_index(rec)))
             t_end = now_s() + ph.duration_s
-            fly(ph, lambda: now_s() >= t_end, time.monotonic() + ph.duration_s / (real_time_factor or 1.0) + wait_s)
+            fly(
+                ph,
+                lambda: now_s() >= t_end,
+                time.monotonic() + ph.duration_s / (real_time_factor or 1.0) + wait_s,
+            )
         # hold the last inputs until the node has published its output up to the end of the flight
         end = now_s()
-        fly(phases[-1], lambda: bool(rec.bearings) and _end_time(rec.bearings[-1][1]) >= end,
-            time.monotonic() + wait_s)
+        fly(
+            phases[-1],
+            lambda: bool(rec.bearings) and _end_time(rec.bearings[-1][1]) >= end,
+            time.monotonic() + wait_s,
+        )
     finally:
         ex.shutdown()
         node.destroy_node()
@@ -140,8 +188,13 @@ def _next_index(rec: Recording) -> int:
 
 
 def stitched(rec: Recording):
-    """Received samples: (bearing index, journal_xy (n, nb, 2), speed (n,)), (disk index, disk_xy (n, nd, 2))."""
-    b_idx = np.concatenate([b.first_sample_index + np.arange(b.n_samples) for _, b in rec.bearings])
+    """Return the received samples.
+
+    (bearing index, journal_xy (n, nb, 2), speed (n,)), (disk index, disk_xy (n, nd, 2)).
+    """
+    b_idx = np.concatenate(
+        [b.first_sample_index + np.arange(b.n_samples) for _, b in rec.bearings]
+    )
     journal = np.concatenate([b.journal_xy_m for _, b in rec.bearings])
     speed = np.concatenate([b.spool_speed_rad_s for _, b in rec.bearings])
     d_idx = np.concatenate([d.first_sample_index + np.arange(d.n_samples) for d in rec.disks])

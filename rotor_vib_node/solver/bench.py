@@ -2,36 +2,36 @@
 
 Variants, all on the same rotor, speed and step:
 
-* ``naive``: the full-order Newmark-NR a researcher would write in numpy: the Jacobian assembled and
-  solved densely (``numpy.linalg.solve``) at every Newton iteration. The baseline.
+* ``naive``: the full-order Newmark-NR a researcher would write in numpy: the Jacobian assembled
+  and solved densely (``numpy.linalg.solve``) at every Newton iteration. The baseline.
 * ``full``: the full-order model with the compiled kernel (factorisations reused, Woodbury update).
 * ``reduced``: the Craig-Bampton model with the compiled kernel: the real-time engine.
 
 Reported per variant: steps per second, real-time factor at the step (simulated s per wall s),
 ratio to the baseline, peak resident memory of the process so far. Also: the per-frame cost
 distribution of the reduced engine in 1 ms frames during a speed ramp (median, p99, max against the
-1 ms deadline), how the cost grows with mesh refinement and ball count, and batched stepping of many
-rotors with 1 and 2 threads.
+1 ms deadline), how the cost grows with mesh refinement and ball count, and batched stepping of
+many rotors with 1 and 2 threads.
 """
+
 from __future__ import annotations
 
-import math
 import os
 import resource
 import time
 
 import numpy as np
 
-from ..model.assembly import assemble
-from ..model.definition import RotorDefinition, load_rotor
 from .engine import Engine
 from .newmark import Inputs, NewmarkSolver
 from .system import RotorSystem
+from ..model.assembly import assemble
+from ..model.definition import load_rotor, RotorDefinition
 from ..units import RAD_S_PER_RPM as RPM
 
 
-
 def peak_rss_mb() -> float:
+    """Return the process's peak resident memory in MB."""
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
 
 
@@ -53,7 +53,9 @@ def naive_steps(model, speed_rad_s: float, h: float, n_steps: int) -> float:
     for _ in range(n_steps):
         psi_new = psi + speed_rad_s * h
         cages_new = cages + ratios * speed_rad_s * h
-        F = system.external_force(speed_rad_s, 0.0, psi_new, st_maneuver := Inputs(speed_rad_s).maneuver)
+        F = system.external_force(
+            speed_rad_s, 0.0, psi_new, st_maneuver := Inputs(speed_rad_s).maneuver
+        )
         q_pred = q + h * v + h * h * (0.5 - s.beta) * a
         v_pred = v + h * (1 - s.gamma) * a
         x = q + h * v + 0.5 * h * h * a
@@ -77,8 +79,9 @@ def naive_steps(model, speed_rad_s: float, h: float, n_steps: int) -> float:
 
 
 def engine_steps(engine: Engine, speed_rad_s: float, n_steps: int, frame: int = 100) -> float:
+    """Return the wall time of ``n_steps`` engine steps at a steady speed, in frames."""
     st = engine.initial_state(Inputs(speed_rad_s))
-    engine.advance(st, frame, lambda t: Inputs(speed_rad_s))       # warm-up: compile, caches
+    engine.advance(st, frame, lambda t: Inputs(speed_rad_s))  # warm-up: compile, caches
     t0 = time.perf_counter()
     done = 0
     while done < n_steps:
@@ -88,7 +91,7 @@ def engine_steps(engine: Engine, speed_rad_s: float, n_steps: int, frame: int = 
 
 
 def frame_costs(model, h: float, frame_s: float = 1e-3, ramp_s: float = 0.2) -> dict:
-    """Per-frame wall cost of the reduced engine during a 45000 -> 3000 rpm ramp over ``ramp_s``."""
+    """Measure the per-frame wall cost of the reduced engine in a 45000 -> 3000 rpm ramp."""
     e = Engine(model, h, reduced=True, output_index=np.arange(8), max_speed_rad_s=46000 * RPM)
     rate = (3000 - 45000) * RPM / ramp_s
 
@@ -99,7 +102,8 @@ def frame_costs(model, h: float, frame_s: float = 1e-3, ramp_s: float = 0.2) -> 
     n = max(1, int(round(frame_s / h)))
     e.advance(st, n, inputs)
     costs = []
-    # as a real-time loop should: collect once, then keep the cyclic garbage collector out of the frames
+    # as a real-time loop should: collect once, then keep the cyclic garbage collector out of the
+    # frames
     # (a collection of this process's heap, grown by the other variants, takes several ms)
     import gc
 
@@ -113,34 +117,55 @@ def frame_costs(model, h: float, frame_s: float = 1e-3, ramp_s: float = 0.2) -> 
     finally:
         gc.enable()
     c = np.array(costs) * 1e3
-    return {"frame_ms": frame_s * 1e3, "frames": len(c), "median_ms": float(np.median(c)),
-            "p99_ms": float(np.percentile(c, 99)), "max_ms": float(c.max()),
-            "late_frames": int(np.sum(c > frame_s * 1e3)), "factorisations_prepared": len(e._factors)}
+    return {
+        'frame_ms': frame_s * 1e3,
+        'frames': len(c),
+        'median_ms': float(np.median(c)),
+        'p99_ms': float(np.percentile(c, 99)),
+        'max_ms': float(c.max()),
+        'late_frames': int(np.sum(c > frame_s * 1e3)),
+        'factorisations_prepared': len(e._factors),
+    }
 
 
 def scaling(defn: RotorDefinition, speed: float, h: float, n_steps: int) -> list[dict]:
+    """Measure the cost per step against mesh size and ball count, full and reduced."""
     from dataclasses import replace
 
     rows = []
     base = assemble(defn)
-    for label, d in (("paper mesh", defn), ("mesh 2x", _refine_nodes(defn, base, 2)),
-                     ("mesh 4x", _refine_nodes(defn, base, 4)),
-                     ("2x balls", replace(defn, supports=[s.with_element("ball_bearing", n_balls=2 * s.ball_bearing.n_balls)
-                                                          for s in defn.supports]))):
+    for label, d in (
+        ('paper mesh', defn),
+        ('mesh 2x', _refine_nodes(defn, base, 2)),
+        ('mesh 4x', _refine_nodes(defn, base, 4)),
+        (
+            '2x balls',
+            replace(
+                defn,
+                supports=[
+                    s.with_element('ball_bearing', n_balls=2 * s.ball_bearing.n_balls)
+                    for s in defn.supports
+                ],
+            ),
+        ),
+    ):
         m = assemble(d)
-        row = {"case": label, "nodes": m.n_nodes, "dof": m.n_dof}
+        row = {'case': label, 'nodes': m.n_nodes, 'dof': m.n_dof}
         for red in (False, True):
             e = Engine(m, h, reduced=red, output_index=np.arange(8))
             wall = engine_steps(e, speed, n_steps)
-            row["reduced_us_per_step" if red else "full_us_per_step"] = wall / n_steps * 1e6
+            row['reduced_us_per_step' if red else 'full_us_per_step'] = wall / n_steps * 1e6
             if red:
-                row["reduced_dof"] = e.n
+                row['reduced_dof'] = e.n
         rows.append(row)
     return rows
 
 
 def _refine_nodes(defn, base, factor):
-    """The definition with about ``factor`` times the nodes (every element split in ``factor``)."""
+    """Return the definition with about ``factor`` times the nodes.
+
+    Every element split in ``factor``.
+    """
     from dataclasses import replace
 
     # split each element into `factor` by adding stations at the element interior points
@@ -148,7 +173,7 @@ def _refine_nodes(defn, base, factor):
     extra = {}
     for a, b in zip(z[:-1], z[1:]):
         for k in range(1, factor):
-            extra[f"_refine_{len(extra)}"] = a + (b - a) * k / factor
+            extra[f'_refine_{len(extra)}'] = a + (b - a) * k / factor
     return replace(defn, stations={**defn.stations, **extra})
 
 
@@ -156,17 +181,22 @@ def batched(model, h: float, n_rotors: int, n_steps: int, threads: int) -> float
     """Rotor-steps per second stepping ``n_rotors`` reduced rotors at spread speeds together."""
     from .engine import Batch
 
-    batch = Batch(Engine(model, h, reduced=True, output_index=np.arange(8)), np.linspace(10000, 45000, n_rotors) * RPM)
-    batch.advance(10, threads)          # compile / warm up
+    batch = Batch(
+        Engine(model, h, reduced=True, output_index=np.arange(8)),
+        np.linspace(10000, 45000, n_rotors) * RPM,
+    )
+    batch.advance(10, threads)  # compile / warm up
     t0 = time.perf_counter()
     batch.advance(n_steps, threads)
     return n_rotors * n_steps / (time.perf_counter() - t0)
 
 
 def recorder_throughput(n_messages: int = 400) -> dict:
-    """Messages and MB per second the bag writer sustains for the node's largest messages (a 20 ms
-    BearingDisplacement batch at 25 kHz, 2 bearings), against the node's output of one such message and
-    one DiskOrbit (6 disks) every 20 ms."""
+    """Measure messages and MB per second the bag writer sustains for the node's output.
+
+    The node's largest messages (a 20 ms BearingDisplacement batch at 25 kHz, 2 bearings), against
+    the node's output of one such message and one DiskOrbit (6 disks) every 20 ms.
+    """
     import tempfile
 
     from ..batches import BearingBatch, DiskBatch
@@ -176,28 +206,53 @@ def recorder_throughput(n_messages: int = 400) -> dict:
 
     rng = np.random.default_rng(0)
     n = 500
-    b = BearingBatch(0.0, 4e-5, 0, ["left", "right"], rng.uniform(2000, 2100, n), rng.uniform(0, 6.28, n),
-                     rng.normal(0, 1e-4, (n, 2, 2)), rng.normal(0, 1e-4, (n, 2, 2)))
-    d = DiskBatch(0.0, 4e-5, 0, [f"d{i}" for i in range(6)], list(range(6)), rng.normal(0, 1e-4, (n, 6, 2)))
-    raw_b = serialize(conv.bearing_msg(b, "rotor"))
-    raw_d = serialize(conv.disk_msg(d, "rotor"))
-    topics = {"/rotor/bearing_displacement": "rotor_vib_msgs/msg/BearingDisplacement",
-              "/rotor/disk_orbit": "rotor_vib_msgs/msg/DiskOrbit"}
+    b = BearingBatch(
+        0.0,
+        4e-5,
+        0,
+        ['left', 'right'],
+        rng.uniform(2000, 2100, n),
+        rng.uniform(0, 6.28, n),
+        rng.normal(0, 1e-4, (n, 2, 2)),
+        rng.normal(0, 1e-4, (n, 2, 2)),
+    )
+    d = DiskBatch(
+        0.0, 4e-5, 0, [f'd{i}' for i in range(6)], list(range(6)), rng.normal(0, 1e-4, (n, 6, 2))
+    )
+    raw_b = serialize(conv.bearing_msg(b, 'rotor'))
+    raw_d = serialize(conv.disk_msg(d, 'rotor'))
+    topics = {
+        '/rotor/bearing_displacement': 'rotor_vib_msgs/msg/BearingDisplacement',
+        '/rotor/disk_orbit': 'rotor_vib_msgs/msg/DiskOrbit',
+    }
     with tempfile.TemporaryDirectory() as tmp:
         t0 = time.perf_counter()
-        with BagWriter(os.path.join(tmp, "bag"), topics) as bag:
+        with BagWriter(os.path.join(tmp, 'bag'), topics) as bag:
             for k in range(n_messages // 2):
-                bag.write_raw("/rotor/bearing_displacement", raw_b, k * 20_000_000)
-                bag.write_raw("/rotor/disk_orbit", raw_d, k * 20_000_000)
+                bag.write_raw('/rotor/bearing_displacement', raw_b, k * 20_000_000)
+                bag.write_raw('/rotor/disk_orbit', raw_d, k * 20_000_000)
         wall = time.perf_counter() - t0
-    mb = (len(raw_b) + len(raw_d)) * (n_messages // 2) / 2 ** 20
-    node_mb_s = (len(raw_b) + len(raw_d)) * 50 / 2 ** 20     # the node: both messages every 20 ms at 25 kHz
-    return {"messages_per_s": n_messages / wall, "mb_per_s": mb / wall, "node_output_mb_per_s": node_mb_s,
-            "headroom": (mb / wall) / node_mb_s}
+    mb = (len(raw_b) + len(raw_d)) * (n_messages // 2) / 2**20
+    node_mb_s = (
+        (len(raw_b) + len(raw_d)) * 50 / 2**20
+    )  # the node: both messages every 20 ms at 25 kHz
+    return {
+        'messages_per_s': n_messages / wall,
+        'mb_per_s': mb / wall,
+        'node_output_mb_per_s': node_mb_s,
+        'headroom': (mb / wall) / node_mb_s,
+    }
 
 
-def run_bench(rotor_path: str, speed_rpm: float = 45000.0, h: float = 2e-5, n_steps: int = 20000,
-              naive_steps_n: int = 300, quick: bool = False) -> dict:
+def run_bench(
+    rotor_path: str,
+    speed_rpm: float = 45000.0,
+    h: float = 2e-5,
+    n_steps: int = 20000,
+    naive_steps_n: int = 300,
+    quick: bool = False,
+) -> dict:
+    """Run every benchmark of ``rotor-vib bench``; returns the figures as a dict."""
     defn = load_rotor(rotor_path)
     model = assemble(defn)
     speed = speed_rpm * RPM
@@ -205,46 +260,79 @@ def run_bench(rotor_path: str, speed_rpm: float = 45000.0, h: float = 2e-5, n_st
         n_steps, naive_steps_n = 2000, 50
     variants = []
     wall = naive_steps(model, speed, h, naive_steps_n)
-    variants.append({"name": "naive", "steps_per_s": naive_steps_n / wall, "peak_rss_mb": peak_rss_mb()})
-    for name, red in (("full", False), ("reduced", True)):
+    variants.append(
+        {'name': 'naive', 'steps_per_s': naive_steps_n / wall, 'peak_rss_mb': peak_rss_mb()}
+    )
+    for name, red in (('full', False), ('reduced', True)):
         e = Engine(model, h, reduced=red, output_index=np.arange(8))
         wall = engine_steps(e, speed, n_steps)
-        variants.append({"name": name, "steps_per_s": n_steps / wall, "peak_rss_mb": peak_rss_mb(),
-                         "dof": e.n})
-    variants[0]["dof"] = model.n_dof
-    base = variants[0]["steps_per_s"]
+        variants.append(
+            {'name': name, 'steps_per_s': n_steps / wall, 'peak_rss_mb': peak_rss_mb(), 'dof': e.n}
+        )
+    variants[0]['dof'] = model.n_dof
+    base = variants[0]['steps_per_s']
     for v in variants:
-        v["rtf"] = v["steps_per_s"] * h
-        v["ratio_to_baseline"] = v["steps_per_s"] / base
-    out = {"dt_s": h, "speed_rpm": speed_rpm, "variants": variants}
-    out["frames"] = frame_costs(model, h)
-    out["recorder"] = recorder_throughput()
-    out["scaling"] = scaling(defn, speed, h, n_steps // 4)
+        v['rtf'] = v['steps_per_s'] * h
+        v['ratio_to_baseline'] = v['steps_per_s'] / base
+    out = {'dt_s': h, 'speed_rpm': speed_rpm, 'variants': variants}
+    out['frames'] = frame_costs(model, h)
+    out['recorder'] = recorder_throughput()
+    out['scaling'] = scaling(defn, speed, h, n_steps // 4)
     try:
-        out["batched"] = [{"threads": t, "rotors": 16,
-                           "rotor_steps_per_s": batched(model, h, 16, max(200, n_steps // 10), t)} for t in (1, 2)]
+        out['batched'] = [
+            {
+                'threads': t,
+                'rotors': 16,
+                'rotor_steps_per_s': batched(model, h, 16, max(200, n_steps // 10), t),
+            }
+            for t in (1, 2)
+        ]
     except ImportError:
-        out["batched"] = "numba not available"
+        out['batched'] = 'numba not available'
     return out
 
 
 def table(result: dict) -> str:
-    lines = [f"dt = {result['dt_s'] * 1e6:g} us, {result['speed_rpm']:.0f} rpm, paper rotor",
-             f"{'variant':<10}{'DOF':>6}{'steps/s':>12}{'RTF':>9}{'x baseline':>12}{'peak RSS MB':>13}"]
-    for v in result["variants"]:
-        lines.append(f"{v['name']:<10}{v['dof']:>6}{v['steps_per_s']:>12.0f}{v['rtf']:>9.3f}{v['ratio_to_baseline']:>12.1f}"
-                     f"{v['peak_rss_mb']:>13.0f}")
-    f = result["frames"]
-    lines.append(f"frames of {f['frame_ms']:g} ms during a 45000->3000 rpm ramp: median {f['median_ms']:.3f} ms, "
-                 f"p99 {f['p99_ms']:.3f} ms, max {f['max_ms']:.3f} ms, late {f['late_frames']}/{f['frames']}")
-    lines.append("scaling (us/step): " + "; ".join(
-        f"{r['case']} ({r['dof']} DOF): full {r['full_us_per_step']:.1f}, reduced {r['reduced_us_per_step']:.1f}"
-        f" ({r['reduced_dof']} DOF)" for r in result["scaling"]))
-    r = result.get("recorder")
+    """Return the benchmark figures as the text table ``rotor-vib bench`` prints."""
+    lines = [
+        f'dt = {result["dt_s"] * 1e6:g} us, {result["speed_rpm"]:.0f} rpm, paper rotor',
+        f'{"variant":<10}{"DOF":>6}{"steps/s":>12}{"RTF":>9}{"x baseline":>12}{"peak RSS MB":>13}',
+    ]
+    for v in result['variants']:
+        lines.append(
+            f'{v["name"]:<10}{v["dof"]:>6}{v["steps_per_s"]:>12.0f}{v["rtf"]:>9.3f}'
+            f'{v["ratio_to_baseline"]:>12.1f}'
+            f'{v["peak_rss_mb"]:>13.0f}'
+        )
+    f = result['frames']
+    lines.append(
+        f'frames of {f["frame_ms"]:g} ms during a 45000->3000 rpm ramp: median '
+        f'{f["median_ms"]:.3f} ms, '
+        f'p99 {f["p99_ms"]:.3f} ms, max {f["max_ms"]:.3f} ms, late '
+        f'{f["late_frames"]}/{f["frames"]}'
+    )
+    lines.append(
+        'scaling (us/step): '
+        + '; '.join(
+            f'{r["case"]} ({r["dof"]} DOF): full {r["full_us_per_step"]:.1f}, reduced '
+            f'{r["reduced_us_per_step"]:.1f}'
+            f' ({r["reduced_dof"]} DOF)'
+            for r in result['scaling']
+        )
+    )
+    r = result.get('recorder')
     if r:
-        lines.append(f"recorder (bag writer): {r['messages_per_s']:.0f} messages/s, {r['mb_per_s']:.1f} MB/s, "
-                     f"{r['headroom']:.0f}x the node's output ({r['node_output_mb_per_s']:.2f} MB/s)")
-    if isinstance(result["batched"], list):
-        lines.append("batched, 16 reduced rotors: " + ", ".join(
-            f"{b['threads']} thread(s) {b['rotor_steps_per_s']:.0f} rotor-steps/s" for b in result["batched"]))
-    return "\n".join(lines)
+        lines.append(
+            f'recorder (bag writer): {r["messages_per_s"]:.0f} messages/s, {r["mb_per_s"]:.1f} '
+            'MB/s, '
+            f"{r['headroom']:.0f}x the node's output ({r['node_output_mb_per_s']:.2f} MB/s)"
+        )
+    if isinstance(result['batched'], list):
+        lines.append(
+            'batched, 16 reduced rotors: '
+            + ', '.join(
+                f'{b["threads"]} thread(s) {b["rotor_steps_per_s"]:.0f} rotor-steps/s'
+                for b in result['batched']
+            )
+        )
+    return '\n'.join(lines)

@@ -8,19 +8,22 @@ for a decimation factor M, evaluated only at the kept samples (polyphase in effe
 Channels that must not be filtered (the wrapped shaft angle) are passed at the filter's centre tap:
 the exact value at the represented time.
 """
+
 from __future__ import annotations
 
 import numpy as np
 import scipy.signal
 
-K_OUTPUT_SAMPLES = 12   # filter half-length in output samples (the delay)
+K_OUTPUT_SAMPLES = 12  # filter half-length in output samples (the delay)
 
 
 def design(factor: int) -> np.ndarray:
     """FIR taps for decimation by ``factor`` (unit DC gain)."""
     if factor == 1:
         return np.ones(1)
-    taps = scipy.signal.firwin(2 * factor * K_OUTPUT_SAMPLES + 1, 0.4 / factor * 2.0, window=("kaiser", 8.0))
+    taps = scipy.signal.firwin(
+        2 * factor * K_OUTPUT_SAMPLES + 1, 0.4 / factor * 2.0, window=('kaiser', 8.0)
+    )
     return taps / taps.sum()
 
 
@@ -29,34 +32,40 @@ class Decimator:
 
     def __init__(self, factor: int, n_filtered: int, n_raw: int):
         self.factor = int(factor)
-        self.taps = design(self.factor)[::-1].copy()   # correlation form
+        self.taps = design(self.factor)[::-1].copy()  # correlation form
         self.n_taps = len(self.taps)
         self.half = (self.n_taps - 1) // 2
         self.n_filtered, self.n_raw = n_filtered, n_raw
         self._hist_f: np.ndarray | None = None
         self._hist_r: np.ndarray | None = None
-        self._next = 0       # global internal index of the next output's centre
-        self._count = 0      # internal samples received
+        self._next = 0  # global internal index of the next output's centre
+        self._count = 0  # internal samples received
 
     def push(self, filtered: np.ndarray, raw: np.ndarray) -> tuple[np.ndarray, np.ndarray, int]:
-        """Add (n, n_filtered) and (n, n_raw) samples. Returns (out_filtered, out_raw, first_output_index)."""
+        """Add (n, n_filtered) and (n, n_raw) samples.
+
+        Returns (out_filtered, out_raw, first_output_index).
+        """
         if self._hist_f is None:
-            # before the first sample: pad with it (a steady start), so the first outputs are defined
+            # before the first sample: pad with it (a steady start), so the first outputs are
+            # defined
             self._hist_f = np.repeat(filtered[:1], self.half, axis=0)
             self._hist_r = np.repeat(raw[:1], self.half, axis=0)
             self._origin = -self.half
         buf_f = np.concatenate([self._hist_f, filtered])
         buf_r = np.concatenate([self._hist_r, raw])
         self._count += len(filtered)
-        first_global = self._origin       # global internal index of buf[0]
+        first_global = self._origin  # global internal index of buf[0]
         last_global = first_global + len(buf_f) - 1
         # outputs whose window [c - half, c + half] is inside the buffer
         centres = np.arange(self._next, last_global - self.half + 1, self.factor)
         first_out = self._next // self.factor
         if len(centres):
             idx = centres - first_global
-            windows = np.lib.stride_tricks.sliding_window_view(buf_f, self.n_taps, axis=0)  # (n, ch, taps)
-            out_f = np.einsum("nct,t->nc", windows[idx - self.half], self.taps)
+            windows = np.lib.stride_tricks.sliding_window_view(
+                buf_f, self.n_taps, axis=0
+            )  # (n, ch, taps)
+            out_f = np.einsum('nct,t->nc', windows[idx - self.half], self.taps)
             out_r = buf_r[idx]
             self._next = int(centres[-1]) + self.factor
         else:

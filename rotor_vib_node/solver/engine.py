@@ -3,10 +3,12 @@
 :class:`Engine` owns the operators (projected by Craig-Bampton when ``reduced``), the Jacobian
 factorisations on a speed grid (prepared ahead of need, so a speed change never stalls a frame) and
 the state, and advances in frames: ``advance(n_steps, inputs)`` evaluates the inputs at the frame's
-start and end (speed linear in between, maneuver held at the frame's end value) and runs the kernel.
-A step the kernel cannot converge is retried with halved steps (2, 4, ... sub-steps, their own
-factorisations); a step that still fails raises :class:`SolverFailure` with the state unchanged.
+start and end (speed linear in between, maneuver held at the frame's end value) and runs the
+kernel. A step the kernel cannot converge is retried with halved steps (2, 4, ... sub-steps, their
+own factorisations); a step that still fails raises :class:`SolverFailure` with the state
+unchanged.
 """
+
 from __future__ import annotations
 
 import math
@@ -14,28 +16,41 @@ import math
 import numpy as np
 import scipy.linalg
 
-from ..model.assembly import RotorModel
 from .fastkernel import run_steps
 from .newmark import InputFn, Inputs, RotorState, SolverFailure, SolverSettings
-from .reduced import DEFAULT_CUTOFF_HZ, craig_bampton
+from .reduced import craig_bampton, DEFAULT_CUTOFF_HZ
 from .stepper import Stepper
 from .system import RotorSystem
+from ..model.assembly import RotorModel
 from ..units import RPM_PER_RAD_S
 
-SPEED_GRID_STEP_REL = 0.005     # Jacobian speed grid: 0.5 % steps (refactor tolerance of the reference solver: 0.2 %)
+SPEED_GRID_STEP_REL = (
+    0.005  # Jacobian speed grid: 0.5 % steps (refactor tolerance of the reference solver: 0.2 %)
+)
 
 
 class Engine(Stepper):
     """The compiled engine (module docstring), behind the stepping interface of :mod:`.stepper`."""
 
-    def __init__(self, model: RotorModel, h: float, maneuver_model: str = "consistent",
-                 origin_offset_m=(0.0, 0.0, 0.0), settings: SolverSettings | None = None, reduced: bool = True,
-                 cutoff_hz: float = DEFAULT_CUTOFF_HZ, unbalance_scale: float = 1.0, max_speed_rad_s: float | None = None,
-                 output_index: np.ndarray | None = None):
+    def __init__(
+        self,
+        model: RotorModel,
+        h: float,
+        maneuver_model: str = 'consistent',
+        origin_offset_m=(0.0, 0.0, 0.0),
+        settings: SolverSettings | None = None,
+        reduced: bool = True,
+        cutoff_hz: float = DEFAULT_CUTOFF_HZ,
+        unbalance_scale: float = 1.0,
+        max_speed_rad_s: float | None = None,
+        output_index: np.ndarray | None = None,
+    ):
         self.model = model
         self.h = float(h)
-        # the engine's default tolerances: 1e-6 on the residual, 1e-7 on the increment (the reference solver
-        # uses 1e-8 / 1e-9); the reduced model's agreement with the full-order one (1 %) is tested with them
+        # the engine's default tolerances: 1e-6 on the residual, 1e-7 on the increment (the
+        # reference solver
+        # uses 1e-8 / 1e-9); the reduced model's agreement with the full-order one (1 %) is tested
+        # with them
         self.settings = settings or SolverSettings(rtol=1e-6, qtol=1e-7)
         self.settings.validate()
         self.system = RotorSystem(model, maneuver_model, origin_offset_m)
@@ -58,10 +73,13 @@ class Engine(Stepper):
         self.T = T
         self.n = T.shape[1]
         self.nl = np.ascontiguousarray(nl_pos, dtype=np.int64)
-        # kernel parameter arrays address the compact nonlinear vector, in the order of sys_.nl_dofs
+        # kernel parameter arrays address the compact nonlinear vector, in the order of
+        # sys_.nl_dofs
         self.kargs = sys_.kernel_args
         self.cage_ratios = sys_.cage_ratios()
-        idx = np.arange(model.n_dof) if output_index is None else np.asarray(output_index, dtype=int)
+        idx = (
+            np.arange(model.n_dof) if output_index is None else np.asarray(output_index, dtype=int)
+        )
         self.out_rows = np.ascontiguousarray(T[idx, :])
         self.P = np.zeros((self.n, len(self.nl)))
         self.P[self.nl, np.arange(len(self.nl))] = 1.0
@@ -88,21 +106,35 @@ class Engine(Stepper):
         return 0.0 if index == 0 else 10.0 * (1.0 + SPEED_GRID_STEP_REL) ** (index - 1)
 
     def factors(self, speed_rad_s: float, level: int = 0):
-        """(A^-1, Z, ZP) of the Jacobian for the grid speed nearest ``speed_rad_s``, step h / 2^level."""
+        """(A^-1, Z, ZP) of the Jacobian for the grid speed nearest ``speed_rad_s``.
+
+        Step h / 2^level.
+        """
         key = (self.grid_index(speed_rad_s), level)
         f = self._factors.get(key)
         if f is None:
             s = self.settings
-            h = self.h / 2 ** level
-            A = self.M / (s.beta * h * h) + (s.gamma / (s.beta * h)) * (self.C + self.grid_speed(key[0]) * self.G) + self.K
+            h = self.h / 2**level
+            A = (
+                self.M / (s.beta * h * h)
+                + (s.gamma / (s.beta * h)) * (self.C + self.grid_speed(key[0]) * self.G)
+                + self.K
+            )
             Ainv = scipy.linalg.inv(A, check_finite=False)
             Z = Ainv @ self.P
-            f = (np.ascontiguousarray(Ainv), np.ascontiguousarray(Z), np.ascontiguousarray(Z[self.nl, :]))
+            f = (
+                np.ascontiguousarray(Ainv),
+                np.ascontiguousarray(Z),
+                np.ascontiguousarray(Z[self.nl, :]),
+            )
             self._factors[key] = f
         return f
 
     def prepare(self, max_speed_rad_s: float) -> int:
-        """Factorise the whole speed grid up to ``max_speed_rad_s`` now (off the real-time path)."""
+        """Factorise the whole speed grid up to ``max_speed_rad_s`` now.
+
+        Off the real-time path.
+        """
         for i in range(self.grid_index(max_speed_rad_s) + 2):
             self.factors(self.grid_speed(i))
         return len(self._factors)
@@ -110,8 +142,13 @@ class Engine(Stepper):
     # ---------------------------------------------------------------- maneuver operators
     def _maneuver(self, inp: Inputs) -> None:
         m = inp.maneuver
-        key = (tuple(m.omega_rad_s), tuple(m.omega_dot_rad_s2), tuple(m.velocity_m_s), tuple(m.accel_m_s2),
-               tuple(m.gravity_m_s2))
+        key = (
+            tuple(m.omega_rad_s),
+            tuple(m.omega_dot_rad_s2),
+            tuple(m.velocity_m_s),
+            tuple(m.accel_m_s2),
+            tuple(m.gravity_m_s2),
+        )
         if key == self._maneuver_key:
             return
         self._maneuver_key = key
@@ -134,27 +171,81 @@ class Engine(Stepper):
     # ---------------------------------------------------------------- state and stepping
     def initial_state(self, inputs: Inputs, t0: float = 0.0) -> RotorState:
         n = self.n
-        st = RotorState(t0, np.zeros(n), np.zeros(n), np.zeros(n), 0.0, np.zeros(len(self.cage_ratios)),
-                        inputs.speed_rad_s)
+        st = RotorState(
+            t0,
+            np.zeros(n),
+            np.zeros(n),
+            np.zeros(n),
+            0.0,
+            np.zeros(len(self.cage_ratios)),
+            inputs.speed_rad_s,
+        )
         self._maneuver(inputs)
-        F = inputs.speed_rad_s ** 2 * self.unb_a - inputs.accel_rad_s2 * self.unb_b + self._F0 + inputs.speed_rad_s * self._F1
-        st.a = scipy.linalg.solve(self.M, F, assume_a="pos")
+        F = (
+            inputs.speed_rad_s**2 * self.unb_a
+            - inputs.accel_rad_s2 * self.unb_b
+            + self._F0
+            + inputs.speed_rad_s * self._F1
+        )
+        st.a = scipy.linalg.solve(self.M, F, assume_a='pos')
         return st
 
     def outputs(self, st: RotorState) -> np.ndarray:
         return self.out_rows @ st.q
 
-    def _kernel(self, st: RotorState, n_steps: int, h: float, level: int, speed0: float, speed1: float,
-                out: np.ndarray, stats: np.ndarray) -> int:
+    def _kernel(
+        self,
+        st: RotorState,
+        n_steps: int,
+        h: float,
+        level: int,
+        speed0: float,
+        speed1: float,
+        out: np.ndarray,
+        stats: np.ndarray,
+    ) -> int:
         s = self.settings
         mid = 0.5 * (speed0 + speed1)
         Ainv, Z, ZP = self.factors(mid, level)
         speed_ref = self.grid_speed(self.grid_index(mid))
         ang = np.concatenate([[st.spin_angle_rad], st.cage_angles_rad])
-        code = run_steps(n_steps, h, s.gamma, s.beta, st.q, st.v, st.a, ang, self.cage_ratios, speed0, speed1,
-                         self.M, self.K, self.C, self.G, self.Kst, self._DB, self._KB, self._F0, self._F1,
-                         self.unb_a, self.unb_b, Ainv, speed_ref, Z, ZP, self.nl, *self.kargs,
-                         s.rtol, s.qtol, s.q_ref_m, s.max_iterations, self.out_rows, out, stats)
+        code = run_steps(
+            n_steps,
+            h,
+            s.gamma,
+            s.beta,
+            st.q,
+            st.v,
+            st.a,
+            ang,
+            self.cage_ratios,
+            speed0,
+            speed1,
+            self.M,
+            self.K,
+            self.C,
+            self.G,
+            self.Kst,
+            self._DB,
+            self._KB,
+            self._F0,
+            self._F1,
+            self.unb_a,
+            self.unb_b,
+            Ainv,
+            speed_ref,
+            Z,
+            ZP,
+            self.nl,
+            *self.kargs,
+            s.rtol,
+            s.qtol,
+            s.q_ref_m,
+            s.max_iterations,
+            self.out_rows,
+            out,
+            stats,
+        )
         done = n_steps if code == 0 else code - 1
         st.spin_angle_rad = float(ang[0])
         st.cage_angles_rad = ang[1:].copy()
@@ -163,7 +254,10 @@ class Engine(Stepper):
         return code
 
     def advance(self, st: RotorState, n_steps: int, inputs: InputFn) -> np.ndarray:
-        """Advance ``st`` (in place) by ``n_steps`` steps; returns (n_steps, n_out + 2): outputs, speed, angle."""
+        """Advance ``st`` (in place) by ``n_steps`` steps; returns (n_steps, n_out + 2).
+
+        Outputs, speed, angle.
+        """
         t_end = st.t + n_steps * self.h
         end = inputs(t_end)
         self._maneuver(end)
@@ -174,8 +268,15 @@ class Engine(Stepper):
         while done < n_steps:
             s0 = speed_start + (end.speed_rad_s - speed_start) * done / n_steps
             s1 = end.speed_rad_s
-            backup = (st.q.copy(), st.v.copy(), st.a.copy(), st.spin_angle_rad, st.cage_angles_rad.copy(), st.t,
-                      st.speed_rad_s)
+            backup = (
+                st.q.copy(),
+                st.v.copy(),
+                st.a.copy(),
+                st.spin_angle_rad,
+                st.cage_angles_rad.copy(),
+                st.t,
+                st.speed_rad_s,
+            )
             code = self._kernel(st, n_steps - done, self.h, 0, s0, s1, out[done:], stats)
             if code == 0:
                 done = n_steps
@@ -187,21 +288,32 @@ class Engine(Stepper):
             ok = False
             for level in range(1, self.settings.max_halvings + 1):
                 trial = st.copy()
-                sub = np.empty((2 ** level, out.shape[1]))
-                if self._kernel(trial, 2 ** level, self.h / 2 ** level, level, s_a, s_b, sub, stats) == 0:
+                sub = np.empty((2**level, out.shape[1]))
+                if (
+                    self._kernel(trial, 2**level, self.h / 2**level, level, s_a, s_b, sub, stats)
+                    == 0
+                ):
                     st.q, st.v, st.a = trial.q, trial.v, trial.a
                     st.spin_angle_rad, st.cage_angles_rad, st.t, st.speed_rad_s = (
-                        trial.spin_angle_rad, trial.cage_angles_rad, trial.t, trial.speed_rad_s)
+                        trial.spin_angle_rad,
+                        trial.cage_angles_rad,
+                        trial.t,
+                        trial.speed_rad_s,
+                    )
                     out[done] = sub[-1]
                     self.halvings += level
                     done += 1
                     ok = True
                     break
             if not ok:
-                st.q, st.v, st.a, st.spin_angle_rad, st.cage_angles_rad, st.t, st.speed_rad_s = backup
+                st.q, st.v, st.a, st.spin_angle_rad, st.cage_angles_rad, st.t, st.speed_rad_s = (
+                    backup
+                )
                 st.failures += 1
-                raise SolverFailure(f"the compiled step did not converge at t = {st.t:.6f} s even with the step "
-                                    f"halved {self.settings.max_halvings} times")
+                raise SolverFailure(
+                    f'the compiled step did not converge at t = {st.t:.6f} s even with the step '
+                    f'halved {self.settings.max_halvings} times'
+                )
         st.steps += n_steps
         st.iterations_last = int(stats[1])
         self.iterations += int(stats[0])
@@ -210,9 +322,11 @@ class Engine(Stepper):
 
 
 class Batch:
-    """Many independent rotors of one engine's model, stepped together at steady speeds
-    (:func:`rotor_vib_node.solver.fastkernel.run_batch`, numba threads): same operators and maneuver,
-    a state, an unbalance and a prepared Jacobian per rotor."""
+    """Many independent rotors of one engine's model.
+
+    Stepped together at steady speeds (:func:`rotor_vib_node.solver.fastkernel.run_batch`, numba
+    threads): same operators and maneuver, a state, an unbalance and a prepared Jacobian per rotor.
+    """
 
     def __init__(self, engine: Engine, speeds_rad_s, maneuver=None):
         from ..model.maneuver import ManeuverState
@@ -220,7 +334,9 @@ class Batch:
         e = self.engine = engine
         self.speeds = np.asarray(speeds_rad_s, dtype=float)
         m = maneuver or ManeuverState()
-        states = [e.initial_state(Inputs(s, 0.0, m)) for s in self.speeds]   # also sets the maneuver terms
+        states = [
+            e.initial_state(Inputs(s, 0.0, m)) for s in self.speeds
+        ]  # also sets the maneuver terms
         facs = [e.factors(s) for s in self.speeds]
         n = len(self.speeds)
         self.Q = np.array([s.q for s in states])
@@ -237,8 +353,11 @@ class Batch:
         self.CODES = np.zeros(n, dtype=np.int64)
 
     def advance(self, n_steps: int, threads: int | None = None) -> np.ndarray:
-        """Advance every rotor ``n_steps``; returns (n_rotors, n_steps, n_out + 2) outputs, speed, angle.
-        Raises SolverFailure naming the speeds that did not converge."""
+        """Advance every rotor ``n_steps``.
+
+        Returns (n_rotors, n_steps, n_out + 2) outputs, speed, angle. Raises SolverFailure naming
+        the speeds that did not converge.
+        """
         import numba
 
         from .fastkernel import run_batch
@@ -249,13 +368,47 @@ class Batch:
         if threads:
             numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
         try:
-            run_batch(n_steps, e.h, s.gamma, s.beta, self.Q, self.V, self.A, self.ANG, e.cage_ratios, self.speeds,
-                      self.speeds, e.M, e.K, e.C, e.G, e.Kst, e._DB, e._KB, e._F0, e._F1, self.UA, self.UB, self.AINV,
-                      self.SPEED_REF, self.Z, self.ZP, e.nl, *e.kargs, s.rtol, s.qtol, s.q_ref_m, s.max_iterations,
-                      e.out_rows, out, self.STATS, self.CODES)
+            run_batch(
+                n_steps,
+                e.h,
+                s.gamma,
+                s.beta,
+                self.Q,
+                self.V,
+                self.A,
+                self.ANG,
+                e.cage_ratios,
+                self.speeds,
+                self.speeds,
+                e.M,
+                e.K,
+                e.C,
+                e.G,
+                e.Kst,
+                e._DB,
+                e._KB,
+                e._F0,
+                e._F1,
+                self.UA,
+                self.UB,
+                self.AINV,
+                self.SPEED_REF,
+                self.Z,
+                self.ZP,
+                e.nl,
+                *e.kargs,
+                s.rtol,
+                s.qtol,
+                s.q_ref_m,
+                s.max_iterations,
+                e.out_rows,
+                out,
+                self.STATS,
+                self.CODES,
+            )
         finally:
             numba.set_num_threads(old)
         if np.any(self.CODES):
-            bad = ", ".join(f"{x * RPM_PER_RAD_S:.0f}" for x in self.speeds[self.CODES != 0])
-            raise SolverFailure(f"batched stepping did not converge for speeds {bad} rpm")
+            bad = ', '.join(f'{x * RPM_PER_RAD_S:.0f}' for x in self.speeds[self.CODES != 0])
+            raise SolverFailure(f'batched stepping did not converge for speeds {bad} rpm')
         return out

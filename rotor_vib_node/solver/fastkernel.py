@@ -1,40 +1,47 @@
-"""The compiled Newmark-NR stepping kernel: many steps per call, no Python and no allocation per step.
+"""The compiled Newmark-NR stepping kernel.
 
-:func:`run_steps` advances a linear system with nonlinear supports (``n`` DOF, the nonlinear DOFs at
-the compact positions ``nl``) by ``n_steps`` steps of length ``h``. It is the algorithm of
+Many steps per call, no Python and no allocation per step.
+
+:func:`run_steps` advances a linear system with nonlinear supports (``n`` DOF, the nonlinear DOFs
+at the compact positions ``nl``) by ``n_steps`` steps of length ``h``. It is the algorithm of
 :mod:`rotor_vib_node.solver.newmark` (same predictor, residual, convergence test), specialised:
 
 * the Jacobian's linear part ``A = M/(beta h^2) + gamma/(beta h)(C + Omega_ref G) + K`` is inverted
   outside (on a speed grid, ahead of need) and passed in as a dense inverse; maneuver and
-  angular-acceleration terms, ten orders of magnitude below ``M/(beta h^2)``, stay out of the Jacobian
-  (modified Newton) but are in the residual, which is exact;
-* Newton runs condensed on the nonlinear DOFs: with ``Z = A^-1 P`` precomputed, the linear DOFs follow
-  from the nonlinear ones, ``q = y - Z f``, so an iteration costs one force evaluation and an 8 x 8
-  solve; one dense ``A^-1`` product per step and sparse products for the banded full-order operators;
-* the spin speed varies linearly over the call (``speed0`` at its start, ``speed1`` at its end), the
-  maneuver terms are held (``D_B``, ``K_B``, ``F0 + Omega F1``).
+  angular-acceleration terms, ten orders of magnitude below ``M/(beta h^2)``, stay out of the
+  Jacobian (modified Newton) but are in the residual, which is exact;
+* Newton runs condensed on the nonlinear DOFs: with ``Z = A^-1 P`` precomputed, the linear DOFs
+  follow from the nonlinear ones, ``q = y - Z f``, so an iteration costs one force evaluation and
+  an 8 x 8 solve; one dense ``A^-1`` product per step and sparse products for the banded full-order
+  operators;
+* the spin speed varies linearly over the call (``speed0`` at its start, ``speed1`` at its end),
+  the maneuver terms are held (``D_B``, ``K_B``, ``F0 + Omega F1``).
 
 The step is accepted when the condensed Newton increment is below ``qtol`` (relative) and the full
 residual, with the forces updated by the tangent over that last increment, below ``rtol`` times the
-largest of its terms. It returns 0, or the 1-based number of the step that did not converge (the state arrays then hold the
-last converged step; the caller retries that step with halved steps). Run without numba it is the same
-Python code (tests compare the two).
+largest of its terms. It returns 0, or the 1-based number of the step that did not converge (the
+state arrays then hold the last converged step; the caller retries that step with halved steps).
+Run without numba it is the same Python code (tests compare the two).
 """
+
 from __future__ import annotations
 
 import math
 
 import numpy as np
 
-from ..jit import njit, parallel_njit, prange
 from .kernel import element_trig, support_forces_core
+from ..jit import njit, parallel_njit, prange
 
 TWO_PI = 2.0 * math.pi
 
 
 @njit
 def _small_solve(A, b, x):
-    """Solve A x = b in place (A and b are overwritten) by Gaussian elimination with partial pivoting."""
+    """Solve A x = b in place by Gaussian elimination with partial pivoting.
+
+    A and b are overwritten.
+    """
     m = A.shape[0]
     for k in range(m):
         p = k
@@ -66,8 +73,11 @@ def _small_solve(A, b, x):
 
 @njit
 def _csr(A):
-    """Compressed-sparse-row copy of the dense square matrix A (exact zeros dropped): the finite-element
-    operators of a full-order model are banded, so their products cost O(n) instead of O(n^2)."""
+    """Compressed-sparse-row copy of the dense square matrix A (exact zeros dropped).
+
+    The finite-element operators of a full-order model are banded, so their products cost O(n)
+    instead of O(n^2).
+    """
     n = A.shape[0]
     nnz = 0
     for i in range(n):
@@ -98,15 +108,55 @@ def _csr_dot_row(data, idx, ptr, i, x):
 
 
 @njit
-def run_steps(n_steps, h, gamma, beta, q, v, a, ang, cage_ratios, speed0, speed1,
-              M, K, C, G, Kst, D_B, K_B, F0, F1, unb_a, unb_b,
-              Ainv, speed_ref, Z, ZP, nl, ek, ed, ep, ea, en,
-              rtol, qtol, qref, max_iter, out_rows, out, stats):
-    """See the module docstring. ``Ainv`` is the inverse of the Jacobian's linear part at ``speed_ref``
-    (a dense product is cheaper than triangular solves at these sizes; A is dominated by M / (beta h^2),
-    well conditioned). ``ang`` = [spin angle, cage angles...] (updated); ``out`` (n_steps,
-    n_out + 2) receives ``out_rows @ q``, the speed and the spin angle after each step; ``stats`` =
-    [iterations total, max iterations of a step]."""
+def run_steps(
+    n_steps,
+    h,
+    gamma,
+    beta,
+    q,
+    v,
+    a,
+    ang,
+    cage_ratios,
+    speed0,
+    speed1,
+    M,
+    K,
+    C,
+    G,
+    Kst,
+    D_B,
+    K_B,
+    F0,
+    F1,
+    unb_a,
+    unb_b,
+    Ainv,
+    speed_ref,
+    Z,
+    ZP,
+    nl,
+    ek,
+    ed,
+    ep,
+    ea,
+    en,
+    rtol,
+    qtol,
+    qref,
+    max_iter,
+    out_rows,
+    out,
+    stats,
+):
+    """See the module docstring.
+
+    ``Ainv`` is the inverse of the Jacobian's linear part at ``speed_ref`` (a dense product is
+    cheaper than triangular solves at these sizes; A is dominated by M / (beta h^2), well
+    conditioned). ``ang`` = [spin angle, cage angles...] (updated); ``out`` (n_steps, n_out + 2)
+    receives ``out_rows @ q``, the speed and the spin angle after each step; ``stats`` =
+    [iterations total, max iterations of a step].
+    """
     n = q.shape[0]
     m = nl.shape[0]
     nb = cage_ratios.shape[0]
@@ -132,9 +182,11 @@ def run_steps(n_steps, h, gamma, beta, q, v, a, ang, cage_ratios, speed0, speed1
     c_a = 1.0 / (beta * h * h)
     c_v = gamma / (beta * h)
     accel = (speed1 - speed0) / (n_steps * h)
-    # frame constants: D0 = C + D_B, K0 = K + accel Kst + K_B, and A0 = c_a M + c_v D0 + K0, so that
+    # frame constants: D0 = C + D_B, K0 = K + accel Kst + K_B, and A0 = c_a M + c_v D0 + K0, so
+    # that
     # with a = c_a (q - q_pred), v = v_pred + c_v (q - q_pred) the residual of a step is
-    # R(q) = A0 q + speed c_v G q + r0 + f(q),  r0 = -c_a M q_pred + (D0 + speed G)(v_pred - c_v q_pred) - F
+    # R(q) = A0 q + speed c_v G q + r0 + f(q),  r0 = -c_a M q_pred + (D0 + speed G)(v_pred - c_v
+    # q_pred) - F
     A0 = np.empty((n, n))
     D0 = np.empty((n, n))
     for i in range(n):
@@ -148,8 +200,9 @@ def run_steps(n_steps, h, gamma, beta, q, v, a, ang, cage_ratios, speed0, speed1
     Dd, Di, Dp = _csr(D0)
     Gd, Gi, Gp = _csr(G)
     Ad, Ai, Ap = _csr(A0)
-    use_csr = Ad.shape[0] < 0.3 * n * n    # sparse products only where they pay (full-order, banded)
-    # E0 = A_ex - A - (speed - ...) : the parts of the exact linear operator the prepared Jacobian lacks,
+    use_csr = Ad.shape[0] < 0.3 * n * n  # sparse products only where they pay (full-order, banded)
+    # E0 = A_ex - A - (speed - ...) : the parts of the exact linear operator the prepared Jacobian
+    # lacks,
     # less the speed term (added per step): c_v D_B + Omega' Kst + K_B - speed_ref c_v G
     E0 = np.empty((n, n))
     for i in range(n):
@@ -167,20 +220,30 @@ def run_steps(n_steps, h, gamma, beta, q, v, a, ang, cage_ratios, speed0, speed1
         element_trig(cages, ea, en, trig)
         cps, sps = math.cos(psi), math.sin(psi)
         for i in range(n):
-            F[i] = (speed * speed * (unb_a[i] * cps + unb_b[i] * sps) + accel * (unb_a[i] * sps - unb_b[i] * cps)
-                    + F0[i] + speed * F1[i])
+            F[i] = (
+                speed * speed * (unb_a[i] * cps + unb_b[i] * sps)
+                + accel * (unb_a[i] * sps - unb_b[i] * cps)
+                + F0[i]
+                + speed * F1[i]
+            )
             q_pred[i] = q[i] + h * v[i] + h * h * (0.5 - beta) * a[i]
             v_pred[i] = v[i] + h * (1.0 - gamma) * a[i]
             # first guess: Taylor to the third order, the jerk from the last two accelerations
             qk[i] = q[i] + h * v[i] + h * h * (0.5 * a[i] + (a[i] - a_prev[i]) / 6.0)
             w[i] = v_pred[i] - c_v * q_pred[i]
-        # r0; and the scale of the residual's physical terms (the convergence test is relative to the
-        # largest of M a, D v, K q, F, f as in the reference solver), evaluated in full at the first step
+        # r0; and the scale of the residual's physical terms (the convergence test is relative to
+        # the
+        # largest of M a, D v, K q, F, f as in the reference solver), evaluated in full at the
+        # first step
         # of the call and then updated from F and f only (the physical force level changes slowly)
         if use_csr:
             for i in range(n):
-                r0[i] = (-c_a * _csr_dot_row(Md, Mi, Mp, i, q_pred) + _csr_dot_row(Dd, Di, Dp, i, w)
-                         + speed * _csr_dot_row(Gd, Gi, Gp, i, w) - F[i])
+                r0[i] = (
+                    -c_a * _csr_dot_row(Md, Mi, Mp, i, q_pred)
+                    + _csr_dot_row(Dd, Di, Dp, i, w)
+                    + speed * _csr_dot_row(Gd, Gi, Gp, i, w)
+                    - F[i]
+                )
         else:
             for i in range(n):
                 s0 = 0.0
@@ -200,9 +263,12 @@ def run_steps(n_steps, h, gamma, beta, q, v, a, ang, cage_ratios, speed0, speed1
                 scale = max(scale, abs(c_a * ma), abs(dv), abs(kq))
         for i in range(n):
             scale = max(scale, abs(F[i]))
-        # Condensed Newton. The step's equations are A_ex q + r0 + P f(P^T q) = 0 with the exact linear
-        # operator A_ex = A + E (A: the prepared Jacobian at the grid speed; E: the speed offset from the
-        # grid, maneuver and Omega' terms, tiny). For a given q_guess in E q, the linear DOFs follow
+        # Condensed Newton. The step's equations are A_ex q + r0 + P f(P^T q) = 0 with the exact
+        # linear
+        # operator A_ex = A + E (A: the prepared Jacobian at the grid speed; E: the speed offset
+        # from the
+        # grid, maneuver and Omega' terms, tiny). For a given q_guess in E q, the linear DOFs
+        # follow
         # from the nonlinear ones: q = y - Z f, y = -A^-1 (r0 + E q_guess); so Newton runs on the 8
         # nonlinear DOFs only, qn = y_n - ZP f(qn). The exact full residual is then checked; if E's
         # lag matters, q_guess is updated and the condensed solve repeated (a contraction of order
@@ -217,7 +283,9 @@ def run_steps(n_steps, h, gamma, beta, q, v, a, ang, cage_ratios, speed0, speed1
             for i in range(n):
                 b = r0[i]
                 if use_csr:
-                    b += _csr_dot_row(Ed, Ei, Ep, i, qk) + speed * c_v * _csr_dot_row(Gd, Gi, Gp, i, qk)
+                    b += _csr_dot_row(Ed, Ei, Ep, i, qk) + speed * c_v * _csr_dot_row(
+                        Gd, Gi, Gp, i, qk
+                    )
                 else:
                     acc = 0.0
                     for j in range(n):
@@ -260,7 +328,8 @@ def run_steps(n_steps, h, gamma, beta, q, v, a, ang, cage_ratios, speed0, speed1
                     break
             if not inner_ok:
                 break
-            # forces at the converged nonlinear DOFs by the tangent (the last increment is below qtol, so
+            # forces at the converged nonlinear DOFs by the tangent (the last increment is below
+            # qtol, so
             # the linearisation error is of its square), the full q, and the full residual
             for r in range(m):
                 acc = 0.0
@@ -278,8 +347,11 @@ def run_steps(n_steps, h, gamma, beta, q, v, a, ang, cage_ratios, speed0, speed1
                 scale = max(scale, abs(fn[j]))
             if use_csr:
                 for i in range(n):
-                    R[i] = (r0[i] + _csr_dot_row(Ad, Ai, Ap, i, qk)
-                            + speed * c_v * _csr_dot_row(Gd, Gi, Gp, i, qk))
+                    R[i] = (
+                        r0[i]
+                        + _csr_dot_row(Ad, Ai, Ap, i, qk)
+                        + speed * c_v * _csr_dot_row(Gd, Gi, Gp, i, qk)
+                    )
             else:
                 for i in range(n):
                     acc = r0[i]
@@ -326,14 +398,91 @@ def run_steps(n_steps, h, gamma, beta, q, v, a, ang, cage_ratios, speed0, speed1
 
 
 @parallel_njit
-def run_batch(n_steps, h, gamma, beta, Q, V, A, ANG, cage_ratios, SPEED0, SPEED1,
-              M, K, C, G, Kst, D_B, K_B, F0, F1, UNB_A, UNB_B,
-              AINV, SPEED_REF, Z, ZP, nl, ek, ed, ep, ea, en, rtol, qtol, qref, max_iter, out_rows, OUT, STATS,
-              CODES):
-    """:func:`run_steps` for many independent rotors of one model (different speeds and unbalance),
-    in parallel threads: row r of every capitalised array belongs to rotor r."""
+def run_batch(
+    n_steps,
+    h,
+    gamma,
+    beta,
+    Q,
+    V,
+    A,
+    ANG,
+    cage_ratios,
+    SPEED0,
+    SPEED1,
+    M,
+    K,
+    C,
+    G,
+    Kst,
+    D_B,
+    K_B,
+    F0,
+    F1,
+    UNB_A,
+    UNB_B,
+    AINV,
+    SPEED_REF,
+    Z,
+    ZP,
+    nl,
+    ek,
+    ed,
+    ep,
+    ea,
+    en,
+    rtol,
+    qtol,
+    qref,
+    max_iter,
+    out_rows,
+    OUT,
+    STATS,
+    CODES,
+):
+    """Run :func:`run_steps` for many independent rotors of one model in parallel threads.
+
+    The rotors differ in speed and unbalance; row r of every capitalised array belongs to rotor r.
+    """
     for r in prange(Q.shape[0]):
-        CODES[r] = run_steps(n_steps, h, gamma, beta, Q[r], V[r], A[r], ANG[r], cage_ratios, SPEED0[r], SPEED1[r],
-                             M, K, C, G, Kst, D_B, K_B, F0, F1, UNB_A[r], UNB_B[r],
-                             AINV[r], SPEED_REF[r], Z[r], ZP[r], nl, ek, ed, ep, ea, en, rtol, qtol, qref, max_iter,
-                             out_rows, OUT[r], STATS[r])
+        CODES[r] = run_steps(
+            n_steps,
+            h,
+            gamma,
+            beta,
+            Q[r],
+            V[r],
+            A[r],
+            ANG[r],
+            cage_ratios,
+            SPEED0[r],
+            SPEED1[r],
+            M,
+            K,
+            C,
+            G,
+            Kst,
+            D_B,
+            K_B,
+            F0,
+            F1,
+            UNB_A[r],
+            UNB_B[r],
+            AINV[r],
+            SPEED_REF[r],
+            Z[r],
+            ZP[r],
+            nl,
+            ek,
+            ed,
+            ep,
+            ea,
+            en,
+            rtol,
+            qtol,
+            qref,
+            max_iter,
+            out_rows,
+            OUT[r],
+            STATS[r],
+        )

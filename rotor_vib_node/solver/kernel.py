@@ -1,14 +1,15 @@
 """The per-iteration nonlinear support forces in one compiled function.
 
-:func:`support_forces` evaluates every support element (ball bearings, eq. 15; squeeze-film dampers,
-eqs. 16-17; any kind of :mod:`rotor_vib_node.model.supports`) on the compact vector of nonlinear DOFs
-and returns their internal force and tangent. Each kind's compiled ``kernel_force`` lives in the kind's
-module beside its documented reference; tests check that both give the same numbers. This module only
-knows the shared layout (``model/supports/base.py``: ``ek, ed, ep, ea, en``), how an element's force on
-its two points enters the internal force and tangent, and the dispatch on kind codes
-(:func:`element_force`), which numba needs written out. Without numba (or with ``ROTOR_VIB_NO_NUMBA=1``)
-the same Python code runs, slower.
+:func:`support_forces` evaluates every support element (ball bearings, eq. 15; squeeze-film
+dampers, eqs. 16-17; any kind of :mod:`rotor_vib_node.model.supports`) on the compact vector of
+nonlinear DOFs and returns their internal force and tangent. Each kind's compiled ``kernel_force``
+lives in the kind's module beside its documented reference; tests check that both give the same
+numbers. This module only knows the shared layout (``model/supports/base.py``: ``ek, ed, ep, ea,
+en``), how an element's force on its two points enters the internal force and tangent, and the
+dispatch on kind codes (:func:`element_force`), which numba needs written out. Without numba (or
+with ``ROTOR_VIB_NO_NUMBA=1``) the same Python code runs, slower.
 """
+
 from __future__ import annotations
 
 import math
@@ -16,8 +17,7 @@ import math
 import numpy as np
 
 from ..jit import HAVE_NUMBA, njit  # noqa: F401  (HAVE_NUMBA: re-exported for callers and tests)
-from ..model.supports import KINDS
-from ..model.supports import ball_bearing, squeeze_film_damper
+from ..model.supports import ball_bearing, KINDS, squeeze_film_damper
 from ..model.supports.base import N_PARAMETERS_MAX
 
 TWO_PI = 2.0 * math.pi
@@ -26,8 +26,11 @@ NAN = math.nan
 
 @njit
 def element_force(kind, par, trig, dx, dy, vx, vy):
-    """The force on an element's first point and its derivatives (``base.kernel_force_signature``), by
-    kind code. One branch per kind of the registry; :func:`pack` refuses codes without one."""
+    """Return the force on an element's first point and its derivatives, by kind code.
+
+    The contract is ``base.kernel_force_signature``. One branch per kind of the registry;
+    :func:`pack` refuses codes without one.
+    """
     if kind == ball_bearing.CODE:
         return ball_bearing.kernel_force(par, trig, dx, dy, vx, vy)
     elif kind == squeeze_film_damper.CODE:
@@ -40,9 +43,12 @@ DISPATCHED_CODES = (ball_bearing.CODE, squeeze_film_damper.CODE)
 
 @njit
 def element_trig(angles, ea, en, trig):
-    """cos and sin of the rolling elements' angles, trig[e, 0, i] and trig[e, 1, i] (once per step):
-    element e's ``en[e]`` elements equally spaced from its angle ``angles[ea[e]]``; one cos/sin pair,
-    rotated by the fixed pitch angle (angle addition), re-anchored every 8 so rounding does not add up."""
+    """Tabulate cos and sin of the rolling elements' angles (once per step).
+
+    ``trig[e, 0, i]`` and ``trig[e, 1, i]``: element e's ``en[e]`` elements equally spaced
+    from its angle ``angles[ea[e]]``; one cos/sin pair, rotated by the fixed pitch angle (angle
+    addition), re-anchored every 8 so rounding does not add up.
+    """
     for e in range(ea.shape[0]):
         if ea[e] < 0:
             continue
@@ -63,11 +69,14 @@ def element_trig(angles, ea, en, trig):
 
 @njit
 def support_forces_core(qn, vn, trig, ek, ed, ep, vel_weight, f, T):
-    """Internal force f and tangent T (both rebuilt) on the compact nonlinear vector, rolling-element
-    angles given by ``trig`` (:func:`element_trig`).
+    """Compute the internal force f and tangent T (both rebuilt) on the compact nonlinear vector.
 
-    An element's force F on point a (relative state a - b) is the internal force -F on a and +F on b;
-    with t = dF/dd + vel_weight dF/dd', the tangent is -t on (a, a) and (b, b), +t on (a, b) and (b, a)."""
+    Rolling-element angles given by ``trig`` (:func:`element_trig`).
+
+    An element's force F on point a (relative state a - b) is the internal force -F on a and +F on
+    b; with t = dF/dd + vel_weight dF/dd', the tangent is -t on (a, a) and (b, b), +t on (a, b) and
+    (b, a).
+    """
     m = qn.shape[0]
     for i in range(m):
         f[i] = 0.0
@@ -81,7 +90,9 @@ def support_forces_core(qn, vn, trig, ek, ed, ep, vel_weight, f, T):
             dy -= qn[b1]
             vx -= vn[b0]
             vy -= vn[b1]
-        fx, fy, kxx, kxy, kyx, kyy, cxx, cxy, cyx, cyy = element_force(ek[e], ep[e], trig[e], dx, dy, vx, vy)
+        fx, fy, kxx, kxy, kyx, kyy, cxx, cxy, cyx, cyy = element_force(
+            ek[e], ep[e], trig[e], dx, dy, vx, vy
+        )
         txx = kxx + vel_weight * cxx
         txy = kxy + vel_weight * cxy
         tyx = kyx + vel_weight * cyx
@@ -110,13 +121,16 @@ def support_forces_core(qn, vn, trig, ek, ed, ep, vel_weight, f, T):
 
 
 def trig_table(en: np.ndarray) -> np.ndarray:
-    """An empty (ne, 2, max rolling elements) table for :func:`element_trig`."""
+    """Return an empty (ne, 2, max rolling elements) table for :func:`element_trig`."""
     return np.empty((en.shape[0], 2, max(1, int(en.max(initial=0)))))
 
 
 @njit
 def support_forces(qn, vn, angles, ek, ed, ep, ea, en, vel_weight, f, T):
-    """Fill f (m,) and T (m, m) for the compact nonlinear state (qn, vn) and rotating angles; module docstring."""
+    """Fill f (m,) and T (m, m) for the compact nonlinear state (qn, vn) and rotating angles.
+
+    Module docstring.
+    """
     nmax = 1
     for e in range(en.shape[0]):
         nmax = max(nmax, en[e])
@@ -126,8 +140,11 @@ def support_forces(qn, vn, angles, ek, ed, ep, ea, en, vel_weight, f, T):
 
 
 def pack(elements, nl_dofs):
-    """The kernel's element table ``(ek, ed, ep, ea, en)`` (``model/supports/base.py``) from
-    ``RotorSystem.elements`` and the nonlinear DOFs that define the compact vector."""
+    """Return the kernel's element table ``(ek, ed, ep, ea, en)``.
+
+    The layout is ``model/supports/base.py``'s, from ``RotorSystem.elements`` and the nonlinear
+    DOFs that define the compact vector.
+    """
     pos = {int(d): i for i, d in enumerate(nl_dofs)}
     ne = len(elements)
     ek = np.zeros(ne, dtype=np.int64)
@@ -137,14 +154,16 @@ def pack(elements, nl_dofs):
     en = np.zeros(ne, dtype=np.int64)
     for i, e in enumerate(elements):
         if e.kind.code not in DISPATCHED_CODES:
-            raise RuntimeError(f"support kind {e.kind.key!r} (code {e.kind.code}) has no branch in "
-                               "solver.kernel.element_force")
+            raise RuntimeError(
+                f'support kind {e.kind.key!r} (code {e.kind.code}) has no branch in '
+                'solver.kernel.element_force'
+            )
         ek[i] = e.kind.code
         ed[i, :2] = [pos[e.a[0]], pos[e.a[1]]]
         if e.b is not None:
             ed[i, 2:] = [pos[e.b[0]], pos[e.b[1]]]
         row = e.kind.pack(e.params)
-        ep[i, :len(row)] = row
+        ep[i, : len(row)] = row
         if e.angle_slot is not None:
             ea[i] = e.angle_slot
             en[i] = e.kind.rolling_elements(e.params)
@@ -152,7 +171,10 @@ def pack(elements, nl_dofs):
 
 
 def check_dispatch() -> None:
-    """Every registered kind has a branch in :func:`element_force` (tested; a new kind without one fails)."""
+    """Every registered kind has a branch in :func:`element_force`.
+
+    Tested; a new kind without one fails.
+    """
     missing = [k.key for k in KINDS if k.code not in DISPATCHED_CODES]
     if missing:
-        raise RuntimeError(f"support kinds without a kernel branch: {', '.join(missing)}")
+        raise RuntimeError(f'support kinds without a kernel branch: {", ".join(missing)}')

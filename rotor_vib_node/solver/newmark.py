@@ -8,31 +8,32 @@ Per step t_n -> t_n + h, with the speed, angular acceleration and maneuver state
     Newton      J dq = -R,  J = M / (beta h^2) + gamma / (beta h) (D + df/dv) + Kt + df/dq
 
 Average acceleration (gamma = 1/2, beta = 1/4) by default: unconditionally stable, no numerical
-damping, energy-conserving for the undamped linear part (tested). The linear part of J is factorised
-(LU) and reused while the speed changes by less than ``refactor_speed_tol`` (relative) and the
-maneuver state by less than ``refactor_maneuver_tol``; the nonlinear tangent, nonzero only on the
-bearing and damper DOFs, enters through the push-through (Woodbury) identity
-``(A + P N P^T)^-1 = A^-1 - Z (I + N P^T Z)^-1 N P^T A^-1`` with ``Z = A^-1 P`` (a small solve per
-iteration). The residual is always exact, so a stale factorisation costs iterations, not accuracy.
+damping, energy-conserving for the undamped linear part (tested). The linear part of J is
+factorised (LU) and reused while the speed changes by less than ``refactor_speed_tol`` (relative)
+and the maneuver state by less than ``refactor_maneuver_tol``; the nonlinear tangent, nonzero only
+on the bearing and damper DOFs, enters through the push-through (Woodbury) identity ``(A + P N
+P^T)^-1 = A^-1 - Z (I + N P^T Z)^-1 N P^T A^-1`` with ``Z = A^-1 P`` (a small solve per iteration).
+The residual is always exact, so a stale factorisation costs iterations, not accuracy.
 
 Convergence needs both ``|R|_inf <= rtol * scale`` (scale: the largest of the terms of R) and
 ``|dq|_inf <= qtol * max(|q|_inf, q_ref)``. A step that does not converge in ``max_iterations`` is
 halved (up to ``max_halvings`` times, taken as 2^k sub-steps); a step that still fails raises
 :class:`SolverFailure` and leaves the state as it was. No NaN is ever stored in the state.
 """
+
 from __future__ import annotations
 
 import copy
-import math
 from dataclasses import dataclass, field
+import math
 from typing import Callable
 
 import numpy as np
 import scipy.linalg
 
+from .system import RotorSystem
 from ..errors import RotorVibError
 from ..model.maneuver import ManeuverState
-from .system import RotorSystem
 
 TWO_PI = 2.0 * math.pi
 
@@ -43,6 +44,8 @@ class SolverFailure(RotorVibError):
 
 @dataclass
 class SolverSettings:
+    """Newmark parameters, Newton tolerances and the step-halving limit."""
+
     gamma: float = 0.5
     beta: float = 0.25
     rtol: float = 1e-8
@@ -54,9 +57,15 @@ class SolverSettings:
     refactor_maneuver_tol: float = 1e-2
 
     def validate(self) -> None:
-        if not (0.0 < self.beta <= 0.5 and self.gamma >= 0.5 and self.beta >= 0.25 * (self.gamma + 0.5) ** 2 - 1e-12):
-            raise ValueError(f"Newmark gamma={self.gamma}, beta={self.beta} is not unconditionally stable "
-                             "(need gamma >= 1/2, beta >= (gamma + 1/2)^2 / 4)")
+        if not (
+            0.0 < self.beta <= 0.5
+            and self.gamma >= 0.5
+            and self.beta >= 0.25 * (self.gamma + 0.5) ** 2 - 1e-12
+        ):
+            raise ValueError(
+                f'Newmark gamma={self.gamma}, beta={self.beta} is not unconditionally stable '
+                '(need gamma >= 1/2, beta >= (gamma + 1/2)^2 / 4)'
+            )
 
 
 @dataclass
@@ -79,32 +88,52 @@ class RotorState:
     q: np.ndarray
     v: np.ndarray
     a: np.ndarray
-    spin_angle_rad: float          # integral of Omega dt, wrapped to [0, 2 pi)
-    cage_angles_rad: np.ndarray    # per bearing, wrapped to [0, 2 pi)
+    spin_angle_rad: float  # integral of Omega dt, wrapped to [0, 2 pi)
+    cage_angles_rad: np.ndarray  # per bearing, wrapped to [0, 2 pi)
     speed_rad_s: float
     steps: int = 0
     failures: int = 0
-    iterations_last: int = 0      # most Newton iterations of a step in the last step or advance call
+    iterations_last: int = 0  # most Newton iterations of a step in the last step or advance call
 
-    def copy(self) -> "RotorState":
+    def copy(self) -> 'RotorState':
         return copy.deepcopy(self)
 
     def save(self, path) -> None:
         """Write the state to an ``.npz`` file (restore it with :meth:`load`)."""
-        np.savez(path, t=self.t, q=self.q, v=self.v, a=self.a, spin_angle_rad=self.spin_angle_rad,
-                 cage_angles_rad=self.cage_angles_rad, speed_rad_s=self.speed_rad_s,
-                 counters=np.array([self.steps, self.failures, self.iterations_last]))
+        np.savez(
+            path,
+            t=self.t,
+            q=self.q,
+            v=self.v,
+            a=self.a,
+            spin_angle_rad=self.spin_angle_rad,
+            cage_angles_rad=self.cage_angles_rad,
+            speed_rad_s=self.speed_rad_s,
+            counters=np.array([self.steps, self.failures, self.iterations_last]),
+        )
 
     @staticmethod
-    def load(path) -> "RotorState":
+    def load(path) -> 'RotorState':
         with np.load(path) as d:
-            steps, failures, its = (int(x) for x in d["counters"])
-            return RotorState(float(d["t"]), d["q"].copy(), d["v"].copy(), d["a"].copy(), float(d["spin_angle_rad"]),
-                              d["cage_angles_rad"].copy(), float(d["speed_rad_s"]), steps, failures, its)
+            steps, failures, its = (int(x) for x in d['counters'])
+            return RotorState(
+                float(d['t']),
+                d['q'].copy(),
+                d['v'].copy(),
+                d['a'].copy(),
+                float(d['spin_angle_rad']),
+                d['cage_angles_rad'].copy(),
+                float(d['speed_rad_s']),
+                steps,
+                failures,
+                its,
+            )
 
 
 @dataclass
 class StepStats:
+    """Counters of the reference solver: Newton iterations and step halvings."""
+
     iterations: int = 0
     halvings: int = 0
 
@@ -126,15 +155,19 @@ class NewmarkSolver:
 
     # ------------------------------------------------------------------ state
     def initial_state(self, inputs: Inputs, t0: float = 0.0) -> RotorState:
-        """At rest (q = v = 0) with the acceleration that satisfies the equation of motion at t0."""
+        """Return the state at rest (q = v = 0), with the acceleration the equations give at t0."""
         n = self.system.n_dof
         q = np.zeros(n)
         v = np.zeros(n)
         cages = np.zeros(len(self._cage_ratios))
-        D, Kt = self.system.linear_operators(inputs.speed_rad_s, inputs.accel_rad_s2, inputs.maneuver)
-        F = self.system.external_force(inputs.speed_rad_s, inputs.accel_rad_s2, 0.0, inputs.maneuver)
+        D, Kt = self.system.linear_operators(
+            inputs.speed_rad_s, inputs.accel_rad_s2, inputs.maneuver
+        )
+        F = self.system.external_force(
+            inputs.speed_rad_s, inputs.accel_rad_s2, 0.0, inputs.maneuver
+        )
         f, _ = self.system.nonlinear(q, v, cages, 0.0)
-        a = scipy.linalg.solve(self.system.M, F - D @ v - Kt @ q - f, assume_a="pos")
+        a = scipy.linalg.solve(self.system.M, F - D @ v - Kt @ q - f, assume_a='pos')
         return RotorState(t0, q, v, a, 0.0, cages, inputs.speed_rad_s)
 
     # ------------------------------------------------------------------ factorisation
@@ -147,7 +180,9 @@ class NewmarkSolver:
             h0, sp0, mv0 = self._factor_key
             same_h = h == h0
             same_speed = abs(key_speed - sp0) <= s.refactor_speed_tol * max(abs(sp0), 1.0)
-            same_man = np.max(np.abs(mvec - mv0)) <= s.refactor_maneuver_tol * max(1.0, np.max(np.abs(mv0)))
+            same_man = np.max(np.abs(mvec - mv0)) <= s.refactor_maneuver_tol * max(
+                1.0, np.max(np.abs(mv0))
+            )
             if same_h and same_speed and same_man:
                 return
         D, Kt = self.system.linear_operators(inputs.speed_rad_s, inputs.accel_rad_s2, m)
@@ -170,7 +205,10 @@ class NewmarkSolver:
 
     # ------------------------------------------------------------------ one step
     def _try_step(self, st: RotorState, h: float, inp: Inputs):
-        """One Newmark step of length h; returns the new state or None if Newton did not converge."""
+        """One Newmark step of length h.
+
+        Returns the new state or None if Newton did not converge.
+        """
         s = self.settings
         sys_ = self.system
         self._operators(h, inp)
@@ -184,9 +222,9 @@ class NewmarkSolver:
         v_pred = st.v + h * (1.0 - s.gamma) * st.a
         c_a = 1.0 / (s.beta * h * h)
         c_v = s.gamma / (s.beta * h)
-        q = st.q + h * st.v + 0.5 * h * h * st.a      # explicit guess
+        q = st.q + h * st.v + 0.5 * h * h * st.a  # explicit guess
         nl = sys_.nl_dofs
-        I = np.eye(len(nl))
+        eye = np.eye(len(nl))
         f = np.zeros(sys_.n_dof)
         for it in range(1, s.max_iterations + 1):
             a = (q - q_pred) * c_a
@@ -197,11 +235,17 @@ class NewmarkSolver:
             R = Ma + Dv + Kq + f - F
             if not np.all(np.isfinite(R)):
                 return None, it
-            scale = max(np.max(np.abs(Ma)), np.max(np.abs(Dv)), np.max(np.abs(Kq)), np.max(np.abs(f)),
-                        np.max(np.abs(F)), 1e-12)
+            scale = max(
+                np.max(np.abs(Ma)),
+                np.max(np.abs(Dv)),
+                np.max(np.abs(Kq)),
+                np.max(np.abs(f)),
+                np.max(np.abs(F)),
+                1e-12,
+            )
             y = scipy.linalg.lu_solve(self._lu, R, check_finite=False)
             if np.any(T):
-                corr = np.linalg.solve(I + T @ self._ZP, T @ y[nl])
+                corr = np.linalg.solve(eye + T @ self._ZP, T @ y[nl])
                 dq = -(y - self._Z @ corr)
             else:
                 dq = -y
@@ -213,16 +257,29 @@ class NewmarkSolver:
                 v = v_pred + s.gamma * h * a
                 if not (np.all(np.isfinite(q)) and np.all(np.isfinite(v))):
                     return None, it
-                new = RotorState(st.t + h, q, v, a, psi % TWO_PI, cages % TWO_PI, inp.speed_rad_s,
-                                 st.steps + 1, st.failures, it)
+                new = RotorState(
+                    st.t + h,
+                    q,
+                    v,
+                    a,
+                    psi % TWO_PI,
+                    cages % TWO_PI,
+                    inp.speed_rad_s,
+                    st.steps + 1,
+                    st.failures,
+                    it,
+                )
                 return new, it
         return None, s.max_iterations
 
     def step(self, st: RotorState, h: float, inputs: InputFn) -> RotorState:
-        """Advance ``st`` by ``h`` (halving on non-convergence); raises SolverFailure, leaving ``st`` unchanged."""
+        """Advance ``st`` by ``h`` (halving on non-convergence).
+
+        Raises SolverFailure, leaving ``st`` unchanged.
+        """
         for k in range(self.settings.max_halvings + 1):
-            n_sub = 2 ** k
-        # a sub-divided step re-evaluates the inputs at each sub-step's end
+            n_sub = 2**k
+            # a sub-divided step re-evaluates the inputs at each sub-step's end
             sub = h / n_sub
             cur = st
             ok = True
@@ -240,5 +297,8 @@ class NewmarkSolver:
                     cur.steps = st.steps + 1
                 return cur
         st.failures += 1
-        raise SolverFailure(f"Newton-Raphson did not converge at t = {st.t + h:.6f} s even with the step "
-                            f"halved {self.settings.max_halvings} times (h = {h / 2 ** self.settings.max_halvings:.3g} s)")
+        raise SolverFailure(
+            f'Newton-Raphson did not converge at t = {st.t + h:.6f} s even with the step '
+            f'halved {self.settings.max_halvings} times (h = '
+            f'{h / 2**self.settings.max_halvings:.3g} s)'
+        )

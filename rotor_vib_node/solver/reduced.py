@@ -1,22 +1,24 @@
 """Reduced-order model: Craig-Bampton with the nonlinear DOFs as the boundary.
 
 The bearing journals' and damper rings' x/y (the only DOFs the nonlinear forces act on) are kept
-exactly as physical coordinates ``q_b``; the rest of the rotor, ``q_i``, is represented by its static
-response to the boundary (constraint modes ``Psi = -K_ii^-1 K_ib``) plus the fixed-interface normal
-modes ``Phi`` of ``(K_ii, M_ii)`` below a frequency cut-off::
+exactly as physical coordinates ``q_b``; the rest of the rotor, ``q_i``, is represented by its
+static response to the boundary (constraint modes ``Psi = -K_ii^-1 K_ib``) plus the fixed-interface
+normal modes ``Phi`` of ``(K_ii, M_ii)`` below a frequency cut-off::
 
     q = T [eta; q_b],   T = [[Phi, Psi], [0, I]]   (in interior/boundary order)
 
 Every linear operator of the full model is projected, ``X_r = T^T X T`` (M, K, C, G, Kst; the
-maneuver operators, linear in the body rates, are projected by the engine when they change), and every load vector ``f_r = T^T f``
-(unbalance, maneuver loads). The nonlinear forces are evaluated on ``q_b`` directly, so the contact
-and film nonlinearities are as in the full model. Outputs at other nodes (the disks) are recovered
-as ``q = T q_r`` rows. Why Craig-Bampton rather than a free-interface modal basis: the boundary
-forces are large, local and nonlinear (Hertz contact); keeping those DOFs physical makes the
-reduction exact for any boundary motion in the quasi-static range, and the modes above the cut-off
-only matter dynamically above it. The cut-off is stated by the caller (default 10 kHz: above the
-highest bearing frequency, about 5.5 kHz at 45000 rpm, and twice the 25 kHz output's pass band).
+maneuver operators, linear in the body rates, are projected by the engine when they change), and
+every load vector ``f_r = T^T f`` (unbalance, maneuver loads). The nonlinear forces are evaluated
+on ``q_b`` directly, so the contact and film nonlinearities are as in the full model. Outputs at
+other nodes (the disks) are recovered as ``q = T q_r`` rows. Why Craig-Bampton rather than a
+free-interface modal basis: the boundary forces are large, local and nonlinear (Hertz contact);
+keeping those DOFs physical makes the reduction exact for any boundary motion in the quasi-static
+range, and the modes above the cut-off only matter dynamically above it. The cut-off is stated by
+the caller (default 10 kHz: above the highest bearing frequency, about 5.5 kHz at 45000 rpm, and
+twice the 25 kHz output's pass band).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -36,7 +38,7 @@ class ReducedModel:
     T: np.ndarray
     n_modes: int
     cutoff_hz: float
-    boundary_dofs: np.ndarray       # full-model indices of q_b, in the order they sit at the end of q_r
+    boundary_dofs: np.ndarray  # full-model indices of q_b, in the order they sit at the end of q_r
     M: np.ndarray
     K: np.ndarray
     C: np.ndarray
@@ -44,16 +46,22 @@ class ReducedModel:
     Kst: np.ndarray
     unb_a: np.ndarray
     unb_b: np.ndarray
-    frequencies_hz: np.ndarray      # the retained fixed-interface modes
+    frequencies_hz: np.ndarray  # the retained fixed-interface modes
 
     @property
     def n(self) -> int:
         return self.T.shape[1]
 
 
-def craig_bampton(model: RotorModel, boundary_dofs: np.ndarray, C_full: np.ndarray, unb_a: np.ndarray,
-                  unb_b: np.ndarray, cutoff_hz: float = DEFAULT_CUTOFF_HZ,
-                  min_modes: int = 4) -> ReducedModel:
+def craig_bampton(
+    model: RotorModel,
+    boundary_dofs: np.ndarray,
+    C_full: np.ndarray,
+    unb_a: np.ndarray,
+    unb_b: np.ndarray,
+    cutoff_hz: float = DEFAULT_CUTOFF_HZ,
+    min_modes: int = 4,
+) -> ReducedModel:
     """Reduce ``model`` keeping ``boundary_dofs`` (see module docstring)."""
     n = model.n_dof
     b = np.asarray(boundary_dofs, dtype=int)
@@ -61,7 +69,7 @@ def craig_bampton(model: RotorModel, boundary_dofs: np.ndarray, C_full: np.ndarr
     M, K = model.M, model.K
     Kii = K[np.ix_(i, i)]
     Kib = K[np.ix_(i, b)]
-    Psi = -scipy.linalg.solve(Kii, Kib, assume_a="sym")
+    Psi = -scipy.linalg.solve(Kii, Kib, assume_a='sym')
     w2, Phi = scipy.linalg.eigh(Kii, M[np.ix_(i, i)])
     f = np.sqrt(np.clip(w2, 0, None)) / (2 * np.pi)
     keep = max(min_modes, int(np.sum(f <= cutoff_hz)))
@@ -74,5 +82,17 @@ def craig_bampton(model: RotorModel, boundary_dofs: np.ndarray, C_full: np.ndarr
     def proj(X):
         return T.T @ X @ T
 
-    return ReducedModel(T, keep, cutoff_hz, b, proj(M), proj(K), proj(C_full), proj(model.G), proj(model.Kst),
-                        T.T @ unb_a, T.T @ unb_b, f[:keep])
+    return ReducedModel(
+        T,
+        keep,
+        cutoff_hz,
+        b,
+        proj(M),
+        proj(K),
+        proj(C_full),
+        proj(model.G),
+        proj(model.Kst),
+        T.T @ unb_a,
+        T.T @ unb_b,
+        f[:keep],
+    )

@@ -1,22 +1,28 @@
-"""A running simulation: solver + state + decimation into output batches (shared by the offline
-``simulate`` command and the live node, so both produce the same streams)."""
+"""A running simulation: solver + state + decimation into output batches.
+
+Shared by the offline ``simulate`` command and the live node, so both produce the same streams.
+"""
+
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
+import math
 from typing import Callable, Iterator
 
 import numpy as np
 
-from ..batches import BearingBatch, DiskBatch
-from ..model.assembly import NODE_DOF, RotorModel
 from .decimate import Decimator
 from .newmark import InputFn, RotorState, SolverSettings
-from .stepper import Stepper, make_stepper
+from .stepper import make_stepper, Stepper
+from ..batches import BearingBatch, DiskBatch
+from ..model.assembly import NODE_DOF, RotorModel
 
 
 def internal_step(output_rate_hz: float, requested_step_s: float) -> tuple[float, int]:
-    """Internal step (s) that divides the output period, no longer than ``requested_step_s``; and the factor."""
+    """Return the internal step (s) and the decimation factor.
+
+    The step divides the output period and is no longer than ``requested_step_s``.
+    """
     period = 1.0 / output_rate_hz
     factor = max(1, math.ceil(period / requested_step_s - 1e-9))
     return period / factor, factor
@@ -29,51 +35,82 @@ class OutputLayout:
     bearing_names: list[str]
     disk_names: list[str]
     disk_nodes: list[int]
-    journal_dofs: np.ndarray   # (n_bearings, 2)
-    ring_dofs: np.ndarray      # (n_bearings, 2)
-    disk_dofs: np.ndarray      # (n_disks, 2)
+    journal_dofs: np.ndarray  # (n_bearings, 2)
+    ring_dofs: np.ndarray  # (n_bearings, 2)
+    disk_dofs: np.ndarray  # (n_disks, 2)
 
     @property
     def index(self) -> np.ndarray:
         """State indices of the displacement channels: journals, rings, disks (x, y each)."""
-        return np.concatenate([self.journal_dofs.ravel(), self.ring_dofs.ravel(), self.disk_dofs.ravel()])
+        return np.concatenate(
+            [self.journal_dofs.ravel(), self.ring_dofs.ravel(), self.disk_dofs.ravel()]
+        )
 
     @property
     def n_filtered(self) -> int:
-        return len(self.index) + 1   # + spool speed
+        return len(self.index) + 1  # + spool speed
 
     @staticmethod
-    def of(model: RotorModel) -> "OutputLayout":
+    def of(model: RotorModel) -> 'OutputLayout':
         d = model.definition
-        disk_dofs = np.array([[NODE_DOF * n, NODE_DOF * n + 1] for n in model.disk_nodes], dtype=int).reshape(-1, 2)
-        return OutputLayout([s.name for s in d.supports], [x.name for x in d.disks], list(model.disk_nodes),
-                            model.journal_dofs.reshape(-1, 2), model.ring_dofs.reshape(-1, 2), disk_dofs)
+        disk_dofs = np.array(
+            [[NODE_DOF * n, NODE_DOF * n + 1] for n in model.disk_nodes], dtype=int
+        ).reshape(-1, 2)
+        return OutputLayout(
+            [s.name for s in d.supports],
+            [x.name for x in d.disks],
+            list(model.disk_nodes),
+            model.journal_dofs.reshape(-1, 2),
+            model.ring_dofs.reshape(-1, 2),
+            disk_dofs,
+        )
 
 
-FRAME_S = 1e-3   # the compiled engines hold the maneuver and interpolate the speed over frames this long
+FRAME_S = (
+    1e-3  # the compiled engines hold the maneuver and interpolate the speed over frames this long
+)
 
 
 class Simulation:
     """Steps the rotor in fixed internal steps and yields anti-aliased output batches.
 
     ``engine``: "reduced" (Craig-Bampton model, compiled kernel: the real-time engine, default),
-    "full" (full-order model, compiled kernel) or "reference" (full-order, :class:`NewmarkSolver` step by
-    step, inputs evaluated at every step: the validated reference the others are tested against); all
-    three behind the interface of :mod:`.stepper`, advanced in frames of ``FRAME_S``.
+    "full" (full-order model, compiled kernel) or "reference" (full-order, :class:`NewmarkSolver`
+    step by step, inputs evaluated at every step: the validated reference the others are tested
+    against); all three behind the interface of :mod:`.stepper`, advanced in frames of ``FRAME_S``.
     """
 
-    def __init__(self, model: RotorModel, inputs: InputFn, output_rate_hz: float, requested_step_s: float,
-                 maneuver_model: str = "consistent", origin_offset_m=(0.0, 0.0, 0.0),
-                 settings: SolverSettings | None = None, unbalance_scale: float = 1.0, t0: float = 0.0,
-                 engine: str = "reduced", cutoff_hz: float | None = None):
+    def __init__(
+        self,
+        model: RotorModel,
+        inputs: InputFn,
+        output_rate_hz: float,
+        requested_step_s: float,
+        maneuver_model: str = 'consistent',
+        origin_offset_m=(0.0, 0.0, 0.0),
+        settings: SolverSettings | None = None,
+        unbalance_scale: float = 1.0,
+        t0: float = 0.0,
+        engine: str = 'reduced',
+        cutoff_hz: float | None = None,
+    ):
         self.model = model
         self.engine_kind = engine
         self.inputs = inputs
         self.h, self.factor = internal_step(output_rate_hz, requested_step_s)
         self.output_rate_hz = output_rate_hz
         self.layout = OutputLayout.of(model)
-        self.engine: Stepper = make_stepper(engine, model, self.h, maneuver_model, origin_offset_m, settings,
-                                            unbalance_scale, self.layout.index, cutoff_hz)
+        self.engine: Stepper = make_stepper(
+            engine,
+            model,
+            self.h,
+            maneuver_model,
+            origin_offset_m,
+            settings,
+            unbalance_scale,
+            self.layout.index,
+            cutoff_hz,
+        )
         self.system = self.engine.system
         self._period_max_iterations = 0
         self.reset(t0)
@@ -82,29 +119,37 @@ class Simulation:
         """Start again from rest at ``t0`` with output index 0, keeping the prepared engine."""
         self.state: RotorState = self.engine.initial_state(self.inputs(t0), t0)
         self.decimator = Decimator(self.factor, self.layout.n_filtered, 1)
-        self.t0 = t0              # time of output index `index_offset` (the current stream's origin)
-        self.t_origin = t0        # time of output index 0
-        self.index_offset = 0     # output index of the current stream's first sample (jumps after a skip)
-        self._fresh = True        # the next push starts a stream with the current state as its sample 0
-        self._stream_steps = 0    # internal steps pushed into the current stream
+        self.t0 = t0  # time of output index `index_offset` (the current stream's origin)
+        self.t_origin = t0  # time of output index 0
+        self.index_offset = (
+            0  # output index of the current stream's first sample (jumps after a skip)
+        )
+        self._fresh = True  # the next push starts a stream with the current state as its sample 0
+        self._stream_steps = 0  # internal steps pushed into the current stream
 
     def skip(self, n_steps: int) -> int:
-        """Advance the clock by about ``n_steps`` internal steps without computing them (the live node's
-        policy when it cannot catch up): the rotor's state is carried over as it is, the angles advance
-        with the speed, the output stream restarts at the next output instant and its index jumps, so
-        subscribers see the gap in ``first_sample_index``. Returns the internal steps skipped (rounded so
-        the stream restarts on the output grid)."""
+        """Advance the clock by about ``n_steps`` internal steps without computing them.
+
+        This is the live node's policy when it cannot catch up: the rotor's state is carried over
+        as it is, the angles advance with the speed, the output stream restarts at the next output
+        instant and its index jumps, so subscribers see the gap in ``first_sample_index``. Returns
+        the internal steps skipped (rounded so the stream restarts on the output grid).
+        """
         st = self.state
         total = self._stream_steps + n_steps
-        n_steps += (-total) % self.factor              # land on the output grid
+        n_steps += (-total) % self.factor  # land on the output grid
         dt = n_steps * self.h
         st.t += dt
         st.spin_angle_rad = (st.spin_angle_rad + st.speed_rad_s * dt) % (2 * math.pi)
-        st.cage_angles_rad = (st.cage_angles_rad + self.system.cage_ratios() * st.speed_rad_s * dt) % (2 * math.pi)
+        st.cage_angles_rad = (
+            st.cage_angles_rad + self.system.cage_ratios() * st.speed_rad_s * dt
+        ) % (2 * math.pi)
         period = 1.0 / self.output_rate_hz
         self.index_offset = int(round((st.t - self.t_origin) / period))
         self.t0 = self.t_origin + self.index_offset * period
-        self.decimator = Decimator(self.factor, self.layout.n_filtered, 1)   # the filter restarts after the gap
+        self.decimator = Decimator(
+            self.factor, self.layout.n_filtered, 1
+        )  # the filter restarts after the gap
         self._fresh = True
         self._stream_steps = 0
         return n_steps
@@ -122,12 +167,18 @@ class Simulation:
         return self.engine.max_iterations_seen
 
     def period_max_iterations(self) -> int:
-        """Most Newton iterations of a step since the last call (RotorStatus's per-period maximum)."""
+        """Most Newton iterations of a step since the last call.
+
+        RotorStatus's per-period maximum.
+        """
         out, self._period_max_iterations = self._period_max_iterations, 0
         return out
 
     def prepare(self, max_speed_rad_s: float) -> None:
-        """Prepare the engine up to ``max_speed_rad_s`` and load its compiled code, off the real-time path."""
+        """Prepare the engine up to ``max_speed_rad_s`` and load its compiled code.
+
+        Off the real-time path.
+        """
         self.engine.prepare(max_speed_rad_s)
         self.engine.warm_up(self.state, self.inputs)
 
@@ -137,8 +188,11 @@ class Simulation:
         out_r[row, 0] = st.spin_angle_rad
 
     def run_steps(self, n_steps: int, progress: Callable[[int], None] | None = None):
-        """Advance ``n_steps`` internal steps; returns (BearingBatch, DiskBatch) of the completed outputs
-        (possibly empty). The state's first sample (t0) is output index 0."""
+        """Advance ``n_steps`` internal steps.
+
+        Returns (BearingBatch, DiskBatch) of the completed outputs (possibly empty). The state's
+        first sample (t0) is output index 0.
+        """
         f = np.empty((n_steps, self.layout.n_filtered))
         r = np.empty((n_steps, 1))
         st = self.state
@@ -158,8 +212,8 @@ class Simulation:
             m = min(frame, n_steps - k)
             out = self.engine.advance(st, m, self.inputs)
             self._period_max_iterations = max(self._period_max_iterations, st.iterations_last)
-            f[start + k:start + k + m] = out[:, :-1]
-            r[start + k:start + k + m, 0] = out[:, -1]
+            f[start + k: start + k + m] = out[:, :-1]
+            r[start + k: start + k + m, 0] = out[:, -1]
             k += m
             if progress is not None:
                 progress(m)
@@ -173,24 +227,42 @@ class Simulation:
         nb, nd = len(self.layout.bearing_names), len(self.layout.disk_names)
         period = 1.0 / self.output_rate_hz
         disp = out_f[:, :-1]
-        j = disp[:, :2 * nb].reshape(n, nb, 2)
-        rg = disp[:, 2 * nb:4 * nb].reshape(n, nb, 2)
-        dk = disp[:, 4 * nb:4 * nb + 2 * nd].reshape(n, nd, 2)
+        j = disp[:, : 2 * nb].reshape(n, nb, 2)
+        rg = disp[:, 2 * nb: 4 * nb].reshape(n, nb, 2)
+        dk = disp[:, 4 * nb: 4 * nb + 2 * nd].reshape(n, nd, 2)
         t_first = self.t0 + first * period
         first += self.index_offset
-        bearing = BearingBatch(t_first, period, first, self.layout.bearing_names, out_f[:, -1].copy(),
-                               np.mod(out_r[:, 0], 2 * math.pi), j, rg)
-        disk = DiskBatch(t_first, period, first, self.layout.disk_names, self.layout.disk_nodes, dk)
+        bearing = BearingBatch(
+            t_first,
+            period,
+            first,
+            self.layout.bearing_names,
+            out_f[:, -1].copy(),
+            np.mod(out_r[:, 0], 2 * math.pi),
+            j,
+            rg,
+        )
+        disk = DiskBatch(
+            t_first, period, first, self.layout.disk_names, self.layout.disk_nodes, dk
+        )
         return bearing, disk
 
     def steps_for(self, duration_s: float, flush: bool = True) -> int:
-        """Internal steps that :meth:`run` takes for ``duration_s`` (with the filter's flush)."""
+        """Return the internal steps :meth:`run` takes for ``duration_s`` and the filter flush."""
         return int(round(duration_s / self.h)) + (self.decimator.half if flush else 0)
 
-    def run(self, duration_s: float, batch_s: float = 0.02, progress: Callable[[int], None] | None = None,
-            flush: bool = True) -> Iterator[tuple[BearingBatch, DiskBatch]]:
-        """Simulate ``duration_s`` and yield batches of about ``batch_s`` of output. With ``flush``, the
-        filter's delay (K output samples) is simulated past the end so every sample up to the end is output."""
+    def run(
+        self,
+        duration_s: float,
+        batch_s: float = 0.02,
+        progress: Callable[[int], None] | None = None,
+        flush: bool = True,
+    ) -> Iterator[tuple[BearingBatch, DiskBatch]]:
+        """Simulate ``duration_s`` and yield batches of about ``batch_s`` of output.
+
+        With ``flush``, the filter's delay (K output samples) is simulated past the end so every
+        sample up to the end is output.
+        """
         total = self.steps_for(duration_s, flush)
         per_batch = max(self.factor, int(round(batch_s / self.h)))
         done = 0
@@ -208,9 +280,24 @@ class Simulation:
 
 
 def _head(b: BearingBatch, n: int) -> BearingBatch:
-    return BearingBatch(b.start_time_s, b.sample_period_s, b.first_sample_index, b.bearing_names,
-                        b.spool_speed_rad_s[:n], b.shaft_angle_rad[:n], b.journal_xy_m[:n], b.ring_xy_m[:n])
+    return BearingBatch(
+        b.start_time_s,
+        b.sample_period_s,
+        b.first_sample_index,
+        b.bearing_names,
+        b.spool_speed_rad_s[:n],
+        b.shaft_angle_rad[:n],
+        b.journal_xy_m[:n],
+        b.ring_xy_m[:n],
+    )
 
 
 def _head_d(d: DiskBatch, n: int) -> DiskBatch:
-    return DiskBatch(d.start_time_s, d.sample_period_s, d.first_sample_index, d.disk_names, d.node_indices, d.xy_m[:n])
+    return DiskBatch(
+        d.start_time_s,
+        d.sample_period_s,
+        d.first_sample_index,
+        d.disk_names,
+        d.node_indices,
+        d.xy_m[:n],
+    )

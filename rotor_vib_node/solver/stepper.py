@@ -1,34 +1,36 @@
-"""The one stepping interface the simulation, the node and the benchmarks use, and its three engines.
+"""The stepping interface the simulation, the node and the benchmarks use; its engines.
 
 A :class:`Stepper` owns the operators of one rotor and advances a :class:`RotorState` in place:
 
 * ``initial_state(inputs, t0)``: at rest, with the acceleration the equation of motion gives at t0;
 * ``advance(state, n_steps, inputs)``: ``n_steps`` internal steps of ``h``; returns an array
   (n_steps, n_out + 2): the output channels (``output_index`` of the full-order DOF vector), the
-  speed (rad/s) and the spin angle (rad) after each step; raises ``SolverFailure`` if a step does not
-  converge even with halved steps;
+  speed (rad/s) and the spin angle (rad) after each step; raises ``SolverFailure`` if a step does
+  not converge even with halved steps;
 * ``outputs(state)``: the output channels of a state (the sample at a stream's start);
 * ``prepare(max_speed_rad_s)``: do now what would otherwise be done when a speed is first reached
   (the compiled engines factorise their Jacobian speed grid); returns how many are prepared;
 * ``warm_up(inputs)``: load or compile what the first real frame would otherwise pay for;
-* counters ``iterations``, ``max_iterations_seen``, ``halvings``; ``n`` (DOF stepped) and ``system``.
+* counters ``iterations``, ``max_iterations_seen``, ``halvings``; ``n`` (DOF stepped) and
+  ``system``.
 
-Engines (:func:`make_stepper`): "reduced" and "full" are :class:`~rotor_vib_node.solver.engine.Engine`
-(compiled kernel, Craig-Bampton model or full order); "reference" is :class:`ReferenceEngine`
-(:class:`~rotor_vib_node.solver.newmark.NewmarkSolver` step by step, inputs evaluated at every step:
-the validated reference the others are tested against).
+Engines (:func:`make_stepper`): "reduced" and "full" are
+:class:`~rotor_vib_node.solver.engine.Engine` (compiled kernel, Craig-Bampton model or full order);
+"reference" is :class:`ReferenceEngine` (:class:`~rotor_vib_node.solver.newmark.NewmarkSolver` step
+by step, inputs evaluated at every step: the validated reference the others are tested against).
 """
+
 from __future__ import annotations
 
 from dataclasses import fields
 
 import numpy as np
 
-from ..model.assembly import RotorModel
 from .newmark import InputFn, Inputs, NewmarkSolver, RotorState, SolverSettings
 from .system import RotorSystem
+from ..model.assembly import RotorModel
 
-ENGINES = ("reduced", "full", "reference")
+ENGINES = ('reduced', 'full', 'reference')
 
 
 class Stepper:
@@ -59,19 +61,31 @@ class Stepper:
 
 
 class ReferenceEngine(Stepper):
-    """:class:`NewmarkSolver` behind the stepping interface: full order, inputs evaluated at every step,
-    Jacobians factorised when the speed moves (nothing to prepare)."""
+    """:class:`NewmarkSolver` behind the stepping interface.
 
-    def __init__(self, model: RotorModel, h: float, maneuver_model: str = "consistent",
-                 origin_offset_m=(0.0, 0.0, 0.0), settings: SolverSettings | None = None,
-                 unbalance_scale: float = 1.0, output_index: np.ndarray | None = None):
+    Full order, inputs evaluated at every step, Jacobians factorised when the speed moves (nothing
+    to prepare).
+    """
+
+    def __init__(
+        self,
+        model: RotorModel,
+        h: float,
+        maneuver_model: str = 'consistent',
+        origin_offset_m=(0.0, 0.0, 0.0),
+        settings: SolverSettings | None = None,
+        unbalance_scale: float = 1.0,
+        output_index: np.ndarray | None = None,
+    ):
         self.system = RotorSystem(model, maneuver_model, origin_offset_m)
         self.system.unb_a = self.system.unb_a * unbalance_scale
         self.system.unb_b = self.system.unb_b * unbalance_scale
         self.solver = NewmarkSolver(self.system, settings)
         self.h = float(h)
         self.n = model.n_dof
-        self.index = np.arange(model.n_dof) if output_index is None else np.asarray(output_index, dtype=int)
+        self.index = (
+            np.arange(model.n_dof) if output_index is None else np.asarray(output_index, dtype=int)
+        )
         self.max_iterations_seen = 0
 
     @property
@@ -99,7 +113,7 @@ class ReferenceEngine(Stepper):
             out[k, :-2] = st.q[self.index]
             out[k, -2] = st.speed_rad_s
             out[k, -1] = st.spin_angle_rad
-        st.iterations_last = most          # as the compiled engines: the most of any step of the call
+        st.iterations_last = most  # as the compiled engines: the most of any step of the call
         self.max_iterations_seen = max(self.max_iterations_seen, most)
         return out
 
@@ -107,18 +121,35 @@ class ReferenceEngine(Stepper):
         """Nothing compiled beyond the force kernel, which the first step loads."""
 
 
-def make_stepper(engine: str, model: RotorModel, h: float, maneuver_model: str = "consistent",
-                 origin_offset_m=(0.0, 0.0, 0.0), settings: SolverSettings | None = None,
-                 unbalance_scale: float = 1.0, output_index: np.ndarray | None = None,
-                 cutoff_hz: float | None = None) -> Stepper:
-    """The engine named ``engine`` (one of ENGINES; module docstring)."""
+def make_stepper(
+    engine: str,
+    model: RotorModel,
+    h: float,
+    maneuver_model: str = 'consistent',
+    origin_offset_m=(0.0, 0.0, 0.0),
+    settings: SolverSettings | None = None,
+    unbalance_scale: float = 1.0,
+    output_index: np.ndarray | None = None,
+    cutoff_hz: float | None = None,
+) -> Stepper:
+    """Return the engine named ``engine`` (one of ENGINES; module docstring)."""
     if engine not in ENGINES:
-        raise ValueError(f"engine must be one of {', '.join(ENGINES)}, got {engine!r}")
-    if engine == "reference":
-        return ReferenceEngine(model, h, maneuver_model, origin_offset_m, settings, unbalance_scale, output_index)
+        raise ValueError(f'engine must be one of {", ".join(ENGINES)}, got {engine!r}')
+    if engine == 'reference':
+        return ReferenceEngine(
+            model, h, maneuver_model, origin_offset_m, settings, unbalance_scale, output_index
+        )
     from .engine import Engine
     from .reduced import DEFAULT_CUTOFF_HZ
 
-    return Engine(model, h, maneuver_model, origin_offset_m, settings, reduced=engine == "reduced",
-                  cutoff_hz=cutoff_hz or DEFAULT_CUTOFF_HZ, unbalance_scale=unbalance_scale,
-                  output_index=output_index)
+    return Engine(
+        model,
+        h,
+        maneuver_model,
+        origin_offset_m,
+        settings,
+        reduced=engine == 'reduced',
+        cutoff_hz=cutoff_hz or DEFAULT_CUTOFF_HZ,
+        unbalance_scale=unbalance_scale,
+        output_index=output_index,
+    )

@@ -1,13 +1,17 @@
-"""The nonlinear rotor system of eq. (12), ready to be stepped:
+"""The nonlinear rotor system of eq. (12), ready to be stepped.
 
-    M q'' + [C + Omega G + C_B] q' + [K + Omega' Kst + K_B] q + f_nl(q, q', cage) = F_e(psi, Omega, Omega') + F_B
+    M q'' + [C + Omega G + C_B] q' + [K + Omega' Kst + K_B] q + f_nl(q, q', cage) = F_e(psi, Omega,
+    Omega') + F_B
 
-``f_nl`` is the internal force of the supports' nonlinear elements (:mod:`rotor_vib_node.model.supports`:
-the ball bearings, eq. 15, journal <-> ring, and the squeeze-film dampers, eqs. 16-17, ring -> housing); the paper's ``F_b + F_s`` on the right is ``-f_nl``. Supports
-without a damper keep their linear damping in C. The unbalance force with variable speed is
-``F_e = Omega^2 (a cos psi + b sin psi) + Omega' (a sin psi - b cos psi)`` with ``psi = integral(Omega dt)``
-(not Omega t), including the angular-acceleration term (:meth:`RotorModel.unbalance_vector`).
+``f_nl`` is the internal force of the supports' nonlinear elements
+(:mod:`rotor_vib_node.model.supports`: the ball bearings, eq. 15, journal <-> ring, and the
+squeeze-film dampers, eqs. 16-17, ring -> housing); the paper's ``F_b + F_s`` on the right is
+``-f_nl``. Supports without a damper keep their linear damping in C. The unbalance force with
+variable speed is ``F_e = Omega^2 (a cos psi + b sin psi) + Omega' (a sin psi - b cos psi)`` with
+``psi = integral(Omega dt)`` (not Omega t), including the angular-acceleration term
+(:meth:`RotorModel.unbalance_vector`).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -15,16 +19,19 @@ from typing import Any
 
 import numpy as np
 
+from . import kernel
 from ..model.assembly import RotorModel
 from ..model.maneuver import ManeuverLoads, ManeuverState
-from ..model.supports import GROUND, JOURNAL, KINDS, RING, ElementKind
-from . import kernel
+from ..model.supports import ElementKind, GROUND, JOURNAL, KINDS, RING
 
 
 @dataclass(frozen=True)
 class PlacedElement:
-    """A support element placed in the global DOF vector: ``a`` and ``b`` are the (x, y) DOFs of its two
-    points (``b`` None: ground), ``angle_slot`` the index of its rotating angle (None: none)."""
+    """A support element placed in the global DOF vector.
+
+    ``a`` and ``b`` are the (x, y) DOFs of its two points (``b`` None: ground), ``angle_slot`` the
+    index of its rotating angle (None: none).
+    """
 
     kind: ElementKind
     params: Any
@@ -37,7 +44,12 @@ class PlacedElement:
 class RotorSystem:
     """Matrices and force evaluations of one rotor for the transient solver."""
 
-    def __init__(self, model: RotorModel, maneuver_model: str = "consistent", origin_offset_m=(0.0, 0.0, 0.0)):
+    def __init__(
+        self,
+        model: RotorModel,
+        maneuver_model: str = 'consistent',
+        origin_offset_m=(0.0, 0.0, 0.0),
+    ):
         self.model = model
         self.M = model.M
         self.K = model.K
@@ -51,10 +63,13 @@ class RotorSystem:
                 rd = model.ring_dofs[k]
                 for axis in (0, 1):
                     C_lin_support[rd[axis], rd[axis]] += sup.damping_N_s_m[axis]
-        # linear damping of the transient model: Rayleigh + linear bearings + supports without a damper
+        # linear damping of the transient model: Rayleigh + linear bearings + supports without a
+        # damper
         self.C = model.C_rayleigh + model.C_bearing + C_lin_support
         self.unb_a, self.unb_b = model.unbalance_vector()
-        self.nl_dofs = np.array(sorted({i for e in self.elements for i in (*e.a, *(e.b or ()))}), dtype=int)
+        self.nl_dofs = np.array(
+            sorted({i for e in self.elements for i in (*e.a, *(e.b or ()))}), dtype=int
+        )
         self._nl_pos = {int(d): i for i, d in enumerate(self.nl_dofs)}
         self.kernel_args = kernel.pack(self.elements, self.nl_dofs)
         m = len(self.nl_dofs)
@@ -66,11 +81,19 @@ class RotorSystem:
         return self.M.shape[0]
 
     def cage_ratios(self) -> np.ndarray:
-        """Speed / shaft speed of each rotating angle (the bearings' cages), in angle-slot order."""
-        return np.array([e.kind.angle_ratio(e.params) for e in self.elements if e.angle_slot is not None])
+        """Speed / shaft speed of each rotating angle (the bearings' cages).
+
+        In angle-slot order.
+        """
+        return np.array(
+            [e.kind.angle_ratio(e.params) for e in self.elements if e.angle_slot is not None]
+        )
 
     def linear_operators(self, speed_rad_s: float, accel_rad_s2: float, maneuver: ManeuverState):
-        """(D, Kt): damping and stiffness of the linear part at this speed, angular acceleration and maneuver."""
+        """(D, Kt): damping and stiffness of the linear part at this speed.
+
+        Angular acceleration and maneuver.
+        """
         D = self.C + speed_rad_s * self.G
         Kt = self.K + accel_rad_s2 * self.Kst
         if not maneuver.is_zero:
@@ -79,35 +102,64 @@ class RotorSystem:
             Kt = Kt + K_B
         return D, Kt
 
-    def external_force(self, speed_rad_s: float, accel_rad_s2: float, psi_rad: float,
-                       maneuver: ManeuverState) -> np.ndarray:
+    def external_force(
+        self, speed_rad_s: float, accel_rad_s2: float, psi_rad: float, maneuver: ManeuverState
+    ) -> np.ndarray:
         c, s = np.cos(psi_rad), np.sin(psi_rad)
-        F = speed_rad_s ** 2 * (self.unb_a * c + self.unb_b * s) + accel_rad_s2 * (self.unb_a * s - self.unb_b * c)
+        F = speed_rad_s**2 * (self.unb_a * c + self.unb_b * s) + accel_rad_s2 * (
+            self.unb_a * s - self.unb_b * c
+        )
         if not maneuver.is_zero:
             F = F + self.maneuver.force(maneuver, speed_rad_s)
         return F
 
-    def nonlinear_compact(self, qn: np.ndarray, vn: np.ndarray, cage_angles: np.ndarray, velocity_weight: float):
-        """Internal nonlinear force and tangent on the compact nonlinear DOF vector (compiled kernel).
+    def nonlinear_compact(
+        self, qn: np.ndarray, vn: np.ndarray, cage_angles: np.ndarray, velocity_weight: float
+    ):
+        """Return the internal nonlinear force and tangent on the compact nonlinear DOFs.
 
-        Returns views of arrays reused by every call (copy them to keep them)."""
-        kernel.support_forces(qn, vn, np.asarray(cage_angles, dtype=float), *self.kernel_args, velocity_weight,
-                              self._fn, self._Tn)
+        Evaluated by the compiled kernel.
+
+        Returns views of arrays reused by every call (copy them to keep them).
+        """
+        kernel.support_forces(
+            qn,
+            vn,
+            np.asarray(cage_angles, dtype=float),
+            *self.kernel_args,
+            velocity_weight,
+            self._fn,
+            self._Tn,
+        )
         return self._fn, self._Tn
 
-    def nonlinear(self, q: np.ndarray, v: np.ndarray, cage_angles: np.ndarray, velocity_weight: float):
-        """Internal nonlinear force f_nl (n_dof) and its tangent on the nonlinear DOFs,
-        ``d f/dq + velocity_weight * d f/dv`` (len(nl_dofs) square), in the order of ``nl_dofs``."""
-        fn, Tn = self.nonlinear_compact(q[self.nl_dofs], v[self.nl_dofs], cage_angles, velocity_weight)
+    def nonlinear(
+        self, q: np.ndarray, v: np.ndarray, cage_angles: np.ndarray, velocity_weight: float
+    ):
+        """Return the internal nonlinear force f_nl (n_dof) and its tangent on the nonlinear DOFs.
+
+        ``d f/dq + velocity_weight * d f/dv`` (len(nl_dofs) square), in the order of ``nl_dofs``.
+        """
+        fn, Tn = self.nonlinear_compact(
+            q[self.nl_dofs], v[self.nl_dofs], cage_angles, velocity_weight
+        )
         f = np.zeros(self.n_dof)
         f[self.nl_dofs] = fn
         return f, Tn.copy()
 
-    def nonlinear_reference(self, q: np.ndarray, v: np.ndarray, cage_angles: np.ndarray, velocity_weight: float,
-                            damper_position_tangent: bool = True):
-        """The same as :meth:`nonlinear`, from each kind's documented ``reference_force``: the reference
-        the compiled kernel is tested against. ``damper_position_tangent=False`` leaves out the position
-        derivatives the kernel leaves out (the film's)."""
+    def nonlinear_reference(
+        self,
+        q: np.ndarray,
+        v: np.ndarray,
+        cage_angles: np.ndarray,
+        velocity_weight: float,
+        damper_position_tangent: bool = True,
+    ):
+        """Return the same as :meth:`nonlinear`, from each kind's documented ``reference_force``.
+
+        The reference the compiled kernel is tested against. ``damper_position_tangent=False``
+        leaves out the position derivatives the kernel leaves out (the film's).
+        """
         f = np.zeros(self.n_dof)
         T = np.zeros((len(self.nl_dofs),) * 2)
         pos = self._nl_pos
@@ -118,7 +170,9 @@ class RotorSystem:
                 d -= q[list(e.b)]
                 d_dot -= v[list(e.b)]
             angle = 0.0 if e.angle_slot is None else float(cage_angles[e.angle_slot])
-            F, t = e.kind.reference_force(e.params, d, d_dot, angle, velocity_weight, damper_position_tangent)
+            F, t = e.kind.reference_force(
+                e.params, d, d_dot, angle, velocity_weight, damper_position_tangent
+            )
             ia = [pos[i] for i in e.a]
             f[a] -= F
             T[np.ix_(ia, ia)] -= t
@@ -132,18 +186,31 @@ class RotorSystem:
 
 
 def place_elements(model: RotorModel) -> list[PlacedElement]:
-    """Every support's elements with their global DOFs, ordered by kind (registry order), then support;
-    rotating angles numbered in that order."""
+    """Every support's elements with their global DOFs, ordered by kind (registry order).
+
+    Then support; rotating angles numbered in that order.
+    """
     placed = []
     for kind in KINDS:
         for k, sup in enumerate(model.definition.supports):
-            points = {JOURNAL: tuple(int(i) for i in model.journal_dofs[k]),
-                      RING: tuple(int(i) for i in model.ring_dofs[k]), GROUND: None}
+            points = {
+                JOURNAL: tuple(int(i) for i in model.journal_dofs[k]),
+                RING: tuple(int(i) for i in model.ring_dofs[k]),
+                GROUND: None,
+            }
             for el in sup.elements:
                 if el.kind is kind:
                     slot = None
                     if kind.angle_ratio(el.params) is not None:
                         slot = sum(p.angle_slot is not None for p in placed)
-                    placed.append(PlacedElement(kind, el.params, k, points[kind.between[0]],
-                                                points[kind.between[1]], slot))
+                    placed.append(
+                        PlacedElement(
+                            kind,
+                            el.params,
+                            k,
+                            points[kind.between[0]],
+                            points[kind.between[1]],
+                            slot,
+                        )
+                    )
     return placed

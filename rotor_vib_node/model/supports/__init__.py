@@ -1,19 +1,22 @@
-"""The registry of nonlinear support elements: one module per kind (:mod:`.base` says what a kind owns).
+"""The registry of nonlinear support elements.
 
-``KINDS`` lists them in the order the supports' YAML keys are read and the elements are packed for the
-kernel. Adding a kind: a module here with an :class:`~.base.ElementKind` subclass, its line in
+One module per kind (:mod:`.base` says what a kind owns).
+
+``KINDS`` lists them in the order the supports' YAML keys are read and the elements are packed for
+the kernel. Adding a kind: a module here with an :class:`~.base.ElementKind` subclass, its line in
 ``KINDS``, its branch in :func:`rotor_vib_node.solver.kernel.element_force` (numba compiles that
 dispatch statically), and its tests; the README's "Adding a support type" walks through it.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
 from typing import Any
 
-from ...validation import Fields
 from .ball_bearing import BallBearingKind
-from .base import GROUND, JOURNAL, N_PARAMETERS_MAX, RING, ElementKind
+from .base import ElementKind, GROUND, JOURNAL, N_PARAMETERS_MAX, RING
 from .squeeze_film_damper import SqueezeFilmDamperKind
+from ...validation import Fields
 
 KINDS: tuple[ElementKind, ...] = (BallBearingKind(), SqueezeFilmDamperKind())
 BY_KEY = {k.key: k for k in KINDS}
@@ -22,10 +25,14 @@ BY_KEY = {k.key: k for k in KINDS}
 def _check_registry() -> None:
     codes = [k.code for k in KINDS]
     if len(set(codes)) != len(codes) or len(BY_KEY) != len(KINDS):
-        raise RuntimeError("support kinds need unique keys and kernel codes")
+        raise RuntimeError('support kinds need unique keys and kernel codes')
     for k in KINDS:
-        if k.n_columns > N_PARAMETERS_MAX or set(k.between) - {JOURNAL, RING, GROUND} or k.between[0] == GROUND:
-            raise RuntimeError(f"support kind {k.key}: bad columns or points")
+        if (
+            k.n_columns > N_PARAMETERS_MAX
+            or set(k.between) - {JOURNAL, RING, GROUND}
+            or k.between[0] == GROUND
+        ):
+            raise RuntimeError(f'support kind {k.key}: bad columns or points')
 
 
 _check_registry()
@@ -44,8 +51,10 @@ class SupportElement:
 
 
 def parse_elements(support: Fields) -> tuple[SupportElement, ...]:
-    """The elements of one support's YAML mapping, in registry order; a required kind that is missing is
-    an error naming the field ("missing (required)")."""
+    """Return the elements of one support's YAML mapping, in registry order.
+
+    A required kind that is missing is an error naming the field ("missing (required)").
+    """
     out = []
     for kind in KINDS:
         if support.has(kind.key) or kind.required:
@@ -54,4 +63,13 @@ def parse_elements(support: Fields) -> tuple[SupportElement, ...]:
     return tuple(out)
 
 
-__all__ = ["KINDS", "BY_KEY", "SupportElement", "parse_elements", "ElementKind", "JOURNAL", "RING", "GROUND"]
+__all__ = [
+    'KINDS',
+    'BY_KEY',
+    'SupportElement',
+    'parse_elements',
+    'ElementKind',
+    'JOURNAL',
+    'RING',
+    'GROUND',
+]

@@ -5,21 +5,22 @@ With the relative displacement ``(dx, dy) = journal - ring`` and ball ``i`` at a
 ``theta_i = theta_cage + 2 pi i / N_b``, its contact deflection is
 ``delta_i = dx cos theta_i + dy sin theta_i - gamma_0`` (gamma_0: radial clearance) and
 
-    F_journal = - C_b sum_i max(delta_i, 0)^(3/2) (cos theta_i, sin theta_i),   F_ring = - F_journal.
+    F_journal = - C_b sum_i max(delta_i, 0)^(3/2) (cos theta_i, sin theta_i),   F_ring = -
+    F_journal.
 
 The paper writes eq. (15) without the minus sign, as the restoring force's magnitude; the sign here
-makes it oppose the deflection. The cage turns at ``r_i / (r_i + r_o)`` of the shaft speed (outer race
-fixed, pure rolling), so ``theta_cage = r_i / (r_i + r_o) * integral(Omega dt)`` and the stiffness
-varies at the ball-pass (varying-compliance) frequency ``N_b f_cage``.
+makes it oppose the deflection. The cage turns at ``r_i / (r_i + r_o)`` of the shaft speed (outer
+race fixed, pure rolling), so ``theta_cage = r_i / (r_i + r_o) * integral(Omega dt)`` and the
+stiffness varies at the ball-pass (varying-compliance) frequency ``N_b f_cage``.
 
 The contact stiffness ``C_b`` of one ball between both races (N/m^1.5) follows from Hertz theory in
 the simplified Hamrock-Brewe form (Hamrock & Brewe 1983, J. Lubr. Technol. 105, 171-177; Harris,
 Rolling Bearing Analysis, ch. 6): for each contact with curvature radii R_x (rolling direction) and
-R_y (across the groove), ``1/R = 1/R_x + 1/R_y``, ``alpha = R_y / R_x``, ellipticity
-``k = alpha^(2/pi)``, elliptic integrals ``E = 1 + (pi/2 - 1)/alpha``, ``F = pi/2 + (pi/2 - 1) ln alpha``,
-and ``W = K delta^(3/2)`` with ``K = pi k E' sqrt(2 E R / (9 F^3))``, ``E' = E / (1 - nu^2)``. The two
-contacts act in series: ``C_b = (K_i^(-2/3) + K_o^(-2/3))^(-3/2)``. For a sphere on a flat this is
-Hertz's ``W = 4/3 E* sqrt(R) delta^(3/2)`` exactly (tested).
+R_y (across the groove), ``1/R = 1/R_x + 1/R_y``, ``alpha = R_y / R_x``, ellipticity ``k =
+alpha^(2/pi)``, elliptic integrals ``E = 1 + (pi/2 - 1)/alpha``, ``F = pi/2 + (pi/2 - 1) ln
+alpha``, and ``W = K delta^(3/2)`` with ``K = pi k E' sqrt(2 E R / (9 F^3))``, ``E' = E / (1 -
+nu^2)``. The two contacts act in series: ``C_b = (K_i^(-2/3) + K_o^(-2/3))^(-3/2)``. For a sphere
+on a flat this is Hertz's ``W = 4/3 E* sqrt(R) delta^(3/2)`` exactly (tested).
 
 As a support element (:mod:`.base`) the bearing acts between ``journal`` and ``ring``; the linear
 analyses use ``linearised_stiffness_N_m`` in its place. YAML (under a support)::
@@ -28,20 +29,21 @@ analyses use ``linearised_stiffness_N_m`` in its place. YAML (under a support)::
                    outer_race_diameter_mm: 73.7, linearised_stiffness_N_m: 1.0e8,
                    contact_stiffness_N_m1_5: 1.1e10}    # optional: computed from the races
 """
+
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
+import math
 
 import numpy as np
 
+from .base import ElementKind, JOURNAL, RING
 from ...errors import ConfigError
 from ...jit import njit
 from ...units import MM
 from ...validation import Fields
-from .base import JOURNAL, RING, ElementKind
 
-DEFAULT_GROOVE_CONFORMITY = 0.52   # groove radius / ball diameter, typical of deep-groove bearings
+DEFAULT_GROOVE_CONFORMITY = 0.52  # groove radius / ball diameter, typical of deep-groove bearings
 
 
 def contact_stiffness(rx_m: float, ry_m: float, E_Pa: float, nu: float) -> float:
@@ -53,24 +55,30 @@ def contact_stiffness(rx_m: float, ry_m: float, E_Pa: float, nu: float) -> float
     ell_E = 1.0 + q / alpha
     ell_F = math.pi / 2.0 + q * math.log(alpha)
     E_prime = E_Pa / (1.0 - nu * nu)
-    return math.pi * k * E_prime * math.sqrt(2.0 * ell_E * R / (9.0 * ell_F ** 3))
+    return math.pi * k * E_prime * math.sqrt(2.0 * ell_E * R / (9.0 * ell_F**3))
 
 
-def ball_bearing_stiffness(inner_race_diameter_m: float, outer_race_diameter_m: float, E_Pa: float = 2.06e11,
-                           nu: float = 0.3, conformity: float = DEFAULT_GROOVE_CONFORMITY) -> float:
+def ball_bearing_stiffness(
+    inner_race_diameter_m: float,
+    outer_race_diameter_m: float,
+    E_Pa: float = 2.06e11,
+    nu: float = 0.3,
+    conformity: float = DEFAULT_GROOVE_CONFORMITY,
+) -> float:
     """C_b (N/m^1.5) of one ball between the races of a deep-groove bearing (module docstring).
 
-    Ball diameter ``D = (d_o - d_i) / 2`` from the race (groove-bottom) diameters; groove radius ``f D``.
+    Ball diameter ``D = (d_o - d_i) / 2`` from the race (groove-bottom) diameters; groove radius
+    ``f D``.
     """
     D = (outer_race_diameter_m - inner_race_diameter_m) / 2.0
     if D <= 0:
-        raise ValueError("outer race diameter must exceed the inner race diameter")
+        raise ValueError('outer race diameter must exceed the inner race diameter')
     groove = conformity * D
     # inner contact: ball and inner race both convex along the rolling direction
     rx_i = 1.0 / (2.0 / D + 2.0 / inner_race_diameter_m)
     # outer contact: outer race concave along the rolling direction
     rx_o = 1.0 / (2.0 / D - 2.0 / outer_race_diameter_m)
-    ry = 1.0 / (2.0 / D - 1.0 / groove)   # both grooves concave across: same for inner and outer
+    ry = 1.0 / (2.0 / D - 1.0 / groove)  # both grooves concave across: same for inner and outer
     k_i = contact_stiffness(rx_i, ry, E_Pa, nu)
     k_o = contact_stiffness(rx_o, ry, E_Pa, nu)
     return (k_i ** (-2.0 / 3.0) + k_o ** (-2.0 / 3.0)) ** (-1.5)
@@ -81,8 +89,14 @@ def cage_ratio(inner_race_diameter_m: float, outer_race_diameter_m: float) -> fl
     return inner_race_diameter_m / (inner_race_diameter_m + outer_race_diameter_m)
 
 
-def hertz_force(dx: float, dy: float, cage_angle_rad: float, n_balls: int, clearance_m: float,
-                contact_stiffness_N_m1_5: float):
+def hertz_force(
+    dx: float,
+    dy: float,
+    cage_angle_rad: float,
+    n_balls: int,
+    clearance_m: float,
+    contact_stiffness_N_m1_5: float,
+):
     """Force on the journal (Fx, Fy) and its tangent d(F)/d(dx, dy) (2x2), eq. (15).
 
     ``dx, dy``: journal minus ring displacement (m). The ring receives ``-F`` and the tangent's
@@ -97,26 +111,38 @@ def hertz_force(dx: float, dy: float, cage_angle_rad: float, n_balls: int, clear
     fx = -float(np.sum(mag * c))
     fy = -float(np.sum(mag * s))
     kd = 1.5 * contact_stiffness_N_m1_5 * np.sqrt(d)
-    tangent = -np.array([[np.sum(kd * c * c), np.sum(kd * c * s)],
-                         [np.sum(kd * c * s), np.sum(kd * s * s)]])
+    tangent = -np.array(
+        [[np.sum(kd * c * c), np.sum(kd * c * s)], [np.sum(kd * c * s), np.sum(kd * s * s)]]
+    )
     return fx, fy, tangent
 
 
-def linearised_radial_stiffness(load_N: float, n_balls: int, clearance_m: float, contact_stiffness_N_m1_5: float,
-                                cage_angle_rad: float = 0.0) -> float:
+def linearised_radial_stiffness(
+    load_N: float,
+    n_balls: int,
+    clearance_m: float,
+    contact_stiffness_N_m1_5: float,
+    cage_angle_rad: float = 0.0,
+) -> float:
     """Radial stiffness dF/dx (N/m) of the bearing carrying ``load_N`` along x (solved by Newton).
 
     A reference for ``linearised_stiffness_N_m`` of the linear analyses.
     """
     x = clearance_m + (load_N / (contact_stiffness_N_m1_5 * max(1, n_balls // 4))) ** (2.0 / 3.0)
     for _ in range(100):
-        fx, _, t = hertz_force(x, 0.0, cage_angle_rad, n_balls, clearance_m, contact_stiffness_N_m1_5)
+        fx, _, t = hertz_force(
+            x, 0.0, cage_angle_rad, n_balls, clearance_m, contact_stiffness_N_m1_5
+        )
         r = -fx - load_N
         step = r / -t[0, 0]
         x -= step
         if abs(step) < 1e-15:
             break
-    return float(-hertz_force(x, 0.0, cage_angle_rad, n_balls, clearance_m, contact_stiffness_N_m1_5)[2][0, 0])
+    return float(
+        -hertz_force(x, 0.0, cage_angle_rad, n_balls, clearance_m, contact_stiffness_N_m1_5)[2][
+            0, 0
+        ]
+    )
 
 
 @dataclass(frozen=True)
@@ -127,14 +153,15 @@ class BallBearing:
     radial_clearance_m: float
     inner_race_diameter_m: float
     outer_race_diameter_m: float
-    linearised_stiffness_N_m: float            # used by the linear analyses and Rayleigh damping
-    contact_stiffness_N_m1_5: float | None     # Hertz C_b; None: computed from the race geometry
+    linearised_stiffness_N_m: float  # used by the linear analyses and Rayleigh damping
+    contact_stiffness_N_m1_5: float | None  # Hertz C_b; None: computed from the race geometry
 
     @property
     def contact_stiffness(self) -> float:
         """C_b (N/m^1.5): the given value, else Hamrock-Brewe from the races (module docstring)."""
-        return self.contact_stiffness_N_m1_5 or ball_bearing_stiffness(self.inner_race_diameter_m,
-                                                                       self.outer_race_diameter_m)
+        return self.contact_stiffness_N_m1_5 or ball_bearing_stiffness(
+            self.inner_race_diameter_m, self.outer_race_diameter_m
+        )
 
 
 # kernel parameter columns
@@ -144,7 +171,10 @@ CODE = 0
 
 @njit
 def kernel_force(par, trig, dx, dy, vx, vy):
-    """Eq. (15) in scalar form over the tabulated ball angles; exact tangent, no velocity dependence."""
+    """Eq. (15) in scalar form over the tabulated ball angles.
+
+    Exact tangent, no velocity dependence.
+    """
     gap, cb, nballs = par[CLEARANCE], par[CONTACT_STIFFNESS], int(par[N_BALLS])
     fx = fy = 0.0
     kxx = kxy = kyy = 0.0
@@ -165,7 +195,9 @@ def kernel_force(par, trig, dx, dy, vx, vy):
 
 
 class BallBearingKind(ElementKind):
-    key = "ball_bearing"
+    """The ball bearing as a support element, journal to ring (eq. 15)."""
+
+    key = 'ball_bearing'
     code = CODE
     between = (JOURNAL, RING)
     required = True
@@ -173,18 +205,24 @@ class BallBearingKind(ElementKind):
 
     def parse(self, f: Fields) -> BallBearing:
         out = BallBearing(
-            n_balls=f.integer("n_balls", minimum=3, maximum=200),
-            radial_clearance_m=f.number("radial_clearance_mm", nonnegative=True) * MM,
-            inner_race_diameter_m=f.number("inner_race_diameter_mm", positive=True) * MM,
-            outer_race_diameter_m=f.number("outer_race_diameter_mm", positive=True) * MM,
-            linearised_stiffness_N_m=f.number("linearised_stiffness_N_m", positive=True),
-            contact_stiffness_N_m1_5=(f.number("contact_stiffness_N_m1_5", positive=True)
-                                      if f.has("contact_stiffness_N_m1_5") else None),
+            n_balls=f.integer('n_balls', minimum=3, maximum=200),
+            radial_clearance_m=f.number('radial_clearance_mm', nonnegative=True) * MM,
+            inner_race_diameter_m=f.number('inner_race_diameter_mm', positive=True) * MM,
+            outer_race_diameter_m=f.number('outer_race_diameter_mm', positive=True) * MM,
+            linearised_stiffness_N_m=f.number('linearised_stiffness_N_m', positive=True),
+            contact_stiffness_N_m1_5=(
+                f.number('contact_stiffness_N_m1_5', positive=True)
+                if f.has('contact_stiffness_N_m1_5')
+                else None
+            ),
         )
         if out.outer_race_diameter_m <= out.inner_race_diameter_m:
-            raise ConfigError(f.source, f.field("outer_race_diameter_mm"),
-                              "must be larger than inner_race_diameter_mm")
-        f.raw("contact_stiffness_N_m1_5", None)
+            raise ConfigError(
+                f.source,
+                f.field('outer_race_diameter_mm'),
+                'must be larger than inner_race_diameter_mm',
+            )
+        f.raw('contact_stiffness_N_m1_5', None)
         f.done()
         return out
 
@@ -197,9 +235,17 @@ class BallBearingKind(ElementKind):
     def rolling_elements(self, params: BallBearing) -> int:
         return params.n_balls
 
-    def reference_force(self, params: BallBearing, d, d_dot, angle_rad, velocity_weight, position_tangent=True):
-        fx, fy, tangent = hertz_force(float(d[0]), float(d[1]), angle_rad, params.n_balls,
-                                      params.radial_clearance_m, params.contact_stiffness)
+    def reference_force(
+        self, params: BallBearing, d, d_dot, angle_rad, velocity_weight, position_tangent=True
+    ):
+        fx, fy, tangent = hertz_force(
+            float(d[0]),
+            float(d[1]),
+            angle_rad,
+            params.n_balls,
+            params.radial_clearance_m,
+            params.contact_stiffness,
+        )
         return np.array([fx, fy]), tangent
 
     def pack(self, params: BallBearing) -> list[float]:

@@ -1,30 +1,35 @@
-"""What every kind of nonlinear support element provides, and the one layout the compiled kernel reads.
+"""What every kind of nonlinear support element provides, and the kernel's layout.
 
-An element acts between two points of a support (see :class:`~rotor_vib_node.model.definition.Support`):
-the shaft ``journal``, the damper ``ring``, or the ``ground`` (the housing, fixed). Its force ``F`` on the
-first point is a function of the relative displacement ``d = q_a - q_b`` and velocity ``d'`` (x, y, m and
-m/s) and, for elements with rolling parts, of a rotating angle (a cage); the second point receives
-``-F``. In eq. (12) the element appears as the internal force ``f_nl = -F`` on ``a`` and ``+F`` on ``b``.
+An element acts between two points of a support (see
+:class:`~rotor_vib_node.model.definition.Support`): the shaft ``journal``, the damper ``ring``, or
+the ``ground`` (the housing, fixed). Its force ``F`` on the first point is a function of the
+relative displacement ``d = q_a - q_b`` and velocity ``d'`` (x, y, m and m/s) and, for elements
+with rolling parts, of a rotating angle (a cage); the second point receives ``-F``. In eq. (12) the
+element appears as the internal force ``f_nl = -F`` on ``a`` and ``+F`` on ``b``.
 
-A kind is one module in this package that defines a subclass of :class:`ElementKind` and lists it in
-``KINDS`` of ``__init__.py``. The subclass owns:
+A kind is one module in this package that defines a subclass of :class:`ElementKind` and lists it
+in ``KINDS`` of ``__init__.py``. The subclass owns:
 
-* ``key``: its YAML key inside a support, and ``parse(fields) -> params`` (a frozen dataclass, SI units);
-* the linearisation the linear analyses use: ``linear_stiffness_N_m(params)``, and whether the element
-  takes over the support's linear ring damping in the transient model (``replaces_support_damping``);
-* ``reference_force(params, d, d_dot, angle, velocity_weight)``: the documented force and its tangent,
-  the reference the compiled kernel is tested against;
+* ``key``: its YAML key inside a support, and ``parse(fields) -> params`` (a frozen dataclass, SI
+  units);
+* the linearisation the linear analyses use: ``linear_stiffness_N_m(params)``, and whether the
+  element takes over the support's linear ring damping in the transient model
+  (``replaces_support_damping``);
+* ``reference_force(params, d, d_dot, angle, velocity_weight)``: the documented force and its
+  tangent, the reference the compiled kernel is tested against;
 * ``pack(params)``: its row of the kernel's parameter table, the columns named by module constants;
-* ``kernel_force``: the same force in compiled scalar form (a :func:`rotor_vib_node.jit.njit` function
-  with the signature of :func:`kernel_force_signature`); ``code`` selects it in
+* ``kernel_force``: the same force in compiled scalar form (a :func:`rotor_vib_node.jit.njit`
+  function with the signature of :func:`kernel_force_signature`); ``code`` selects it in
   :func:`rotor_vib_node.solver.kernel.element_force`, the one place the kernel dispatches on kinds.
 
-Kernel layout (one row per element, in the order of ``RotorSystem.elements``; float64 unless stated):
-``ek`` (ne,) int kind code; ``ed`` (ne, 4) int positions of (a_x, a_y, b_x, b_y) in the compact vector of
-nonlinear DOFs, ``-1`` for ground; ``ep`` (ne, N_PARAMETERS_MAX) parameters; ``ea`` (ne,) int index of the
-element's rotating angle in the angle array (``-1``: none); ``en`` (ne,) int number of equally spaced
-rolling elements whose cos/sin the kernel tabulates once per step (``0``: none).
+Kernel layout (one row per element, in the order of ``RotorSystem.elements``; float64 unless
+stated): ``ek`` (ne,) int kind code; ``ed`` (ne, 4) int positions of (a_x, a_y, b_x, b_y) in the
+compact vector of nonlinear DOFs, ``-1`` for ground; ``ep`` (ne, N_PARAMETERS_MAX) parameters;
+``ea`` (ne,) int index of the element's rotating angle in the angle array (``-1``: none); ``en``
+(ne,) int number of equally spaced rolling elements whose cos/sin the kernel tabulates once per
+step (``0``: none).
 """
+
 from __future__ import annotations
 
 from typing import Any, ClassVar
@@ -33,28 +38,34 @@ import numpy as np
 
 from ...validation import Fields
 
-JOURNAL, RING, GROUND = "journal", "ring", "ground"
-# the widest parameter row of any kind; a kind with more columns raises this (checked by the registry)
+JOURNAL, RING, GROUND = 'journal', 'ring', 'ground'
+# the widest parameter row of any kind; a kind with more columns raises this (checked by the
+# registry)
 N_PARAMETERS_MAX = 8
 
 
 class ElementKind:
-    """Base of the support element kinds (module docstring). Subclasses set the class attributes and
-    implement the methods marked 'required'."""
+    """Base of the support element kinds (module docstring).
 
-    key: ClassVar[str]                       # YAML key inside a support
-    code: ClassVar[int]                      # kernel dispatch code, unique
-    between: ClassVar[tuple[str, str]]       # (a, b): JOURNAL/RING/GROUND
-    required: ClassVar[bool] = False         # every support must have one
+    Subclasses set the class attributes and implement the methods marked 'required'.
+    """
+
+    key: ClassVar[str]  # YAML key inside a support
+    code: ClassVar[int]  # kernel dispatch code, unique
+    between: ClassVar[tuple[str, str]]  # (a, b): JOURNAL/RING/GROUND
+    required: ClassVar[bool] = False  # every support must have one
     replaces_support_damping: ClassVar[bool] = False
-    n_columns: ClassVar[int]                 # length of the packed parameter row
+    n_columns: ClassVar[int]  # length of the packed parameter row
 
     def parse(self, f: Fields) -> Any:
-        """Required: the validated parameters (SI units) from the element's YAML mapping."""
+        """Return the validated parameters (SI units) from the element's YAML (required)."""
         raise NotImplementedError
 
     def linear_stiffness_N_m(self, params) -> float:
-        """Isotropic stiffness between a and b for the linear analyses (eigenvalues, Campbell, Rayleigh)."""
+        """Isotropic stiffness between a and b for the linear analyses.
+
+        Eigenvalues, Campbell, Rayleigh.
+        """
         return 0.0
 
     def angle_ratio(self, params) -> float | None:
@@ -65,29 +76,45 @@ class ElementKind:
         """How many equally spaced rolling elements share the rotating angle (0: none)."""
         return 0
 
-    def reference_force(self, params, d: np.ndarray, d_dot: np.ndarray, angle_rad: float,
-                        velocity_weight: float, position_tangent: bool = True) -> tuple[np.ndarray, np.ndarray]:
-        """Required: force on a, ``F`` (2,), and its tangent ``dF/dd + velocity_weight dF/dd'`` (2, 2).
+    def reference_force(
+        self,
+        params,
+        d: np.ndarray,
+        d_dot: np.ndarray,
+        angle_rad: float,
+        velocity_weight: float,
+        position_tangent: bool = True,
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Return the force on a, ``F`` (2,), and its tangent (required).
 
-        ``position_tangent=False`` leaves out the position derivatives the compiled kernel leaves out
-        (a kind whose kernel tangent is exact ignores it)."""
+        The tangent is ``dF/dd + velocity_weight dF/dd'`` (2, 2).
+
+        ``position_tangent=False`` leaves out the position derivatives the compiled kernel leaves
+        out (a kind whose kernel tangent is exact ignores it).
+        """
         raise NotImplementedError
 
     def pack(self, params) -> list[float]:
-        """Required: the element's kernel parameter row (``n_columns`` numbers, the module's column constants)."""
+        """Return the element's kernel parameter row (required).
+
+        ``n_columns`` numbers, the module's column constants.
+        """
         raise NotImplementedError
 
     @staticmethod
     def kernel_force(par, trig, dx, dy, vx, vy):
-        """Required, compiled: see :func:`kernel_force_signature`."""
+        """Compute the force in compiled form (required): see :func:`kernel_force_signature`."""
         raise NotImplementedError
 
 
 def kernel_force_signature(par, trig, dx, dy, vx, vy):
-    """The contract of every kind's compiled ``kernel_force`` (this function only documents it).
+    """Return the contract of every kind's compiled ``kernel_force``.
 
-    ``par``: the element's parameter row; ``trig`` (2, n): cos and sin of its rolling elements' angles
-    (tabulated once per step); ``dx, dy, vx, vy``: relative displacement and velocity ``a - b``.
-    Returns ten floats: ``Fx, Fy`` on a, ``dF/dd`` as ``kxx, kxy, kyx, kyy`` (kxy = dFx/ddy) and
-    ``dF/dd'`` as ``cxx, cxy, cyx, cyy``."""
+    This function only documents it.
+
+    ``par``: the element's parameter row; ``trig`` (2, n): cos and sin of its rolling elements'
+    angles (tabulated once per step); ``dx, dy, vx, vy``: relative displacement and velocity ``a -
+    b``. Returns ten floats: ``Fx, Fy`` on a, ``dF/dd`` as ``kxx, kxy, kyx, kyy`` (kxy = dFx/ddy)
+    and ``dF/dd'`` as ``cxx, cxy, cyx, cyy``.
+    """
     raise NotImplementedError

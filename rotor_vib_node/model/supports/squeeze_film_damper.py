@@ -1,62 +1,66 @@
-"""Squeeze-film dampers: short-bearing, cavitated (pi-film) forces with closed-form integrals (eqs. 16-17).
+"""Squeeze-film dampers: short-bearing.
+
+Cavitated (pi-film) forces with closed-form integrals (eqs. 16-17).
 
 Derivation (short-bearing Reynolds equation, no journal spin in a damper). With the ring at
-eccentricity ``e`` (``epsilon = e / C``) in direction ``phi`` and film thickness
-``h = C (1 + epsilon cos theta)`` (theta measured from the maximum film, opposite the eccentricity),
-``dh/dt = C (epsilon' cos theta + epsilon phi' sin theta)`` at a fixed point of the housing, and
-``d/dz (h^3 dp/dz) = 12 mu dh/dt`` with ``p = 0`` at the ends ``z = +-L/2`` gives the axially
-integrated pressure ``mu L^3 (-epsilon' cos theta - epsilon phi' sin theta) / (C^2 (1 + epsilon cos theta)^3)``.
-Integrating ``-p R (cos, sin)`` over the positive-pressure arc gives, in the frame along the
-eccentricity (radial r, tangential t), eq. (16):
+eccentricity ``e`` (``epsilon = e / C``) in direction ``phi`` and film thickness ``h = C (1 +
+epsilon cos theta)`` (theta measured from the maximum film, opposite the eccentricity), ``dh/dt = C
+(epsilon' cos theta + epsilon phi' sin theta)`` at a fixed point of the housing, and ``d/dz (h^3
+dp/dz) = 12 mu dh/dt`` with ``p = 0`` at the ends ``z = +-L/2`` gives the axially integrated
+pressure ``mu L^3 (-epsilon' cos theta - epsilon phi' sin theta) / (C^2 (1 + epsilon cos
+theta)^3)``. Integrating ``-p R (cos, sin)`` over the positive-pressure arc gives, in the frame
+along the eccentricity (radial r, tangential t), eq. (16):
 
     F_r = -(mu R L^3 / C^2) (I1 epsilon' + I2 epsilon phi')
     F_t = -(mu R L^3 / C^2) (I2 epsilon' + I3 epsilon phi')
 
-with ``I1, I2, I3 = int (cos^2, sin cos, sin^2) / (1 + epsilon cos theta)^3 dtheta`` over the arc where
-``epsilon' cos theta + epsilon phi' sin theta < 0``: ``theta_1 = atan2(epsilon phi', epsilon') + pi/2``
-to ``theta_1 + pi`` (pi-film). Eq. (17)'s ``theta_1 = arctan(-epsilon' / (epsilon phi'))`` is the same
-angle only up to pi: the principal arctan puts the film on the wrong half for forward whirl
-(epsilon' = 0, phi' > 0 gives 0 instead of pi), so the quadrant-correct atan2 is used.
-In velocities, ``epsilon' = v_r / C`` and ``epsilon phi' = v_t / C``, so the forces are
-``-(mu R L^3 / C^3) [[I1, I2], [I2, I3]] (v_r, v_t)``: no division by e, finite at the centre.
+with ``I1, I2, I3 = int (cos^2, sin cos, sin^2) / (1 + epsilon cos theta)^3 dtheta`` over the arc
+where ``epsilon' cos theta + epsilon phi' sin theta < 0``: ``theta_1 = atan2(epsilon phi',
+epsilon') + pi/2`` to ``theta_1 + pi`` (pi-film). Eq. (17)'s ``theta_1 = arctan(-epsilon' /
+(epsilon phi'))`` is the same angle only up to pi: the principal arctan puts the film on the wrong
+half for forward whirl (epsilon' = 0, phi' > 0 gives 0 instead of pi), so the quadrant-correct
+atan2 is used. In velocities, ``epsilon' = v_r / C`` and ``epsilon phi' = v_t / C``, so the forces
+are ``-(mu R L^3 / C^3) [[I1, I2], [I2, I3]] (v_r, v_t)``: no division by e, finite at the centre.
 
-Closed form: with Sommerfeld's substitution ``1 + epsilon cos theta = (1 - epsilon^2) / (1 - epsilon cos psi)``,
+Closed form: with Sommerfeld's substitution ``1 + epsilon cos theta = (1 - epsilon^2) / (1 -
+epsilon cos psi)``,
 
     I1 = (1 - e^2)^(-5/2) [psi/2 + sin(2 psi)/4 - 2 e sin psi + e^2 psi]
     I2 = (1 - e^2)^(-2)   [sin^2(psi)/2 + e cos psi]
     I3 = (1 - e^2)^(-3/2) [psi/2 - sin(2 psi)/4]
 
-between the psi of the arc ends (e = epsilon; ``tan(psi/2) = sqrt((1-e)/(1+e)) tan(theta/2)``, unwrapped).
-At ``epsilon -> 0``, ``I1 = I3 = pi/2``, ``I2 = 0``: a linear damper ``c = pi mu R L^3 / (2 C^3)``.
-For a circular centred whirl, ``I3 = pi / (2 (1 - e^2)^1.5)`` and ``I2 = 2 e / (1 - e^2)^2`` (tested).
+between the psi of the arc ends (e = epsilon; ``tan(psi/2) = sqrt((1-e)/(1+e)) tan(theta/2)``,
+unwrapped). At ``epsilon -> 0``, ``I1 = I3 = pi/2``, ``I2 = 0``: a linear damper ``c = pi mu R L^3
+/ (2 C^3)``. For a circular centred whirl, ``I3 = pi / (2 (1 - e^2)^1.5)`` and ``I2 = 2 e / (1 -
+e^2)^2`` (tested).
 
 Near ``epsilon = 1`` the film forces grow without bound; they are evaluated at an eccentricity
 that follows epsilon up to ``EPS_KNEE`` and then saturates smoothly (C1) towards ``EPS_CAP``, and a
 contact penalty ``k_c (e - C)^1.5`` (C1 at e = C) pushes the ring back once it reaches the housing.
 
-As a support element (:mod:`.base`) the damper acts between ``ring`` and ``ground`` and takes over the
-support's linear ring damping (``damping_N_s_m``, which the linear analyses keep). YAML (under a
-support)::
+As a support element (:mod:`.base`) the damper acts between ``ring`` and ``ground`` and takes over
+the support's linear ring damping (``damping_N_s_m``, which the linear analyses keep). YAML (under
+a support)::
 
     squeeze_film_damper: {radial_clearance_mm: 0.1, diameter_mm: 80.0, length_mm: 20.0,
                           viscosity_Pa_s: 0.01, cavitation: pi}     # or full
 """
+
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
+import math
 
 import numpy as np
 
+from .base import ElementKind, GROUND, RING
 from ...jit import njit
 from ...units import MM
 from ...validation import Fields
-from .base import GROUND, RING, ElementKind
-
 
 EPS_KNEE = 0.85
 EPS_CAP = 0.95
-DEFAULT_CONTACT_STIFFNESS = 5.0e10   # N/m^1.5, ring-to-housing steel contact penalty
+DEFAULT_CONTACT_STIFFNESS = 5.0e10  # N/m^1.5, ring-to-housing steel contact penalty
 
 
 def _psi(theta: float, eps: float) -> float:
@@ -68,7 +72,10 @@ def _psi(theta: float, eps: float) -> float:
 
 
 def sommerfeld_integrals(eps: float, theta1: float, theta2: float) -> tuple[float, float, float]:
-    """I1, I2, I3 of eq. (17) over [theta1, theta2], closed form (module docstring); 0 <= eps < 1."""
+    """I1, I2, I3 of eq. (17) over [theta1, theta2], closed form (module docstring).
+
+    0 <= eps < 1.
+    """
     p1, p2 = _psi(theta1, eps), _psi(theta2, eps)
     w = 1.0 - eps * eps
 
@@ -81,20 +88,29 @@ def sommerfeld_integrals(eps: float, theta1: float, theta2: float) -> tuple[floa
     def f3(p):
         return p / 2.0 - math.sin(2.0 * p) / 4.0
 
-    return ((f1(p2) - f1(p1)) / w ** 2.5, (f2(p2) - f2(p1)) / w ** 2, (f3(p2) - f3(p1)) / w ** 1.5)
+    return ((f1(p2) - f1(p1)) / w**2.5, (f2(p2) - f2(p1)) / w**2, (f3(p2) - f3(p1)) / w**1.5)
 
 
 def effective_eccentricity(eps: float) -> float:
-    """epsilon up to EPS_KNEE, then a smooth (C1) saturation towards EPS_CAP."""
+    """Return epsilon up to EPS_KNEE, then a smooth (C1) saturation towards EPS_CAP."""
     if eps <= EPS_KNEE:
         return eps
     span = EPS_CAP - EPS_KNEE
     return EPS_KNEE + span * math.tanh((eps - EPS_KNEE) / span)
 
 
-def sfd_force(x: float, y: float, vx: float, vy: float, radius_m: float, length_m: float, clearance_m: float,
-              viscosity_Pa_s: float, cavitation: str = "pi",
-              contact_stiffness_N_m1_5: float = DEFAULT_CONTACT_STIFFNESS) -> tuple[float, float]:
+def sfd_force(
+    x: float,
+    y: float,
+    vx: float,
+    vy: float,
+    radius_m: float,
+    length_m: float,
+    clearance_m: float,
+    viscosity_Pa_s: float,
+    cavitation: str = 'pi',
+    contact_stiffness_N_m1_5: float = DEFAULT_CONTACT_STIFFNESS,
+) -> tuple[float, float]:
     """Force (Fx, Fy) on the damper ring at (x, y) (m) moving at (vx, vy) (m/s), housing fixed.
 
     ``cavitation``: "pi" (half film, eq. 17) or "full" (2 pi film, no cavitation).
@@ -103,19 +119,19 @@ def sfd_force(x: float, y: float, vx: float, vy: float, radius_m: float, length_
     if e > 1e-15 * clearance_m:
         ur = (x / e, y / e)
     else:
-        ur = (1.0, 0.0)   # at the centre the film is isotropic; any direction gives the same force
+        ur = (1.0, 0.0)  # at the centre the film is isotropic; any direction gives the same force
     ut = (-ur[1], ur[0])
     vr = vx * ur[0] + vy * ur[1]
     vt = vx * ut[0] + vy * ut[1]
     eps = effective_eccentricity(e / clearance_m)
-    if cavitation == "full":
+    if cavitation == 'full':
         theta1 = 0.0
         theta2 = 2.0 * math.pi
     else:
         theta1 = math.atan2(vt, vr) + 0.5 * math.pi
         theta2 = theta1 + math.pi
     i1, i2, i3 = sommerfeld_integrals(eps, theta1, theta2)
-    scale = viscosity_Pa_s * radius_m * length_m ** 3 / clearance_m ** 3
+    scale = viscosity_Pa_s * radius_m * length_m**3 / clearance_m**3
     fr = -scale * (i1 * vr + i2 * vt)
     ft = -scale * (i2 * vr + i3 * vt)
     if e > clearance_m:
@@ -123,11 +139,19 @@ def sfd_force(x: float, y: float, vx: float, vy: float, radius_m: float, length_
     return fr * ur[0] + ft * ut[0], fr * ur[1] + ft * ut[1]
 
 
-def linear_damping(radius_m: float, length_m: float, clearance_m: float, viscosity_Pa_s: float,
-                   cavitation: str = "pi") -> float:
-    """Damping coefficient (N s/m) of the centred damper: pi mu R L^3 / (2 C^3) (pi-film), twice that full film."""
-    c = math.pi * viscosity_Pa_s * radius_m * length_m ** 3 / (2.0 * clearance_m ** 3)
-    return 2.0 * c if cavitation == "full" else c
+def linear_damping(
+    radius_m: float,
+    length_m: float,
+    clearance_m: float,
+    viscosity_Pa_s: float,
+    cavitation: str = 'pi',
+) -> float:
+    """Damping coefficient (N s/m) of the centred damper.
+
+    Pi mu R L^3 / (2 C^3) (pi-film), twice that full film.
+    """
+    c = math.pi * viscosity_Pa_s * radius_m * length_m**3 / (2.0 * clearance_m**3)
+    return 2.0 * c if cavitation == 'full' else c
 
 
 @dataclass(frozen=True)
@@ -138,8 +162,8 @@ class SqueezeFilmDamper:
     diameter_m: float
     length_m: float
     viscosity_Pa_s: float
-    cavitation: str                            # "pi" (half film) or "full" (2 pi film)
-    contact_stiffness_N_m1_5: float = DEFAULT_CONTACT_STIFFNESS   # ring-to-housing penalty
+    cavitation: str  # "pi" (half film) or "full" (2 pi film)
+    contact_stiffness_N_m1_5: float = DEFAULT_CONTACT_STIFFNESS  # ring-to-housing penalty
 
 
 # kernel parameter columns
@@ -150,28 +174,45 @@ TWO_PI = 2.0 * math.pi
 
 @njit
 def _sommerfeld_end(theta, eps, a):
-    """(f1, f2, f3) antiderivatives of the Sommerfeld integrals at the arc end theta (:func:`sommerfeld_integrals`)."""
+    """(f1, f2, f3) antiderivatives of the Sommerfeld integrals at the arc end theta.
+
+    :func:`sommerfeld_integrals`.
+    """
     k = math.floor(theta / TWO_PI + 0.5)
     tr = theta - TWO_PI * k
     p = 2.0 * math.atan2(a * math.sin(0.5 * tr), math.cos(0.5 * tr)) + TWO_PI * k
     sp = math.sin(p)
     cp = math.cos(p)
     s2 = 2.0 * sp * cp
-    return (p / 2.0 + s2 / 4.0 - 2.0 * eps * sp + eps * eps * p, sp * sp / 2.0 + eps * cp, p / 2.0 - s2 / 4.0)
+    return (
+        p / 2.0 + s2 / 4.0 - 2.0 * eps * sp + eps * eps * p,
+        sp * sp / 2.0 + eps * cp,
+        p / 2.0 - s2 / 4.0,
+    )
 
 
 @njit
 def kernel_force(par, trig, x, y, vx, vy):
-    """:func:`sfd_force` in scalar form with its derivatives (the contract of ``base.kernel_force_signature``).
+    """:func:`sfd_force` in scalar form with its derivatives.
 
-    Velocity derivative, exact: in the frame along the eccentricity F = -s [[I1, I2], [I2, I3]] v, and
-    the film's ends move with v but the pressure vanishes there (the integrand carries the factor
-    ``v_r cos + v_t sin``, zero at the ends), so by Leibniz' rule dF/dv = -s U [[I1, I2], [I2, I3]] U^T
-    (U = [u_r u_t]). Position derivative: only the contact penalty's, ``-1.5 k_c sqrt(e - C) u_r u_r^T``;
-    the film's (about s I' v / C, 1e-3 of the mass term of the ring's Newton matrix at whirl speeds of
-    this rotor) is left out of the tangent, which only slows Newton a little: the residual is exact."""
-    R, L, C, mu, full, kc = (par[RADIUS], par[LENGTH], par[CLEARANCE], par[VISCOSITY], par[FULL_FILM],
-                             par[CONTACT_STIFFNESS])
+    The contract of ``base.kernel_force_signature``.
+
+    Velocity derivative, exact: in the frame along the eccentricity F = -s [[I1, I2], [I2, I3]] v,
+    and the film's ends move with v but the pressure vanishes there (the integrand carries the
+    factor ``v_r cos + v_t sin``, zero at the ends), so by Leibniz' rule dF/dv = -s U [[I1, I2],
+    [I2, I3]] U^T (U = [u_r u_t]). Position derivative: only the contact penalty's, ``-1.5 k_c
+    sqrt(e - C) u_r u_r^T``; the film's (about s I' v / C, 1e-3 of the mass term of the ring's
+    Newton matrix at whirl speeds of this rotor) is left out of the tangent, which only slows
+    Newton a little: the residual is exact.
+    """
+    R, L, C, mu, full, kc = (
+        par[RADIUS],
+        par[LENGTH],
+        par[CLEARANCE],
+        par[VISCOSITY],
+        par[FULL_FILM],
+        par[CONTACT_STIFFNESS],
+    )
     e = math.hypot(x, y)
     if e > 1e-15 * C:
         urx, ury = x / e, y / e
@@ -216,12 +257,24 @@ def kernel_force(par, trig, x, y, vx, vy):
     cyx = -scale * (ury * m11 + uty * m21)
     cyy = -scale * (ury * m12 + uty * m22)
     kxy = -kp * urx * ury
-    return (fr * urx + ft * utx, fr * ury + ft * uty, -kp * urx * urx, kxy, kxy, -kp * ury * ury,
-            cxx, cxy, cyx, cyy)
+    return (
+        fr * urx + ft * utx,
+        fr * ury + ft * uty,
+        -kp * urx * urx,
+        kxy,
+        kxy,
+        -kp * ury * ury,
+        cxx,
+        cxy,
+        cyx,
+        cyy,
+    )
 
 
 class SqueezeFilmDamperKind(ElementKind):
-    key = "squeeze_film_damper"
+    """The squeeze-film damper as a support element, ring to housing (eqs. 16-17)."""
+
+    key = 'squeeze_film_damper'
     code = CODE
     between = (RING, GROUND)
     replaces_support_damping = True
@@ -229,28 +282,47 @@ class SqueezeFilmDamperKind(ElementKind):
 
     def parse(self, f: Fields) -> SqueezeFilmDamper:
         out = SqueezeFilmDamper(
-            radial_clearance_m=f.number("radial_clearance_mm", positive=True) * MM,
-            diameter_m=f.number("diameter_mm", positive=True) * MM,
-            length_m=f.number("length_mm", positive=True) * MM,
-            viscosity_Pa_s=f.number("viscosity_Pa_s", positive=True),
-            cavitation=f.text("cavitation", "pi", choices=("pi", "full")),
+            radial_clearance_m=f.number('radial_clearance_mm', positive=True) * MM,
+            diameter_m=f.number('diameter_mm', positive=True) * MM,
+            length_m=f.number('length_mm', positive=True) * MM,
+            viscosity_Pa_s=f.number('viscosity_Pa_s', positive=True),
+            cavitation=f.text('cavitation', 'pi', choices=('pi', 'full')),
         )
         f.done()
         return out
 
-    def reference_force(self, params: SqueezeFilmDamper, d, d_dot, angle_rad, velocity_weight,
-                        position_tangent=True):
-        """:func:`sfd_force`; tangent by central differences, position and velocity steps scaled to the
-        clearance and to the velocity of a whirl at 1000 rad/s."""
-        args = (params.diameter_m / 2.0, params.length_m, params.radial_clearance_m, params.viscosity_Pa_s,
-                params.cavitation, params.contact_stiffness_N_m1_5)
+    def reference_force(
+        self,
+        params: SqueezeFilmDamper,
+        d,
+        d_dot,
+        angle_rad,
+        velocity_weight,
+        position_tangent=True,
+    ):
+        """:func:`sfd_force`; tangent by central differences.
+
+        Position and velocity steps scaled to the clearance and to the velocity of a whirl at 1000
+        rad/s.
+        """
+        args = (
+            params.diameter_m / 2.0,
+            params.length_m,
+            params.radial_clearance_m,
+            params.viscosity_Pa_s,
+            params.cavitation,
+            params.contact_stiffness_N_m1_5,
+        )
         x, y, vx, vy = float(d[0]), float(d[1]), float(d_dot[0]), float(d_dot[1])
         F = np.array(sfd_force(x, y, vx, vy, *args))
         hq = 1e-7 * params.radial_clearance_m
         hv = max(1e-7 * params.radial_clearance_m * 1000.0, 1e-7 * (abs(vx) + abs(vy)))
         T = np.zeros((2, 2))
         steps = [(0, hq, 1.0, False), (1, hq, 1.0, False)] if position_tangent else []
-        for col, h, w, velocity in steps + [(0, hv, velocity_weight, True), (1, hv, velocity_weight, True)]:
+        for col, h, w, velocity in steps + [
+            (0, hv, velocity_weight, True),
+            (1, hv, velocity_weight, True),
+        ]:
             dq = np.zeros(4)
             dq[col + (2 if velocity else 0)] = h
             plus = sfd_force(x + dq[0], y + dq[1], vx + dq[2], vy + dq[3], *args)
@@ -264,7 +336,7 @@ class SqueezeFilmDamperKind(ElementKind):
         row[LENGTH] = params.length_m
         row[CLEARANCE] = params.radial_clearance_m
         row[VISCOSITY] = params.viscosity_Pa_s
-        row[FULL_FILM] = 1.0 if params.cavitation == "full" else 0.0
+        row[FULL_FILM] = 1.0 if params.cavitation == 'full' else 0.0
         row[CONTACT_STIFFNESS] = params.contact_stiffness_N_m1_5
         return row
 
