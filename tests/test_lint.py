@@ -1,7 +1,7 @@
 """Style as ROS 2 checks it, and docstrings on every public function and class.
 
-``ament_flake8`` with its own configuration is what ``colcon test`` runs for the ``ros2 pkg create``
-template's test_flake8.py; ament's configuration leaves docstrings optional, this package does not.
+``ament_flake8`` with its own configuration is what ``colcon test`` runs for the test_flake8.py of
+the ``ros2 pkg create`` template; ament leaves docstrings optional, this package does not.
 """
 
 import subprocess
