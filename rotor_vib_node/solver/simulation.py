@@ -104,12 +104,12 @@ class Simulation:
             engine,
             model,
             self.h,
-            maneuver_model,
-            origin_offset_m,
-            settings,
-            unbalance_scale,
-            self.layout.index,
-            cutoff_hz,
+            maneuver_model=maneuver_model,
+            origin_offset_m=origin_offset_m,
+            settings=settings,
+            unbalance_scale=unbalance_scale,
+            output_index=self.layout.index,
+            cutoff_hz=cutoff_hz,
         )
         self.system = self.engine.system
         self._period_max_iterations = 0

@@ -121,35 +121,21 @@ class ReferenceEngine(Stepper):
         """Nothing compiled beyond the force kernel, which the first step loads."""
 
 
-def make_stepper(
-    engine: str,
-    model: RotorModel,
-    h: float,
-    maneuver_model: str = 'consistent',
-    origin_offset_m=(0.0, 0.0, 0.0),
-    settings: SolverSettings | None = None,
-    unbalance_scale: float = 1.0,
-    output_index: np.ndarray | None = None,
-    cutoff_hz: float | None = None,
-) -> Stepper:
-    """Return the engine named ``engine`` (one of ENGINES; module docstring)."""
+def make_stepper(engine: str, model: RotorModel, h: float, **options) -> Stepper:
+    """Return the engine named ``engine`` (one of ENGINES; module docstring).
+
+    ``options`` are the engine's keyword arguments: ``maneuver_model``, ``origin_offset_m``,
+    ``settings``, ``unbalance_scale``, ``output_index``, and ``cutoff_hz`` of the reduced model
+    (None: the default; the full-order engines have none).
+    """
     if engine not in ENGINES:
         raise ValueError(f'engine must be one of {", ".join(ENGINES)}, got {engine!r}')
+    cutoff_hz = options.pop('cutoff_hz', None)
     if engine == 'reference':
-        return ReferenceEngine(
-            model, h, maneuver_model, origin_offset_m, settings, unbalance_scale, output_index
-        )
+        return ReferenceEngine(model, h, **options)
     from .engine import Engine
     from .reduced import DEFAULT_CUTOFF_HZ
 
     return Engine(
-        model,
-        h,
-        maneuver_model,
-        origin_offset_m,
-        settings,
-        reduced=engine == 'reduced',
-        cutoff_hz=cutoff_hz or DEFAULT_CUTOFF_HZ,
-        unbalance_scale=unbalance_scale,
-        output_index=output_index,
+        model, h, reduced=engine == 'reduced', cutoff_hz=cutoff_hz or DEFAULT_CUTOFF_HZ, **options
     )
