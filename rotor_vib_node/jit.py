@@ -81,9 +81,16 @@ try:  # pragma: no cover - exercised by whichever path is installed
         finally:
             numba.config.CACHE_DIR = old
 
-    def njit(f):
-        """Compile ``f`` in nopython mode, cached on disk (module docstring)."""
-        return _cached(_njit(cache=True), f)
+    def njit(f=None, *, inline=False):
+        """Compile ``f`` in nopython mode, cached on disk (module docstring).
+
+        ``@njit(inline=True)``: numba inlines the function into its callers (small force functions
+        called in the innermost loop).
+        """
+        if f is None:
+            return lambda g: njit(g, inline=inline)
+        options = {'inline': 'always'} if inline else {}
+        return _cached(_njit(cache=True, **options), f)
 
     def parallel_njit(f):
         """Compile ``f`` with ``prange`` loops run in numba threads, cached on disk."""
@@ -92,8 +99,8 @@ except ImportError:  # pragma: no cover
     HAVE_NUMBA = False
     prange = range
 
-    def njit(f):
+    def njit(f=None, *, inline=False):
         """No numba: ``f`` runs interpreted."""
-        return f
+        return f if f is not None else (lambda g: g)
 
     parallel_njit = njit

@@ -28,7 +28,7 @@ def test_every_kind_is_dispatched_and_its_kernel_matches_its_reference():
         for i, e in enumerate(system.elements):
             d = rng.normal(size=2) * 2.5e-5
             d_dot = rng.normal(size=2) * 0.05
-            out = kernel.element_force(ek[i], ep[i], trig[i], d[0], d[1], d_dot[0], d_dot[1])
+            out = kernel.element_force(ek[i], ep, trig, i, d[0], d[1], d_dot[0], d_dot[1])
             angle = 0.0 if e.angle_slot is None else angles[e.angle_slot]
             F, t_pos = e.kind.reference_force(
                 e.params, d, d_dot, angle, 0.0, position_tangent=False

@@ -24,17 +24,17 @@ TWO_PI = 2.0 * math.pi
 NAN = math.nan
 
 
-@njit
-def element_force(kind, par, trig, dx, dy, vx, vy):
+@njit(inline=True)
+def element_force(kind, par, trig, e, dx, dy, vx, vy):
     """Return the force on an element's first point and its derivatives, by kind code.
 
     The contract is ``base.kernel_force_signature``. One branch per kind of the registry;
     :func:`pack` refuses codes without one.
     """
     if kind == ball_bearing.CODE:
-        return ball_bearing.kernel_force(par, trig, dx, dy, vx, vy)
+        return ball_bearing.kernel_force(par, trig, e, dx, dy, vx, vy)
     elif kind == squeeze_film_damper.CODE:
-        return squeeze_film_damper.kernel_force(par, trig, dx, dy, vx, vy)
+        return squeeze_film_damper.kernel_force(par, trig, e, dx, dy, vx, vy)
     return NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN
 
 
@@ -91,7 +91,7 @@ def support_forces_core(qn, vn, trig, ek, ed, ep, vel_weight, f, T):
             vx -= vn[b0]
             vy -= vn[b1]
         fx, fy, kxx, kxy, kyx, kyy, cxx, cxy, cyx, cyy = element_force(
-            ek[e], ep[e], trig[e], dx, dy, vx, vy
+            ek[e], ep, trig, e, dx, dy, vx, vy
         )
         txx = kxx + vel_weight * cxx
         txy = kxy + vel_weight * cxy

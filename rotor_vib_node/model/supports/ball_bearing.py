@@ -169,18 +169,18 @@ CLEARANCE, CONTACT_STIFFNESS, N_BALLS = range(3)
 CODE = 0
 
 
-@njit
-def kernel_force(par, trig, dx, dy, vx, vy):
+@njit(inline=True)
+def kernel_force(par, trig, e, dx, dy, vx, vy):
     """Eq. (15) in scalar form over the tabulated ball angles.
 
     Exact tangent, no velocity dependence.
     """
-    gap, cb, nballs = par[CLEARANCE], par[CONTACT_STIFFNESS], int(par[N_BALLS])
+    gap, cb, nballs = par[e, CLEARANCE], par[e, CONTACT_STIFFNESS], int(par[e, N_BALLS])
     fx = fy = 0.0
     kxx = kxy = kyy = 0.0
     for i in range(nballs):
-        c = trig[0, i]
-        s = trig[1, i]
+        c = trig[e, 0, i]
+        s = trig[e, 1, i]
         d = dx * c + dy * s - gap
         if d > 0.0:
             sd = math.sqrt(d)

@@ -102,19 +102,21 @@ class ElementKind:
         raise NotImplementedError
 
     @staticmethod
-    def kernel_force(par, trig, dx, dy, vx, vy):
+    def kernel_force(par, trig, e, dx, dy, vx, vy):
         """Compute the force in compiled form (required): see :func:`kernel_force_signature`."""
         raise NotImplementedError
 
 
-def kernel_force_signature(par, trig, dx, dy, vx, vy):
+def kernel_force_signature(par, trig, e, dx, dy, vx, vy):
     """Return the contract of every kind's compiled ``kernel_force``.
 
     This function only documents it.
 
-    ``par``: the element's parameter row; ``trig`` (2, n): cos and sin of its rolling elements'
-    angles (tabulated once per step); ``dx, dy, vx, vy``: relative displacement and velocity ``a -
-    b``. Returns ten floats: ``Fx, Fy`` on a, ``dF/dd`` as ``kxx, kxy, kyx, kyy`` (kxy = dFx/ddy)
-    and ``dF/dd'`` as ``cxx, cxy, cyx, cyy``.
+    ``par`` (ne, N_PARAMETERS_MAX): the kernel's parameter table, ``trig`` (ne, 2, n): cos and sin
+    of the rolling elements' angles (tabulated once per step), ``e``: the element's row in both
+    (whole tables and a row index, not row views: a view costs reference counting in every Newton
+    iteration); ``dx, dy, vx, vy``: relative displacement and velocity ``a - b``. Returns ten
+    floats: ``Fx, Fy`` on a, ``dF/dd`` as ``kxx, kxy, kyx, kyy`` (kxy = dFx/ddy) and ``dF/dd'`` as
+    ``cxx, cxy, cyx, cyy``.
     """
     raise NotImplementedError

@@ -191,8 +191,8 @@ def _sommerfeld_end(theta, eps, a):
     )
 
 
-@njit
-def kernel_force(par, trig, x, y, vx, vy):
+@njit(inline=True)
+def kernel_force(par, trig, e, x, y, vx, vy):
     """:func:`sfd_force` in scalar form with its derivatives.
 
     The contract of ``base.kernel_force_signature``.
@@ -206,12 +206,12 @@ def kernel_force(par, trig, x, y, vx, vy):
     Newton a little: the residual is exact.
     """
     R, L, C, mu, full, kc = (
-        par[RADIUS],
-        par[LENGTH],
-        par[CLEARANCE],
-        par[VISCOSITY],
-        par[FULL_FILM],
-        par[CONTACT_STIFFNESS],
+        par[e, RADIUS],
+        par[e, LENGTH],
+        par[e, CLEARANCE],
+        par[e, VISCOSITY],
+        par[e, FULL_FILM],
+        par[e, CONTACT_STIFFNESS],
     )
     e = math.hypot(x, y)
     if e > 1e-15 * C:
