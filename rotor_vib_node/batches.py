@@ -56,6 +56,7 @@ class BearingBatch:
 
     @property
     def n_samples(self) -> int:
+        """Return the number of samples in the batch."""
         return int(self.spool_speed_rad_s.shape[0])
 
 
@@ -83,4 +84,5 @@ class DiskBatch:
 
     @property
     def n_samples(self) -> int:
+        """Return the number of samples in the batch."""
         return int(self.xy_m.shape[0])

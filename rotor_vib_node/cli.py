@@ -91,7 +91,7 @@ def _emit(args, payload: dict, lines: list[str]) -> None:
 def _note(args, text: str) -> None:
     """Human-readable side information.
 
-    Stdout normally, stderr under --json (stdout stays pure JSON).
+    On stdout normally, on stderr under --json (stdout stays pure JSON).
     """
     print(text, file=sys.stderr if args.json else sys.stdout)
 

@@ -202,6 +202,7 @@ class LiveInputs:
         return arrival_s is None or not (-1e-6 <= now_s - arrival_s <= self.stale_timeout_s)
 
     def silent_limit_s(self) -> float:
+        """Return how long an input may stay silent in wall time before it is stale (s)."""
         return max(self.stale_timeout_s, WALL_STALE_MIN_S)
 
     def silent(self, wall_now_s: float) -> list[str]:
@@ -210,12 +211,15 @@ class LiveInputs:
         return [k for k, t in self.arrival_wall_s.items() if t is None or wall_now_s - t > limit]
 
     def twist_stale(self, now_s: float) -> bool:
+        """Return True if the twist is older than the stale timeout at ``now_s``."""
         return self._stale(self.twist_time_s, now_s)
 
     def speed_stale(self, now_s: float) -> bool:
+        """Return True if the spool speed is older than the stale timeout at ``now_s``."""
         return self._stale(self.speed_time_s, now_s)
 
     def accel_stale(self, now_s: float) -> bool:
+        """Return True if the measured loads are older than the stale timeout at ``now_s``."""
         return self._stale(self.accel_time_s, now_s)
 
     def loads_source(self, now_s: float) -> str:

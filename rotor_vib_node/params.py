@@ -52,6 +52,7 @@ class NodeParams:
 
     @property
     def rated_speed_rad_s(self) -> float:
+        """Return the rated spool speed in rad/s."""
         return self.rated_speed_rpm * RAD_S_PER_RPM
 
 

@@ -41,6 +41,7 @@ class Progress:
         self.t0 = time.monotonic()
 
     def advance(self, n: int = 1) -> None:
+        """Count ``n`` more units done and redraw."""
         self.done = min(self.done + n, self.total)
         if not self.enabled:
             return

@@ -40,7 +40,7 @@ from .validation import check_number, Fields, load_yaml
 class PiecewiseLinear:
     """y(t) through (t_i, y_i), held constant outside.
 
-    Slope() is the derivative (right-continuous).
+    ``slope()`` is the derivative (right-continuous).
     """
 
     def __init__(self, times, values):
@@ -50,9 +50,11 @@ class PiecewiseLinear:
             self.y = self.y[:, None]
 
     def __call__(self, t: float) -> np.ndarray:
+        """Return the values at ``t`` (held beyond the ends)."""
         return np.array([np.interp(t, self.t, self.y[:, k]) for k in range(self.y.shape[1])])
 
     def slope(self, t: float) -> np.ndarray:
+        """Return the slope at ``t`` (0 beyond the ends)."""
         if len(self.t) < 2 or t < self.t[0] or t >= self.t[-1]:
             return np.zeros(self.y.shape[1])
         i = int(np.searchsorted(self.t, t, side='right')) - 1

@@ -60,7 +60,7 @@ class StatusSummary:
 class StatusPeriod:
     """One status period of a :class:`~rotor_vib_node.solver.simulation.Simulation`.
 
-    Module docstring.
+    See the module docstring.
 
     ``wall_s``: a monotonic clock reading (the real-time factor is simulated seconds per such
     second).

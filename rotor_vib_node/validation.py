@@ -148,12 +148,15 @@ class Fields:
         self._used: set[str] = set()
 
     def field(self, key: str) -> str:
+        """Return the dotted path of ``key`` in the document."""
         return f'{self.path}.{key}' if self.path else key
 
     def has(self, key: str) -> bool:
+        """Return True if ``key`` is present."""
         return key in self.data
 
     def raw(self, key: str, default: Any = _MISSING) -> Any:
+        """Return the value of ``key`` unchecked (``default`` if absent; required without one)."""
         self._used.add(key)
         if key not in self.data or self.data[key] is None:
             if default is _MISSING:
@@ -162,16 +165,20 @@ class Fields:
         return self.data[key]
 
     def number(self, key: str, default: Any = _MISSING, **bounds) -> float:
+        """Return the number at ``key``, checked against ``bounds``."""
         value = self.raw(key, default)
         return check_number(self.source, self.field(key), value, **bounds)
 
     def integer(self, key: str, default: Any = _MISSING, **bounds) -> int:
+        """Return the integer at ``key``, checked against ``bounds``."""
         return int(self.number(key, default, integer=True, **bounds))
 
     def text(self, key: str, default: Any = _MISSING, **options) -> str:
+        """Return the text at ``key``, checked against ``options``."""
         return check_text(self.source, self.field(key), self.raw(key, default), **options)
 
     def boolean(self, key: str, default: Any = _MISSING) -> bool:
+        """Return the boolean at ``key``."""
         value = self.raw(key, default)
         if not isinstance(value, bool):
             raise ConfigError(
@@ -182,6 +189,7 @@ class Fields:
     def numbers(
         self, key: str, length: int | None = None, default: Any = _MISSING, **bounds
     ) -> list[float]:
+        """Return the list of numbers at ``key``, of ``length`` if given, each checked."""
         values = self.raw(key, default)
         if not isinstance(values, (list, tuple)):
             raise ConfigError(
@@ -197,6 +205,7 @@ class Fields:
         ]
 
     def sub(self, key: str, default: Any = _MISSING) -> 'Fields':
+        """Return the mapping at ``key`` as Fields."""
         return Fields(self.raw(key, default), self.source, self.field(key))
 
     def items(
@@ -213,6 +222,7 @@ class Fields:
         return [(f'{self.field(key)}[{i}]', v) for i, v in enumerate(values)]
 
     def subs(self, key: str, default: Any = _MISSING, allow_empty: bool = True) -> list['Fields']:
+        """Return the entries of the list at ``key``, each as Fields."""
         return [Fields(v, self.source, path) for path, v in self.items(key, default, allow_empty)]
 
     def done(self) -> None:

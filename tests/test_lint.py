@@ -24,7 +24,7 @@ def test_ament_flake8():
 @pytest.mark.linter
 def test_public_functions_and_classes_have_docstrings():
     out = subprocess.run(
-        [sys.executable, '-m', 'flake8', '--select=D101,D103', str(REPO / 'rotor_vib_node')],
+        [sys.executable, '-m', 'flake8', '--select=D101,D102,D103', str(REPO / 'rotor_vib_node')],
         capture_output=True,
         text=True,
         timeout=300,

@@ -80,7 +80,7 @@ def test_roll_about_the_spin_axis_gives_no_translational_load(paper):
 def test_centripetal_load_of_an_offset_engine(paper):
     """Engine 2 m above the centre of a steady yaw rotation.
 
-    M w^2 r outward (up), no Coriolis force at rest.
+    The load is m w^2 r outward (up), no Coriolis force at rest.
     """
     w = 1.5
     loads = ManeuverLoads(paper, origin_offset_m=body_to_rotor([0, 0, 2.0]))

@@ -52,6 +52,7 @@ class Streams:
 
     @property
     def fs_hz(self) -> float:
+        """Return the sample rate (Hz)."""
         return 1.0 / self.sample_period_s
 
     def longest_segment(self) -> slice:
@@ -190,6 +191,7 @@ class FlightInputs:
 
     @property
     def empty(self) -> bool:
+        """Return True if the bag recorded no flight inputs."""
         return len(self.twist_t) == 0 and len(self.speed_t) == 0
 
     @property

@@ -46,6 +46,7 @@ class Mode:
     shape: np.ndarray  # complex eigenvector (displacement part, n_dof), max |translation| = 1
 
     def as_dict(self) -> dict:
+        """Return the mode as JSON-ready data."""
         return {
             'frequency_hz': self.frequency_hz,
             'damping_ratio': self.damping_ratio,
@@ -136,6 +137,7 @@ class Campbell:
         return out
 
     def as_dict(self) -> dict:
+        """Return the diagram as JSON-ready data."""
         return {
             'speeds_rpm': [float(s) for s in self.speeds_rpm],
             'modes': [[m.as_dict() for m in ms] for ms in self.modes],
@@ -225,6 +227,7 @@ class UnbalanceResponse:
         return fwd + bwd
 
     def as_dict(self) -> dict:
+        """Return the response as JSON-ready data."""
         return {
             'speeds_rpm': [float(s) for s in self.speeds_rpm],
             'nodes': self.nodes,

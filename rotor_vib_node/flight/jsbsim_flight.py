@@ -151,6 +151,7 @@ class Flight:
 
     # ---------------------------------------------------------------- start-up
     def start(self) -> None:
+        """Load the aircraft, trim it at the initial condition and engage the holds."""
         import jsbsim
 
         s = self.script
@@ -220,10 +221,12 @@ class Flight:
 
     @property
     def t_s(self) -> float:
+        """Return the flight time (s)."""
         return self._steps * self.dt
 
     @property
     def finished(self) -> bool:
+        """Return True once the script's duration has been flown."""
         return self.t_s >= self.script.duration_s - 1e-9
 
     def _step_fdm(self) -> None:
@@ -314,6 +317,7 @@ class Flight:
         return self.fdm['accelerations/Nz']
 
     def sample(self) -> FlightSample:
+        """Return the current state as a :class:`FlightSample`."""
         f = self.fdm
         phi, theta, psi = f['attitude/phi-rad'], f['attitude/theta-rad'], f['attitude/psi-rad']
         return FlightSample(

@@ -208,6 +208,7 @@ class BagWriter:
         self.write_raw(topic, serialize(msg), stamp_ns)
 
     def write_raw(self, topic: str, data: bytes, stamp_ns: int) -> None:
+        """Write one serialized message (CDR bytes) on ``topic`` at ``stamp_ns``."""
         f = self.files[-1]
         if f['start_ns'] is not None and (
             (self.split_size and f['bytes'] >= self.split_size)
@@ -291,6 +292,7 @@ class BagWriter:
         self._last_meta = time.monotonic()
 
     def close(self) -> None:
+        """Finish the current file and write the final ``metadata.yaml``."""
         self._close_file()
         self._write_metadata()
 

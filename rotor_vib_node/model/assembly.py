@@ -128,18 +128,22 @@ class RotorModel:
 
     @property
     def n_nodes(self) -> int:
+        """Return the number of shaft nodes."""
         return len(self.z_nodes_m)
 
     @property
     def n_dof(self) -> int:
+        """Return the number of DOFs."""
         return self.M.shape[0]
 
     @property
     def K_linear(self) -> np.ndarray:
+        """Return K + K_bearing, the stiffness of the linear analyses."""
         return self.K + self.K_bearing
 
     @property
     def C_linear(self) -> np.ndarray:
+        """Return the damping of the linear analyses (module docstring)."""
         return self.C_rayleigh + self.C_support + self.C_bearing
 
     @property
@@ -178,9 +182,11 @@ class RotorModel:
 
     @property
     def nonlinear_dofs(self) -> np.ndarray:
+        """Return the journal and ring DOFs of every support (the nonlinear DOFs)."""
         return np.concatenate([self.journal_dofs.ravel(), self.ring_dofs.ravel()])
 
     def resolve(self, loc: Location) -> int:
+        """Return the node index of a location."""
         return resolve_location(self.definition, self.z_nodes_m, loc)
 
     def unbalance_vector(self) -> tuple[np.ndarray, np.ndarray]:

@@ -112,10 +112,12 @@ class Support:
 
     @property
     def ball_bearing(self) -> BallBearing:
+        """Return the support's ball bearing."""
         return self.element('ball_bearing')
 
     @property
     def squeeze_film_damper(self) -> SqueezeFilmDamper | None:
+        """Return the support's squeeze-film damper, or None."""
         return self.element('squeeze_film_damper')
 
 

@@ -55,7 +55,7 @@ GRAVITY_M_S2 = 9.80665
 def body_to_rotor(vec_body) -> np.ndarray:
     """Return a REP-103 body-frame vector (x fwd, y left, z up) in the rotor frame.
 
-    X left, y up, z fwd.
+    Rotor frame: x left, y up, z fwd.
     """
     v = np.asarray(vec_body, dtype=float)
     return np.array([v[1], v[2], v[0]])
@@ -92,6 +92,7 @@ class ManeuverState:
         accel_body=(0, 0, 0),
         gravity_body=(0, 0, 0),
     ) -> 'ManeuverState':
+        """Return the state from REP-103 body rates and velocity (and their rates, gravity)."""
         return ManeuverState(
             body_to_rotor(omega_body),
             body_to_rotor(omega_dot_body),
@@ -127,6 +128,7 @@ class ManeuverState:
 
     @property
     def is_zero(self) -> bool:
+        """Return True if the frame does not move and there is no gravity."""
         return not (
             np.any(self.omega_rad_s)
             or np.any(self.omega_dot_rad_s2)
@@ -164,7 +166,7 @@ def _z_of_dofs(model: RotorModel) -> tuple[np.ndarray, np.ndarray]:
 def rigid_field(model: RotorModel, value0: np.ndarray, slope: np.ndarray) -> np.ndarray:
     """DOF vector of the lateral field ``(fx, fy)(z) = value0 + slope * z``.
 
-    Value0, slope: 2-vectors.
+    ``value0`` and ``slope`` are 2-vectors.
     """
     z_nodes, z_rings = _z_of_dofs(model)
     q = np.zeros(model.n_dof)

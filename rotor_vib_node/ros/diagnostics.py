@@ -42,11 +42,13 @@ class Health:
     values: dict = field(default_factory=dict)
 
     def flag(self, level: int, reason: str) -> None:
+        """Raise the level to ``level`` (if higher) and add ``reason`` to the message."""
         self.level = max(self.level, level)
         self.reasons.append(reason)
 
     @property
     def message(self) -> str:
+        """Return the reasons, or "ok"."""
         return '; '.join(self.reasons) if self.reasons else 'ok'
 
 
@@ -173,6 +175,7 @@ class DiagnosticsPublisher:
         )
 
     def publish(self) -> None:
+        """Publish one DiagnosticArray of what ``collect()`` returns now."""
         from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 
         msg = DiagnosticArray()

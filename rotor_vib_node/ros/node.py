@@ -352,7 +352,7 @@ class RotorVibNode(Node):
     def _health(self) -> dict:
         """/diagnostics: this node's health over the period since the last call.
 
-        Ros/diagnostics.py.
+        Levels and thresholds: ``ros/diagnostics.py``.
         """
         last, mark = self._diag_mark, self._diagnostic_mark()
         self._diag_mark = mark

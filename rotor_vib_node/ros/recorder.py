@@ -144,6 +144,7 @@ class Recorder(Node):
         return on_message
 
     def finish(self) -> str:
+        """Close the bag; return the line that reports received and written counts."""
         self.bag.close()
         lines = [
             f'{t}: received {self.received[t]}, written {self.bag.counts[t]}'

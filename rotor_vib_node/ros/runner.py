@@ -43,6 +43,7 @@ class StopRequest:
 
     @property
     def requested(self) -> bool:
+        """Return True once SIGINT or SIGTERM arrived."""
         return self.count > 0
 
     def _handle(self, signum, frame) -> None:

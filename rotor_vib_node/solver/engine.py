@@ -103,6 +103,7 @@ class Engine(Stepper):
         return 1 + int(round(math.log(speed_rad_s / 10.0) / math.log1p(SPEED_GRID_STEP_REL)))
 
     def grid_speed(self, index: int) -> float:
+        """Return the speed (rad/s) of grid point ``index``."""
         return 0.0 if index == 0 else 10.0 * (1.0 + SPEED_GRID_STEP_REL) ** (index - 1)
 
     def factors(self, speed_rad_s: float, level: int = 0):
@@ -170,6 +171,7 @@ class Engine(Stepper):
 
     # ---------------------------------------------------------------- state and stepping
     def initial_state(self, inputs: Inputs, t0: float = 0.0) -> RotorState:
+        """Return the state at rest at ``t0`` (``Stepper.initial_state``)."""
         n = self.n
         st = RotorState(
             t0,
@@ -191,6 +193,7 @@ class Engine(Stepper):
         return st
 
     def outputs(self, st: RotorState) -> np.ndarray:
+        """Return the output channels of ``st`` (``Stepper.outputs``)."""
         return self.out_rows @ st.q
 
     def _kernel(
@@ -256,7 +259,7 @@ class Engine(Stepper):
     def advance(self, st: RotorState, n_steps: int, inputs: InputFn) -> np.ndarray:
         """Advance ``st`` (in place) by ``n_steps`` steps; returns (n_steps, n_out + 2).
 
-        Outputs, speed, angle.
+        Columns: the outputs, the speed, the spin angle.
         """
         t_end = st.t + n_steps * self.h
         end = inputs(t_end)

@@ -129,7 +129,7 @@ def trig_table(en: np.ndarray) -> np.ndarray:
 def support_forces(qn, vn, angles, ek, ed, ep, ea, en, vel_weight, f, T):
     """Fill f (m,) and T (m, m) for the compact nonlinear state (qn, vn) and rotating angles.
 
-    Module docstring.
+    See the module docstring.
     """
     nmax = 1
     for e in range(en.shape[0]):

@@ -57,6 +57,7 @@ class SolverSettings:
     refactor_maneuver_tol: float = 1e-2
 
     def validate(self) -> None:
+        """Raise ValueError unless gamma and beta are unconditionally stable."""
         if not (
             0.0 < self.beta <= 0.5
             and self.gamma >= 0.5
@@ -96,6 +97,7 @@ class RotorState:
     iterations_last: int = 0  # most Newton iterations of a step in the last step or advance call
 
     def copy(self) -> 'RotorState':
+        """Return a deep copy."""
         return copy.deepcopy(self)
 
     def save(self, path) -> None:
@@ -114,6 +116,7 @@ class RotorState:
 
     @staticmethod
     def load(path) -> 'RotorState':
+        """Read a state written by :meth:`save`."""
         with np.load(path) as d:
             steps, failures, its = (int(x) for x in d['counters'])
             return RotorState(

@@ -50,6 +50,7 @@ class ReducedModel:
 
     @property
     def n(self) -> int:
+        """Return the number of reduced coordinates."""
         return self.T.shape[1]
 
 

@@ -48,10 +48,12 @@ class OutputLayout:
 
     @property
     def n_filtered(self) -> int:
+        """Return the number of filtered channels (displacements and the speed)."""
         return len(self.index) + 1  # + spool speed
 
     @staticmethod
     def of(model: RotorModel) -> 'OutputLayout':
+        """Return the output layout of a model: bearings' journals and rings, then disks."""
         d = model.definition
         disk_dofs = np.array(
             [[NODE_DOF * n, NODE_DOF * n + 1] for n in model.disk_nodes], dtype=int
@@ -156,14 +158,17 @@ class Simulation:
 
     @property
     def iterations(self) -> int:
+        """Return the engine's Newton iterations so far."""
         return self.engine.iterations
 
     @property
     def halvings(self) -> int:
+        """Return the engine's step halvings so far."""
         return self.engine.halvings
 
     @property
     def max_iterations_seen(self) -> int:
+        """Return the most Newton iterations of a step so far."""
         return self.engine.max_iterations_seen
 
     def period_max_iterations(self) -> int:

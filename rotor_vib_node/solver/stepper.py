@@ -44,15 +44,19 @@ class Stepper:
     halvings: int
 
     def initial_state(self, inputs: Inputs, t0: float = 0.0) -> RotorState:
+        """Return the state at rest at ``t0`` with the acceleration the equations give."""
         raise NotImplementedError
 
     def advance(self, st: RotorState, n_steps: int, inputs: InputFn) -> np.ndarray:
+        """Advance ``st`` in place; return (n_steps, n_out + 2) outputs, speed, angle."""
         raise NotImplementedError
 
     def outputs(self, st: RotorState) -> np.ndarray:
+        """Return the output channels of ``st``."""
         raise NotImplementedError
 
     def prepare(self, max_speed_rad_s: float) -> int:
+        """Prepare up to ``max_speed_rad_s`` now; return how many Jacobians are prepared."""
         return 0
 
     def warm_up(self, st: RotorState, inputs: InputFn) -> None:
@@ -90,19 +94,24 @@ class ReferenceEngine(Stepper):
 
     @property
     def iterations(self) -> int:
+        """Return the Newton iterations so far."""
         return self.solver.stats.iterations
 
     @property
     def halvings(self) -> int:
+        """Return the step halvings so far."""
         return self.solver.stats.halvings
 
     def initial_state(self, inputs: Inputs, t0: float = 0.0) -> RotorState:
+        """Return :meth:`NewmarkSolver.initial_state`."""
         return self.solver.initial_state(inputs, t0)
 
     def outputs(self, st: RotorState) -> np.ndarray:
+        """Return the output channels of ``st``."""
         return st.q[self.index]
 
     def advance(self, st: RotorState, n_steps: int, inputs: InputFn) -> np.ndarray:
+        """Advance ``st`` in place by ``n_steps`` solver steps (``Stepper.advance``)."""
         out = np.empty((n_steps, len(self.index) + 2))
         most = 0
         for k in range(n_steps):

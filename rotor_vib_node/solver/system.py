@@ -78,6 +78,7 @@ class RotorSystem:
 
     @property
     def n_dof(self) -> int:
+        """Return the number of DOFs."""
         return self.M.shape[0]
 
     def cage_ratios(self) -> np.ndarray:
@@ -105,6 +106,7 @@ class RotorSystem:
     def external_force(
         self, speed_rad_s: float, accel_rad_s2: float, psi_rad: float, maneuver: ManeuverState
     ) -> np.ndarray:
+        """Return F_e: unbalance at this speed, acceleration and angle, and the maneuver loads."""
         c, s = np.cos(psi_rad), np.sin(psi_rad)
         F = speed_rad_s**2 * (self.unb_a * c + self.unb_b * s) + accel_rad_s2 * (
             self.unb_a * s - self.unb_b * c

@@ -47,6 +47,7 @@ class SupportElement:
 
     @property
     def key(self) -> str:
+        """Return the kind's YAML key."""
         return self.kind.key
 
 

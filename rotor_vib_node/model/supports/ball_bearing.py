@@ -5,8 +5,8 @@ With the relative displacement ``(dx, dy) = journal - ring`` and ball ``i`` at a
 ``theta_i = theta_cage + 2 pi i / N_b``, its contact deflection is
 ``delta_i = dx cos theta_i + dy sin theta_i - gamma_0`` (gamma_0: radial clearance) and
 
-    F_journal = - C_b sum_i max(delta_i, 0)^(3/2) (cos theta_i, sin theta_i),   F_ring = -
-    F_journal.
+    F_journal = - C_b sum_i max(delta_i, 0)^(3/2) (cos theta_i, sin theta_i),
+    F_ring = - F_journal.
 
 The paper writes eq. (15) without the minus sign, as the restoring force's magnitude; the sign here
 makes it oppose the deflection. The cage turns at ``r_i / (r_i + r_o)`` of the shaft speed (outer
@@ -204,6 +204,7 @@ class BallBearingKind(ElementKind):
     n_columns = 3
 
     def parse(self, f: Fields) -> BallBearing:
+        """Return the validated bearing (``base.ElementKind.parse``)."""
         out = BallBearing(
             n_balls=f.integer('n_balls', minimum=3, maximum=200),
             radial_clearance_m=f.number('radial_clearance_mm', nonnegative=True) * MM,
@@ -227,17 +228,21 @@ class BallBearingKind(ElementKind):
         return out
 
     def linear_stiffness_N_m(self, params: BallBearing) -> float:
+        """Return ``linearised_stiffness_N_m``."""
         return params.linearised_stiffness_N_m
 
     def angle_ratio(self, params: BallBearing) -> float:
+        """Return the cage speed / shaft speed."""
         return cage_ratio(params.inner_race_diameter_m, params.outer_race_diameter_m)
 
     def rolling_elements(self, params: BallBearing) -> int:
+        """Return the number of balls."""
         return params.n_balls
 
     def reference_force(
         self, params: BallBearing, d, d_dot, angle_rad, velocity_weight, position_tangent=True
     ):
+        """Return :func:`hertz_force` and its exact tangent (no velocity dependence)."""
         fx, fy, tangent = hertz_force(
             float(d[0]),
             float(d[1]),
@@ -249,6 +254,7 @@ class BallBearingKind(ElementKind):
         return np.array([fx, fy]), tangent
 
     def pack(self, params: BallBearing) -> list[float]:
+        """Return the kernel row (columns CLEARANCE, CONTACT_STIFFNESS, N_BALLS)."""
         row = [0.0] * self.n_columns
         row[CLEARANCE] = params.radial_clearance_m
         row[CONTACT_STIFFNESS] = params.contact_stiffness

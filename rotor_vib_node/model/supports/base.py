@@ -64,7 +64,7 @@ class ElementKind:
     def linear_stiffness_N_m(self, params) -> float:
         """Isotropic stiffness between a and b for the linear analyses.
 
-        Eigenvalues, Campbell, Rayleigh.
+        Used by the eigenvalues, the Campbell diagram and Rayleigh damping.
         """
         return 0.0
 

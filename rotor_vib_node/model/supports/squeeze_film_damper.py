@@ -1,6 +1,4 @@
-"""Squeeze-film dampers: short-bearing.
-
-Cavitated (pi-film) forces with closed-form integrals (eqs. 16-17).
+"""Squeeze-film dampers: short-bearing, cavitated (pi-film) forces in closed form (eqs. 16-17).
 
 Derivation (short-bearing Reynolds equation, no journal spin in a damper). With the ring at
 eccentricity ``e`` (``epsilon = e / C``) in direction ``phi`` and film thickness ``h = C (1 +
@@ -148,7 +146,7 @@ def linear_damping(
 ) -> float:
     """Damping coefficient (N s/m) of the centred damper.
 
-    Pi mu R L^3 / (2 C^3) (pi-film), twice that full film.
+    It is ``pi mu R L^3 / (2 C^3)`` for the pi-film, twice that for the full film.
     """
     c = math.pi * viscosity_Pa_s * radius_m * length_m**3 / (2.0 * clearance_m**3)
     return 2.0 * c if cavitation == 'full' else c
@@ -281,6 +279,7 @@ class SqueezeFilmDamperKind(ElementKind):
     n_columns = 6
 
     def parse(self, f: Fields) -> SqueezeFilmDamper:
+        """Return the validated damper (``base.ElementKind.parse``)."""
         out = SqueezeFilmDamper(
             radial_clearance_m=f.number('radial_clearance_mm', positive=True) * MM,
             diameter_m=f.number('diameter_mm', positive=True) * MM,
@@ -331,6 +330,7 @@ class SqueezeFilmDamperKind(ElementKind):
         return F, T
 
     def pack(self, params: SqueezeFilmDamper) -> list[float]:
+        """Return the kernel row (columns RADIUS ... CONTACT_STIFFNESS)."""
         row = [0.0] * self.n_columns
         row[RADIUS] = params.diameter_m / 2.0
         row[LENGTH] = params.length_m
