@@ -84,7 +84,7 @@ test-offline: setup
 
 # The same checks as tests/test_lint.py (which make test runs), with flake8's own report.
 lint: setup
-	$(VENV)/bin/ament_flake8 rotor_vib_node tests tools launch setup.py
+	$(VENV)/bin/ament_flake8 rotor_vib_node tests tools scripts launch setup.py
 	$(PY) -m flake8 --select=D101,D102,D103 rotor_vib_node
 
 RUNS ?= 5

@@ -1,7 +1,7 @@
 """Batches of consecutive output samples: the ROS-free form of what the node publishes.
 
 The same dataclasses are produced by the live node and by the offline simulator, and are what
-:mod:`rotor_vib_node.io.conversions` turns into (and back from) ``rotor_vib_msgs`` messages.
+:mod:`rotor_vib_node.formats.conversions` turns into (and back from) ``rotor_vib_msgs`` messages.
 Arrays are numpy, SI units: metres, rad/s, rad, seconds.
 """
 

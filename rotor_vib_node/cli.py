@@ -404,7 +404,7 @@ def _add_bag_repair(p):
 def _bag_repair(args) -> int:
     import json
 
-    from .io.repair import repair_bag
+    from .formats.repair import repair_bag
 
     result = repair_bag(
         args.bag, progress=(lambda m: print(m, file=sys.stderr)) if args.json else print

@@ -72,8 +72,7 @@ try:  # pragma: no cover - exercised by whichever path is installed
 
     def _cached(decorate, f):
         # numba picks a function's cache location when it is decorated; set ours just for that
-        # moment
-        # so that other libraries' numba caches in the same process stay where they were
+        # moment so that other libraries' numba caches in the same process stay where they were
         old = numba.config.CACHE_DIR
         numba.config.CACHE_DIR = _CACHE_DIR
         try:

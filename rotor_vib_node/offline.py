@@ -1,7 +1,7 @@
 """``rotor-vib simulate``: run a scenario as fast as the machine allows and write it to a bag.
 
-The bag has the node's topics and message types (see :data:`rotor_vib_node.io.bag.TOPICS`): the
-output batches as the node publishes them, a RotorStatus every ``STATUS_PERIOD_S`` of simulated
+The bag has the node's topics and message types (see :data:`rotor_vib_node.formats.bag.TOPICS`):
+the output batches as the node publishes them, a RotorStatus every ``STATUS_PERIOD_S`` of simulated
 time, and the inputs (``/aircraft/twist``, ``/engine/spool_speed`` in rpm) at 100 Hz. Stamps are
 simulated time from 0 (as with ``use_sim_time``). The scenario and rotor files and the software
 version are in the bag's ``custom_data``, so the bag explains itself.
@@ -67,8 +67,8 @@ def simulate_to_bag(
     from geometry_msgs.msg import TwistStamped
     from std_msgs.msg import Float64
 
-    from .io import conversions as conv
-    from .io.bag import BagWriter
+    from .formats import conversions as conv
+    from .formats.bag import BagWriter
     from .status import StatusPeriod
 
     duration = sc.duration_s if duration_s is None else duration_s

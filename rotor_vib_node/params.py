@@ -46,8 +46,7 @@ class NodeParams:
         'aircraft/accel'  # geometry_msgs/AccelStamped at the CG; "" = not subscribed
     )
     # the rotor frame's origin (the rotor's z = 0 station) relative to the aircraft's CG, REP-103
-    # body
-    # frame, m: the maneuver loads are transported from the CG to it
+    # body frame, m: the maneuver loads are transported from the CG to it
     engine_position_m: tuple = field(default_factory=lambda: (0.0, 0.0, 0.0))
 
     @property

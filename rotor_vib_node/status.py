@@ -3,9 +3,9 @@
 :class:`StatusPeriod` collects one status period (the output batches published in it, the solver's
 counters at its start) and :meth:`StatusPeriod.close` turns it into a :class:`StatusSummary`, the
 plain data of one ``rotor_vib_msgs/RotorStatus``
-(:func:`rotor_vib_node.io.conversions.status_msg`). The meaning of every field is the message's
-(``msg_defs/msg/RotorStatus.msg``): speed and simulated time of the state, real-time factor and
-Newton iterations over the period, counters since the start.
+(:func:`rotor_vib_node.formats.conversions.status_msg`). The meaning of every field is the
+message's (``msg_defs/msg/RotorStatus.msg``): speed and simulated time of the state, real-time
+factor and Newton iterations over the period, counters since the start.
 """
 
 from __future__ import annotations

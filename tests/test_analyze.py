@@ -94,7 +94,7 @@ def flight_bag(steady_bag, path, dropped):
     from rclpy.serialization import deserialize_message
     from rotor_vib_msgs.msg import BearingDisplacement
     from rotor_vib_node.analysis.bagread import raw_messages, STREAM_TOPICS
-    from rotor_vib_node.io.bag import BagWriter
+    from rotor_vib_node.formats.bag import BagWriter
     from std_msgs.msg import String
 
     raw, _ = raw_messages(steady_bag, STREAM_TOPICS)

@@ -5,7 +5,7 @@ import array
 import numpy as np
 import pytest
 from rotor_vib_node.batches import BearingBatch, DiskBatch
-from rotor_vib_node.io import conversions as conv
+from rotor_vib_node.formats import conversions as conv
 
 
 def make_bearing_batch(n=7, first=42, start=12.25):

@@ -134,8 +134,7 @@ def test_node_and_recorder_publish_their_health(ros_context, tmp_path):
     node_name, rec_name = 'rotor_vib_node: simulation', 'rotor_vib_recorder: bag'
     try:
         # OK while stepping (a pace is known) and fed: the twist we publish is counted. How many
-        # arrive
-        # per status period depends on how often this loop gets the CPU, so the condition is
+        # arrive per status period depends on how often this loop gets the CPU, so the condition is
         # "some".
         def fed_ok(s):
             return (

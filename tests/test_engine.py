@@ -95,8 +95,7 @@ def test_reduced_model_matches_the_full_order_model(paper, case):
     red, sim = histories(paper, inputs, duration, 'reduced', dt=2e-5)
     assert sim.engine.n < 40
     # the modified Newton iteration (grid Jacobians, no film position derivative) stays fast: about
-    # 2
-    # per step in steady operation, up to 3.6 in these start-up transients
+    # 2 per step in steady operation, up to 3.6 in these start-up transients
     assert sim.iterations / sim.state.steps < 4.0
     half = len(full) // 2
     for k in range(full.shape[1]):
@@ -135,14 +134,12 @@ def test_python_fallback_gives_the_same_numbers(paper, tmp_path):
     import sys
 
     code = (
-        'import numpy as np, math\n'
-        'from rotor_vib_node.model.assembly import load_model\n'
+        'import numpy as np, math\nfrom rotor_vib_node.model.assembly import load_model\n'
         'from rotor_vib_node.solver.engine import Engine\n'
         'from rotor_vib_node.solver.newmark import Inputs\n'
         f"m = load_model(r'{REPO / 'config' / 'gas_generator.yaml'}')\n"
         'e = Engine(m, 1e-5, reduced=True, output_index=np.arange(8))\n'
-        'w = 27000 * 2 * math.pi / 60\n'
-        'st = e.initial_state(Inputs(w))\n'
+        'w = 27000 * 2 * math.pi / 60\nst = e.initial_state(Inputs(w))\n'
         'out = e.advance(st, 30, lambda t: Inputs(w))\n'
         "np.save(r'%s', out)\n"
     )

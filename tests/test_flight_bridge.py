@@ -68,9 +68,8 @@ class Listener:
             [],
         )
         # best effort as the bridge offers, with a queue deep enough that a listener which gets
-        # less CPU
-        # than the bridge for a moment does not overwrite what it has not taken yet (as the
-        # recorder)
+        # less CPU than the bridge for a moment does not overwrite what it has not taken yet (as
+        # the recorder)
         sensor = QoSProfile(depth=1000, reliability=ReliabilityPolicy.BEST_EFFORT)
         self.node.create_subscription(TwistStamped, 'aircraft/twist', self.twist.append, sensor)
         self.node.create_subscription(
@@ -119,8 +118,8 @@ def test_a_short_flight_publishes_physically_sensible_values_with_clock(ros_cont
             'the bridge did not finish'
         )
         # the bridge waited for the last /clock to be acknowledged before it exited; the
-        # best-effort
-        # samples published just before it may still be on their way: take them (bounded)
+        # best-effort samples published just before it may still be on their way: take them
+        # (bounded)
         spin_until(
             listener.ex,
             lambda: bool(listener.twist) and stamp(listener.twist[-1]) >= 4.0 - 1e-6,
@@ -350,9 +349,8 @@ def test_bridge_node_recorder_end_to_end_with_a_bridge_restart(
         ), 'node or recorder did not start'
         for _ in range(2):
             # fly; when the bridge has finished the node reports stale inputs and keeps running;
-            # then
-            # the bridge is started again and the node follows it (off real time: /clock restarts
-            # at 0)
+            # then the bridge is started again and the node follows it (off real time: /clock
+            # restarts at 0)
             proc = bridge(
                 script,
                 '-p',
@@ -440,8 +438,7 @@ def test_rotor_vib_fly_records_the_flight_and_writes_its_report(tmp_path):
     }
     out = tmp_path / 'run'
     # what is checked (the whole flight recorded, the report) is not about wall time: off real
-    # time, on
-    # the bridge's /clock, so that a busy machine cannot make the node fall behind
+    # time, on the bridge's /clock, so that a busy machine cannot make the node fall behind
     r = subprocess.run(
         [
             sys.executable,
@@ -466,8 +463,7 @@ def test_rotor_vib_fly_records_the_flight_and_writes_its_report(tmp_path):
     assert rows['roll right']['body_rate_peak_rad_s'][0] > 0.8
     assert rows['chop']['spool_speed_rpm'][0] < rows['trimmed']['spool_speed_rpm'][0] - 3000
     # the recorder wrote every input it received, and received the flight (251 samples; best
-    # effort, so
-    # allow a loaded machine to lose one or two) and the streams have no gap
+    # effort, so allow a loaded machine to lose one or two) and the streams have no gap
     import re
 
     received, written = map(

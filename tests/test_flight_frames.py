@@ -74,8 +74,7 @@ def test_known_attitudes_in_words():
     r = frames.rotation_zyx(*frames.euler_rep103(0.0, math.radians(30), math.radians(90)))
     np.testing.assert_allclose(r @ [1, 0, 0], [math.cos(math.radians(30)), 0, 0.5], atol=1e-12)
     # heading north, rolled 90 deg right (right wing down): the canopy (body z) points right, i.e.
-    # east,
-    # and the left wing (body y) points up
+    # east, and the left wing (body y) points up
     r = frames.rotation_zyx(*frames.euler_rep103(math.radians(90), 0.0, 0.0))
     np.testing.assert_allclose(r @ [0, 0, 1], [1, 0, 0], atol=1e-12)
     np.testing.assert_allclose(r @ [0, 1, 0], [0, 0, 1], atol=1e-12)

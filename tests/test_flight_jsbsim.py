@@ -45,8 +45,7 @@ def test_a_roll_command_rolls_with_its_sign_and_the_attitude_follows_the_publish
     p = np.array([s.rates_flu_rad_s[0] for s in window(samples, 1.5, 3.0)])
     assert np.all(np.sign(p) == sign) and abs(np.mean(p) - sign * 1.0) < 0.2, p
     # known attitude change: the REP-103 roll rate integrated over the roll is the change of the
-    # bank
-    # angle JSBSim reports (small pitch and yaw, so Euler-angle rate = body rate about x)
+    # bank angle JSBSim reports (small pitch and yaw, so Euler-angle rate = body rate about x)
     seg = window(samples, 0.0, 2.0)
     dt = seg[1].t_s - seg[0].t_s
     integrated = float(np.sum([s.rates_flu_rad_s[0] for s in seg[1:]]) * dt)
@@ -67,8 +66,8 @@ def test_a_pull_up_raises_the_load_factor_and_is_a_negative_rep103_pitch_rate():
     assert np.all(q < -0.05), q
     assert pull[-1].euler_jsbsim_rad[1] > level[-1].euler_jsbsim_rad[1] + math.radians(5)
     # level flight flies forward with body velocity along +x, wings level; 180 m/s calibrated is
-    # about
-    # 207 m/s true at 3048 m (density ratio 0.738: 180 / sqrt(0.738) = 209.5, less compressibility)
+    # about 207 m/s true at 3048 m (density ratio 0.738: 180 / sqrt(0.738) = 209.5, less
+    # compressibility)
     v = level[-1].velocity_flu_m_s
     assert 200 < v[0] < 212 and abs(v[1]) < 1.0 and abs(v[2]) < 10.0
     x, y, z, w = level[-1].quaternion_enu_flu

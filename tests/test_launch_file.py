@@ -103,8 +103,7 @@ def test_launch_file_starts_the_packaged_node(description):
     assert set(nodes[2].kwargs['parameters'][0]) <= set(BRIDGE_DEFAULTS)
     float(arguments['real_time_factor']['default_value'])
     # the bridge waits for the node, and for the recorder too when recording: evaluate the
-    # expression
-    # the way launch does, with the record argument substituted
+    # expression the way launch does, with the record argument substituted
     expr = nodes[2].kwargs['parameters'][0]['wait_for_subscribers'].args[0]
     for record, wanted in (('true', 2), ('false', 1), ('True', 2)):
         text = ''.join(

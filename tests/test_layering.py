@@ -32,6 +32,13 @@ def _modules(outside=()):
     ]
 
 
+def test_every_subpackage_is_a_regular_package():
+    """setup.py's find_packages skips a folder without __init__.py; editable installs do not."""
+    folders = {p.parent for p in PACKAGE.rglob('*.py') if '__pycache__' not in p.parts}
+    bare = [str(f.relative_to(REPO)) for f in folders if not (f / '__init__.py').is_file()]
+    assert sorted(bare) == []
+
+
 def test_only_ros_imports_rclpy():
     offenders = [
         str(p.relative_to(REPO)) for p in _modules(outside=('ros',)) if 'rclpy' in _imports(p)
@@ -66,9 +73,8 @@ def test_the_physics_imports_no_ros():
 def test_simulating_to_a_bag_loads_no_rclpy(tmp_path):
     """Executed, not only scanned: the offline CLI path imports no rclpy module."""
     code = (
-        'import sys\n'
-        'from rotor_vib_node import cli, offline\n'
-        'from rotor_vib_node.io import bag, cdr, conversions, repair\n'
+        'import sys\nfrom rotor_vib_node import cli, offline\n'
+        'from rotor_vib_node.formats import bag, cdr, conversions, repair\n'
         'from rotor_vib_node.analysis import bagread, report\n'
         'from rotor_vib_node.solver import bench\n'
         "print(sorted(m for m in sys.modules if m.split('.')[0] == 'rclpy'))\n"
@@ -82,14 +88,14 @@ def test_simulating_to_a_bag_loads_no_rclpy(tmp_path):
 
 @pytest.mark.parametrize('fill', [False, True])
 def test_cdr_without_rclpy_is_what_rclpy_reads(fill):
-    """Every type the bags hold, serialised by io.cdr.
+    """Every type the bags hold, serialised by formats.cdr.
 
     Deserialised by rclpy (Fast CDR) and by rosbags into the same values; empty and filled
     sequences.
     """
     from rclpy.serialization import deserialize_message, serialize_message
-    from rotor_vib_node.io import cdr
-    from rotor_vib_node.io.bag import TOPICS, typestore
+    from rotor_vib_node.formats import cdr
+    from rotor_vib_node.formats.bag import TOPICS, typestore
     from rotor_vib_node.ros.recorder import message_class
 
     store = typestore()
@@ -107,8 +113,7 @@ def test_cdr_without_rclpy_is_what_rclpy_reads(fill):
         )  # rosbags: see below
         assert repr(a) == repr(b), topic
     # rclpy pads an empty float64 sequence to 8 bytes, which rosbags then refuses; ours does not
-    # pad, and
-    # rclpy reads ours (above), so bags written without rclpy are read by both
+    # pad, and rclpy reads ours (above), so bags written without rclpy are read by both
 
 
 def _fill(msg, rng):

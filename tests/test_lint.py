@@ -10,7 +10,7 @@ import sys
 from conftest import REPO
 import pytest
 
-PATHS = ['rotor_vib_node', 'tests', 'tools', 'launch', 'setup.py']
+PATHS = ['rotor_vib_node', 'tests', 'tools', 'scripts', 'launch', 'setup.py']
 
 
 @pytest.mark.linter

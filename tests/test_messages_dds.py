@@ -8,7 +8,7 @@ from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rosutil import spin_until
 from rotor_vib_msgs.msg import BearingDisplacement, DiskOrbit, RotorStatus
 from rotor_vib_node.batches import DiskBatch
-from rotor_vib_node.io import conversions as conv
+from rotor_vib_node.formats import conversions as conv
 from test_conversions import make_bearing_batch
 
 pytestmark = pytest.mark.dds

@@ -18,7 +18,7 @@ from rclpy.qos import qos_profile_sensor_data, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 from rosutil import package_executable, spin_until, start_process, stop_process
 from rotor_vib_msgs.msg import BearingDisplacement, RotorStatus
-from rotor_vib_node.io import conversions as conv
+from rotor_vib_node.formats import conversions as conv
 from std_msgs.msg import Float64
 
 pytestmark = pytest.mark.dds
@@ -123,8 +123,7 @@ def test_bad_messages_are_rejected_and_reported(ros_context):
             ('absurd speed', lambda: probe.speed.publish(Float64(data=1e9)), 'above'),
             ('nan speed', lambda: probe.speed.publish(Float64(data=math.nan)), 'not finite'),
             # out of order while the twist stream is live (a fresh good message first); after a
-            # stale
-            # gap the order check starts afresh (tests/test_live_inputs.py)
+            # stale gap the order check starts afresh (tests/test_live_inputs.py)
             (
                 'out of order',
                 lambda: (
@@ -227,8 +226,7 @@ def test_clock_jumping_back_resets_the_state(ros_context):
             )
         )
         # a simulator that runs far ahead (2 s in one /clock step): the node computes at most 0.5 s
-        # of
-        # backlog, skips the rest, counts it and leaves a gap in first_sample_index
+        # of backlog, skips the rest, counts it and leaves a gap in first_sample_index
         n = len(probe.batches)
         assert advance(lambda: len(probe.batches) >= n + 3 and probe.statuses)  # running again
         before = last_index(probe)

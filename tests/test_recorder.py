@@ -17,10 +17,8 @@ from rosutil import start_process, stop_process
 from rotor_vib_node.ros.scripted_flight import Phase, play
 
 # What these tests check (completeness, crash safety) is not about wall time: node and recorder
-# follow
-# the /clock of the scripted flight at half real time, so a busy machine does not make the node
-# fall
-# behind and leave gaps that the analysis would rightly report.
+# follow the /clock of the scripted flight at half real time, so a busy machine does not make the
+# node fall behind and leave gaps that the analysis would rightly report.
 SIM_TIME = ['-p', 'use_sim_time:=true']
 HALF_REAL_TIME = 0.5
 
@@ -127,8 +125,7 @@ def test_recorded_flight_is_complete_and_analysable(ros_context, node, tmp_path)
     assert one_x and one_x[0]['frequency_hz'] == pytest.approx(20000 / 60, abs=2.0)
     assert len(flight.bearings) > 100
     # the same flight condition simulated offline (steady 20000 rpm, pull-up q = -3 rad/s at 50
-    # m/s)
-    # gives the same analysis: the 1x line at the same frequency and amplitude
+    # m/s) gives the same analysis: the 1x line at the same frequency and amplitude
     sim_bag = tmp_path / 'simulated'
     r = subprocess.run(
         [
@@ -175,7 +172,7 @@ def test_sigkill_leaves_every_completed_chunk_readable(ros_context, node, tmp_pa
     os.kill(rec.pid, signal.SIGKILL)
     rec.communicate(timeout=10)
     from rotor_vib_node.analysis.bagread import raw_messages, read_streams
-    from rotor_vib_node.io.bag import typestore
+    from rotor_vib_node.formats.bag import typestore
 
     raw, truncated = raw_messages(bag, {'/rotor/bearing_displacement', '/rotor/status'})
     assert truncated  # it was killed mid-file: no summary, a cut chunk
@@ -259,7 +256,7 @@ def test_missing_destination_folder_and_unknown_topic_are_clear_errors(tmp_path)
 
 def test_split_by_size_writes_several_readable_files(tmp_path):
     from rosbags.rosbag2 import Reader
-    from rotor_vib_node.io.bag import BagWriter
+    from rotor_vib_node.formats.bag import BagWriter
 
     with BagWriter(
         tmp_path / 'bag',
@@ -287,7 +284,7 @@ def test_a_full_disk_is_reported_not_swallowed(tmp_path):
     import errno
 
     from rotor_vib_node.errors import RotorVibError
-    from rotor_vib_node.io.bag import BagWriter
+    from rotor_vib_node.formats.bag import BagWriter
 
     with BagWriter(tmp_path / 'bag', {'/rotor/status': 'rotor_vib_msgs/msg/RotorStatus'}) as bag:
 

@@ -132,7 +132,7 @@ def test_bag_layout_and_summary(smoke_bag):
 
 def test_bag_reads_with_rosbags_gap_free_and_finite(smoke_bag):
     from rosbags.rosbag2 import Reader
-    from rotor_vib_node.io.bag import typestore
+    from rotor_vib_node.formats.bag import typestore
 
     out, _ = smoke_bag
     store = typestore()

@@ -79,8 +79,7 @@ def test_a_worker_killed_mid_sweep_does_not_lose_or_repeat_cases(tmp_path):
 
             def kill_a_busy_worker(message):
                 # called by run_sweep after each finished case: at the first, 11 cases are still to
-                # run
-                # and the scheduler has handed some to each worker; kill one that holds a case
+                # run and the scheduler has handed some to each worker; kill one that holds a case
                 if killed or '[1/' not in message:
                     return
                 for address, keys in client.processing().items():

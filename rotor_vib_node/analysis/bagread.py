@@ -14,7 +14,7 @@ import numpy as np
 import yaml
 
 from ..errors import RotorVibError
-from ..io.mcapread import raw_messages
+from ..formats.mcapread import raw_messages
 
 BEARING_TOPIC = '/rotor/bearing_displacement'
 DISK_TOPIC = '/rotor/disk_orbit'
@@ -100,7 +100,7 @@ def _bag_folder(bag: str | Path) -> Path:
 
 
 def _streams(bag: Path, raw: list, damage: list[str]) -> Streams:
-    from ..io.bag import typestore
+    from ..formats.bag import typestore
 
     store = typestore()
     bearings, disks = [], []
@@ -206,7 +206,7 @@ class FlightInputs:
 
 
 def _flight_inputs(raw: list) -> FlightInputs:
-    from ..io.bag import typestore
+    from ..formats.bag import typestore
 
     store = typestore()
     tw, sp, lf, mv = [], [], [], []

@@ -26,8 +26,7 @@ from ..model.assembly import NODE_DOF, RotorModel
 from ..units import RAD_S_PER_RPM
 
 # Modes damped more than this are overdamped in all but name (the stiff, short elements' modes
-# under
-# Rayleigh damping beta K; spin gives them a vanishing imaginary part) and are left out.
+# under Rayleigh damping beta K; spin gives them a vanishing imaginary part) and are left out.
 MAX_DAMPING_RATIO = 0.99
 # At standstill the forward and backward modes of an axisymmetric rotor coincide and an eigensolver
 # returns arbitrary (planar) combinations of them; a vanishing spin speed separates them into the

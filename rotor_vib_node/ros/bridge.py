@@ -49,7 +49,6 @@ from rosgraph_msgs.msg import Clock as ClockMsg
 from std_msgs.msg import Float64, String
 
 from .diagnostics import bridge_health, DiagnosticsPublisher
-from .runner import wait_for_all_acked
 from ..flight import frames
 from ..flight.jsbsim_flight import check_aircraft, Flight, FlightError
 from ..flight.script import load_flight_script, packaged_flight
@@ -168,8 +167,7 @@ class FlightSimBridge(Node):
             f'{len(script.commands)} commands) at {p["real_time_factor"]:g} x real time; '
             'publishing at '
             f'{p["publish_rate_hz"]:g} Hz{" with /clock" if p["publish_clock"] else ""}; spool '
-            'speed = N2 x '
-            f'{p["rated_speed_rpm"]:g} rpm / 100'
+            f'speed = N2 x {p["rated_speed_rpm"]:g} rpm / 100'
         )
 
     def _tick(self) -> None:
@@ -177,8 +175,7 @@ class FlightSimBridge(Node):
         if self._wall0 is None:
             wanted = self.p['wait_for_subscribers']
             # off real time the subscribers follow /clock: they must hear it from its first
-            # message, or
-            # their clock (and the node's output) would start late
+            # message, or their clock (and the node's output) would start late
             counts = {'aircraft/twist': self.twist_pub.get_subscription_count()}
             if self.clock_pub is not None:
                 counts['/clock'] = self.clock_pub.get_subscription_count()
@@ -276,13 +273,9 @@ class FlightSimBridge(Node):
 
 def _finish(node: FlightSimBridge, code: int) -> int:
     # a last health report; it, the last /clock and the maneuver label are reliable: delivered
-    # before the
-    # process exits
+    # before the process exits
     if rclpy.ok():
-        node.diagnostics.publish()
-        wait_for_all_acked(
-            [p for p in (node.maneuver_pub, node.clock_pub, node.diagnostics.pub) if p is not None]
-        )
+        node.diagnostics.final([p for p in (node.maneuver_pub, node.clock_pub) if p is not None])
     return code or node.exit_code
 
 

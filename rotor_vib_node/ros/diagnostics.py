@@ -191,3 +191,14 @@ class DiagnosticsPublisher:
                 )
             )
         self.pub.publish(msg)
+
+    def final(self, reliable_publishers=()) -> None:
+        """Publish a last report at shutdown and wait until its subscribers acknowledge it.
+
+        Also what ``reliable_publishers`` sent (:func:`.runner.wait_for_all_acked`). The
+        executables call it from their ``finish`` while the context is still valid.
+        """
+        from .runner import wait_for_all_acked
+
+        self.publish()
+        wait_for_all_acked([*reliable_publishers, self.pub])

@@ -143,8 +143,7 @@ def record_flight(
             raise RotorVibError(f'the flight did not finish in time: {bridge.log_tail()}')
     finally:
         # the node first: on SIGINT it waits until the recorder has acknowledged its last batches;
-        # the
-        # recorder then writes everything that has arrived before it closes the bag
+        # the recorder then writes everything that has arrived before it closes the bag
         codes = {}
         if bridge is not None:
             codes['flight_sim_bridge'] = bridge.stop()

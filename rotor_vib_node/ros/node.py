@@ -5,7 +5,7 @@ Flight-simulator inputs in, real-time-paced simulation, streams out.
 Started by ``ros2 run rotor_vib_node rotor_vib_node --ros-args --params-file <file>``. The node is
 a thin adapter: the physics is :class:`~rotor_vib_node.solver.simulation.Simulation` with the
 real-time engine (reduced model, compiled kernel); the input policy is
-:mod:`rotor_vib_node.live_inputs`; messages come from :mod:`rotor_vib_node.io.conversions`.
+:mod:`rotor_vib_node.live_inputs`; messages come from :mod:`rotor_vib_node.formats.conversions`.
 
 Pacing. A timer every ``publish_period_s`` (ROS clock: wall time, or ``/clock`` with use_sim_time)
 integrates exactly the simulated time that has elapsed since the last tick, in fixed internal
@@ -46,9 +46,8 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
 
 from .diagnostics import DiagnosticsPublisher, node_health
-from .runner import wait_for_all_acked
 from ..errors import RotorVibError
-from ..io import conversions as conv
+from ..formats import conversions as conv
 from ..live_inputs import LiveInputs
 from ..model.maneuver import body_to_rotor
 from ..params import DEFAULTS, NodeParams, validate_node_params
@@ -121,8 +120,7 @@ class RotorVibNode(Node):
         self.status_pub = self.create_publisher(RotorStatus, 'rotor/status', 10)
         self.step_timer = self.create_timer(p.publish_period_s, self._tick)
         # status on the steady clock: it keeps coming (and says the inputs are stale) when a
-        # simulator
-        # that drives /clock stops
+        # simulator that drives /clock stops
         self.status_timer = self.create_timer(
             1.0 / p.status_rate_hz,
             self._publish_status,
@@ -136,8 +134,8 @@ class RotorVibNode(Node):
         # keep the start-up objects out of later collections (shorter pauses in the loop)
         gc.freeze()
         # the inputs last: a simulator that waits for its subscribers (flight_sim_bridge) starts
-        # when the
-        # node is ready to step, not while it is still setting up (its clock would start late)
+        # when the node is ready to step, not while it is still setting up (its clock would start
+        # late)
         self.create_subscription(
             TwistStamped, p.twist_topic, self._on_twist, qos_profile_sensor_data
         )
@@ -172,8 +170,7 @@ class RotorVibNode(Node):
 
         p = self.params
         # the paper's printed equations take the twist only: measured loads with the consistent
-        # model
-        # (maneuver_model can change at run time, which rebuilds the simulation here)
+        # model (maneuver_model can change at run time, which rebuilds the simulation here)
         self.inputs.accel_enabled = bool(p.accel_topic) and p.maneuver_model == 'consistent'
         self.sim = Simulation(
             self.model,
@@ -185,8 +182,7 @@ class RotorVibNode(Node):
             engine='reduced',
         )
         # the Jacobians up to above the rated speed, and the compiled kernel (from numba's cache,
-        # or
-        # compiled) now, so that the first real frame does not pay for them
+        # or compiled) now, so that the first real frame does not pay for them
         self.sim.prepare(1.1 * max(p.rated_speed_rad_s, self.inputs.speed_rad_s))
 
     def _engine_inputs(self, t_sim: float):
@@ -238,8 +234,7 @@ class RotorVibNode(Node):
         if n > period_n:
             self.counters['late_steps'] += n - period_n
             # catch up over several ticks: at most three periods' worth per tick, so that the
-            # executor
-            # (inputs, parameters, status) is never held for long
+            # executor (inputs, parameters, status) is never held for long
             n = min(n, 3 * period_n)
         try:
             bb, db = sim.run_steps(n)
@@ -420,13 +415,10 @@ class RotorVibNode(Node):
 
 def _finish(node: RotorVibNode, code: int) -> int:
     if rclpy.ok():
-        node._publish_status()  # a last status and health report with the final counters
-        node.diagnostics.publish()
-        # the streams are reliable: what was published reaches the recorder before the process
-        # exits
-        wait_for_all_acked(
-            (node.bearing_pub, node.disk_pub, node.status_pub, node.diagnostics.pub)
-        )
+        # a last status and health report with the final counters; the streams are reliable: what
+        # was published reaches the recorder before the process exits
+        node._publish_status()
+        node.diagnostics.final((node.bearing_pub, node.disk_pub, node.status_pub))
     return code
 
 

@@ -2,7 +2,7 @@
 
 ``ros2 run rotor_vib_node rotor_vib_recorder --ros-args -p bag_path:=flight1`` subscribes to the
 chosen topics (default: the node's outputs and inputs) and writes the raw serialized messages from
-the subscriptions, without decoding, to a bag (:class:`rotor_vib_node.io.bag.BagWriter`:
+the subscriptions, without decoding, to a bag (:class:`rotor_vib_node.formats.bag.BagWriter`:
 crash-safe, split by size or duration on request). The rotor YAML and the software version go into
 the bag's ``custom_data``. SIGINT and SIGTERM close the bag losing nothing; the log reports
 messages received and written per topic. An unwritable or full destination is an error with exit
@@ -21,10 +21,9 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 from .diagnostics import DiagnosticsPublisher, recorder_health
-from .runner import wait_for_all_acked
 from .. import __version__
 from ..errors import ConfigError, RotorVibError
-from ..io.bag import BagWriter, LATCHED, SENSOR_INPUTS, TOPICS
+from ..formats.bag import BagWriter, LATCHED, SENSOR_INPUTS, TOPICS
 
 NODE_NAME = 'rotor_vib_recorder'
 SENSOR_QOS = QoSProfile(
@@ -93,8 +92,7 @@ class Recorder(Node):
         self.failed: str | None = None
         for topic in topics:
             # sensor inputs are best effort (what their publishers offer) with a deep queue, so
-            # that a
-            # burst of 100 Hz inputs while the recorder is busy writing is not dropped
+            # that a burst of 100 Hz inputs while the recorder is busy writing is not dropped
             qos = (
                 SENSOR_QOS
                 if topic in SENSOR_INPUTS
@@ -160,8 +158,7 @@ def _finish(node: Recorder, code: int) -> int:
         print(f'{NODE_NAME}: error: {err}', file=sys.stderr)
         return 2
     if rclpy.ok():
-        node.diagnostics.publish()  # the final counts, delivered before the process exits
-        wait_for_all_acked([node.diagnostics.pub])
+        node.diagnostics.final()  # the final counts, delivered before the process exits
     return code
 
 

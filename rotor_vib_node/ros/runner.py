@@ -83,8 +83,7 @@ ACK_LIMIT_S = (
     1.0  # at most this long, in all, for reliable subscribers to acknowledge on the way out
 )
 # ros2 launch sends SIGKILL 5 s after SIGINT/SIGTERM (sigterm_timeout): the drain and the
-# acknowledgements
-# together stay well inside that
+# acknowledgements together stay well inside that
 
 
 def wait_for_all_acked(publishers, limit_s: float = ACK_LIMIT_S) -> bool:

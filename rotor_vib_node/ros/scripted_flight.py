@@ -29,7 +29,7 @@ from rosgraph_msgs.msg import Clock
 from rotor_vib_msgs.msg import BearingDisplacement, DiskOrbit, RotorStatus
 from std_msgs.msg import Float64
 
-from ..io import conversions as conv
+from ..formats import conversions as conv
 
 
 @dataclass

@@ -103,8 +103,7 @@ def frame_costs(model, h: float, frame_s: float = 1e-3, ramp_s: float = 0.2) -> 
     e.advance(st, n, inputs)
     costs = []
     # as a real-time loop should: collect once, then keep the cyclic garbage collector out of the
-    # frames
-    # (a collection of this process's heap, grown by the other variants, takes several ms)
+    # frames (a collection of this process's heap, grown by the other variants, takes several ms)
     import gc
 
     gc.collect()
@@ -200,9 +199,9 @@ def recorder_throughput(n_messages: int = 400) -> dict:
     import tempfile
 
     from ..batches import BearingBatch, DiskBatch
-    from ..io import conversions as conv
-    from ..io.bag import BagWriter
-    from ..io.cdr import serialize
+    from ..formats import conversions as conv
+    from ..formats.bag import BagWriter
+    from ..formats.cdr import serialize
 
     rng = np.random.default_rng(0)
     n = 500
@@ -301,22 +300,19 @@ def table(result: dict) -> str:
     for v in result['variants']:
         lines.append(
             f'{v["name"]:<10}{v["dof"]:>6}{v["steps_per_s"]:>12.0f}{v["rtf"]:>9.3f}'
-            f'{v["ratio_to_baseline"]:>12.1f}'
-            f'{v["peak_rss_mb"]:>13.0f}'
+            f'{v["ratio_to_baseline"]:>12.1f}{v["peak_rss_mb"]:>13.0f}'
         )
     f = result['frames']
     lines.append(
         f'frames of {f["frame_ms"]:g} ms during a 45000->3000 rpm ramp: median '
-        f'{f["median_ms"]:.3f} ms, '
-        f'p99 {f["p99_ms"]:.3f} ms, max {f["max_ms"]:.3f} ms, late '
+        f'{f["median_ms"]:.3f} ms, p99 {f["p99_ms"]:.3f} ms, max {f["max_ms"]:.3f} ms, late '
         f'{f["late_frames"]}/{f["frames"]}'
     )
     lines.append(
         'scaling (us/step): '
         + '; '.join(
             f'{r["case"]} ({r["dof"]} DOF): full {r["full_us_per_step"]:.1f}, reduced '
-            f'{r["reduced_us_per_step"]:.1f}'
-            f' ({r["reduced_dof"]} DOF)'
+            f'{r["reduced_us_per_step"]:.1f} ({r["reduced_dof"]} DOF)'
             for r in result['scaling']
         )
     )

@@ -48,9 +48,8 @@ class Engine(Stepper):
         self.model = model
         self.h = float(h)
         # the engine's default tolerances: 1e-6 on the residual, 1e-7 on the increment (the
-        # reference solver
-        # uses 1e-8 / 1e-9); the reduced model's agreement with the full-order one (1 %) is tested
-        # with them
+        # reference solver uses 1e-8 / 1e-9); the reduced model's agreement with the full-order one
+        # (1 %) is tested with them
         self.settings = settings or SolverSettings(rtol=1e-6, qtol=1e-7)
         self.settings.validate()
         self.system = RotorSystem(model, maneuver_model, origin_offset_m)

@@ -183,10 +183,9 @@ def run_steps(
     c_v = gamma / (beta * h)
     accel = (speed1 - speed0) / (n_steps * h)
     # frame constants: D0 = C + D_B, K0 = K + accel Kst + K_B, and A0 = c_a M + c_v D0 + K0, so
-    # that
-    # with a = c_a (q - q_pred), v = v_pred + c_v (q - q_pred) the residual of a step is
-    # R(q) = A0 q + speed c_v G q + r0 + f(q),  r0 = -c_a M q_pred + (D0 + speed G)(v_pred - c_v
-    # q_pred) - F
+    # that with a = c_a (q - q_pred), v = v_pred + c_v (q - q_pred) the residual of a step is
+    #   R(q) = A0 q + speed c_v G q + r0 + f(q),
+    #   r0 = -c_a M q_pred + (D0 + speed G)(v_pred - c_v q_pred) - F
     A0 = np.empty((n, n))
     D0 = np.empty((n, n))
     for i in range(n):
@@ -202,8 +201,7 @@ def run_steps(
     Ad, Ai, Ap = _csr(A0)
     use_csr = Ad.shape[0] < 0.3 * n * n  # sparse products only where they pay (full-order, banded)
     # E0 = A_ex - A - (speed - ...) : the parts of the exact linear operator the prepared Jacobian
-    # lacks,
-    # less the speed term (added per step): c_v D_B + Omega' Kst + K_B - speed_ref c_v G
+    # lacks, less the speed term (added per step): c_v D_B + Omega' Kst + K_B - speed_ref c_v G
     E0 = np.empty((n, n))
     for i in range(n):
         for j in range(n):
@@ -232,10 +230,9 @@ def run_steps(
             qk[i] = q[i] + h * v[i] + h * h * (0.5 * a[i] + (a[i] - a_prev[i]) / 6.0)
             w[i] = v_pred[i] - c_v * q_pred[i]
         # r0; and the scale of the residual's physical terms (the convergence test is relative to
-        # the
-        # largest of M a, D v, K q, F, f as in the reference solver), evaluated in full at the
-        # first step
-        # of the call and then updated from F and f only (the physical force level changes slowly)
+        # the largest of M a, D v, K q, F, f as in the reference solver), evaluated in full at the
+        # first step of the call and then updated from F and f only (the physical force level
+        # changes slowly)
         if use_csr:
             for i in range(n):
                 r0[i] = (
@@ -264,15 +261,12 @@ def run_steps(
         for i in range(n):
             scale = max(scale, abs(F[i]))
         # Condensed Newton. The step's equations are A_ex q + r0 + P f(P^T q) = 0 with the exact
-        # linear
-        # operator A_ex = A + E (A: the prepared Jacobian at the grid speed; E: the speed offset
-        # from the
-        # grid, maneuver and Omega' terms, tiny). For a given q_guess in E q, the linear DOFs
-        # follow
-        # from the nonlinear ones: q = y - Z f, y = -A^-1 (r0 + E q_guess); so Newton runs on the 8
-        # nonlinear DOFs only, qn = y_n - ZP f(qn). The exact full residual is then checked; if E's
-        # lag matters, q_guess is updated and the condensed solve repeated (a contraction of order
-        # |A^-1 E|, about 1e-5).
+        # linear operator A_ex = A + E (A: the prepared Jacobian at the grid speed; E: the speed
+        # offset from the grid, maneuver and Omega' terms, tiny). For a given q_guess in E q, the
+        # linear DOFs follow from the nonlinear ones: q = y - Z f, y = -A^-1 (r0 + E q_guess); so
+        # Newton runs on the 8 nonlinear DOFs only, qn = y_n - ZP f(qn). The exact full residual is
+        # then checked; if E's lag matters, q_guess is updated and the condensed solve repeated (a
+        # contraction of order |A^-1 E|, about 1e-5).
         converged = False
         it = 0
         outer = 0
@@ -329,8 +323,7 @@ def run_steps(
             if not inner_ok:
                 break
             # forces at the converged nonlinear DOFs by the tangent (the last increment is below
-            # qtol, so
-            # the linearisation error is of its square), the full q, and the full residual
+            # qtol, so the linearisation error is of its square), the full q, and the full residual
             for r in range(m):
                 acc = 0.0
                 for c in range(m):

@@ -16,8 +16,8 @@ def repair_bag(path: str | os.PathLike, progress=print) -> dict:
     """``rotor-vib bag-repair BAG``: rewrite a damaged bag from what is readable.
 
     Every readable message of the bag's MCAP files
-    (:func:`rotor_vib_node.io.mcapread.mcap_records`: up to a cut end, past a corrupt chunk) is
-    written again with :class:`BagWriter`, which gives each file its footer and summary, and
+    (:func:`rotor_vib_node.formats.mcapread.mcap_records`: up to a cut end, past a corrupt chunk)
+    is written again with :class:`BagWriter`, which gives each file its footer and summary, and
     ``metadata.yaml`` is rewritten to count what the files hold (topic types, QoS and
     ``custom_data`` are kept from the old metadata). The damaged originals are kept in
     ``BAG/damaged/``. A bag that is whole and whose metadata matches is left as it is. Returns what
@@ -59,8 +59,7 @@ def repair_bag(path: str | os.PathLike, progress=print) -> dict:
     }:
         progress(
             f'{path}: whole ({len(messages)} messages in {len(names)} file(s)) and metadata.yaml '
-            'matches; '
-            f'nothing to repair'
+            f'matches; nothing to repair'
         )
         return {
             'bag': str(path),

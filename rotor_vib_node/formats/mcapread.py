@@ -3,7 +3,7 @@
 The records, and the raw messages of chosen topics.
 
 Shared by the analysis (:mod:`rotor_vib_node.analysis.bagread`) and ``rotor-vib bag-repair``
-(:mod:`rotor_vib_node.io.repair`): a damaged bag is read the same way by both.
+(:mod:`rotor_vib_node.formats.repair`): a damaged bag is read the same way by both.
 """
 
 from __future__ import annotations
@@ -39,8 +39,7 @@ def mcap_records(path: Path, damage: list[str]):
                 damage.append(
                     f'{path.name}: unreadable from about byte {handle.tell()} of {size} '
                     f'({type(err).__name__}: {err}) after {n_messages} messages; the rest of the '
-                    'file is '
-                    f'lost (the recorder was killed, or the file was cut)'
+                    f'file is lost (the recorder was killed, or the file was cut)'
                 )
                 break
             if isinstance(record, Chunk):
@@ -51,8 +50,7 @@ def mcap_records(path: Path, damage: list[str]):
                         f'{path.name}: a corrupt chunk of log time '
                         f'{record.message_start_time * 1e-9:.3f}'
                         f'-{record.message_end_time * 1e-9:.3f} s was skipped '
-                        f'({type(err).__name__}: {err});'
-                        f' its messages are lost'
+                        f'({type(err).__name__}: {err}); its messages are lost'
                     )
                     continue
                 for r in inner:
