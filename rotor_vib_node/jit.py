@@ -68,15 +68,20 @@ try:  # pragma: no cover - exercised by whichever path is installed
     from numba import prange
 
     HAVE_NUMBA = True
-    _CACHE_DIR = str(cache_dir())
+    try:
+        _CACHE_DIR = str(cache_dir())
+    except OSError:  # nowhere to write: compile in every process rather than fail
+        _CACHE_DIR = None
 
-    def _cached(decorate, f):
+    def _compile(options, f):
         # numba picks a function's cache location when it is decorated; set ours just for that
         # moment so that other libraries' numba caches in the same process stay where they were
+        if _CACHE_DIR is None:
+            return _njit(**options)(f)
         old = numba.config.CACHE_DIR
         numba.config.CACHE_DIR = _CACHE_DIR
         try:
-            return decorate(f)
+            return _njit(cache=True, **options)(f)
         finally:
             numba.config.CACHE_DIR = old
 
@@ -89,11 +94,11 @@ try:  # pragma: no cover - exercised by whichever path is installed
         if f is None:
             return lambda g: njit(g, inline=inline)
         options = {'inline': 'always'} if inline else {}
-        return _cached(_njit(cache=True, **options), f)
+        return _compile(options, f)
 
     def parallel_njit(f):
         """Compile ``f`` with ``prange`` loops run in numba threads, cached on disk."""
-        return _cached(_njit(parallel=True, cache=True), f)
+        return _compile({'parallel': True}, f)
 except ImportError:  # pragma: no cover
     HAVE_NUMBA = False
     prange = range

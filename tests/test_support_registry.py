@@ -93,3 +93,12 @@ def test_compiled_code_cache_is_keyed_on_every_compiled_source(tmp_path, monkeyp
         jit.cache_dir({'XDG_CACHE_HOME': str(tmp_path / 'xdg')})
         == tmp_path / 'xdg' / 'rotor_vib' / f'numba-{changed}'
     )
+
+
+def test_no_writable_cache_directory_is_an_oserror_not_a_crash_at_import(tmp_path, monkeypatch):
+    """cache_dir() raises when nothing is writable; jit.py then compiles without a cache."""
+    blocked = tmp_path / 'file'
+    blocked.write_text('')  # a file: no folder can be made below it
+    monkeypatch.setattr(jit.tempfile, 'gettempdir', lambda: str(blocked))
+    with pytest.raises(OSError, match='no writable numba cache directory'):
+        jit.cache_dir({'NUMBA_CACHE_DIR': str(blocked)})
