@@ -47,6 +47,22 @@ def metadata_counts(bag):
     }
 
 
+def simulate_bag(scenario, out, duration_s, *extra):
+    """Run ``rotor-vib simulate`` of a packaged scenario into ``out``; return the process."""
+    from conftest import REPO
+
+    r = subprocess.run(
+        CLI
+        + ['simulate', str(REPO / 'config' / 'scenarios' / scenario), '--out', str(out)]
+        + ['--duration', str(duration_s), *extra],
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+    assert r.returncode == 0, r.stderr
+    return r
+
+
 def analyze_json(bag, out):
     r = subprocess.run(
         CLI + ['analyze', str(bag), '--out', str(out), '--json'],

@@ -1,54 +1,21 @@
 """`rotor-vib analyze` on a bag written by `rotor-vib simulate`."""
 
-import json
 import subprocess
 import sys
 
-from conftest import REPO
+from bags import analyze_json, simulate_bag
 import pytest
 
 
 @pytest.fixture(scope='module')
 def steady_bag(tmp_path_factory):
     out = tmp_path_factory.mktemp('an') / 'bag'
-    r = subprocess.run(
-        [
-            sys.executable,
-            '-m',
-            'rotor_vib_node.cli',
-            'simulate',
-            str(REPO / 'config' / 'scenarios' / 'steady_20000_pitch_3.yaml'),
-            '--out',
-            str(out),
-            '--duration',
-            '0.2',
-        ],
-        capture_output=True,
-        text=True,
-        timeout=600,
-    )
-    assert r.returncode == 0, r.stderr
+    simulate_bag('steady_20000_pitch_3.yaml', out, 0.2)
     return out
 
 
 def test_analyze_writes_the_report_and_finds_1x(steady_bag, tmp_path):
-    r = subprocess.run(
-        [
-            sys.executable,
-            '-m',
-            'rotor_vib_node.cli',
-            'analyze',
-            str(steady_bag),
-            '--out',
-            str(tmp_path / 'rep'),
-            '--json',
-        ],
-        capture_output=True,
-        text=True,
-        timeout=600,
-    )
-    assert r.returncode == 0, r.stderr
-    s = json.loads(r.stdout)
+    s, _ = analyze_json(steady_bag, tmp_path / 'rep')
     assert s['gaps'] == [] and s['samples'] == 5001
     one_x = [p for p in s['peaks'] if p['label'] == '1x']
     assert one_x and one_x[0]['frequency_hz'] == pytest.approx(20000 / 60, abs=2.5)

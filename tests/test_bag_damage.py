@@ -9,8 +9,7 @@ and analyze all read it. The SIGKILLed recorder's bag: tests/test_recorder.py.
 import shutil
 import subprocess
 
-from bags import analyze_json, assert_repaired_and_readable, CLI, indexed_counts
-from conftest import REPO
+from bags import analyze_json, assert_repaired_and_readable, CLI, indexed_counts, simulate_bag
 import pytest
 
 
@@ -18,21 +17,7 @@ import pytest
 def long_bag(tmp_path_factory):
     """0.8 s simulated: several zstd chunks of 1 MiB."""
     out = tmp_path_factory.mktemp('dmg') / 'whole'
-    r = subprocess.run(
-        CLI
-        + [
-            'simulate',
-            str(REPO / 'config' / 'scenarios' / 'steady_20000_pitch_3.yaml'),
-            '--out',
-            str(out),
-            '--duration',
-            '0.8',
-        ],
-        capture_output=True,
-        text=True,
-        timeout=600,
-    )
-    assert r.returncode == 0, r.stderr
+    simulate_bag('steady_20000_pitch_3.yaml', out, 0.8)
     return out
 
 

@@ -8,8 +8,8 @@ import os
 import re
 import signal
 import subprocess
-import sys
 
+from bags import analyze_json, simulate_bag
 from conftest import REPO
 import pytest
 from rosutil import package_executable as exe
@@ -101,25 +101,7 @@ def test_recorded_flight_is_complete_and_analysable(ros_context, node, tmp_path)
         assert reader.get_header().profile == 'ros2'
         assert {s.encoding for s in reader.get_summary().schemas.values()} == {'ros2msg'}
     # rotor-vib analyze: no gaps, the 1x line at the spool speed
-    r = subprocess.run(
-        [
-            sys.executable,
-            '-m',
-            'rotor_vib_node.cli',
-            'analyze',
-            str(bag),
-            '--out',
-            str(tmp_path / 'rep'),
-            '--json',
-        ],
-        capture_output=True,
-        text=True,
-        timeout=600,
-    )
-    assert r.returncode == 0, r.stderr
-    import json
-
-    summary = json.loads(r.stdout)
+    summary, _ = analyze_json(bag, tmp_path / 'rep')
     assert summary['gaps'] == [] and not summary['truncated_bag']
     one_x = [p for p in summary['peaks'] if p['label'] == '1x']
     assert one_x and one_x[0]['frequency_hz'] == pytest.approx(20000 / 60, abs=2.0)
@@ -127,39 +109,8 @@ def test_recorded_flight_is_complete_and_analysable(ros_context, node, tmp_path)
     # the same flight condition simulated offline (steady 20000 rpm, pull-up q = -3 rad/s at 50
     # m/s) gives the same analysis: the 1x line at the same frequency and amplitude
     sim_bag = tmp_path / 'simulated'
-    r = subprocess.run(
-        [
-            sys.executable,
-            '-m',
-            'rotor_vib_node.cli',
-            'simulate',
-            str(REPO / 'config' / 'scenarios' / 'steady_20000_pitch_3.yaml'),
-            '--out',
-            str(sim_bag),
-            '--duration',
-            '0.5',
-        ],
-        capture_output=True,
-        text=True,
-        timeout=600,
-    )
-    assert r.returncode == 0, r.stderr
-    r = subprocess.run(
-        [
-            sys.executable,
-            '-m',
-            'rotor_vib_node.cli',
-            'analyze',
-            str(sim_bag),
-            '--out',
-            str(tmp_path / 'rep_sim'),
-            '--json',
-        ],
-        capture_output=True,
-        text=True,
-        timeout=600,
-    )
-    simulated = json.loads(r.stdout)
+    simulate_bag('steady_20000_pitch_3.yaml', sim_bag, 0.5)
+    simulated, _ = analyze_json(sim_bag, tmp_path / 'rep_sim')
     one_x_sim = [p for p in simulated['peaks'] if p['label'] == '1x'][0]
     assert one_x_sim['amplitude_um'] == pytest.approx(one_x[0]['amplitude_um'], rel=0.03)
 

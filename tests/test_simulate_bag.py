@@ -6,6 +6,7 @@ from pathlib import Path
 import subprocess
 import sys
 
+from bags import simulate_bag
 from conftest import REPO
 import numpy as np
 import pytest
@@ -100,24 +101,7 @@ def test_bad_scenarios_name_the_field(edit, phrase):
 @pytest.fixture(scope='module')
 def smoke_bag(tmp_path_factory):
     out = tmp_path_factory.mktemp('bags') / 'smoke'
-    r = subprocess.run(
-        [
-            sys.executable,
-            '-m',
-            'rotor_vib_node.cli',
-            'simulate',
-            str(REPO / 'config' / 'scenarios' / 'smoke.yaml'),
-            '--out',
-            str(out),
-            '--duration',
-            '0.012',
-            '--json',
-        ],
-        capture_output=True,
-        text=True,
-        timeout=600,
-    )
-    assert r.returncode == 0, r.stderr
+    r = simulate_bag('smoke.yaml', out, 0.012, '--json')
     return out, json.loads(r.stdout)
 
 
