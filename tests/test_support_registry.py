@@ -20,7 +20,7 @@ def test_every_kind_is_dispatched_and_its_kernel_matches_its_reference():
     assert {e.kind.key for e in system.elements} == set(BY_KEY)  # the test rotor uses every kind
     kernel.check_dispatch()
     ek, ed, ep, ea, en = system.kernel_args
-    trig = np.empty((len(ek), 2, max(1, en.max())))
+    trig = kernel.trig_table(en)
     rng = np.random.default_rng(7)
     for _ in range(10):
         angles = rng.uniform(0, 6.3, len(system.cage_ratios()))

@@ -30,7 +30,7 @@ import math
 
 import numpy as np
 
-from .kernel import element_trig, support_forces_core
+from .kernel import element_trig, support_forces_core, trig_table
 from ..jit import njit, parallel_njit, prange
 
 TWO_PI = 2.0 * math.pi
@@ -175,10 +175,7 @@ def run_steps(
     corr = np.empty(m)
     fn_lin = np.empty(m)
     cages = np.empty(nb)
-    nmax = 1
-    for e in range(en.shape[0]):
-        nmax = max(nmax, en[e])
-    trig = np.empty((ek.shape[0], 2, nmax))
+    trig = trig_table(en)
     c_a = 1.0 / (beta * h * h)
     c_v = gamma / (beta * h)
     accel = (speed1 - speed0) / (n_steps * h)

@@ -120,9 +120,13 @@ def support_forces_core(qn, vn, trig, ek, ed, ep, vel_weight, f, T):
             T[b1, a1] += tyy
 
 
-def trig_table(en: np.ndarray) -> np.ndarray:
-    """Return an empty (ne, 2, max rolling elements) table for :func:`element_trig`."""
-    return np.empty((en.shape[0], 2, max(1, int(en.max(initial=0)))))
+@njit
+def trig_table(en):
+    """Return an empty (ne, 2, most rolling elements) table for :func:`element_trig`."""
+    nmax = 1
+    for e in range(en.shape[0]):
+        nmax = max(nmax, en[e])
+    return np.empty((en.shape[0], 2, nmax))
 
 
 @njit
@@ -131,10 +135,7 @@ def support_forces(qn, vn, angles, ek, ed, ep, ea, en, vel_weight, f, T):
 
     See the module docstring.
     """
-    nmax = 1
-    for e in range(en.shape[0]):
-        nmax = max(nmax, en[e])
-    trig = np.empty((ek.shape[0], 2, nmax))
+    trig = trig_table(en)
     element_trig(angles, ea, en, trig)
     support_forces_core(qn, vn, trig, ek, ed, ep, vel_weight, f, T)
 
