@@ -13,10 +13,7 @@ def uniform_shaft(
     inner_mm: float = 0.0,
     **extra,
 ) -> dict:
-    """Return a uniform shaft of n equal elements with stations n0 ..
-
-    nN at the element ends.
-    """
+    """Return a uniform shaft of n equal elements with stations n0 .. nN at the element ends."""
     step = length_mm / n_elements
     data = {
         'name': 'test_shaft',

@@ -25,9 +25,9 @@ PACKAGE = 'rotor_vib_node'
 
 
 def data_files(repo: Path = REPO) -> list[tuple[str, list[str]]]:
-    """setup.py's data_files.
+    """Return setup.py's data_files.
 
-    Destination folder under the prefix, [source paths relative to repo].
+    Pairs of (destination folder under the prefix, [source paths relative to repo]).
     """
     import setuptools
 

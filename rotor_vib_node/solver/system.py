@@ -91,10 +91,7 @@ class RotorSystem:
         )
 
     def linear_operators(self, speed_rad_s: float, accel_rad_s2: float, maneuver: ManeuverState):
-        """(D, Kt): damping and stiffness of the linear part at this speed.
-
-        Angular acceleration and maneuver.
-        """
+        """Return (D, Kt): linear damping and stiffness at this speed, acceleration, maneuver."""
         D = self.C + speed_rad_s * self.G
         Kt = self.K + accel_rad_s2 * self.Kst
         if not maneuver.is_zero:
@@ -188,9 +185,9 @@ class RotorSystem:
 
 
 def place_elements(model: RotorModel) -> list[PlacedElement]:
-    """Every support's elements with their global DOFs, ordered by kind (registry order).
+    """Place every support's elements on their global DOFs, ordered by kind, then support.
 
-    Then support; rotating angles numbered in that order.
+    Kinds in registry order; rotating angles are numbered in the same order.
     """
     placed = []
     for kind in KINDS:
