@@ -89,7 +89,6 @@ class Engine(Stepper):
         self._F0 = np.zeros(self.n)
         self._F1 = np.zeros(self.n)
         self.iterations = 0
-        self.max_iterations_seen = 0
         self.halvings = 0
         if max_speed_rad_s:
             self.prepare(max_speed_rad_s)
@@ -319,7 +318,6 @@ class Engine(Stepper):
         st.steps += n_steps
         st.iterations_last = int(stats[1])
         self.iterations += int(stats[0])
-        self.max_iterations_seen = max(self.max_iterations_seen, int(stats[1]))
         return out
 
 

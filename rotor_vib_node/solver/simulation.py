@@ -166,11 +166,6 @@ class Simulation:
         """Return the engine's step halvings so far."""
         return self.engine.halvings
 
-    @property
-    def max_iterations_seen(self) -> int:
-        """Return the most Newton iterations of a step so far."""
-        return self.engine.max_iterations_seen
-
     def period_max_iterations(self) -> int:
         """Most Newton iterations of a step since the last call.
 

@@ -11,8 +11,8 @@ A :class:`Stepper` owns the operators of one rotor and advances a :class:`RotorS
 * ``prepare(max_speed_rad_s)``: do now what would otherwise be done when a speed is first reached
   (the compiled engines factorise their Jacobian speed grid); returns how many are prepared;
 * ``warm_up(inputs)``: load or compile what the first real frame would otherwise pay for;
-* counters ``iterations``, ``max_iterations_seen``, ``halvings``; ``n`` (DOF stepped) and
-  ``system``.
+* counters ``iterations`` and ``halvings`` (the most iterations of a step in the last call:
+  ``state.iterations_last``); ``n`` (DOF stepped) and ``system``.
 
 Engines (:func:`make_stepper`): "reduced" and "full" are
 :class:`~rotor_vib_node.solver.engine.Engine` (compiled kernel, Craig-Bampton model or full order);
@@ -40,7 +40,6 @@ class Stepper:
     h: float
     n: int
     iterations: int
-    max_iterations_seen: int
     halvings: int
 
     def initial_state(self, inputs: Inputs, t0: float = 0.0) -> RotorState:
@@ -90,7 +89,6 @@ class ReferenceEngine(Stepper):
         self.index = (
             np.arange(model.n_dof) if output_index is None else np.asarray(output_index, dtype=int)
         )
-        self.max_iterations_seen = 0
 
     @property
     def iterations(self) -> int:
@@ -123,7 +121,6 @@ class ReferenceEngine(Stepper):
             out[k, -2] = st.speed_rad_s
             out[k, -1] = st.spin_angle_rad
         st.iterations_last = most  # as the compiled engines: the most of any step of the call
-        self.max_iterations_seen = max(self.max_iterations_seen, most)
         return out
 
     def warm_up(self, st: RotorState, inputs: InputFn) -> None:
