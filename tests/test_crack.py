@@ -188,3 +188,39 @@ def test_the_2x_response_peaks_at_half_the_critical_speed_in_a_run_down():
     critical_rpm = linear.modes(mean, 0.0, n_modes=1)[0].frequency_hz * 60
     assert peak == pytest.approx(critical_rpm / 2, rel=0.02), (peak, critical_rpm)
     assert max(amps) > 3 * np.median(amps)
+
+
+@pytest.mark.parametrize('station', ['n0', 'n1'])
+def test_the_compiled_crack_step_matches_the_reference_solver(station):
+    """The kernel folds the crack into its linear solve (Woodbury); the reference iterates on it.
+
+    The small rotor on ball bearings and dampers under gravity, 15000 rpm from rest: a crack in the
+    element at n0 shares the left journal's DOFs with the bearing (the Newton set), one at n1 does
+    not. The full compiled engine against the reference solver, same step and tolerances; the
+    crack changed the response (it is not closed); and it costs no Newton iterations: the step's
+    exact residual check would also accept a crack merely lagged, but only after more iterations
+    (at the real-time step, where the crack's stiffness is not small against M / (beta h^2)).
+    """
+    from rotors import small_nonlinear
+    from rotor_vib_node.solver.newmark import SolverSettings
+
+    model = assemble(parse_rotor(small_nonlinear(), 'small'))
+    spec = [{'type': 'crack', 'location': station, 'depth_ratio': 0.5, 'breathing': 'mayes'}]
+    settings = SolverSettings(rtol=1e-9, qtol=1e-10)
+    w = 15000 * math.pi / 30
+
+    def run(engine, faults):
+        sim = Simulation(model, lambda t: Inputs(w, 0.0, GRAVITY), 50000.0, 2e-5, engine=engine,
+                         settings=settings, fault_cracks=fault_cracks(faults, 'x', model))
+        sim.faults = parse_faults(faults, 'x', sim.system)
+        parts = list(sim.run(0.02))
+        return np.concatenate([d.xy_m.reshape(len(d.xy_m), -1) for _, d in parts]), sim
+
+    ref, _ = run('reference', spec)
+    healthy, sim0 = run('full', [])
+    full, sim = run('full', spec)
+    assert sim.halvings == 0
+    assert sim.engine.iterations <= 1.25 * sim0.engine.iterations  # seen 1.17; lagged: 1.39
+    scale = np.abs(ref).max()
+    assert np.abs(full - ref).max() < 1e-6 * scale
+    assert np.abs(full - healthy).max() > 1e-3 * scale

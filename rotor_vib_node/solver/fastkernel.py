@@ -14,6 +14,10 @@ at the compact positions ``nl``) by ``n_steps`` steps of length ``h``. It is the
   follow from the nonlinear ones, ``q = y - Z f``, so an iteration costs one force evaluation and
   an 8 x 8 solve; one dense ``A^-1`` product per step and sparse products for the banded full-order
   operators;
+* a breathing crack's force is linear in the displacement with a stiffness known before the step
+  (``B B^T``, rank 2 per crack, :func:`rotor_vib_node.solver.kernel.crack_factor`), so its DOFs
+  (the compact positions after the elements') are not iterated on: each step folds it into the
+  condensed operator exactly by a Woodbury update (see the step's comments);
 * the spin speed varies linearly over the call (``speed0`` at its start, ``speed1`` at its end),
   the maneuver terms are held (``D_B``, ``K_B``, ``F0 + Omega F1``).
 
@@ -30,7 +34,7 @@ import math
 
 import numpy as np
 
-from .kernel import crack_forces, element_trig, phase_table, support_forces_core, trig_table
+from .kernel import crack_factor, element_trig, phase_table, support_forces_core, trig_table
 from ..jit import njit, parallel_njit, prange
 
 TWO_PI = 2.0 * math.pi
@@ -162,6 +166,13 @@ def run_steps(
     """
     n = q.shape[0]
     m = nl.shape[0]
+    # the elements' compact positions come first (RotorSystem.nl_dofs): Newton runs on those mN
+    mN = 0
+    for e in range(ed.shape[0]):
+        for k in range(4):
+            mN = max(mN, ed[e, k] + 1)
+    nc = cd.shape[0]
+    p = 2 * nc
     nb = cage_ratios.shape[0]
     q_pred = np.empty(n)
     v_pred = np.empty(n)
@@ -174,9 +185,26 @@ def run_steps(
     vn = np.empty(m)
     fn = np.empty(m)
     Tn = np.zeros((m, m))
-    S = np.empty((m, m))
-    rhs = np.empty(m)
-    corr = np.empty(m)
+    S = np.empty((mN, mN))
+    rhs = np.empty(mN)
+    corr = np.empty(mN)
+    dc = np.empty(m)
+    yc = np.empty(m)
+    # the cracks: factor, Woodbury terms, and the condensed operator the Newton iterates with
+    Bc = np.zeros((nc, 8, 2))
+    H = np.empty((m, p))
+    X = np.empty((m, p))
+    Cm = np.empty((p, p))
+    Cinv = np.empty((p, p))
+    Cw = np.empty((p, p))
+    col = np.empty(p)
+    unit = np.empty(p)
+    BZ = np.empty((p, mN))
+    bq = np.empty(p)
+    ZPn = np.empty((m, mN))
+    for r in range(m):
+        for c in range(mN):
+            ZPn[r, c] = ZP[r, c]
     cages = np.empty(nb)
     trig = trig_table(en)
     eph = phase_table(en)
@@ -214,6 +242,7 @@ def run_steps(
             E0[i, j] = c_v * D_B[i, j] + accel * Kst[i, j] + K_B[i, j] - speed_ref * c_v * G[i, j]
     Ed, Ei, Ep = _csr(E0)
     speed_prev = speed0
+    zpn_cracked = False
     for step in range(n_steps):
         speed = speed0 + (speed1 - speed0) * (step + 1) / n_steps
         dpsi = 0.5 * (speed_prev + speed) * h
@@ -221,6 +250,7 @@ def run_steps(
         for k in range(nb):
             cages[k] = ang[1 + k] + cage_ratios[k] * dpsi
         element_trig(psi, dpsi, cages, cage_ratios, ea, en, trig, eph)
+        cracked = nc > 0 and crack_factor(psi, cs, cp, Bc) > 0
         cps, sps = math.cos(psi), math.sin(psi)
         for i in range(n):
             F[i] = (
@@ -256,14 +286,69 @@ def run_steps(
         # with the exact linear operator A_ex = A + E (A: the prepared Jacobian at the grid speed;
         # E: the speed offset from the grid, maneuver and Omega' terms, tiny). For a given d_guess
         # in E d, the linear DOFs follow from the nonlinear ones: d = y - Z f,
-        # y = -A^-1 (r0 + E d_guess); so Newton runs on the 8 nonlinear DOFs only,
-        # dn = y_n - ZP f(q_pred_n + dn). The exact full residual is then checked; if E's lag
+        # y = -A^-1 (r0 + E d_guess); so Newton runs on the compact nonlinear DOFs only,
+        # d_c = y_c - ZP f(q_pred_c + d_c). The exact full residual is then checked; if E's lag
         # matters, d_guess is updated and the condensed solve repeated (a contraction of order
         # |A^-1 E|, about 1e-5).
+        # Cracks: f = f_el(d_N) - B B^T (q_pred_c + d_c) with B known (crack_factor), so
+        # (I - H B^T) d_c = y_c + H B^T q_pred_c - ZP f_el,  H = ZP B, and by Woodbury
+        # (I - H B^T)^-1 = I + X B^T,  X = H (I - B^T H)^-1  (p x p, p = 2 per crack):
+        # d_c = y'_c - ZPn f_el(d_N),  y'_c = (I + X B^T)(y_c + H B^T q_pred_c),
+        # ZPn = (I + X B^T) ZP[:, N]; Newton on the mN element DOFs with ZPn, exact in the crack.
+        if cracked:
+            for r in range(m):
+                for j in range(p):
+                    c, k = j // 2, j % 2
+                    acc = 0.0
+                    for i in range(8):
+                        acc += ZP[r, cd[c, i]] * Bc[c, i, k]
+                    H[r, j] = acc
+            for j in range(p):
+                c, k = j // 2, j % 2
+                acc = 0.0
+                for i in range(8):
+                    acc += Bc[c, i, k] * q_pred[nl[cd[c, i]]]
+                bq[j] = acc
+                for j2 in range(p):
+                    acc = 0.0
+                    for i in range(8):
+                        acc += Bc[c, i, k] * H[cd[c, i], j2]
+                    Cm[j, j2] = (1.0 if j == j2 else 0.0) - acc
+                for c2 in range(mN):
+                    acc = 0.0
+                    for i in range(8):
+                        acc += Bc[c, i, k] * ZP[cd[c, i], c2]
+                    BZ[j, c2] = acc
+            for j2 in range(p):  # Cinv column by column (_small_solve overwrites its input)
+                for j in range(p):
+                    for k2 in range(p):
+                        Cw[j, k2] = Cm[j, k2]
+                    unit[j] = 1.0 if j == j2 else 0.0
+                _small_solve(Cw, unit, col)
+                for j in range(p):
+                    Cinv[j, j2] = col[j]
+            for r in range(m):
+                for j in range(p):
+                    acc = 0.0
+                    for k2 in range(p):
+                        acc += H[r, k2] * Cinv[k2, j]
+                    X[r, j] = acc
+            for r in range(m):
+                for c2 in range(mN):
+                    acc = ZP[r, c2]
+                    for j in range(p):
+                        acc += X[r, j] * BZ[j, c2]
+                    ZPn[r, c2] = acc
+            zpn_cracked = True
+        elif zpn_cracked:
+            for r in range(m):
+                for c2 in range(mN):
+                    ZPn[r, c2] = ZP[r, c2]
+            zpn_cracked = False
         converged = False
         it = 0
         outer = 0
-        for j in range(m):
+        for j in range(mN):
             dn[j] = dk[nl[j]]
         while outer < 3 and not converged:
             outer += 1
@@ -284,29 +369,49 @@ def run_steps(
                 for j in range(n):
                     acc += Ainv[i, j] * R[j]
                 y[i] = -acc
+            for r in range(m):
+                yc[r] = y[nl[r]]
+            if cracked:  # y'_c = (I + X B^T)(y_c + H B^T q_pred_c)
+                for r in range(m):
+                    acc = 0.0
+                    for j in range(p):
+                        acc += H[r, j] * bq[j]
+                    yc[r] += acc
+                for j in range(p):
+                    c, k = j // 2, j % 2
+                    acc = 0.0
+                    for i in range(8):
+                        acc += Bc[c, i, k] * yc[cd[c, i]]
+                    col[j] = acc
+                for r in range(m):
+                    acc = 0.0
+                    for j in range(p):
+                        acc += X[r, j] * col[j]
+                    dc[r] = acc
+                for r in range(m):
+                    yc[r] += dc[r]
             inner_ok = False
             while it < max_iter:
                 it += 1
-                for j in range(m):
+                for j in range(mN):
                     qn[j] = q_pred[nl[j]] + dn[j]
                     vn[j] = v_pred[nl[j]] + c_v * dn[j]
                 support_forces_core(qn, vn, trig, eph, ek, ed, ep, c_v, fn, Tn)
-                crack_forces(qn, psi, cd, cs, cp, fn, Tn)
-                # g = dn - y_n + ZP f;  (I + ZP Tn) ddn = -g
-                for r in range(m):
-                    acc = dn[r] - y[nl[r]]
-                    for c in range(m):
-                        acc += ZP[r, c] * fn[c]
+                # g = dn - y'_N + ZPn f;  (I + ZPn Tn) ddn = -g
+                for r in range(mN):
+                    acc = dn[r] - yc[r]
+                    for c in range(mN):
+                        acc += ZPn[r, c] * fn[c]
                     rhs[r] = -acc
-                    for c in range(m):
+                    for c in range(mN):
                         acc2 = 0.0
-                        for k2 in range(m):
-                            acc2 += ZP[r, k2] * Tn[k2, c]
+                        for k2 in range(mN):
+                            acc2 += ZPn[r, k2] * Tn[k2, c]
                         S[r, c] = acc2 + (1.0 if r == c else 0.0)
                 _small_solve(S, rhs, corr)
                 dqmax = 0.0
                 qmax = 0.0
-                for r in range(m):
+                for r in range(mN):
                     dn[r] += corr[r]
                     dqmax = max(dqmax, abs(corr[r]))
                     qmax = max(qmax, abs(q_pred[nl[r]] + dn[r]))
@@ -318,14 +423,32 @@ def run_steps(
             if not inner_ok:
                 break
             # forces at the converged nonlinear DOFs by the tangent (the last increment is below
-            # qtol, so the linearisation error is of its square), the full d, and the full residual
-            for r in range(m):
+            # qtol, so the linearisation error is of its square), the cracks' at the compact d
+            # that follows, the full d, and the full residual
+            for r in range(mN):
                 acc = 0.0
-                for c in range(m):
+                for c in range(mN):
                     acc += Tn[r, c] * corr[c]
                 rhs[r] = fn[r] + acc
-            for r in range(m):
+            for r in range(mN):
                 fn[r] = rhs[r]
+            for r in range(mN, m):
+                fn[r] = 0.0
+            if cracked:
+                for r in range(m):
+                    acc = yc[r]
+                    for c in range(mN):
+                        acc -= ZPn[r, c] * fn[c]
+                    dc[r] = q_pred[nl[r]] + acc
+                for c in range(nc):
+                    b0 = 0.0
+                    b1 = 0.0
+                    for i in range(8):
+                        b0 += Bc[c, i, 0] * dc[cd[c, i]]
+                        b1 += Bc[c, i, 1] * dc[cd[c, i]]
+                    for i in range(8):
+                        fn[cd[c, i]] -= Bc[c, i, 0] * b0 + Bc[c, i, 1] * b1
+            for r in range(m):
                 scale = max(scale, abs(fn[r]))
             for i in range(n):
                 acc = y[i]
@@ -354,7 +477,7 @@ def run_steps(
             if rmax <= rtol * scale:
                 converged = True
             else:
-                for j in range(m):
+                for j in range(mN):
                     dn[j] = dk[nl[j]]
         if not converged:
             return step + 1

@@ -93,32 +93,51 @@ def element_trig(psi, dpsi, angles, ratios, ea, en, trig, eph):
 
 
 @njit
-def crack_forces(qn, psi, cd, cs, cp, f, T):
+def crack_factor(psi, cu, cp, B):
+    """Fill B (nc, 8, 2) with the cracks' stiffness factors at shaft angle psi; return the active.
+
+    Crack c's stiffness loss on its element's 8 DOFs is ``B[c] B[c]^T`` = ``r b(theta) U U^T``
+    (``model/faults/crack.py``: ``U = cos theta U_x + sin theta U_y``, ``theta = psi + phi_c``,
+    ``cu[c]`` = U_x, U_y; ``cp[c]`` = (loss r, breathing code, crack angle, load angle)); zero for
+    a closed or inactive crack.
+    """
+    active = 0
+    for c in range(cu.shape[0]):
+        g = 0.0
+        theta = psi + cp[c, 2]
+        if cp[c, 0] != 0.0 and cp[c, 1] != 0.0:
+            g = cp[c, 0] * breathing_factor(theta, cp[c, 3], cp[c, 1])
+        w = math.sqrt(max(g, 0.0))
+        ct, st = w * math.cos(theta), w * math.sin(theta)
+        for i in range(8):
+            for k in range(2):
+                B[c, i, k] = ct * cu[c, 0, i, k] + st * cu[c, 1, i, k]
+        if g > 0.0:
+            active += 1
+    return active
+
+
+@njit
+def crack_forces(qn, psi, cd, cu, cp, f, T):
     """Add the breathing cracks' forces and tangents (``model/faults/crack.py``) to f and T.
 
-    Crack c acts on the compact positions ``cd[c]`` (its element's 8 DOFs) with ``cs[c]`` = S0,
-    S1, S2 and ``cp[c]`` = (loss r, breathing code, crack angle, load angle): internal force
-    ``-r b(theta) 1/2 [S0 + cos 2 theta S1 + sin 2 theta S2] q``, ``theta = psi + phi_c``.
+    Crack c acts on the compact positions ``cd[c]`` (its element's 8 DOFs): internal force
+    ``-B B^T q`` with the factor B of :func:`crack_factor`.
     """
+    B = np.empty((cd.shape[0], 8, 2))
+    if crack_factor(psi, cu, cp, B) == 0:
+        return
     for c in range(cd.shape[0]):
-        r = cp[c, 0]
-        if r == 0.0 or cp[c, 1] == 0.0:
-            continue
-        theta = psi + cp[c, 2]
-        g = r * breathing_factor(theta, cp[c, 3], cp[c, 1])
-        if g == 0.0:
-            continue
-        a0 = 0.5 * g
-        a1 = 0.5 * g * math.cos(2.0 * theta)
-        a2 = 0.5 * g * math.sin(2.0 * theta)
+        b0 = 0.0
+        b1 = 0.0
+        for j in range(8):
+            b0 += B[c, j, 0] * qn[cd[c, j]]
+            b1 += B[c, j, 1] * qn[cd[c, j]]
         for i in range(8):
             pi = cd[c, i]
-            acc = 0.0
+            f[pi] -= B[c, i, 0] * b0 + B[c, i, 1] * b1
             for j in range(8):
-                k = a0 * cs[c, 0, i, j] + a1 * cs[c, 1, i, j] + a2 * cs[c, 2, i, j]
-                acc += k * qn[cd[c, j]]
-                T[pi, cd[c, j]] -= k
-            f[pi] -= acc
+                T[pi, cd[c, j]] -= B[c, i, 0] * B[c, j, 0] + B[c, i, 1] * B[c, j, 1]
 
 
 @njit
@@ -210,7 +229,8 @@ def pack(elements, nl_dofs, cracks=()):
 
     The element layout is ``model/supports/base.py``'s, from ``RotorSystem.elements`` and the
     nonlinear DOFs that define the compact vector; ``cd, cs, cp`` the cracks' (compact positions,
-    matrices, parameters, :func:`crack_forces`), parameters zero (closed) until a fault sets them.
+    stiffness factors U_x and U_y, parameters: :func:`crack_factor`), parameters zero (closed)
+    until a fault sets them.
     """
     pos = {int(d): i for i, d in enumerate(nl_dofs)}
     ne = len(elements)
@@ -237,11 +257,11 @@ def pack(elements, nl_dofs, cracks=()):
             en[i] = e.kind.rolling_elements(e.params)
     nc = len(cracks)
     cd = np.zeros((nc, 8), dtype=np.int64)
-    cs = np.zeros((nc, 3, 8, 8))
+    cs = np.zeros((nc, 2, 8, 2))
     cp = np.zeros((nc, 4))
     for c, crack in enumerate(cracks):
         cd[c] = [pos[int(d)] for d in crack.dofs]
-        cs[c] = crack.S
+        cs[c] = crack.U
     return ek, ed, ep, ea, en, cd, cs, cp
 
 

@@ -76,15 +76,14 @@ class RotorSystem:
         # damper
         self.C = model.C_rayleigh + model.C_bearing + C_lin_support
         self.unb_a, self.unb_b = model.unbalance_vector()
-        # breathing cracks (model/faults/crack.py): their elements' 8 DOFs are nonlinear DOFs too
+        # breathing cracks (model/faults/crack.py): their elements' 8 DOFs are nonlinear DOFs too,
+        # after the elements' (the compiled kernel iterates on the elements' DOFs, the first
+        # n_element_dofs; a crack's force is linear within a step and solved for exactly)
         self.cracks = list(fault_cracks)
-        self.nl_dofs = np.array(
-            sorted(
-                {i for e in self.elements for i in (*e.a, *(e.b or ()))}
-                | {int(d) for c in self.cracks for d in c.dofs}
-            ),
-            dtype=int,
-        )
+        element_dofs = sorted({i for e in self.elements for i in (*e.a, *(e.b or ()))})
+        crack_dofs = sorted({int(d) for c in self.cracks for d in c.dofs} - set(element_dofs))
+        self.nl_dofs = np.array(element_dofs + crack_dofs, dtype=int)
+        self.n_element_dofs = len(element_dofs)
         self._nl_pos = {int(d): i for i, d in enumerate(self.nl_dofs)}
         self.kernel_args = kernel.pack(self.elements, self.nl_dofs, self.cracks)
         self.base_params = [e.params for e in self.elements]  # healthy (faults change a copy)

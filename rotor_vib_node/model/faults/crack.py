@@ -22,6 +22,14 @@ sin 2 theta S2]``, its 8 DOFs among the nonlinear DOFs (the Craig-Bampton bounda
 model), the term evaluated in the kernel at every step (:func:`rotor_vib_node.solver.kernel.
 crack_forces`).
 
+Rank two. The planar stiffness ``K_p`` (4 x 4: displacement and slope at both nodes) has the rigid
+translation and rotation as its null space, so ``K_p = L L^T`` with ``L`` 4 x 2, and the stiffness
+in direction n is ``B_n^T K_p B_n = U U^T``, ``U(theta) = cos theta U_x + sin theta U_y`` (8 x 2,
+``U_x = B_x^T L``, ``U_y = B_y^T L``; ``B_x``, ``B_y``: the planes' maps of ``model/elements.py``).
+The kernel uses this factor: the crack's force is linear in the displacement with a stiffness known
+before the step (it depends on the shaft angle only), so it is not iterated on; the step's linear
+solve takes it exactly by a rank-2 Woodbury update (:mod:`rotor_vib_node.solver.fastkernel`).
+
 Breathing (weight-dominated: the static sag, in direction ``beta`` of the rotor frame, opens the
 crack when its mouth faces the tension side): Mayes & Davies (1984) ``b = (1 + cos(theta - beta))
 / 2``; Gasch (1993) ``b = 1`` when ``cos(theta - beta) > 0`` else 0; ``open``: ``b = 1`` (a notch).
@@ -98,20 +106,30 @@ def breathing_factor(theta, beta, model):
 
 @dataclass(frozen=True)
 class CrackPlacement:
-    """Where a crack acts: the element's 8 DOFs, its S0, S1, S2 (8 x 8) and geometry."""
+    """Where a crack acts: the element's 8 DOFs, its S0, S1, S2 (8 x 8), factor and geometry."""
 
     node: int
     dofs: tuple[int, ...]
     S: np.ndarray  # (3, 8, 8)
+    U: np.ndarray  # (2, 8, 2): U_x, U_y of the rank-2 factor (module docstring)
     length_m: float
     outer_d_m: float
     inner_d_m: float
 
 
-def element_planes(model, node: int):
-    """Return (K_x, K_y, K_xy + K_yx, length, outer and inner diameter) of the element at node.
+def planar_factor(Kp: np.ndarray) -> np.ndarray:
+    """Return L (4 x 2) with ``Kp = L L^T``: a planar beam stiffness, rank 2 (rigid null space)."""
+    w, V = np.linalg.eigh(0.5 * (Kp + Kp.T))
+    if w[1] > 1e-9 * w[-1] or w[0] < -1e-9 * w[-1]:
+        raise ValueError('planar stiffness is not positive semi-definite of rank 2')
+    return V[:, 2:] * np.sqrt(w[2:])
 
-    Summed over the sections (layers) that span it; the diameters of the stiffest one.
+
+def element_planes(model, node: int):
+    """Return (K_x, K_y, K_xy + K_yx, K_p, length, outer, inner diameter) of the element at node.
+
+    Summed over the sections (layers) that span it (``K_p``: the planar stiffness); the diameters
+    of the stiffest one.
     """
     z = model.z_nodes_m
     za, zb = z[node], z[node + 1]
@@ -132,7 +150,7 @@ def element_planes(model, node: int):
         return None
     Kx, Ky = _to_element(Kp_total, PLANE_X), _to_element(Kp_total, PLANE_Y)
     Kc = _couple(Kp_total, PLANE_X, PLANE_Y) + _couple(Kp_total, PLANE_Y, PLANE_X)
-    return Kx, Ky, Kc, zb - za, best.outer_diameter_m, best.inner_diameter_m
+    return Kx, Ky, Kc, Kp_total, zb - za, best.outer_diameter_m, best.inner_diameter_m
 
 
 def crack_placement(f: Fields, model) -> CrackPlacement:
@@ -141,11 +159,15 @@ def crack_placement(f: Fields, model) -> CrackPlacement:
     planes = element_planes(model, node) if node + 1 < model.n_nodes else None
     if planes is None:
         raise ConfigError(f.source, f.field('location'), 'no shaft element starts at this station')
-    Kx, Ky, Kc, length, od, idm = planes
+    Kx, Ky, Kc, Kp, length, od, idm = planes
     dofs = tuple(model.node_dof(node, k) for k in range(4)) + tuple(
         model.node_dof(node + 1, k) for k in range(4)
     )
-    return CrackPlacement(node, dofs, np.stack([Kx + Ky, Kx - Ky, Kc]), length, od, idm)
+    L = planar_factor(Kp)
+    U = np.zeros((2, 8, 2))
+    for i, (idx, sign) in enumerate((PLANE_X, PLANE_Y)):
+        U[i][idx] = sign[:, None] * L
+    return CrackPlacement(node, dofs, np.stack([Kx + Ky, Kx - Ky, Kc]), U, length, od, idm)
 
 
 @dataclass(frozen=True)
