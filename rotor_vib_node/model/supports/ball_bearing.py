@@ -388,10 +388,19 @@ def kernel_force(par, trig, eph, e, dx, dy, vx, vy):
         c = trig[e, 0, i]
         s = trig[e, 1, i]
         d0 = dx * c + dy * s - gap
-        mag, kd = _hertz(cb, d0)
-        candidate = every or _ring_distance(i, near_o, nballs) <= 1
-        candidate = candidate or _ring_distance(i, near_i, nballs) <= 1
-        if (has_race and candidate) or (has_ball and i == bidx):
+        if d0 <= 0.0:
+            continue  # out of contact, with or without a defect (a spall only takes depth away)
+        sd = math.sqrt(d0)
+        mag = cb * d0 * sd
+        kd = 1.5 * cb * sd
+        candidate = has_ball and i == bidx
+        if has_race and not candidate:
+            candidate = (
+                every
+                or _ring_distance(i, near_o, nballs) <= 1
+                or _ring_distance(i, near_i, nballs) <= 1
+            )
+        if candidate:
             th = cage + pitch * i
             r_o = _wrap(th - par[e, OUTER + CENTER])
             r_i = _wrap(th - shaft - par[e, INNER + CENTER])
