@@ -61,6 +61,36 @@ def test_full_order_kernel_equals_the_reference_solver(paper):
     np.testing.assert_allclose(fast, ref, rtol=0, atol=2e-5 * np.abs(ref).max())
 
 
+def test_a_prepared_inverse_that_does_not_match_the_operators_is_caught(paper):
+    """The kernel checks most steps' residual by a bound that trusts the prepared inverse.
+
+    Every call's first step computes the full residual as well; where the two disagree it checks
+    every step in full. Here the engine is handed the factors of a neighbouring grid speed (a
+    Jacobian about 2 % off in its speed): the response is still the right one, to the solver's
+    tolerance, under a maneuver and a speed ramp.
+    """
+    m = ManeuverState.from_body([0.0, -3.0, 0.0], [50.0, 0, 0])
+    rate = -2e4
+
+    def inputs(t):
+        return Inputs(30000 * RPM + rate * t, rate, m)
+
+    right, _ = histories(paper, inputs, 0.004, 'reduced', dt=2e-5)
+    sim = Simulation(paper, inputs, 25000.0, 2e-5, engine='reduced')
+    engine = sim.engine
+    honest = engine.factors
+    engine.factors = lambda speed, level=0: honest(speed * 1.03, level)
+    parts = [(b.journal_xy_m, d.xy_m[:, 0, :]) for b, d in sim.run(0.004)]
+    wrong = np.column_stack(
+        [
+            np.concatenate([p[1] for p in parts]),
+            np.concatenate([p[0] for p in parts]).reshape(-1, 4),
+        ]
+    )
+    assert engine.factors(30000 * RPM)[0] is not honest(30000 * RPM)[0]
+    np.testing.assert_allclose(wrong, right, rtol=0, atol=1e-6 * np.abs(right).max())
+
+
 def spectrum_peak(x, rate):
     x = (x - x.mean()) * np.hanning(len(x))
     spec = np.abs(np.fft.rfft(x))

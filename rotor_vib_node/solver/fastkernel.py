@@ -12,8 +12,10 @@ at the compact positions ``nl``) by ``n_steps`` steps of length ``h``. It is the
   Jacobian (modified Newton) but are in the residual, which is exact;
 * Newton runs condensed on the nonlinear DOFs: with ``Z = A^-1 P`` precomputed, the linear DOFs
   follow from the nonlinear ones, ``q = y - Z f``, so an iteration costs one force evaluation and
-  an 8 x 8 solve; one dense ``A^-1`` product per step and sparse products for the banded full-order
-  operators;
+  a solve on the support elements' DOFs (8 for the paper's rotor), its matrix ``I + ZP T`` built
+  on the tangent's known pattern and factored at a step's first iteration, then kept (chord
+  iterations; refactored after ``CHORD_ITERATIONS``); one dense ``A^-1`` product per step and
+  sparse products for the banded full-order operators;
 * a breathing crack's force is linear in the displacement with a stiffness known before the step
   (``B B^T``, rank 2 per crack, :func:`rotor_vib_node.solver.kernel.crack_factor`), so its DOFs
   (the compact positions after the elements') are not iterated on: each step folds it into the
@@ -23,8 +25,13 @@ at the compact positions ``nl``) by ``n_steps`` steps of length ``h``. It is the
 
 The step is accepted when the condensed Newton increment is below ``qtol`` (relative) and the full
 residual, with the forces updated by the tangent over that last increment, below ``rtol`` times the
-largest of its terms. It returns 0, or the 1-based number of the step that did not converge (the
-state arrays then hold the last converged step; the caller retries that step with halved steps).
+largest of its terms. That residual is ``E (d - d_guess)`` (``E``: what the prepared Jacobian
+lacks of the exact linear operator), bounded by norms at O(n) and computed only where the bound
+does not settle it; each call's first step also computes it from the operators, and a call whose
+prepared inverse does not match them checks every step so (see the step's comments). It returns
+0, or the 1-based number of the step that did not converge (the state arrays then hold the last
+converged step; the caller retries that step with halved steps).
+
 Run without numba it is the same Python code (tests compare the two).
 """
 
@@ -38,6 +45,7 @@ from .kernel import crack_factor, element_trig, phase_table, support_forces_core
 from ..jit import njit, parallel_njit, prange
 
 TWO_PI = 2.0 * math.pi
+CHORD_ITERATIONS = 3  # Newton iterations on one factored iteration matrix before refactoring
 
 
 @njit
@@ -76,6 +84,74 @@ def _small_solve(A, b, x):
 
 
 @njit
+def _lu_factor(A, piv):
+    """Factor A in place (LU with partial pivoting, the row order in piv) for :func:`_lu_solve`."""
+    m = A.shape[0]
+    for k in range(m):
+        piv[k] = k
+    for k in range(m):
+        p = k
+        best = abs(A[k, k])
+        for i in range(k + 1, m):
+            if abs(A[i, k]) > best:
+                best = abs(A[i, k])
+                p = i
+        if p != k:
+            for j in range(m):
+                tmp = A[k, j]
+                A[k, j] = A[p, j]
+                A[p, j] = tmp
+            t = piv[k]
+            piv[k] = piv[p]
+            piv[p] = t
+        for i in range(k + 1, m):
+            f = A[i, k] / A[k, k]
+            A[i, k] = f
+            if f != 0.0:
+                for j in range(k + 1, m):
+                    A[i, j] -= f * A[k, j]
+
+
+@njit
+def _lu_solve(A, piv, b, x):
+    """Solve A x = b with the factors of :func:`_lu_factor` (b is kept)."""
+    m = A.shape[0]
+    for i in range(m):
+        s = b[piv[i]]
+        for j in range(i):
+            s -= A[i, j] * x[j]
+        x[i] = s
+    for i in range(m - 1, -1, -1):
+        s = x[i]
+        for j in range(i + 1, m):
+            s -= A[i, j] * x[j]
+        x[i] = s / A[i, i]
+
+
+@njit
+def tangent_pattern(ed, mN):
+    """Return, per compact column c < mN, the rows where an element's tangent can be nonzero.
+
+    ``rows[c, :count[c]]``: the positions sharing an element with c (``support_forces_core``
+    writes the tangent only on each element's points), so ``ZP Tn`` skips the known zeros.
+    """
+    pat = np.zeros((mN, mN), dtype=np.bool_)
+    for e in range(ed.shape[0]):
+        for a in range(4):
+            for b in range(4):
+                if ed[e, a] >= 0 and ed[e, b] >= 0:
+                    pat[ed[e, a], ed[e, b]] = True
+    count = np.zeros(mN, dtype=np.int64)
+    rows = np.zeros((mN, mN), dtype=np.int64)
+    for c in range(mN):
+        for k in range(mN):
+            if pat[k, c]:
+                rows[c, count[c]] = k
+                count[c] += 1
+    return rows, count
+
+
+@njit
 def _csr(A):
     """Compressed-sparse-row copy of the dense square matrix A (exact zeros dropped).
 
@@ -109,6 +185,33 @@ def _csr_dot_row(data, idx, ptr, i, x):
     for k in range(ptr[i], ptr[i + 1]):
         s += data[k] * x[idx[k]]
     return s
+
+
+@njit
+def _matvec(A, data, idx, ptr, x, out):
+    """Set out = A x, by the CSR copy (data, idx, ptr) of A where it is sparse enough to pay."""
+    n = A.shape[0]
+    if data.shape[0] < 0.3 * n * n:
+        for i in range(n):
+            out[i] = _csr_dot_row(data, idx, ptr, i, x)
+    else:
+        for i in range(n):
+            s = 0.0
+            for j in range(n):
+                s += A[i, j] * x[j]
+            out[i] = s
+
+
+@njit
+def _row_sum_norm(A):
+    """Return the infinity norm of A (the largest row sum of |A|)."""
+    best = 0.0
+    for i in range(A.shape[0]):
+        s = 0.0
+        for j in range(A.shape[1]):
+            s += abs(A[i, j])
+        best = max(best, s)
+    return best
 
 
 @njit
@@ -186,6 +289,8 @@ def run_steps(
     fn = np.empty(m)
     Tn = np.zeros((m, m))
     S = np.empty((mN, mN))
+    piv = np.empty(mN, dtype=np.int64)
+    t_rows, t_count = tangent_pattern(ed, mN)
     rhs = np.empty(mN)
     corr = np.empty(mN)
     dc = np.empty(m)
@@ -219,32 +324,42 @@ def run_steps(
     #   R(d) = A0 d + speed c_v G d + r0 + f(q_pred + d),
     #   r0 = (D0 + speed G) v_pred + K0 q_pred - F    (the residual of the predictor, physical)
     # with the frame constants D0 = C + D_B, K0 = K + accel Kst + K_B, A0 = c_a M + c_v D0 + K0.
-    A0 = np.empty((n, n))
     D0 = np.empty((n, n))
     K0 = np.empty((n, n))
+    E1 = np.empty((n, n))
     for i in range(n):
         for j in range(n):
             D0[i, j] = C[i, j] + D_B[i, j]
             K0[i, j] = K[i, j] + accel * Kst[i, j] + K_B[i, j]
-            A0[i, j] = c_a * M[i, j] + c_v * D0[i, j] + K0[i, j]
-    r0 = np.empty(n)
+            # E = A_ex - A = E1 + (speed - speed_ref) c_v G: the parts of the exact linear
+            # operator the prepared Jacobian lacks (maneuver, Omega' and the speed's offset
+            # from the grid speed)
+            E1[i, j] = c_v * D_B[i, j] + accel * Kst[i, j] + K_B[i, j]
     a_prev = a.copy()
     Dd, Di, Dp = _csr(D0)
     Kd, Ki, Kp = _csr(K0)
     Gd, Gi, Gp = _csr(G)
-    Ad, Ai, Ap = _csr(A0)
-    use_csr = Ad.shape[0] < 0.3 * n * n  # sparse products only where they pay (full-order, banded)
-    # E0 = A_ex - A - (speed - ...) : the parts of the exact linear operator the prepared Jacobian
-    # lacks, less the speed term (added per step): c_v D_B + Omega' Kst + K_B - speed_ref c_v G
-    E0 = np.empty((n, n))
-    for i in range(n):
-        for j in range(n):
-            E0[i, j] = c_v * D_B[i, j] + accel * Kst[i, j] + K_B[i, j] - speed_ref * c_v * G[i, j]
-    Ed, Ei, Ep = _csr(E0)
+    Md, Mi, Mp = _csr(M)
+    Ed, Ei, Ep = _csr(E1)
+    norm_E1 = _row_sum_norm(E1)
+    norm_G = _row_sum_norm(G)
+    t_d = np.empty(n)
+    t_k = np.empty(n)
+    t_g = np.empty(n)
+    t_e = np.empty(n)
+    w = np.empty(n)
+    b = np.empty(n)
+    dk_g = np.empty(n)
+    diff = np.empty(n)
+    Pf = np.empty(n)
+    # exact residuals at every step, not only the first of the call: set if the first step finds
+    # the prepared inverse inconsistent with the operators (see the residual check below)
+    exact_mode = False
     speed_prev = speed0
     zpn_cracked = False
     for step in range(n_steps):
         speed = speed0 + (speed1 - speed0) * (step + 1) / n_steps
+        ds = speed - speed_ref
         dpsi = 0.5 * (speed_prev + speed) * h
         psi = ang[0] + dpsi
         for k in range(nb):
@@ -264,24 +379,21 @@ def run_steps(
             # first guess: Taylor to the third order, the jerk from the last two accelerations
             # (q + h v + h^2 (a / 2 + (a - a_prev) / 6), as an increment over the predictor)
             dk[i] = h * h * (beta * a[i] + (a[i] - a_prev[i]) / 6.0)
-        # r0, and the scale of the residual's physical terms for the convergence test (relative
-        # to the largest of M a, D v, K q, F, f as in the reference solver), from this step's
-        # predictor, forces and (below) solution
+            dk_g[i] = dk[i]
+            w[i] = speed * v_pred[i] + ds * c_v * dk[i]
+        # b = r0 + E d_guess with r0 = (D0 + speed G) v_pred + K0 q_pred - F, the residual of
+        # the predictor, in four products (G once, on speed v_pred + (speed - speed_ref) c_v
+        # d_guess); and the scale of the residual's physical terms for the convergence test
+        # (relative to the largest of M a, D v, K q, F, f as in the reference solver)
+        _matvec(D0, Dd, Di, Dp, v_pred, t_d)
+        _matvec(G, Gd, Gi, Gp, w, t_g)
+        _matvec(K0, Kd, Ki, Kp, q_pred, t_k)
+        _matvec(E1, Ed, Ei, Ep, dk, t_e)
         scale = 1e-12
         for i in range(n):
-            if use_csr:
-                dv = _csr_dot_row(Dd, Di, Dp, i, v_pred) + speed * _csr_dot_row(
-                    Gd, Gi, Gp, i, v_pred
-                )
-                kq = _csr_dot_row(Kd, Ki, Kp, i, q_pred)
-            else:
-                dv = 0.0
-                kq = 0.0
-                for j in range(n):
-                    dv += (D0[i, j] + speed * G[i, j]) * v_pred[j]
-                    kq += K0[i, j] * q_pred[j]
-            r0[i] = dv + kq - F[i]
-            scale = max(scale, abs(dv), abs(kq), abs(F[i]))
+            b[i] = t_d[i] + t_g[i] + t_k[i] + t_e[i] - F[i]
+            scale = max(scale, abs(t_d[i] + t_g[i]), abs(t_k[i] + t_e[i]), abs(F[i]))
+        exact = exact_mode or step == 0
         # Condensed Newton. The step's equations are A_ex d + r0 + P f(P^T (q_pred + d)) = 0
         # with the exact linear operator A_ex = A + E (A: the prepared Jacobian at the grid speed;
         # E: the speed offset from the grid, maneuver and Omega' terms, tiny). For a given d_guess
@@ -347,27 +459,16 @@ def run_steps(
             zpn_cracked = False
         converged = False
         it = 0
+        it_factored = 0
         outer = 0
         for j in range(mN):
             dn[j] = dk[nl[j]]
         while outer < 3 and not converged:
             outer += 1
             for i in range(n):
-                b = r0[i]
-                if use_csr:
-                    b += _csr_dot_row(Ed, Ei, Ep, i, dk) + speed * c_v * _csr_dot_row(
-                        Gd, Gi, Gp, i, dk
-                    )
-                else:
-                    acc = 0.0
-                    for j in range(n):
-                        acc += (E0[i, j] + speed * c_v * G[i, j]) * dk[j]
-                    b += acc
-                R[i] = b
-            for i in range(n):
                 acc = 0.0
                 for j in range(n):
-                    acc += Ainv[i, j] * R[j]
+                    acc += Ainv[i, j] * b[j]
                 y[i] = -acc
             for r in range(m):
                 yc[r] = y[nl[r]]
@@ -397,18 +498,25 @@ def run_steps(
                     qn[j] = q_pred[nl[j]] + dn[j]
                     vn[j] = v_pred[nl[j]] + c_v * dn[j]
                 support_forces_core(qn, vn, trig, eph, ek, ed, ep, c_v, fn, Tn)
-                # g = dn - y'_N + ZPn f;  (I + ZPn Tn) ddn = -g
+                # g = dn - y'_N + ZPn f;  (I + ZPn Tn) ddn = -g: the iteration matrix built and
+                # factored at a step's first iteration, then kept (chord iterations: the residual
+                # g is exact; refactored if the chord is slow to converge)
                 for r in range(mN):
                     acc = dn[r] - yc[r]
                     for c in range(mN):
                         acc += ZPn[r, c] * fn[c]
                     rhs[r] = -acc
-                    for c in range(mN):
-                        acc2 = 0.0
-                        for k2 in range(mN):
-                            acc2 += ZPn[r, k2] * Tn[k2, c]
-                        S[r, c] = acc2 + (1.0 if r == c else 0.0)
-                _small_solve(S, rhs, corr)
+                if it == 1 or it - it_factored >= CHORD_ITERATIONS:
+                    it_factored = it
+                    for r in range(mN):
+                        for c in range(mN):
+                            acc2 = 1.0 if r == c else 0.0
+                            for kk in range(t_count[c]):
+                                k2 = t_rows[c, kk]
+                                acc2 += ZPn[r, k2] * Tn[k2, c]
+                            S[r, c] = acc2
+                    _lu_factor(S, piv)
+                _lu_solve(S, piv, rhs, corr)
                 dqmax = 0.0
                 qmax = 0.0
                 for r in range(mN):
@@ -455,20 +563,46 @@ def run_steps(
                 for c in range(m):
                     acc -= Z[i, c] * fn[c]
                 dk[i] = acc
+            # The step's residual R = r0 + A_ex d + P f. As d = -A^-1 b - Z f (Z = A^-1 P) and
+            # b = r0 + E d_guess: R = E (d - d_guess), up to the rounding of A^-1 (1e-13 of the
+            # terms). So it is bounded by |E| |d - d_guess| (norms: O(n)), and computed (E: two
+            # sparse or small products) only where that bound is not below the tolerance. The
+            # first step of each call computes the full residual too: where the two disagree,
+            # the prepared inverse does not match the operators (a caller's mistake) and every
+            # step of the call checks the full residual (slower, still exact). The magnitude
+            # of M a for the scale: A d = -(b + P f).
             for i in range(n):
-                if use_csr:
-                    ma = _csr_dot_row(Ad, Ai, Ap, i, dk) + speed * c_v * _csr_dot_row(
-                        Gd, Gi, Gp, i, dk
-                    )
-                else:
-                    ma = 0.0
-                    for j in range(n):
-                        ma += (A0[i, j] + speed * c_v * G[i, j]) * dk[j]
-                # ma: M a and the increments of D v and K q over the predictor
-                scale = max(scale, abs(ma))
-                R[i] = r0[i] + ma
+                Pf[i] = 0.0
             for j in range(m):
-                R[nl[j]] += fn[j]
+                Pf[nl[j]] = fn[j]
+            dmax = 0.0
+            for i in range(n):
+                scale = max(scale, abs(b[i] + Pf[i]))
+                diff[i] = dk[i] - dk_g[i]
+                dmax = max(dmax, abs(diff[i]))
+            if not exact and (norm_E1 + abs(ds) * c_v * norm_G) * dmax <= rtol * scale:
+                converged = True
+                break
+            _matvec(E1, Ed, Ei, Ep, diff, t_e)
+            _matvec(G, Gd, Gi, Gp, diff, t_g)
+            for i in range(n):
+                R[i] = t_e[i] + ds * c_v * t_g[i]
+            if exact:
+                # r0 + (c_a M + c_v (D0 + speed G) + K0) d + P f, from the operators themselves
+                _matvec(G, Gd, Gi, Gp, v_pred, t_g)
+                _matvec(M, Md, Mi, Mp, dk, w)
+                _matvec(G, Gd, Gi, Gp, dk, diff)
+                _matvec(D0, Dd, Di, Dp, dk, t_e)
+                for i in range(n):
+                    w[i] = c_a * w[i] + c_v * (t_e[i] + speed * diff[i])
+                _matvec(K0, Kd, Ki, Kp, dk, t_e)
+                gap = 0.0
+                for i in range(n):
+                    full = t_d[i] + speed * t_g[i] + t_k[i] - F[i] + w[i] + t_e[i] + Pf[i]
+                    gap = max(gap, abs(full - R[i]))
+                    R[i] = full
+                if step == 0 and gap > 0.01 * rtol * scale:
+                    exact_mode = True
             rmax = 0.0
             for i in range(n):
                 rmax = max(rmax, abs(R[i]))
@@ -477,6 +611,10 @@ def run_steps(
             if rmax <= rtol * scale:
                 converged = True
             else:
+                # the next pass: b = r0 + E d (iterative refinement where R is the full one)
+                for i in range(n):
+                    b[i] += R[i]
+                    dk_g[i] = dk[i]
                 for j in range(mN):
                     dn[j] = dk[nl[j]]
         if not converged:
