@@ -234,3 +234,6 @@ def test_bench_command_prints_the_documented_json():
     assert {'median_ms', 'p99_ms', 'max_ms'} <= set(data['frames'])
     assert [r['case'] for r in data['scaling']] == ['paper mesh', 'mesh 2x', 'mesh 4x', '2x balls']
     assert data['scaling'][1]['dof'] > data['scaling'][0]['dof']
+    assert [r['faults'] for r in data['faults'][:2]] == ['none (1 ms frames)', 'all at once']
+    for r in data['faults']:
+        assert r['rtf_best'] >= r['rtf'] > 0 and r['iterations_per_step'] >= 1

@@ -10,7 +10,7 @@ from rotor_vib_node.errors import ConfigError
 from rotor_vib_node.model.assembly import assemble, load_model
 from rotor_vib_node.model.definition import parse_rotor, Unbalance
 from rotor_vib_node.model.faults import FAULT_TYPES, parse_faults
-from rotor_vib_node.model.faults.base import Growth
+from rotor_vib_node.model.faults.base import Growth, seeded_uniform
 from rotor_vib_node.model.maneuver import ManeuverState
 from rotor_vib_node.solver.newmark import Inputs
 from rotor_vib_node.solver.simulation import Simulation
@@ -442,3 +442,14 @@ def test_slip_is_seeded_and_jitters_the_impact_times(paper):
         f = np.fft.rfftfreq(len(acc), 1 / RATE)
         return amp[np.abs(f - 5 * bpfo) < 3].max()
     assert line(a) < 0.5 * line(none)
+
+
+def test_seeded_draws_are_uniform_reproducible_and_independent_per_seed():
+    u = np.array([seeded_uniform(7, k) for k in range(50000)])
+    assert u.min() >= -1.0 and u.max() < 1.0
+    assert abs(u.mean()) < 0.01 and u.std() == pytest.approx(1 / math.sqrt(3), rel=0.01)
+    assert np.histogram(u, bins=10, range=(-1, 1))[0].min() > 0.95 * 5000
+    assert abs(np.corrcoef(u[:-1], u[1:])[0, 1]) < 0.02
+    other = np.array([seeded_uniform(8, k) for k in range(50000)])
+    assert abs(np.corrcoef(u, other)[0, 1]) < 0.02
+    assert [seeded_uniform(7, k) for k in range(5)] == list(u[:5])

@@ -115,11 +115,13 @@ BENCH_FAULTS = [
 ]
 
 
-def faulted_steps(model, h: float, speed_rad_s: float, n_steps: int, faults: list):
-    """Return the wall time of ``n_steps`` reduced-engine steps with ``faults`` active.
+def faulted_steps(model, h: float, speed_rad_s: float, n_steps: int, faults: list, blocks=5):
+    """Return the wall times of ``n_steps`` reduced-engine steps with ``faults`` active.
 
     As a simulation runs them: the faults' frame (1 ms) applied before each frame's steps; after
-    0.1 s from rest. Also returns the Newton iterations per step.
+    0.1 s from rest. Timed in ``blocks`` blocks: returns the median and the best block's wall time
+    for ``n_steps`` (this machine's speed varies from minute to minute by up to 1.7x, so one
+    figure is not enough), and the Newton iterations per step.
     """
     from ..model.faults import fault_cracks, fault_elements, parse_faults
 
@@ -142,30 +144,33 @@ def faulted_steps(model, h: float, speed_rad_s: float, n_steps: int, faults: lis
     for _ in range(100):
         step()  # 0.1 s: compile, caches, and the start from rest (contacts settle)
     iterations = e.iterations
-    t0 = time.perf_counter()
-    done = 0
-    while done < n_steps:
-        step()
-        done += frame
-    wall = (time.perf_counter() - t0) * n_steps / done
-    return wall, (e.iterations - iterations) / done
+    per_block = max(1, -(-n_steps // (frame * blocks)))  # frames per block
+    walls = []
+    for _ in range(blocks):
+        t0 = time.perf_counter()
+        for _ in range(per_block):
+            step()
+        walls.append((time.perf_counter() - t0) * n_steps / (per_block * frame))
+    done = blocks * per_block * frame
+    return float(np.median(walls)), min(walls), (e.iterations - iterations) / done
 
 
 def fault_rows(model, h: float, speed_rad_s: float, n_steps: int) -> list[dict]:
     """Return the real-time factor with every fault type at once, and with each alone.
 
     The first row is the same loop without faults (1 ms frames, as the simulation steps: the
-    fair baseline for the fault rows).
+    fair baseline for the fault rows). ``rtf``: of the median block, ``rtf_best``: of the best.
     """
     rows = []
     cases = [('none (1 ms frames)', []), ('all at once', BENCH_FAULTS)]
     for name, faults in cases + [(f['type'], [f]) for f in BENCH_FAULTS]:
-        wall, its = faulted_steps(model, h, speed_rad_s, n_steps, faults)
+        wall, best, its = faulted_steps(model, h, speed_rad_s, n_steps, faults)
         rows.append(
             {
                 'faults': name,
                 'us_per_step': wall / n_steps * 1e6,
                 'rtf': n_steps * h / wall,
+                'rtf_best': n_steps * h / best,
                 'iterations_per_step': its,
             }
         )
@@ -390,9 +395,10 @@ def table(result: dict) -> str:
         base, every, singles = rows[0], rows[1], rows[2:]
         worst = min(singles, key=lambda r: r['rtf'])
         lines.append(
-            f'reduced+faults (1 ms frames): none {base["rtf"]:.2f} x real time, every type at '
-            f'once {every["rtf"]:.2f} x ({every["us_per_step"]:.2f} us/step), worst single '
-            f'({worst["faults"]}) {worst["rtf"]:.2f} x; '
+            f'reduced+faults (1 ms frames; median block, best in brackets): none {base["rtf"]:.2f} '
+            f'({base["rtf_best"]:.2f}) x real time, every type at once {every["rtf"]:.2f} '
+            f'({every["rtf_best"]:.2f}) x ({every["us_per_step"]:.2f} us/step), worst single '
+            f'({worst["faults"]}) {worst["rtf"]:.2f} ({worst["rtf_best"]:.2f}) x; '
             + ', '.join(
                 f'{r["faults"]} {r["rtf"]:.2f} ({r["iterations_per_step"]:.1f} it)'
                 for r in singles

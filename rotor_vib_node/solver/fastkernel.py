@@ -153,10 +153,11 @@ def tangent_pattern(ed, mN):
 
 @njit
 def _csr(A):
-    """Compressed-sparse-row copy of the dense square matrix A (exact zeros dropped).
+    """Compressed-sparse-row copy of the square matrix A (exact zeros dropped), where it pays.
 
     The finite-element operators of a full-order model are banded, so their products cost O(n)
-    instead of O(n^2).
+    instead of O(n^2). A matrix with 30 % or more nonzeros is not copied: ``ptr[0] = -1`` says
+    so (:func:`_matvec` then multiplies densely); an all-zero one costs nothing.
     """
     n = A.shape[0]
     nnz = 0
@@ -164,6 +165,8 @@ def _csr(A):
         for j in range(n):
             if A[i, j] != 0.0:
                 nnz += 1
+    if nnz >= 0.3 * n * n:
+        return np.empty(0), np.empty(0, dtype=np.int64), np.full(n + 1, -1, dtype=np.int64)
     data = np.empty(nnz)
     idx = np.empty(nnz, dtype=np.int64)
     ptr = np.empty(n + 1, dtype=np.int64)
@@ -189,9 +192,9 @@ def _csr_dot_row(data, idx, ptr, i, x):
 
 @njit
 def _matvec(A, data, idx, ptr, x, out):
-    """Set out = A x, by the CSR copy (data, idx, ptr) of A where it is sparse enough to pay."""
+    """Set out = A x, by the CSR copy (data, idx, ptr) of A where :func:`_csr` made one."""
     n = A.shape[0]
-    if data.shape[0] < 0.3 * n * n:
+    if ptr[0] >= 0:
         for i in range(n):
             out[i] = _csr_dot_row(data, idx, ptr, i, x)
     else:

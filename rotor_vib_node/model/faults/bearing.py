@@ -30,7 +30,7 @@ import math
 
 import numpy as np
 
-from .base import element_index, Fault, FaultFrame, FaultType, support_index
+from .base import element_index, Fault, FaultFrame, FaultType, seeded_uniform, support_index
 from ..supports.ball_bearing import RaceDefect
 from ...errors import ConfigError
 from ...units import MM
@@ -112,8 +112,7 @@ class SpallType(FaultType):
             e = system.elements[p.element]
             if frame.angle_ratio_factors is None:
                 frame.angle_ratio_factors = np.ones(len(system.angle_ratios()))
-            rng = np.random.default_rng([fault.seed, int(t_s / SLIP_FRAME_S)])
-            jitter = 1.0 + p.slip * rng.uniform(-1.0, 1.0)
+            jitter = 1.0 + p.slip * seeded_uniform(fault.seed, int(t_s / SLIP_FRAME_S))
             frame.angle_ratio_factors[e.angle_slot: e.angle_slot + 2] *= jitter
 
     def size(self, fault: Fault, severity: float) -> tuple[float, str]:
