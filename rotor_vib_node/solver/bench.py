@@ -395,8 +395,8 @@ def table(result: dict) -> str:
         base, every, singles = rows[0], rows[1], rows[2:]
         worst = min(singles, key=lambda r: r['rtf'])
         lines.append(
-            f'reduced+faults (1 ms frames; median block, best in brackets): none {base["rtf"]:.2f} '
-            f'({base["rtf_best"]:.2f}) x real time, every type at once {every["rtf"]:.2f} '
+            f'reduced+faults (1 ms frames; median block, best in brackets): none '
+            f'{base["rtf"]:.2f} ({base["rtf_best"]:.2f}) x real time, every type at once {every["rtf"]:.2f} '
             f'({every["rtf_best"]:.2f}) x ({every["us_per_step"]:.2f} us/step), worst single '
             f'({worst["faults"]}) {worst["rtf"]:.2f} ({worst["rtf_best"]:.2f}) x; '
             + ', '.join(
