@@ -397,8 +397,8 @@ def table(result: dict) -> str:
         lines.append(
             f'reduced+faults (1 ms frames; median block, best in brackets): none '
             f'{base["rtf"]:.2f} ({base["rtf_best"]:.2f}) x real time, every type at once '
-            f'{every["rtf"]:.2f} ({every["rtf_best"]:.2f}) x ({every["us_per_step"]:.2f} us/step), worst single '
-            f'({worst["faults"]}) {worst["rtf"]:.2f} ({worst["rtf_best"]:.2f}) x; '
+            f'{every["rtf"]:.2f} ({every["rtf_best"]:.2f}) x, {every["us_per_step"]:.2f} us a step, '
+            f'worst single ({worst["faults"]}) {worst["rtf"]:.2f} ({worst["rtf_best"]:.2f}) x; '
             + ', '.join(
                 f'{r["faults"]} {r["rtf"]:.2f} ({r["iterations_per_step"]:.1f} it)'
                 for r in singles
