@@ -394,11 +394,14 @@ def table(result: dict) -> str:
     if len(rows) > 2:
         base, every, singles = rows[0], rows[1], rows[2:]
         worst = min(singles, key=lambda r: r['rtf'])
+
+        def both(r):
+            return f'{r["rtf"]:.2f} ({r["rtf_best"]:.2f})'
+
         lines.append(
-            f'reduced+faults (1 ms frames; median block, best in brackets): none '
-            f'{base["rtf"]:.2f} ({base["rtf_best"]:.2f}) x real time, every type at once '
-            f'{every["rtf"]:.2f} ({every["rtf_best"]:.2f}) x, {every["us_per_step"]:.2f} us a step, '
-            f'worst single ({worst["faults"]}) {worst["rtf"]:.2f} ({worst["rtf_best"]:.2f}) x; '
+            f'reduced+faults (1 ms frames; median block, best in brackets): none {both(base)} x '
+            f'real time, every type at once {both(every)} x, {every["us_per_step"]:.2f} us a '
+            f'step, worst single ({worst["faults"]}) {both(worst)} x; '
             + ', '.join(
                 f'{r["faults"]} {r["rtf"]:.2f} ({r["iterations_per_step"]:.1f} it)'
                 for r in singles
