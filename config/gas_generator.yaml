@@ -142,6 +142,19 @@ supports:
       length_mm: 11.0                            # paper ("oil film width")
       viscosity_Pa_s: 0.015                      # aero-engine oil (MIL-PRF-23699) near 100 C
       cavitation: pi
+    # The casing (pedestal) at this bearing, used with `casing_model: flexible` (below); the paper's
+    # casing is rigid. Not from the paper: a small turboshaft's bearing housing, support cone and
+    # the part of the outer casing that moves with them. Modelled as a mass on a mount per axis,
+    # the foundation model of Friswell, Penny, Garvey & Lees, Dynamics of Rotating Machines (CUP
+    # 2010), ch. 5; Sawalhi & Randall (MSSP 22, 2008) use the same pedestal DOF under their bearing.
+    casing:
+      # housing and cone ~2.5 kg (steel, 100 mm bore, 40 mm wide) + a 250 mm x 3 mm x 150 mm
+      # titanium casing band (pi * 0.25 * 0.003 * 0.15 * 4500 = 1.6 kg)
+      mass_kg: 4.0
+      # the casing's own mode on its mount at 1.1 kHz (sqrt(2e8 / 4) / 2 pi), an order above the
+      # rotor's first criticals and below the 2-12 kHz band bearing impacts excite
+      stiffness_N_m: 2.0e8
+      damping_N_s_m: 1130.0                      # 2 % of critical (2 * 0.02 * sqrt(2e8 * 4)), bolted
   - name: right
     at: bearing_right
     ring_mass_kg: 0.2                            # as the left one (73.4 mm outer race)
@@ -159,6 +172,16 @@ supports:
       length_mm: 11.0
       viscosity_Pa_s: 0.015
       cavitation: pi
+    casing: {mass_kg: 4.0, stiffness_N_m: 2.0e8, damping_N_s_m: 1130.0}   # as the left one
+
+# The outer casing between the two bearing planes (476 mm apart): a titanium shell of 250 mm and
+# 3 mm wall, EI = E pi r^3 t = 1.1e11 * pi * 0.125^3 * 0.003 = 2.0e6 N m^2, as a spring between the
+# two casings of 12 EI / L^3 = 2.3e8 N/m (a beam with its ends' slopes held); 2 % damping.
+casing_links:
+  - {between: [left, right], stiffness_N_m: 2.3e8, damping_N_s_m: 600.0}
+# rigid: the paper's rotor (every analysis of the paper reproduced here); flexible: the casings
+# above (casing accelerometers need them: `rotor-vib` and the node take it as an option)
+casing_model: rigid
 
 # Rayleigh damping (eqs. 13-14) from the first two distinct natural frequencies of the non-rotating
 # rotor with the bearings at linearised_stiffness_N_m. The paper gives no ratios; 2 % is usual for a

@@ -2,26 +2,35 @@
 
 DOF layout (eq. 11): the 4 DOF of every shaft node first, node by node, ``q[4 i : 4 i + 4] = (x_i,
 y_i, theta_x_i, theta_y_i)``, then ``(x, y)`` of each support's damper ring, in the order of the
-supports. Coaxial layers (the disc-drum and the tie rod) share the nodes of the common grid, so
-their elements add up node by node.
+supports, then ``(x, y)`` of each casing (the supports that have one, in their order). Every DOF
+is relative to the airframe (the body frame). Coaxial layers (the disc-drum and the tie rod) share
+the nodes of the common grid, so their elements add up node by node.
 
 Matrices (dense; the largest rotors here have a few hundred DOF)::
 
     M        mass: shaft elements, disks, damper rings (eq. 10)
-    K        stiffness: shaft elements, centering springs ring-to-ground (eq. 10), linear bearings
+    K        stiffness: shaft elements, centering springs ring-to-ground (eq. 10; ring-to-casing
+             where the support has a casing), casing mounts and links, linear bearings
     G        gyroscopic, multiplied by Omega (rad/s) in  M q'' + (C + Omega G) q' + K q = F
     Kst      angular-acceleration term, multiplied by dOmega/dt
     K_bearing  the supports' nonlinear elements linearised (the ball bearings between journal
              and ring; linear analyses only: the transient model replaces it by the elements'
              forces, e.g. the Hertz forces of eq. 15)
-    C_support  the supports' linear damping ring-to-ground (linear analyses; the transient model
-             replaces it by the squeeze-film forces of eqs. 16-17 where a damper is defined)
+    C_support  the supports' linear damping ring-to-ground or casing (linear analyses; the
+             transient model replaces it by the squeeze-film forces of eqs. 16-17 where a damper
+             is defined)
     C_bearing  damping of the linear bearings
+    C_casing   damping of the casing mounts and links (in every analysis and the transient model)
     C_rayleigh alpha M + beta (K + K_bearing), eqs. 13-14, from two modes of the linearised,
-             non-rotating, undamped rotor
+             non-rotating, undamped rotor; the casings' masses and mounts left out (their damping
+             is their own, C_casing) and the modes those of the rotor on fixed casings, so a casing
+             leaves the paper's calibration alone
 
-``K_linear = K + K_bearing`` and ``C_linear = C_rayleigh + C_support + C_bearing`` describe the
-rotor for the linear analyses (modal, Campbell, critical speeds, unbalance response).
+``K_linear = K + K_bearing`` and ``C_linear = C_rayleigh + C_support + C_bearing + C_casing``
+describe the rotor for the linear analyses (modal, Campbell, critical speeds, unbalance response).
+
+"Ground" of a support element (a squeeze-film damper's housing) is the support's casing where it
+has one (:meth:`RotorModel.ground_dofs`), the fixed frame otherwise.
 """
 
 from __future__ import annotations
@@ -125,6 +134,10 @@ class RotorModel:
     rayleigh_frequencies_rad_s: tuple[float, float] | None = None
     support_nodes: list[int] = field(default_factory=list)
     disk_nodes: list[int] = field(default_factory=list)
+    C_casing: np.ndarray | None = None
+    casing_index: list[int | None] = field(default_factory=list)  # per support: its casing's
+    M_casing: np.ndarray | None = None  # the casings' masses (part of M)
+    K_casing: np.ndarray | None = None  # their mounts and links (part of K)
 
     @property
     def n_nodes(self) -> int:
@@ -144,7 +157,8 @@ class RotorModel:
     @property
     def C_linear(self) -> np.ndarray:
         """Return the damping of the linear analyses (module docstring)."""
-        return self.C_rayleigh + self.C_support + self.C_bearing
+        C = self.C_rayleigh + self.C_support + self.C_bearing
+        return C if self.C_casing is None else C + self.C_casing
 
     @property
     def mass_kg(self) -> float:
@@ -164,6 +178,38 @@ class RotorModel:
     def ring_dof(self, support: int, which: int = 0) -> int:
         """Global index of the ring x (0) or y (1) DOF of support ``support``."""
         return NODE_DOF * self.n_nodes + 2 * support + which
+
+    def casing_dofs_of(self, support: int) -> tuple[int, int] | None:
+        """Return the casing's (x, y) DOFs of support ``support``, or None (a rigid casing)."""
+        k = self.casing_index[support] if support < len(self.casing_index) else None
+        if k is None:
+            return None
+        base = NODE_DOF * self.n_nodes + 2 * len(self.support_nodes) + 2 * k
+        return (base, base + 1)
+
+    def ground_dofs(self, support: int) -> tuple[int, int] | None:
+        """Return what "ground" is for the elements of support ``support``: its casing, or None."""
+        return self.casing_dofs_of(support)
+
+    @property
+    def casing_dofs(self) -> np.ndarray:
+        """(n_casings, 2) global x/y DOF of each casing, in support order."""
+        rows = [self.casing_dofs_of(i) for i in range(len(self.support_nodes))]
+        return np.array([r for r in rows if r is not None], dtype=int).reshape(-1, 2)
+
+    def point_dofs(self) -> list[tuple[int, int]]:
+        """Return (x DOF, shaft node at its axial position) of every 2-DOF point mass.
+
+        The damper rings and the casings, each at its support's node.
+        """
+        out = []
+        for k, node in enumerate(self.support_nodes):
+            out.append((self.ring_dof(k, 0), node))
+        for k, node in enumerate(self.support_nodes):
+            c = self.casing_dofs_of(k)
+            if c is not None:
+                out.append((c[0], node))
+        return out
 
     @property
     def journal_dofs(self) -> np.ndarray:
@@ -255,7 +301,14 @@ def assemble(defn: RotorDefinition) -> RotorModel:
     z = node_grid(defn)
     n_nodes = len(z)
     n_sup = len(defn.supports)
-    n = NODE_DOF * n_nodes + 2 * n_sup
+    casing_index: list[int | None] = []
+    for sup in defn.supports:
+        if sup.casing is None or defn.casing_model != 'flexible':
+            casing_index.append(None)
+        else:
+            casing_index.append(sum(c is not None for c in casing_index))
+    n_cas = sum(c is not None for c in casing_index)
+    n = NODE_DOF * n_nodes + 2 * n_sup + 2 * n_cas
     M = np.zeros((n, n))
     K = np.zeros((n, n))
     G = np.zeros((n, n))
@@ -301,17 +354,26 @@ def assemble(defn: RotorDefinition) -> RotorModel:
     K_bearing = np.zeros((n, n))
     C_support = np.zeros((n, n))
     C_bearing = np.zeros((n, n))
+    C_casing = np.zeros((n, n))
+    M_casing = np.zeros((n, n))
+    K_casing = np.zeros((n, n))
     support_nodes = []
+    casing_base = NODE_DOF * n_nodes + 2 * n_sup
     for i, sup in enumerate(defn.supports):
         node = resolve_location(defn, z, sup.at)
         _on_shaft(defn, z, node, sup.at.field)
         support_nodes.append(node)
         for axis in (0, 1):
             r = NODE_DOF * n_nodes + 2 * i + axis
+            g = None if casing_index[i] is None else casing_base + 2 * casing_index[i] + axis
             M[r, r] += sup.ring_mass_kg
-            K[r, r] += sup.centering_stiffness_N_m[axis]
-            C_support[r, r] += sup.damping_N_s_m[axis]
-            points = {JOURNAL: NODE_DOF * node + axis, RING: r, GROUND: None}
+            _add_spring(K, r, g, sup.centering_stiffness_N_m[axis])
+            _add_spring(C_support, r, g, sup.damping_N_s_m[axis])
+            if g is not None:
+                M_casing[g, g] += sup.casing.mass_kg
+                _add_spring(K_casing, g, None, sup.casing.stiffness_N_m[axis])
+                _add_spring(C_casing, g, None, sup.casing.damping_N_s_m[axis])
+            points = {JOURNAL: NODE_DOF * node + axis, RING: r, GROUND: g}
             for el in sup.elements:
                 k = el.kind.linear_stiffness_N_m(el.params)
                 if k:
@@ -320,6 +382,13 @@ def assemble(defn: RotorDefinition) -> RotorModel:
                     )
     if len(set(support_nodes)) != len(support_nodes):
         raise ConfigError(defn.source, 'supports', 'two supports at the same node')
+    for link in defn.casing_links if n_cas else ():
+        a, b = (casing_base + 2 * casing_index[s] for s in link.supports)
+        for axis in (0, 1):
+            _add_spring(K_casing, a + axis, b + axis, link.stiffness_N_m[axis])
+            _add_spring(C_casing, a + axis, b + axis, link.damping_N_s_m[axis])
+    M += M_casing
+    K += K_casing
 
     for brg in defn.linear_bearings:
         node = resolve_location(defn, z, brg.at)
@@ -348,6 +417,10 @@ def assemble(defn: RotorDefinition) -> RotorModel:
         np.zeros((n, n)),
         support_nodes=support_nodes,
         disk_nodes=disk_nodes,
+        C_casing=C_casing if n_cas else None,
+        casing_index=casing_index,
+        M_casing=M_casing if n_cas else None,
+        K_casing=K_casing if n_cas else None,
     )
     if defn.rayleigh is not None:
         _apply_rayleigh(model)
@@ -355,7 +428,7 @@ def assemble(defn: RotorDefinition) -> RotorModel:
 
 
 def _add_spring(K: np.ndarray, a: int, b: int | None, k: float) -> None:
-    """Return a spring k between DOF a and DOF b (None: ground)."""
+    """Add a spring (or damper) k between DOF a and DOF b (None: ground) to K."""
     K[a, a] += k
     if b is not None:
         K[b, b] += k
@@ -371,7 +444,14 @@ def undamped_frequencies_rad_s(M: np.ndarray, K: np.ndarray) -> np.ndarray:
 
 def _apply_rayleigh(model: RotorModel) -> None:
     r = model.definition.rayleigh
-    omegas = distinct_frequencies(undamped_frequencies_rad_s(model.M, model.K_linear))
+    M, K = model.M, model.K_linear
+    if model.M_casing is not None:  # the rotor on fixed casings (module docstring)
+        keep = np.setdiff1d(np.arange(model.n_dof), model.casing_dofs.ravel())
+        omegas = distinct_frequencies(undamped_frequencies_rad_s(M[np.ix_(keep, keep)],
+                                                                 K[np.ix_(keep, keep)]))
+        M, K = M - model.M_casing, K - model.K_casing
+    else:
+        omegas = distinct_frequencies(undamped_frequencies_rad_s(M, K))
     omegas = omegas[
         omegas > 1e-6 * max(omegas.max(), 1.0)
     ]  # rigid-body modes carry no Rayleigh damping
@@ -385,7 +465,7 @@ def _apply_rayleigh(model: RotorModel) -> None:
     alpha, beta = rayleigh_coefficients(w1, w2, r.ratios[0], r.ratios[1])
     model.rayleigh_alpha, model.rayleigh_beta = alpha, beta
     model.rayleigh_frequencies_rad_s = (float(w1), float(w2))
-    model.C_rayleigh = alpha * model.M + beta * model.K_linear
+    model.C_rayleigh = alpha * M + beta * K
 
 
 def load_model(path) -> RotorModel:

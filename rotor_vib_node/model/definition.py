@@ -76,10 +76,33 @@ class Disk:
 
 
 @dataclass(frozen=True)
+class Casing:
+    """The casing (pedestal) at a support: a mass on its mount to ground, in x and y.
+
+    The centering spring, the support's linear damping and the elements that act "to ground" (the
+    squeeze-film damper) then act between the damper ring and this mass. ``None`` on a support:
+    the paper's rigid casing, the limit of an infinitely stiff mount.
+    """
+
+    mass_kg: float
+    stiffness_N_m: tuple[float, float]  # (kx, ky), casing to ground (its mount)
+    damping_N_s_m: tuple[float, float]  # (cx, cy), casing to ground
+
+
+@dataclass(frozen=True)
+class CasingLink:
+    """The casing between two supports' casings: a lateral spring and damper (x and y)."""
+
+    supports: tuple[int, int]  # indices into RotorDefinition.supports
+    stiffness_N_m: tuple[float, float]
+    damping_N_s_m: tuple[float, float]
+
+
+@dataclass(frozen=True)
 class Support:
     """Elastic support with a damper ring (eqs. 10-11).
 
-    Journal -- bearing -- ring -- spring/SFD -- ground.
+    Journal -- bearing -- ring -- spring/SFD -- ground (or the support's casing, if it has one).
 
     The ring's mass, centering spring and linear damping are linear; the nonlinear elements between
     journal, ring and ground (the ball bearing, a squeeze-film damper, ...) are ``elements``, one
@@ -92,6 +115,7 @@ class Support:
     centering_stiffness_N_m: tuple[float, float]  # (kx, ky), ring to ground
     damping_N_s_m: tuple[float, float]  # (cx, cy), ring to ground, linear analyses
     elements: tuple[SupportElement, ...]
+    casing: Casing | None = None
 
     def element(self, key: str):
         """Parameters of this support's element of kind ``key`` (e.g. "ball_bearing"), or None."""
@@ -173,6 +197,15 @@ class RotorDefinition:
     max_element_length_m: float | None = None  # subdivide longer elements (mesh refinement)
     grid_merge_tolerance_m: float = 0.0  # merge section ends closer than this into one node
     text: str = ''  # the YAML text it was read from ("" if built from data)
+    casing_links: list[CasingLink] = field(default_factory=list)
+    # 'flexible': the supports' casings as declared; 'rigid': the paper's rigid casing (declared
+    # casings are checked but left out of the model)
+    casing_model: str = 'rigid'
+
+    @property
+    def flexible_casings(self) -> bool:
+        """Return whether the model has the declared casings (``casing_model: flexible``)."""
+        return self.casing_model == 'flexible' and any(s.casing for s in self.supports)
 
 
 def _material(value: Any, materials: dict[str, Material], source: str, path: str) -> Material:
@@ -322,10 +355,14 @@ def parse_rotor(data: Any, source: str = '<rotor>') -> RotorDefinition:
                 if s.has('damping_N_s_m')
                 else (0.0, 0.0),
                 elements=parse_elements(s),
+                casing=_casing(s.sub('casing')) if s.has('casing') else None,
             )
         )
         s.raw('damping_N_s_m', None)
+        s.raw('casing', None)
         s.done()
+    links = _casing_links(top, supports)
+    casing_model = top.text('casing_model', 'rigid', choices=('rigid', 'flexible'))
 
     bearings = []
     for b in top.subs('linear_bearings', []):
@@ -410,7 +447,57 @@ def parse_rotor(data: Any, source: str = '<rotor>') -> RotorDefinition:
         rotary,
         max_len,
         merge,
+        casing_links=links,
+        casing_model=casing_model,
     )
+
+
+def _casing(f: Fields) -> Casing:
+    """Return a support's casing (``casing:`` mapping of the support)."""
+    casing = Casing(
+        mass_kg=f.number('mass_kg', positive=True),
+        stiffness_N_m=_pair(f, 'stiffness_N_m', positive=True),
+        damping_N_s_m=_pair(f, 'damping_N_s_m', nonnegative=True)
+        if f.has('damping_N_s_m')
+        else (0.0, 0.0),
+    )
+    f.raw('damping_N_s_m', None)
+    f.done()
+    return casing
+
+
+def _casing_links(top: Fields, supports: list[Support]) -> list[CasingLink]:
+    """Return the ``casing_links`` entries: between two supports that have a casing each."""
+    links = []
+    names = [s.name for s in supports]
+    for f in top.subs('casing_links', []):
+        between = f.raw('between')
+        if not (isinstance(between, list) and len(between) == 2):
+            raise ConfigError(f.source, f.field('between'), 'expected two support names')
+        idx = []
+        for k, name in enumerate(between):
+            where = f'{f.field("between")}[{k}]'
+            if name not in names:
+                raise ConfigError(
+                    f.source, where, f'unknown support {name!r} (defined: {", ".join(names)})'
+                )
+            if supports[names.index(name)].casing is None:
+                raise ConfigError(f.source, where, f'support {name!r} has no casing')
+            idx.append(names.index(name))
+        if idx[0] == idx[1]:
+            raise ConfigError(f.source, f.field('between'), 'a link needs two different supports')
+        links.append(
+            CasingLink(
+                (idx[0], idx[1]),
+                _pair(f, 'stiffness_N_m', positive=True),
+                _pair(f, 'damping_N_s_m', nonnegative=True)
+                if f.has('damping_N_s_m')
+                else (0.0, 0.0),
+            )
+        )
+        f.raw('damping_N_s_m', None)
+        f.done()
+    return links
 
 
 def load_rotor(path: str | Path) -> RotorDefinition:

@@ -139,7 +139,10 @@ class ManeuverState:
 
 
 def lift(model: RotorModel, P: np.ndarray) -> np.ndarray:
-    """Matrix applying the lateral 2x2 map P to every node (displacements and slopes) and ring."""
+    """Matrix applying the lateral 2x2 map P to every node (displacements, slopes) and point mass.
+
+    Point masses: the damper rings and casings (``RotorModel.point_dofs``).
+    """
     n = model.n_dof
     T = np.zeros((n, n))
     (p11, p12), (p21, p22) = P
@@ -149,8 +152,7 @@ def lift(model: RotorModel, P: np.ndarray) -> np.ndarray:
     for i in range(model.n_nodes):
         s = slice(NODE_DOF * i, NODE_DOF * i + 4)
         T[s, s] = node_block
-    for k in range(len(model.support_nodes)):
-        r = model.ring_dof(k, 0)
+    for r, _node in model.point_dofs():
         T[r: r + 2, r: r + 2] = P
     return T
 
@@ -158,26 +160,20 @@ def lift(model: RotorModel, P: np.ndarray) -> np.ndarray:
 J_PLANE = np.array([[0.0, -1.0], [1.0, 0.0]])  # (x, y) -> (-y, x): e_z cross
 
 
-def _z_of_dofs(model: RotorModel) -> tuple[np.ndarray, np.ndarray]:
-    """Axial position of every node, and of every ring (its support's node)."""
-    return model.z_nodes_m, model.z_nodes_m[model.support_nodes]
-
-
 def rigid_field(model: RotorModel, value0: np.ndarray, slope: np.ndarray) -> np.ndarray:
     """DOF vector of the lateral field ``(fx, fy)(z) = value0 + slope * z``.
 
     ``value0`` and ``slope`` are 2-vectors.
     """
-    z_nodes, z_rings = _z_of_dofs(model)
+    z_nodes = model.z_nodes_m
     q = np.zeros(model.n_dof)
     q[0: NODE_DOF * model.n_nodes: NODE_DOF] = value0[0] + slope[0] * z_nodes
     q[1: NODE_DOF * model.n_nodes: NODE_DOF] = value0[1] + slope[1] * z_nodes
     q[2: NODE_DOF * model.n_nodes: NODE_DOF] = -slope[1]  # theta_x = -dy/dz
     q[3: NODE_DOF * model.n_nodes: NODE_DOF] = slope[0]  # theta_y = dx/dz
-    for k in range(len(model.support_nodes)):
-        r = model.ring_dof(k, 0)
-        q[r] = value0[0] + slope[0] * z_rings[k]
-        q[r + 1] = value0[1] + slope[1] * z_rings[k]
+    for r, node in model.point_dofs():  # rings and casings, at their support's node
+        q[r] = value0[0] + slope[0] * z_nodes[node]
+        q[r + 1] = value0[1] + slope[1] * z_nodes[node]
     return q
 
 
@@ -269,14 +265,13 @@ class ManeuverLoads:
             mi = self.lumped_x[ix]
             F[ix] += 2 * mi * wz * v + mi * wx * v + mi * wy * v  # eqs. (7), (8), (9)
             F[ix + 2] += self.disk_jp[i] * speed_rad_s * (wx + wy)  # J omega omega_x / omega_y
-        for k in range(len(m.support_nodes)):
-            rx = m.ring_dof(k, 0)
+        for rx, _node in m.point_dofs():
             ms = self.lumped_x[rx]
-            F[rx] += 2 * ms * wz * v + ms * wx * v  # rings: eqs. (7), (8)
-            F[rx + 1] += ms * wy * v  # ring, eq. (9)
+            F[rx] += 2 * ms * wz * v + ms * wx * v  # rings (and casings): eqs. (7), (8)
+            F[rx + 1] += ms * wy * v  # eq. (9)
         return F
 
     def _translation_dofs(self):
         m = self.model
         yield from (NODE_DOF * i for i in range(m.n_nodes))
-        yield from (m.ring_dof(k, 0) for k in range(len(m.support_nodes)))
+        yield from (r for r, _node in m.point_dofs())

@@ -62,7 +62,9 @@ class Engine(Stepper):
         unb_a, unb_b = sys_.unb_a * unbalance_scale, sys_.unb_b * unbalance_scale
         self.reduced = reduced
         if reduced:
-            rm = craig_bampton(model, sys_.nl_dofs, sys_.C, unb_a, unb_b, cutoff_hz)
+            # the boundary: the nonlinear DOFs (first, in their order) and the kept ones
+            boundary = np.concatenate([sys_.nl_dofs, sys_.kept_dofs])
+            rm = craig_bampton(model, boundary, sys_.C, unb_a, unb_b, cutoff_hz)
             self.rom = rm
             T = rm.T
             self.M, self.K, self.C, self.G, self.Kst = rm.M, rm.K, rm.C, rm.G, rm.Kst

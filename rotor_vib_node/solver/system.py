@@ -70,11 +70,20 @@ class RotorSystem:
         for k, sup in enumerate(model.definition.supports):
             if not any(e.kind.replaces_support_damping for e in sup.elements):
                 rd = model.ring_dofs[k]
+                gd = model.ground_dofs(k)
                 for axis in (0, 1):
-                    C_lin_support[rd[axis], rd[axis]] += sup.damping_N_s_m[axis]
+                    c, r = sup.damping_N_s_m[axis], rd[axis]
+                    C_lin_support[r, r] += c
+                    if gd is not None:  # ring to casing
+                        g = gd[axis]
+                        C_lin_support[g, g] += c
+                        C_lin_support[r, g] -= c
+                        C_lin_support[g, r] -= c
         # linear damping of the transient model: Rayleigh + linear bearings + supports without a
-        # damper
+        # damper + the casings' mounts
         self.C = model.C_rayleigh + model.C_bearing + C_lin_support
+        if model.C_casing is not None:
+            self.C = self.C + model.C_casing
         self.unb_a, self.unb_b = model.unbalance_vector()
         # breathing cracks (model/faults/crack.py): their elements' 8 DOFs are nonlinear DOFs too,
         # after the elements' (the compiled kernel iterates on the elements' DOFs, the first
@@ -84,6 +93,12 @@ class RotorSystem:
         crack_dofs = sorted({int(d) for c in self.cracks for d in c.dofs} - set(element_dofs))
         self.nl_dofs = np.array(element_dofs + crack_dofs, dtype=int)
         self.n_element_dofs = len(element_dofs)
+        # DOFs a reduced model keeps physical besides the nonlinear ones: the casings' (sensors
+        # sit on them)
+        self.kept_dofs = np.array(
+            sorted(set(int(d) for d in model.casing_dofs.ravel()) - set(self.nl_dofs.tolist())),
+            dtype=int,
+        )
         self._nl_pos = {int(d): i for i, d in enumerate(self.nl_dofs)}
         self.kernel_args = kernel.pack(self.elements, self.nl_dofs, self.cracks)
         self.base_params = [e.params for e in self.elements]  # healthy (faults change a copy)
@@ -295,7 +310,7 @@ def place_elements(model: RotorModel) -> list[PlacedElement]:
             points = {
                 JOURNAL: tuple(int(i) for i in model.journal_dofs[k]),
                 RING: tuple(int(i) for i in model.ring_dofs[k]),
-                GROUND: None,
+                GROUND: model.ground_dofs(k),
             }
             for el in sup.elements:
                 if el.kind is kind and not kind.placed_by_faults:

@@ -127,11 +127,16 @@ class FaultFrame:
     unbalance: tuple[np.ndarray, np.ndarray] | None = None
     angle_ratio_factors: np.ndarray | None = None
 
-    def add_stiffness(self, n_dof: int, dofs, k: np.ndarray) -> None:
-        """Add the 2 x 2 stiffness ``k`` on the (x, y) DOFs ``dofs`` to ground."""
+    def add_stiffness(self, n_dof: int, dofs, k: np.ndarray, to=None) -> None:
+        """Add the 2 x 2 stiffness ``k`` between (x, y) DOFs ``dofs`` and ``to`` (or ground)."""
         if self.stiffness_N_m is None:
             self.stiffness_N_m = np.zeros((n_dof, n_dof))
         self.stiffness_N_m[np.ix_(dofs, dofs)] += k
+        if to is not None:
+            to = list(to)
+            self.stiffness_N_m[np.ix_(to, to)] += k
+            self.stiffness_N_m[np.ix_(dofs, to)] -= k
+            self.stiffness_N_m[np.ix_(to, dofs)] -= k
 
     def add_unbalance(self, a: np.ndarray, b: np.ndarray) -> None:
         """Add unbalance shape vectors."""

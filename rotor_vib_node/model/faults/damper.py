@@ -107,14 +107,19 @@ class SpringCrack(FaultType):
         return DamperParams(k, None, pct / 100.0, axes)
 
     def apply(self, fault: Fault, severity: float, t_s: float, system, frame: FaultFrame) -> None:
-        """Subtract the lost stiffness at the ring (ring to ground), at most all of it."""
+        """Subtract the lost stiffness of the ring's spring (to ground or casing), at most all."""
         p = fault.params
         sup = system.model.definition.supports[p.support]
         k = np.zeros((2, 2))
         loss = min(1.0, p.fraction * severity)
         for axis in p.axes:
             k[axis, axis] = -loss * sup.centering_stiffness_N_m[axis]
-        frame.add_stiffness(system.n_dof, list(system.model.ring_dofs[p.support]), k)
+        frame.add_stiffness(
+            system.n_dof,
+            list(system.model.ring_dofs[p.support]),
+            k,
+            system.model.ground_dofs(p.support),
+        )
 
     def size(self, fault: Fault, severity: float) -> tuple[float, str]:
         """Return the fraction of the spring's stiffness lost."""
