@@ -237,3 +237,39 @@ def test_bench_command_prints_the_documented_json():
     assert [r['faults'] for r in data['faults'][:2]] == ['none (1 ms frames)', 'all at once']
     for r in data['faults']:
         assert r['rtf_best'] >= r['rtf'] > 0 and r['iterations_per_step'] >= 1
+
+
+def test_engines_output_their_own_accelerations():
+    """``output_index`` entries n_dof + i: DOF i's acceleration, Newmark's own.
+
+    The compiled full-order engine's equal the reference solver's; they obey the trapezoidal rule
+    with the displacements (q_{n+1} - 2 q_n + q_{n-1} = h^2 / 4 (a_{n+1} + 2 a_n + a_{n-1})); an
+    index with an acceleration before a displacement is refused.
+    """
+    import sys
+
+    sys.path.insert(0, str(REPO / 'tests'))
+    from rotors import small_nonlinear
+    from rotor_vib_node.model.assembly import assemble
+    from rotor_vib_node.model.definition import parse_rotor
+    from rotor_vib_node.solver.newmark import SolverSettings
+    from rotor_vib_node.solver.stepper import make_stepper
+
+    model = assemble(parse_rotor(small_nonlinear(), 'small'))
+    w, h, n = 15000 * RPM, 1e-5, model.n_dof
+    idx = np.r_[0, 1, n, n + 1]
+    runs = {}
+    for engine in ('reference', 'full'):
+        e = make_stepper(engine, model, h, output_index=idx,
+                         settings=SolverSettings(rtol=1e-10, qtol=1e-10))
+        st = e.initial_state(Inputs(w))
+        runs[engine] = np.concatenate([e.advance(st, 100, lambda t: Inputs(w)) for _ in range(5)])
+    ref, fast = runs['reference'][:, 2:4], runs['full'][:, 2:4]
+    assert np.abs(ref).max() > 10.0  # m/s^2: the start from rest at 15000 rpm
+    assert np.abs(fast - ref).max() < 1e-6 * np.abs(ref).max()
+    q, a = runs['full'][:, 0], runs['full'][:, 2]
+    lhs = q[2:] - 2 * q[1:-1] + q[:-2]
+    rhs = h * h / 4 * (a[2:] + 2 * a[1:-1] + a[:-2])
+    assert np.abs(lhs - rhs).max() < 1e-9 * np.abs(lhs).max()
+    with pytest.raises(ValueError):
+        make_stepper('full', model, h, output_index=np.r_[n, 0])

@@ -19,7 +19,7 @@ import scipy.linalg
 from .fastkernel import run_steps
 from .newmark import InputFn, Inputs, RotorState, SolverFailure, SolverSettings
 from .reduced import craig_bampton, DEFAULT_CUTOFF_HZ
-from .stepper import Stepper
+from .stepper import split_output_index, Stepper
 from .system import RotorSystem
 from ..model.assembly import RotorModel
 from ..units import RPM_PER_RAD_S
@@ -95,7 +95,9 @@ class Engine(Stepper):
         idx = (
             np.arange(model.n_dof) if output_index is None else np.asarray(output_index, dtype=int)
         )
-        self.out_rows = np.ascontiguousarray(T[idx, :])
+        q_idx, a_idx = split_output_index(idx, model.n_dof)
+        self.out_rows = np.ascontiguousarray(T[q_idx, :])
+        self.acc_rows = np.ascontiguousarray(T[a_idx, :])
         self.P = np.zeros((self.n, len(self.nl)))
         self.P[self.nl, np.arange(len(self.nl))] = 1.0
         self._factors: dict[tuple[int, int], tuple] = {}
@@ -248,9 +250,14 @@ class Engine(Stepper):
         st.a = scipy.linalg.solve(self.M, F, assume_a='pos')
         return st
 
+    @property
+    def n_outputs(self) -> int:
+        """Return the number of output channels (displacements, then accelerations)."""
+        return self.out_rows.shape[0] + self.acc_rows.shape[0]
+
     def outputs(self, st: RotorState) -> np.ndarray:
         """Return the output channels of ``st`` (``Stepper.outputs``)."""
-        return self.out_rows @ st.q
+        return np.concatenate([self.out_rows @ st.q, self.acc_rows @ st.a])
 
     def _kernel(
         self,
@@ -302,6 +309,7 @@ class Engine(Stepper):
             s.q_ref_m,
             s.max_iterations,
             self.out_rows,
+            self.acc_rows,
             out,
             stats,
         )
@@ -320,7 +328,7 @@ class Engine(Stepper):
         t_end = st.t + n_steps * self.h
         end = inputs(t_end)
         self._maneuver(end)
-        out = np.empty((n_steps, self.out_rows.shape[0] + 2))
+        out = np.empty((n_steps, self.n_outputs + 2))
         stats = np.zeros(2, dtype=np.int64)
         speed_start = st.speed_rad_s
         done = 0
@@ -421,7 +429,7 @@ class Batch:
         from .fastkernel import run_batch
 
         e, s = self.engine, self.engine.settings
-        out = np.empty((len(self.speeds), n_steps, e.out_rows.shape[0] + 2))
+        out = np.empty((len(self.speeds), n_steps, e.n_outputs + 2))
         old = numba.get_num_threads()
         if threads:
             numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
@@ -460,6 +468,7 @@ class Batch:
                 s.q_ref_m,
                 s.max_iterations,
                 e.out_rows,
+                e.acc_rows,
                 out,
                 self.STATS,
                 self.CODES,

@@ -259,6 +259,7 @@ def run_steps(
     qref,
     max_iter,
     out_rows,
+    acc_rows,
     out,
     stats,
 ):
@@ -266,8 +267,9 @@ def run_steps(
 
     ``Ainv`` is the inverse of the Jacobian's linear part at ``speed_ref`` (a dense product is
     cheaper than triangular solves at these sizes; A is dominated by M / (beta h^2), well
-    conditioned). ``ang`` = [spin angle, cage angles...] (updated); ``out`` (n_steps, n_out + 2)
-    receives ``out_rows @ q``, the speed and the spin angle after each step; ``stats`` =
+    conditioned). ``ang`` = [spin angle, cage angles...] (updated); ``out`` (n_steps, n_out +
+    n_acc + 2) receives ``out_rows @ q``, ``acc_rows @ a`` (the accelerations: Newmark's own), the
+    speed and the spin angle after each step; ``stats`` =
     [iterations total, max iterations of a step].
     """
     n = q.shape[0]
@@ -640,8 +642,14 @@ def run_steps(
             for j in range(n):
                 s4 += out_rows[r, j] * q[j]
             out[step, r] = s4
-        out[step, n_out] = speed
-        out[step, n_out + 1] = ang[0]
+        n_acc = acc_rows.shape[0]
+        for r in range(n_acc):
+            s4 = 0.0
+            for j in range(n):
+                s4 += acc_rows[r, j] * a[j]
+            out[step, n_out + r] = s4
+        out[step, n_out + n_acc] = speed
+        out[step, n_out + n_acc + 1] = ang[0]
     return 0
 
 
@@ -687,6 +695,7 @@ def run_batch(
     qref,
     max_iter,
     out_rows,
+    acc_rows,
     OUT,
     STATS,
     CODES,
@@ -737,6 +746,7 @@ def run_batch(
             qref,
             max_iter,
             out_rows,
+            acc_rows,
             OUT[r],
             STATS[r],
         )

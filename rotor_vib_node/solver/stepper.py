@@ -4,9 +4,10 @@ A :class:`Stepper` owns the operators of one rotor and advances a :class:`RotorS
 
 * ``initial_state(inputs, t0)``: at rest, with the acceleration the equation of motion gives at t0;
 * ``advance(state, n_steps, inputs)``: ``n_steps`` internal steps of ``h``; returns an array
-  (n_steps, n_out + 2): the output channels (``output_index`` of the full-order DOF vector), the
-  speed (rad/s) and the spin angle (rad) after each step; raises ``SolverFailure`` if a step does
-  not converge even with halved steps;
+  (n_steps, n_out + 2): the output channels (``output_index`` into the full-order ``[q; a]``:
+  indices ``n_dof + i`` are the acceleration of DOF i, after the displacements; each engine's own
+  acceleration, Newmark's), the speed (rad/s) and the spin angle (rad) after each step; raises
+  ``SolverFailure`` if a step does not converge even with halved steps;
 * ``outputs(state)``: the output channels of a state (the sample at a stream's start);
 * ``prepare(max_speed_rad_s)``: do now what would otherwise be done when a speed is first reached
   (the compiled engines factorise their Jacobian speed grid); returns how many are prepared;
@@ -31,6 +32,15 @@ from .system import RotorSystem
 from ..model.assembly import RotorModel
 
 ENGINES = ('reduced', 'full', 'reference')
+
+
+def split_output_index(index: np.ndarray, n_dof: int) -> tuple[np.ndarray, np.ndarray]:
+    """Return the displacement DOFs and the acceleration DOFs of an output index (module doc)."""
+    index = np.asarray(index, dtype=int)
+    is_acc = index >= n_dof
+    if np.any(np.diff(is_acc.astype(int)) < 0) or np.any(index < 0) or np.any(index >= 2 * n_dof):
+        raise ValueError('output_index: DOFs of [q; a] (0 <= i < 2 n_dof), accelerations last')
+    return index[~is_acc], index[is_acc] - n_dof
 
 
 class Stepper:
@@ -106,6 +116,7 @@ class ReferenceEngine(Stepper):
         self.index = (
             np.arange(model.n_dof) if output_index is None else np.asarray(output_index, dtype=int)
         )
+        self.q_index, self.a_index = split_output_index(self.index, model.n_dof)
 
     @property
     def iterations(self) -> int:
@@ -123,7 +134,7 @@ class ReferenceEngine(Stepper):
 
     def outputs(self, st: RotorState) -> np.ndarray:
         """Return the output channels of ``st``."""
-        return st.q[self.index]
+        return np.concatenate([st.q[self.q_index], st.a[self.a_index]])
 
     def advance(self, st: RotorState, n_steps: int, inputs: InputFn) -> np.ndarray:
         """Advance ``st`` in place by ``n_steps`` solver steps (``Stepper.advance``)."""
@@ -134,7 +145,7 @@ class ReferenceEngine(Stepper):
             for f in fields(st):
                 setattr(st, f.name, getattr(new, f.name))
             most = max(most, st.iterations_last)
-            out[k, :-2] = st.q[self.index]
+            out[k, :-2] = self.outputs(st)
             out[k, -2] = st.speed_rad_s
             out[k, -1] = st.spin_angle_rad
         st.iterations_last = most  # as the compiled engines: the most of any step of the call
