@@ -86,3 +86,32 @@ class DiskBatch:
     def n_samples(self) -> int:
         """Return the number of samples in the batch."""
         return int(self.xy_m.shape[0])
+
+
+@dataclass
+class SensorBatch:
+    """``n`` consecutive samples of every sensor channel (:mod:`rotor_vib_node.sensors`).
+
+    channel_names, units, kinds: one entry per channel; samples: shape (n, n_channels), row-major
+    (sample by sample). Timing fields as in :class:`BearingBatch` (the sensor rate's).
+    """
+
+    start_time_s: float
+    sample_period_s: float
+    first_sample_index: int
+    channel_names: list[str]
+    units: list[str]
+    kinds: list[str]
+    samples: np.ndarray
+
+    def __post_init__(self) -> None:
+        if not (len(self.channel_names) == len(self.units) == len(self.kinds)):
+            raise ValueError('channel_names, units and kinds differ in length')
+        n = int(np.shape(self.samples)[0]) if np.ndim(self.samples) == 2 else 0
+        self.samples = _check('samples', self.samples, (n, len(self.channel_names)))
+        _check_timing(self)
+
+    @property
+    def n_samples(self) -> int:
+        """Return the number of samples in the batch."""
+        return int(self.samples.shape[0])

@@ -98,13 +98,27 @@ class Simulation:
         faults=None,
         fault_elements=(),
         fault_cracks=(),
+        sensors=None,
     ):
         self.model = model
         self.engine_kind = engine
         self.inputs = inputs
-        self.h, self.factor = internal_step(output_rate_hz, requested_step_s)
+        self.sensors = sensors  # a sensors.SensorSet (or None): its stream beside the others
+        if sensors is None:
+            self.h, self.factor = internal_step(output_rate_hz, requested_step_s)
+        else:
+            self.h, self.sensor_factor = internal_step(sensors.rate_hz, requested_step_s)
+            self.factor = _whole_steps(output_rate_hz, self.h, sensors.rate_hz)
+            sensors.check_step(self.h, 'sensors')
         self.output_rate_hz = output_rate_hz
         self.layout = OutputLayout.of(model)
+        n_dof = model.n_dof
+        s_disp = [] if sensors is None else sensors.displacement_dofs(model)
+        s_acc = [] if sensors is None else sensors.acceleration_dofs(model)
+        self._n_sensor = (len(s_disp), len(s_acc))
+        s_disp, s_acc = np.asarray(s_disp, dtype=int), n_dof + np.asarray(s_acc, dtype=int)
+        output_index = np.concatenate([self.layout.index, s_disp, s_acc]).astype(int)
+        self.sensor_batches: list = []  # SensorBatches completed so far (take_sensor_batches)
         self.engine: Stepper = make_stepper(
             engine,
             model,
@@ -113,7 +127,7 @@ class Simulation:
             origin_offset_m=origin_offset_m,
             settings=settings,
             unbalance_scale=unbalance_scale,
-            output_index=self.layout.index,
+            output_index=output_index,
             cutoff_hz=cutoff_hz,
             fault_elements=fault_elements,
             fault_cracks=fault_cracks,
@@ -135,6 +149,14 @@ class Simulation:
         )
         self._fresh = True  # the next push starts a stream with the current state as its sample 0
         self._stream_steps = 0  # internal steps pushed into the current stream
+        self.sensor_stream = None
+        if self.sensors is not None:
+            from ..sensors import SensorStream
+
+            self.sensor_stream = SensorStream(
+                self.sensors, self.model, self.h, self.sensor_factor, t0
+            )
+        self.sensor_batches = []
 
     def skip(self, n_steps: int) -> int:
         """Advance the clock by about ``n_steps`` internal steps without computing them.
@@ -146,7 +168,8 @@ class Simulation:
         """
         st = self.state
         total = self._stream_steps + n_steps
-        n_steps += (-total) % self.factor  # land on the output grid
+        grid = self.factor if self.sensors is None else math.lcm(self.factor, self.sensor_factor)
+        n_steps += (-total) % grid  # land on the output grid (and the sensors')
         dt = n_steps * self.h
         st.t += dt
         st.spin_angle_rad = (st.spin_angle_rad + st.speed_rad_s * dt) % (2 * math.pi)
@@ -159,6 +182,10 @@ class Simulation:
         self.decimator = Decimator(
             self.factor, self.layout.n_filtered, 1
         )  # the filter restarts after the gap
+        if self.sensor_stream is not None:
+            s_period = self.h * self.sensor_factor
+            s_index = int(round((st.t - self.t_origin) / s_period))
+            self.sensor_stream.restart(self.t_origin + s_index * s_period, s_index)
         self._fresh = True
         self._stream_steps = 0
         return n_steps
@@ -189,10 +216,13 @@ class Simulation:
         self.engine.prepare(max_speed_rad_s)
         self.engine.warm_up(self.state, self.inputs)
 
-    def _sample(self, st: RotorState, out_f: np.ndarray, out_r: np.ndarray, row: int) -> None:
-        out_f[row, :-1] = self.engine.outputs(st)
+    def _sample(self, st: RotorState, out_f, out_r, out_s, row: int) -> None:
+        values = self.engine.outputs(st)
+        n = len(self.layout.index)
+        out_f[row, :-1] = values[:n]
         out_f[row, -1] = st.speed_rad_s
         out_r[row, 0] = st.spin_angle_rad
+        out_s[row] = values[n:]
 
     def run_steps(self, n_steps: int, progress: Callable[[int], None] | None = None):
         """Advance ``n_steps`` internal steps.
@@ -200,17 +230,22 @@ class Simulation:
         Returns (BearingBatch, DiskBatch) of the completed outputs (possibly empty). The state's
         first sample (t0) is output index 0.
         """
+        n_s = sum(self._n_sensor)
+        nl = len(self.layout.index)
         f = np.empty((n_steps, self.layout.n_filtered))
         r = np.empty((n_steps, 1))
+        sr = np.empty((n_steps, n_s))
         st = self.state
         start = 0
         if self._fresh:
             # the initial state is sample 0
             f0 = np.empty((1, self.layout.n_filtered))
             r0 = np.empty((1, 1))
-            self._sample(st, f0, r0, 0)
+            s0 = np.empty((1, n_s))
+            self._sample(st, f0, r0, s0, 0)
             f = np.concatenate([f0, f])
             r = np.concatenate([r0, r])
+            sr = np.concatenate([s0, sr])
             start = 1
             self._fresh = False
         frame = max(1, int(round(FRAME_S / self.h)))
@@ -221,15 +256,28 @@ class Simulation:
                 self._apply_faults(st.t + 0.5 * m * self.h)
             out = self.engine.advance(st, m, self.inputs)
             self._period_max_iterations = max(self._period_max_iterations, st.iterations_last)
-            f[start + k: start + k + m] = out[:, :-1]
-            r[start + k: start + k + m, 0] = out[:, -1]
+            rows = slice(start + k, start + k + m)
+            f[rows, :-1] = out[:, :nl]
+            f[rows, -1] = out[:, -2]
+            r[rows, 0] = out[:, -1]
+            sr[rows] = out[:, nl: nl + n_s]
             k += m
             if progress is not None:
                 progress(m)
         self.state = st
         self._stream_steps += n_steps
+        if self.sensor_stream is not None:
+            nd = self._n_sensor[0]
+            batch = self.sensor_stream.push(sr[:, :nd], sr[:, nd:], f[:, -1], r[:, 0])
+            if batch is not None:
+                self.sensor_batches.append(batch)
         out_f, out_r, first = self.decimator.push(f, r)
         return self._batches(out_f, out_r, first)
+
+    def take_sensor_batches(self) -> list:
+        """Return the SensorBatches completed since the last call (and forget them)."""
+        out, self.sensor_batches = self.sensor_batches, []
+        return out
 
     def _apply_faults(self, t_s: float) -> None:
         """Give the engine the faults' frame at ``t_s`` (the healthy rotor once they are gone)."""
@@ -288,16 +336,49 @@ class Simulation:
         per_batch = max(self.factor, int(round(batch_s / self.h)))
         done = 0
         emitted_until = int(round(duration_s * self.output_rate_hz))  # last output index to emit
+        sensors_until = (
+            None if self.sensors is None else int(round(duration_s * self.sensors.rate_hz))
+        )
         while done < total:
             n = min(per_batch, total - done)
             b, d = self.run_steps(n, progress)
             done += n
+            if sensors_until is not None:
+                self.sensor_batches = _trim_sensors(self.sensor_batches, sensors_until)
             if b.n_samples:
                 keep = max(0, min(b.n_samples, emitted_until + 1 - b.first_sample_index))
                 if keep < b.n_samples:
                     b, d = _head(b, keep), _head_d(d, keep)
                 if b.n_samples:
                     yield b, d
+
+
+def _whole_steps(output_rate_hz: float, h: float, sensor_rate_hz: float) -> int:
+    """Return the output period in internal steps h; a ValueError if it is not whole."""
+    ratio = 1.0 / (output_rate_hz * h)
+    if ratio < 1.0 - 1e-9 or abs(ratio - round(ratio)) > 1e-6:
+        m = max(1, round(ratio))
+        raise ValueError(
+            f'output rate {output_rate_hz:g} Hz: its period is not a whole number of the internal '
+            f'steps the sensor rate {sensor_rate_hz:g} Hz needs ({h * 1e6:.4g} us); nearest that '
+            f'are: {1 / (m * h):g} or {1 / ((m + 1) * h):g} Hz'
+        )
+    return int(round(ratio))
+
+
+def _trim_sensors(batches: list, last_index: int) -> list:
+    """Return the SensorBatches cut after sample ``last_index`` (the end of a run)."""
+    from ..batches import SensorBatch
+
+    out = []
+    for sb in batches:
+        keep = max(0, min(sb.n_samples, last_index + 1 - sb.first_sample_index))
+        if keep == sb.n_samples:
+            out.append(sb)
+        elif keep:
+            out.append(SensorBatch(sb.start_time_s, sb.sample_period_s, sb.first_sample_index,
+                                   sb.channel_names, sb.units, sb.kinds, sb.samples[:keep]))
+    return out
 
 
 def _head(b: BearingBatch, n: int) -> BearingBatch:

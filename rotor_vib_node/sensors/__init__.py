@@ -1,0 +1,167 @@
+"""Virtual sensors: casing accelerometers, proximity probes, keyphasor, tach (``sensors:``).
+
+A scenario's (or the node's) ``sensors`` mapping::
+
+    sensors:
+      rate_hz: 25600          # the sensor rate: 12000, 25600, 48000, 51200 ... (datasets' rates)
+      seed: 1                 # the noise's (reproducible)
+      channels:
+        - {type: accelerometer, name: acc_left_y, support: left, angle_deg: y}
+        - {type: probe, name: prox_left_x, station: bearing_left, mount: left, angle_deg: 45}
+        - {type: keyphasor, name: keyphasor}
+        - {type: tach, name: speed}
+
+The kinds (one module each, :mod:`.base`): :mod:`.accelerometer`, :mod:`.probe`,
+:mod:`.keyphasor` (keyphasor and tach). :class:`SensorStream` runs a set beside a simulation: the
+sensors' internal stages at the internal step, the anti-alias decimation of
+:mod:`rotor_vib_node.solver.decimate` to the sensor rate, the electronics there; out come
+:class:`~rotor_vib_node.batches.SensorBatch` es.
+
+Rates and steps. The internal step divides the sensor period (``internal_step``): at most the
+requested step, so 25.6 kHz runs at 1 / 51200 s (19.5 us, two steps a sample) and 51.2 kHz at
+1 / 102400 s (9.8 us); the anti-alias filter passes 0.4 x the sensor rate (10.2 and 20.5 kHz).
+The other streams' rate must then be a whole number of internal steps (5120 Hz with 25.6 kHz, not
+5000).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from .accelerometer import Accelerometer
+from .base import Channel, SensorKind
+from .keyphasor import Keyphasor, Tach
+from .probe import Probe
+from ..batches import SensorBatch
+from ..errors import ConfigError
+from ..solver.decimate import Decimator
+from ..validation import Fields
+
+KINDS: tuple[SensorKind, ...] = (Accelerometer(), Probe(), Keyphasor(), Tach())
+BY_KEY = {k.key: k for k in KINDS}
+
+
+@dataclass
+class SensorSet:
+    """The sensors of one run, validated against its model."""
+
+    rate_hz: float
+    seed: int
+    sensors: list[tuple[SensorKind, Any, str]]  # (kind, params, YAML path)
+    config: dict = field(default_factory=dict)  # as given (for a bag's custom_data)
+
+    @property
+    def channels(self) -> list[Channel]:
+        """Return every channel, in the order of the sensors."""
+        return [c for kind, p, _ in self.sensors for c in kind.channels(p)]
+
+    def displacement_dofs(self, model) -> list[int]:
+        """Return the full-order DOFs whose displacements the sensors read (each once)."""
+        out: list[int] = []
+        for kind, p, _ in self.sensors:
+            out += [d for d in kind.displacement_dofs(p, model) if d not in out]
+        return out
+
+    def acceleration_dofs(self, model) -> list[int]:
+        """Return the full-order DOFs whose accelerations the sensors read (each once)."""
+        out: list[int] = []
+        for kind, p, _ in self.sensors:
+            out += [d for d in kind.acceleration_dofs(p, model) if d not in out]
+        return out
+
+    def check_step(self, h: float, source: str) -> None:
+        """Refuse sensors the internal step cannot carry (an accelerometer's resonance)."""
+        for kind, p, path in self.sensors:
+            check = getattr(kind, 'check_step', None)
+            if check is not None:
+                check(f'{path}.resonance_hz', source, p, h)
+
+
+def parse_sensors(data: Any, source: str, model) -> SensorSet | None:
+    """Return the validated ``sensors`` mapping (module docstring), or None if there is none."""
+    if data is None:
+        return None
+    top = Fields(data, source, 'sensors')
+    rate = top.number('rate_hz', 25600.0, positive=True, maximum=1e6)
+    seed = top.integer('seed', 1, minimum=0)
+    sensors = []
+    names: set[str] = set()
+    for f in top.subs('channels', allow_empty=False):
+        key = f.text('type', choices=tuple(BY_KEY))
+        name = f.text('name')
+        if name in names:
+            raise ConfigError(source, f.field('name'), f'a second channel named {name!r}')
+        names.add(name)
+        kind = BY_KEY[key]
+        sensors.append((kind, kind.parse(f, model, name), f.path))
+        f.done()
+    top.done()
+    return SensorSet(rate, seed, sensors, dict(data))
+
+
+class SensorStream:
+    """A sensor set run beside a simulation (module docstring); restart it after a state reset.
+
+    ``push(disp, acc, speed, angle)`` takes internal-step samples (columns of ``disp`` and ``acc``
+    in the order of :meth:`SensorSet.displacement_dofs` and :meth:`SensorSet.acceleration_dofs`,
+    the first sample being the stream's sample 0) and returns the completed sensor samples.
+    """
+
+    def __init__(self, sensors: SensorSet, model, h: float, factor: int, t0: float):
+        self.set, self.h, self.factor = sensors, h, factor
+        self.period = h * factor
+        self.t0 = t0
+        self.index_offset = 0
+        disp, acc = sensors.displacement_dofs(model), sensors.acceleration_dofs(model)
+        self._cols = []
+        for kind, p, _ in sensors.sensors:
+            self._cols.append(
+                (
+                    [disp.index(d) for d in kind.displacement_dofs(p, model)],
+                    [acc.index(d) for d in kind.acceleration_dofs(p, model)],
+                )
+            )
+        self._filtered = [kind.filtered(p) for kind, p, _ in sensors.sensors]
+        self._rng = np.random.default_rng(sensors.seed)
+        self.restart(t0, 0)
+
+    def restart(self, t0: float, index_offset: int) -> None:
+        """Start a new stream at ``t0`` whose first sample has index ``index_offset``."""
+        self.t0, self.index_offset = t0, index_offset
+        self._stages = [kind.stage(p, self.h, self.set.rate_hz) for kind, p, _ in self.set.sensors]
+        n_f = sum(self._filtered) + 1  # + speed
+        self.decimator = Decimator(self.factor, n_f, 1)
+
+    def push(self, disp: np.ndarray, acc: np.ndarray, speed: np.ndarray, angle: np.ndarray):
+        """Return the SensorBatch of the samples completed by these internal steps (or None)."""
+        cols = []
+        for (dc, ac), stage, filt in zip(self._cols, self._stages, self._filtered):
+            if filt:
+                cols.append(stage.internal(disp[:, dc], acc[:, ac], speed, angle))
+        cols.append(np.asarray(speed, dtype=float))
+        out_f, out_r, first = self.decimator.push(np.column_stack(cols), angle[:, None])
+        n = len(out_f)
+        if n == 0:
+            return None
+        speed_out, angle_out = out_f[:, -1], out_r[:, 0]
+        channels = []
+        k = 0
+        for stage, filt in zip(self._stages, self._filtered):
+            analog = None
+            if filt:
+                analog = out_f[:, k]
+                k += 1
+            channels.append(stage.output(analog, speed_out, angle_out, self._rng))
+        ch = self.set.channels
+        return SensorBatch(
+            self.t0 + first * self.period,
+            self.period,
+            self.index_offset + first,
+            [c.name for c in ch],
+            [c.unit for c in ch],
+            [c.kind for c in ch],
+            np.column_stack(channels),
+        )

@@ -1,0 +1,200 @@
+"""Virtual sensors (rotor_vib_node/sensors): each model against what it must be, then in a run.
+
+Accelerometer: its discrete filter against the transfer function; noise density and ADC as
+specified; seeded. Probe: shaft minus casing plus runout. Keyphasor: pulses at the integral of
+the speed. In a simulation: the sensor stream's timing, a probe on the ground reading the journal,
+and the bad configurations refused with the field named.
+"""
+
+from dataclasses import replace
+import math
+
+from conftest import REPO
+import numpy as np
+import pytest
+from rotor_vib_node.errors import ConfigError
+from rotor_vib_node.model.assembly import assemble
+from rotor_vib_node.model.definition import load_rotor
+from rotor_vib_node.sensors import parse_sensors
+from rotor_vib_node.sensors.accelerometer import AccelerometerStage, discrete, transfer
+from rotor_vib_node.sensors.base import Adc, STANDARD_GRAVITY
+from rotor_vib_node.sensors.keyphasor import pulses
+from rotor_vib_node.sensors.probe import ProbeStage, runout_m
+from rotor_vib_node.solver.newmark import Inputs
+from rotor_vib_node.solver.simulation import Simulation
+import scipy.signal
+
+RPM = math.pi / 30
+
+
+@pytest.fixture(scope='module')
+def flexible():
+    return assemble(replace(load_rotor(REPO / 'config' / 'gas_generator.yaml'),
+                            casing_model='flexible'))
+
+
+def sensors(model, *channels, rate=25600.0, seed=1):
+    return parse_sensors({'rate_hz': rate, 'seed': seed, 'channels': list(channels)}, 's', model)
+
+
+ACC = {'type': 'accelerometer', 'name': 'acc', 'support': 'left', 'angle_deg': 'y'}
+
+
+@pytest.mark.parametrize('rate', [25600.0, 51200.0])
+def test_the_accelerometer_filter_follows_its_transfer_function(flexible, rate):
+    """Magnitude within 0.5 % up to the band the sensor rate keeps (0.4 x), and at resonance.
+
+    The internal step of each rate (two steps a sample); the phase is the transfer function's
+    advanced by the discretisation's fraction of a step (documented: under a step).
+    """
+    s = sensors(flexible, {**ACC, 'resonance_hz': 18000.0, 'damping_ratio': 0.04}, rate=rate)
+    p, h = s.sensors[0][1], 1.0 / (2 * rate)
+    b, a = discrete(p, h)
+    f = np.r_[np.linspace(50.0, 0.4 * rate, 40), 18000.0]
+    _, Hd = scipy.signal.freqz(b, a, worN=f, fs=1.0 / h)
+    H = transfer(p, f)
+    np.testing.assert_allclose(np.abs(Hd), np.abs(H), rtol=0.005)
+    lead = np.angle(Hd[0] / H[0]) / (2 * math.pi * f[0])
+    assert 0.0 < lead < h
+    rest = np.angle(Hd / H * np.exp(-2j * math.pi * f * lead), deg=True)
+    assert np.abs(rest[:-1]).max() < 3.0  # in the band: the transfer function's phase, advanced
+    # and the stage is that filter: a sine of acceleration through it
+    stage = AccelerometerStage(p, h, rate)
+    t = np.arange(20000) * h
+    for fk in (1000.0, 8000.0):
+        acc = np.column_stack([np.zeros_like(t), np.sin(2 * math.pi * fk * t)])
+        y = stage.internal(None, acc, None, None)[5000:]
+        assert np.ptp(y) / 2 == pytest.approx(abs(transfer(p, fk)), rel=0.01)
+
+
+def test_the_accelerometer_noise_and_adc_are_as_specified(flexible):
+    """Noise: the one-sided density given; seeded. ADC: clipped at the range, quantised."""
+    rate = 25600.0
+    s = sensors(flexible, {**ACC, 'noise_g_per_rtHz': 1e-4, 'adc_bits': 0})
+    p = s.sensors[0][1]
+    stage = AccelerometerStage(p, 1 / 51200, rate)
+    rng = np.random.default_rng(4)
+    y = stage.output(np.zeros(2**17), None, None, rng)
+    f, psd = scipy.signal.welch(y, fs=rate, nperseg=4096)
+    band = (f > 100) & (f < 0.45 * rate)
+    density = np.sqrt(psd[band].mean()) / STANDARD_GRAVITY
+    assert density == pytest.approx(1e-4, rel=0.05)
+    again = stage.output(np.zeros(1000), None, None, np.random.default_rng(4))
+    np.testing.assert_array_equal(again, y[:1000])
+    assert not np.array_equal(stage.output(np.zeros(1000), None, None,
+                                           np.random.default_rng(5)), again)
+    # 8 bits over +-10 g at 100 mV/g: clipped at 10 g, steps of 20 g / 256
+    s8 = sensors(flexible, {**ACC, 'noise_g_per_rtHz': 0.0, 'adc_bits': 8, 'range_g': 10.0})
+    p8 = s8.sensors[0][1]
+    assert p8.adc == Adc(10.0 * STANDARD_GRAVITY * p8.sensitivity_V_per_m_s2, 8)
+    st8 = AccelerometerStage(p8, 1 / 51200, rate)
+    x = np.linspace(-30, 30, 5001) * STANDARD_GRAVITY
+    out = st8.output(x, None, None, rng) / STANDARD_GRAVITY
+    assert out.max() < 10.0 and out.max() > 9.9 and out.min() == pytest.approx(-10.0)
+    steps = np.unique(np.round(np.diff(np.unique(out)), 9))
+    assert steps == pytest.approx([20.0 / 256])
+
+
+def test_the_probe_reads_shaft_minus_casing_plus_runout(flexible):
+    """Along its axis at 45 deg; mechanical and electrical runout at the surface angle under it."""
+    s = sensors(flexible, {
+        'type': 'probe', 'name': 'prox', 'station': 'bearing_left', 'mount': 'left',
+        'angle_deg': 45.0, 'noise_mV_per_rtHz': 0.0,
+        'mechanical_runout': [{'order': 1, 'amplitude_um': 3.0, 'phase_deg': 30}],
+        'electrical_runout': [{'order': 2, 'amplitude_um': 1.0}],
+    })
+    p = s.sensors[0][1]
+    kind = s.sensors[0][0]
+    node = flexible.resolve(flexible.definition.supports[0].at)
+    assert kind.displacement_dofs(p, flexible) == [
+        flexible.node_dof(node, 0), flexible.node_dof(node, 1), *flexible.casing_dofs_of(0)
+    ]
+    rng = np.random.default_rng(0)
+    n = 500
+    disp = rng.normal(size=(n, 4)) * 1e-5
+    angle = rng.uniform(0, 2 * math.pi, n)
+    stage = ProbeStage(p, 25600.0)
+    got = stage.output(stage.internal(disp, None, None, angle), None, angle, rng)
+    c = math.cos(math.pi / 4)
+    phi = angle - math.pi / 4
+    want = ((disp[:, 0] - disp[:, 2]) * c + (disp[:, 1] - disp[:, 3]) * c
+            + 3e-6 * np.cos(phi + math.radians(30)) + 1e-6 * np.cos(2 * phi))
+    np.testing.assert_allclose(runout_m(p, angle), want - ((disp[:, :2] - disp[:, 2:]) @ [c, c]))
+    lsb = 48.0 / 2**24 / 7870.0  # the 24-bit converter over +-24 V at 7.87 V/mm, in m
+    assert np.abs(got - want).max() <= lsb
+
+
+def test_keyphasor_pulses_rise_where_the_integral_of_the_speed_passes_the_notch(flexible):
+    """A run-up 10000 -> 30000 rpm over 0.2 s: a pulse a revolution, each at its angle."""
+    accel = 20000 * RPM / 0.2
+
+    def inputs(t):
+        return Inputs(10000 * RPM + accel * t, accel)
+
+    s = sensors(flexible, {'type': 'keyphasor', 'name': 'kp', 'notch_deg': 40, 'width_deg': 15},
+                {'type': 'tach', 'name': 'speed'})
+    sim = Simulation(flexible, inputs, 5120.0, 2e-5, sensors=s)
+    list(sim.run(0.2))
+    batches = sim.take_sensor_batches()
+    data = np.concatenate([b.samples for b in batches])
+    t = batches[0].start_time_s + np.arange(len(data)) / 25600.0
+    assert batches[0].first_sample_index == 0 and len(data) == 0.2 * 25600 + 1
+    high = data[:, 0] > 2.5
+    rises = t[1:][high[1:] & ~high[:-1]]
+    # the shaft angle (integral of the speed from 0 at t = 0) when the notch (40 deg ahead of the
+    # reference) reaches the probe at 0 deg: psi = 2 pi k - 40 deg
+    psi = 10000 * RPM * rises + 0.5 * accel * rises**2
+    k = np.round((psi + math.radians(40)) / (2 * math.pi))
+    error_rad = psi + math.radians(40) - 2 * math.pi * k
+    speed = 10000 * RPM + accel * rises
+    assert np.all(error_rad >= -1e-9) and np.all(error_rad <= speed / 25600.0 + 1e-9)
+    assert np.array_equal(k, np.arange(k[0], k[0] + len(k)))  # one a revolution, none missed
+    revolutions = (10000 * RPM * 0.2 + 0.5 * accel * 0.04) / (2 * math.pi)
+    assert abs(len(rises) - revolutions) <= 1
+    np.testing.assert_allclose(data[200:-20, 1], (10000 * RPM + accel * t[200:-20]), rtol=1e-4)
+
+
+def test_a_probe_on_the_ground_reads_the_journal_as_the_bearing_stream_does(flexible):
+    """In a run at 20000 rpm: the probe (no casing mount, no runout, no noise) = journal x.
+
+    Every fifth sensor sample (25.6 kHz) is at a bearing sample's time (5.12 kHz): the two streams
+    agree there within what their different anti-alias filters pass (0.5 %).
+    """
+    w = 20000 * RPM
+    s = sensors(flexible, {'type': 'probe', 'name': 'px', 'station': 'bearing_left',
+                           'angle_deg': 'x', 'noise_mV_per_rtHz': 0.0},
+                {'type': 'accelerometer', 'name': 'acc', 'support': 'right', 'angle_deg': 'x'})
+    sim = Simulation(flexible, lambda t: Inputs(w), 5120.0, 2e-5, sensors=s)
+    assert sim.h == pytest.approx(1 / 51200) and (sim.factor, sim.sensor_factor) == (10, 2)
+    journal = np.concatenate([b.journal_xy_m[:, 0, 0] for b, _ in sim.run(0.0625)])
+    probe = np.concatenate([b.samples[:, 0] for b in sim.take_sensor_batches()])
+    assert len(probe) == 5 * (len(journal) - 1) + 1
+    np.testing.assert_allclose(probe[::5][100:], journal[100:],
+                               atol=0.005 * np.ptp(journal[100:]))
+
+
+@pytest.mark.parametrize(
+    'channel, field',
+    [
+        ({**ACC, 'support': 'nowhere'}, 'channels[0].support'),
+        ({**ACC, 'resonance_hz': 30000.0}, 'channels[0].resonance_hz'),
+        ({**ACC, 'damping_ratio': 2.0}, 'channels[0].damping_ratio'),
+        ({'type': 'probe', 'name': 'p', 'station': 'nowhere'}, 'channels[0].station'),
+        ({'type': 'gyro', 'name': 'g'}, 'channels[0].type'),
+        ({**ACC, 'sensitivity_mv_per_g': 10}, 'channels[0].sensitivity_mv_per_g'),
+    ],
+)
+def test_a_bad_sensor_is_refused_naming_the_field(flexible, channel, field):
+    with pytest.raises(ConfigError) as e:
+        s = sensors(flexible, channel)
+        Simulation(flexible, lambda t: Inputs(0.0), 5120.0, 2e-5, sensors=s)
+    assert field in str(e.value)
+
+
+def test_an_accelerometer_needs_a_casing_and_rates_must_fit_the_step(flexible):
+    rigid = assemble(load_rotor(REPO / 'config' / 'gas_generator.yaml'))
+    with pytest.raises(ConfigError, match='casing_model: flexible'):
+        sensors(rigid, ACC)
+    s = sensors(flexible, ACC)
+    with pytest.raises(ValueError, match='5120 or 4654.55 Hz'):
+        Simulation(flexible, lambda t: Inputs(0.0), 5000.0, 2e-5, sensors=s)
