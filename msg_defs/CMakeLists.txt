@@ -11,6 +11,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/RotorStatus.msg"
   "msg/Fault.msg"
   "msg/FaultState.msg"
+  "msg/SensorBatch.msg"
   "srv/SetFaults.srv"
   DEPENDENCIES std_msgs
 )

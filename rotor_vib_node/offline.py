@@ -9,6 +9,7 @@ version are in the bag's ``custom_data``, so the bag explains itself.
 
 from __future__ import annotations
 
+from dataclasses import replace
 import json
 import math
 from pathlib import Path
@@ -18,7 +19,6 @@ import numpy as np
 
 from . import __version__
 from .errors import RotorVibError
-from .model.assembly import load_model
 from .scenario import Profiles, Scenario
 from .solver.newmark import SolverFailure
 from .solver.simulation import Simulation
@@ -37,20 +37,33 @@ def build_simulation(sc: Scenario, profiles: Profiles | None = None) -> Simulati
 
     from .model.faults import fault_cracks, fault_elements, parse_faults
 
-    model = load_model(sc.rotor_path)
-    sim = Simulation(
-        model,
-        sc.inputs(profiles),
-        sc.output_sample_rate_hz,
-        sc.time_step_s,
-        sc.maneuver_model,
-        body_to_rotor(sc.origin_offset_body_m),
-        sc.solver,
-        sc.unbalance_scale,
-        engine=sc.engine,
-        fault_elements=fault_elements(sc.faults, sc.source, model),
-        fault_cracks=fault_cracks(sc.faults, sc.source, model),
-    )
+    from .errors import ConfigError
+    from .model.assembly import assemble
+    from .model.definition import load_rotor
+    from .sensors import parse_sensors
+
+    defn = load_rotor(sc.rotor_path)
+    if sc.casing_model is not None:
+        defn = replace(defn, casing_model=sc.casing_model)
+    model = assemble(defn)
+    sensors = parse_sensors(sc.sensors, sc.source, model)
+    try:
+        sim = Simulation(
+            model,
+            sc.inputs(profiles),
+            sc.output_sample_rate_hz,
+            sc.time_step_s,
+            sc.maneuver_model,
+            body_to_rotor(sc.origin_offset_body_m),
+            sc.solver,
+            sc.unbalance_scale,
+            engine=sc.engine,
+            fault_elements=fault_elements(sc.faults, sc.source, model),
+            fault_cracks=fault_cracks(sc.faults, sc.source, model),
+            sensors=sensors,
+        )
+    except ValueError as err:  # the rates do not fit one internal step
+        raise ConfigError(sc.source, 'output_sample_rate_hz', str(err)) from None
     sim.faults = parse_faults(sc.faults, sc.source, sim.system)
     return sim
 
@@ -93,6 +106,12 @@ def simulate_to_bag(
         'internal_step_s': repr(sim.h),
         'output_sample_rate_hz': repr(sc.output_sample_rate_hz),
     }
+    if sim.sensors is not None:
+        import yaml
+
+        custom['sensors_yaml'] = yaml.safe_dump(sim.sensors.config, sort_keys=False)
+        custom['sensor_rate_hz'] = repr(sim.sensors.rate_hz)
+        custom['casing_model'] = sim.model.definition.casing_model
     faults = sim.faults
     if faults:
         import yaml
@@ -145,6 +164,9 @@ def simulate_to_bag(
                 ns = int(round(bb.start_time_s * 1e9))
                 bag.write('/rotor/bearing_displacement', conv.bearing_msg(bb, frame_id), ns)
                 bag.write('/rotor/disk_orbit', conv.disk_msg(db, frame_id), ns)
+                for sb in sim.take_sensor_batches():
+                    sns = int(round(sb.start_time_s * 1e9))
+                    bag.write('/rotor/sensors', conv.sensor_msg(sb, frame_id), sns)
                 n_out += bb.n_samples
                 period.add(bb)
                 if t_end >= next_status - 1e-12:
@@ -153,6 +175,9 @@ def simulate_to_bag(
                     if faults:
                         write_faults(t_end)
                     next_status += STATUS_PERIOD_S
+            for sb in sim.take_sensor_batches():  # the run's last ones (after the flush)
+                bag.write('/rotor/sensors', conv.sensor_msg(sb, frame_id),
+                          int(round(sb.start_time_s * 1e9)))
             if period.batches:
                 status = conv.status_msg(period.close(sim, time.monotonic()), t_end, frame_id)
                 bag.write('/rotor/status', status, int(round(t_end * 1e9)))

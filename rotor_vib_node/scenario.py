@@ -90,6 +90,8 @@ class Scenario:
     unbalance_scale: float = 1.0
     engine: str = 'reduced'  # reduced | full | reference (solver/simulation.py)
     faults: Any = None  # the scenario's ``faults`` list as parsed YAML (model.faults.parse_faults)
+    sensors: Any = None  # its ``sensors`` mapping as parsed YAML (rotor_vib_node.sensors)
+    casing_model: str | None = None  # overrides the rotor's (rigid | flexible)
 
     def profiles(self) -> 'Profiles':
         """Return the scenario's time profiles, built once.
@@ -239,6 +241,9 @@ def parse_scenario(data: Any, source: str = '<scenario>') -> Scenario:
     sc.faults = top.raw('faults', None)
     if sc.faults is not None and not isinstance(sc.faults, list):
         raise ConfigError(source, 'faults', f'expected a list of faults, got {sc.faults!r}')
+    sc.sensors = top.raw('sensors', None)
+    if top.has('casing_model'):
+        sc.casing_model = top.text('casing_model', choices=('rigid', 'flexible'))
     top.done()
     return sc
 

@@ -198,3 +198,78 @@ def test_an_accelerometer_needs_a_casing_and_rates_must_fit_the_step(flexible):
     s = sensors(flexible, ACC)
     with pytest.raises(ValueError, match='5120 or 4654.55 Hz'):
         Simulation(flexible, lambda t: Inputs(0.0), 5000.0, 2e-5, sensors=s)
+
+
+def read_sensors(bag):
+    """Return the bag's SensorBatch messages (rosbags) and its custom_data."""
+    from rosbags.rosbag2 import Reader
+    from rotor_vib_node.formats.bag import typestore
+
+    import yaml
+
+    store = typestore()
+    with Reader(bag) as r:
+        conns = [c for c in r.connections if c.topic == '/rotor/sensors']
+        msgs = [
+            store.deserialize_cdr(raw, c.msgtype) for c, _, raw in r.messages(connections=conns)
+        ]
+    meta = yaml.safe_load((bag / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
+    return msgs, meta['custom_data']
+
+
+def test_simulate_writes_the_sensor_stream_readers_load(tmp_path):
+    """The packaged sensor scenario: /rotor/sensors in the bag, gap-free, its configuration beside.
+
+    rosbags and the indexed MCAP reader both see it; every channel finite, the accelerometers and
+    probes moving, the keyphasor once a revolution.
+    """
+    from bags import indexed_counts, simulate_bag
+
+    out = tmp_path / 'bag'
+    r = simulate_bag('sensors/casing_25k6.yaml', out, 0.1)
+    assert r.returncode == 0, r.stderr
+    msgs, custom = read_sensors(out)
+    assert indexed_counts(out)['/rotor/sensors'] == len(msgs) > 1
+    idx = [(int(m.first_sample_index), int(m.n_samples)) for m in msgs]
+    assert idx[0][0] == 0 and all(a + n == b for (a, n), (b, _) in zip(idx, idx[1:]))
+    assert sum(n for _, n in idx) == 0.1 * 25600 + 1
+    m = msgs[0]
+    assert m.sample_period == pytest.approx(1 / 25600)
+    names = list(m.channel_names)
+    assert names[:3] == ['acc_left_y', 'acc_right_y', 'prox_left_x'] and names[-1] == 'speed'
+    assert list(m.units)[:3] == ['m/s^2', 'm/s^2', 'm']
+    assert list(m.kinds)[-2:] == ['keyphasor', 'tach']
+    data = np.concatenate([np.asarray(x.samples).reshape(int(x.n_samples), -1) for x in msgs])
+    assert np.all(np.isfinite(data))
+    assert np.all(np.std(data[1000:, :6], axis=0) > 0)
+    kp = data[:, names.index('keyphasor')] > 2.5
+    assert np.sum(kp[1:] & ~kp[:-1]) == pytest.approx(20000 / 60 * 0.1, abs=1)
+    assert 'accelerometer' in custom['sensors_yaml'] and custom['casing_model'] == 'flexible'
+    assert float(custom['sensor_rate_hz']) == 25600.0
+
+
+def test_an_outer_race_spall_shows_in_the_casing_accelerometer_envelope(flexible):
+    """The faults issue's signature, as a casing accelerometer sees it (25.6 kHz).
+
+    A 1 mm outer-race spall in the left bearing at 20000 rpm: the squared-envelope spectrum of the
+    left casing accelerometer (band 2-10 kHz) at BPFO and 2 BPFO rises far above the healthy
+    rotor's, which has no line there.
+    """
+    from rotor_vib_node.analysis.envelope import envelope_spectrum
+    from rotor_vib_node.model.faults import parse_faults
+
+    w = 20000 * RPM
+    bpfo = flexible.definition.supports[0].ball_bearing.frequency_ratios()['bpfo'] * 20000 / 60
+    amps = {}
+    for faulty in (False, True):
+        s = sensors(flexible, {**ACC, 'noise_g_per_rtHz': 2e-5})
+        sim = Simulation(flexible, lambda t: Inputs(w), 5120.0, 2e-5, sensors=s)
+        if faulty:
+            sim.faults = parse_faults([{'type': 'outer_race_spall', 'location': 'left',
+                                        'width_mm': 1.0, 'depth_mm': 0.02, 'clock_deg': 270}],
+                                      'test', sim.system)
+        list(sim.run(0.4))
+        acc = np.concatenate([b.samples[:, 0] for b in sim.take_sensor_batches()])[2560:]
+        f, a = envelope_spectrum(acc, 25600.0, 6000.0, 8000.0)
+        amps[faulty] = [a[np.abs(f - k * bpfo) <= 3 * f[1]].max() for k in (1, 2)]
+    assert amps[True][0] > 10 * amps[False][0] and amps[True][1] > 5 * amps[False][1], amps

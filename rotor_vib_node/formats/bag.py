@@ -29,7 +29,14 @@ import yaml
 
 from ..errors import RotorVibError
 
-OUR_TYPES = ('BearingDisplacement', 'DiskOrbit', 'RotorStatus', 'Fault', 'FaultState')
+OUR_TYPES = (
+    'BearingDisplacement',
+    'DiskOrbit',
+    'RotorStatus',
+    'Fault',
+    'FaultState',
+    'SensorBatch',
+)
 
 # topic -> message type of what the node publishes (outputs) and subscribes (inputs)
 TOPICS = {
@@ -37,6 +44,7 @@ TOPICS = {
     '/rotor/disk_orbit': 'rotor_vib_msgs/msg/DiskOrbit',
     '/rotor/status': 'rotor_vib_msgs/msg/RotorStatus',
     '/rotor/fault_state': 'rotor_vib_msgs/msg/FaultState',
+    '/rotor/sensors': 'rotor_vib_msgs/msg/SensorBatch',
     '/aircraft/twist': 'geometry_msgs/msg/TwistStamped',
     '/engine/spool_speed': 'std_msgs/msg/Float64',
     # published by flight_sim_bridge besides the node's inputs

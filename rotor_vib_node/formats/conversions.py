@@ -15,9 +15,9 @@ import math
 
 from builtin_interfaces.msg import Time
 import numpy as np
-from rotor_vib_msgs.msg import BearingDisplacement, DiskOrbit, RotorStatus
+from rotor_vib_msgs.msg import BearingDisplacement, DiskOrbit, RotorStatus, SensorBatch
 
-from ..batches import BearingBatch, DiskBatch
+from ..batches import BearingBatch, DiskBatch, SensorBatch as SensorSamples
 
 
 def float64_array(values) -> array.array:
@@ -72,6 +72,30 @@ def bearing_msg(batch: BearingBatch, frame_id: str) -> BearingDisplacement:
     msg.ring_x = float64_array(batch.ring_xy_m[:, :, 0])
     msg.ring_y = float64_array(batch.ring_xy_m[:, :, 1])
     return msg
+
+
+def sensor_msg(batch: SensorSamples, frame_id: str) -> SensorBatch:
+    """Return the ``SensorBatch`` message of one batch of sensor samples."""
+    msg = _fill_timing(SensorBatch(), batch, frame_id)
+    msg.channel_names = list(batch.channel_names)
+    msg.units = list(batch.units)
+    msg.kinds = list(batch.kinds)
+    msg.samples = float64_array(batch.samples)
+    return msg
+
+
+def sensor_batch(msg: SensorBatch) -> SensorSamples:
+    """Inverse of :func:`sensor_msg`; a ValueError if the sizes disagree with the header."""
+    n, c = int(msg.n_samples), len(msg.channel_names)
+    return SensorSamples(
+        time_from_msg(msg.header.stamp),
+        msg.sample_period,
+        int(msg.first_sample_index),
+        list(msg.channel_names),
+        list(msg.units),
+        list(msg.kinds),
+        _as_matrix(msg.samples, n, c, 'samples').copy(),
+    )
 
 
 def _as_matrix(field, n: int, m: int, name: str) -> np.ndarray:

@@ -1,0 +1,31 @@
+# The full sensor set on the flexible casings at 25.6 kHz (the rate of XJTU-SY and FEMTO): a casing
+# accelerometer per bearing (vertical, as datasets mount them), an x/y proximity-probe pair at each
+# bearing (45 deg either side of vertical, API 670), a keyphasor and the speed. Steady 20000 rpm.
+# The internal step: 1 / 51200 s (two a sensor sample); the other streams at 5120 Hz.
+name: sensors_casing_25k6
+rotor: ../../gas_generator.yaml
+casing_model: flexible
+time_step_s: 2.0e-5
+output_sample_rate_hz: 5120
+duration_s: 0.5
+speed_profile_rpm: [[0.0, 20000]]
+sensors:
+  rate_hz: 25600
+  seed: 1
+  channels:
+    # a general-purpose ICP accelerometer: 100 mV/g, 20 kHz mounted resonance (stud), 3 %
+    # damping, 20 ug/sqrt(Hz) broadband noise, +-50 g, 24-bit DAQ (vendors' datasheets' typical)
+    - {type: accelerometer, name: acc_left_y, support: left, angle_deg: 90, resonance_hz: 20000}
+    - {type: accelerometer, name: acc_right_y, support: right, angle_deg: 90, resonance_hz: 20000}
+    # 8 mm eddy-current probes, 7.87 V/mm, -10 V gap, 2 um of 1x mechanical runout (a slightly
+    # eccentric target), 0.5 um of 2x electrical runout
+    - {type: probe, name: prox_left_x, station: bearing_left, mount: left, angle_deg: 45,
+       mechanical_runout: [{order: 1, amplitude_um: 2.0, phase_deg: 30}],
+       electrical_runout: [{order: 2, amplitude_um: 0.5}]}
+    - {type: probe, name: prox_left_y, station: bearing_left, mount: left, angle_deg: 135,
+       mechanical_runout: [{order: 1, amplitude_um: 2.0, phase_deg: 30}],
+       electrical_runout: [{order: 2, amplitude_um: 0.5}]}
+    - {type: probe, name: prox_right_x, station: bearing_right, mount: right, angle_deg: 45}
+    - {type: probe, name: prox_right_y, station: bearing_right, mount: right, angle_deg: 135}
+    - {type: keyphasor, name: keyphasor, angle_deg: 90, notch_deg: 0, width_deg: 10}
+    - {type: tach, name: speed}
