@@ -273,3 +273,35 @@ def test_an_outer_race_spall_shows_in_the_casing_accelerometer_envelope(flexible
         f, a = envelope_spectrum(acc, 25600.0, 6000.0, 8000.0)
         amps[faulty] = [a[np.abs(f - k * bpfo) <= 3 * f[1]].max() for k in (1, 2)]
     assert amps[True][0] > 10 * amps[False][0] and amps[True][1] > 5 * amps[False][1], amps
+
+
+def test_the_sensor_signals_converge_with_the_steps_per_sample(flexible):
+    """At 25.6 kHz, 2, 4 and 8 internal steps a sample against 16, 20000 rpm, the last 0.1 s.
+
+    The accelerometer's RMS in the band it keeps (2 kHz to 0.4 x the rate) converges as Newmark's
+    second order (errors fall by about 4 a halving; seen 5.8 %, 1.4 %, 0.3 %); a probe, whose
+    content is low, is exact to 0.1 % already at 2.
+    """
+    w = 20000 * RPM
+    quiet = {'noise_g_per_rtHz': 0.0, 'adc_bits': 0}
+    runs = {}
+    for k in (2, 4, 8, 16):
+        s = parse_sensors({'rate_hz': 25600.0, 'steps_per_sample': k, 'channels': [
+            {**ACC, **quiet},
+            {'type': 'probe', 'name': 'p', 'station': 'bearing_left', 'mount': 'left',
+             'angle_deg': 'y', 'noise_mV_per_rtHz': 0.0, 'adc_bits': 0},
+        ]}, 's', flexible)
+        sim = Simulation(flexible, lambda t: Inputs(w), 5120.0, 1.0, sensors=s)
+        assert sim.h == pytest.approx(1 / (25600 * k))
+        list(sim.run(0.25))
+        runs[k] = np.concatenate([b.samples for b in sim.take_sensor_batches()])[3840:]
+
+    def band_rms(x):
+        f, p = scipy.signal.welch(x, fs=25600.0, nperseg=1024)
+        return math.sqrt(p[(f > 2000) & (f < 10240)].sum())
+
+    ref = runs[16]
+    errors = [abs(band_rms(runs[k][:, 0]) / band_rms(ref[:, 0]) - 1) for k in (2, 4, 8)]
+    assert errors[0] < 0.08 and errors[0] / errors[1] > 3 and errors[1] / errors[2] > 3, errors
+    probe = np.abs(runs[2][:, 1] - ref[:, 1]).max() / np.abs(ref[:, 1]).max()
+    assert probe < 1e-3

@@ -5,6 +5,7 @@ A scenario's (or the node's) ``sensors`` mapping::
     sensors:
       rate_hz: 25600          # the sensor rate: 12000, 25600, 48000, 51200 ... (datasets' rates)
       seed: 1                 # the noise's (reproducible)
+      steps_per_sample: 2     # internal steps a sample, at least (the band's resolution)
       channels:
         - {type: accelerometer, name: acc_left_y, support: left, angle_deg: y}
         - {type: probe, name: prox_left_x, station: bearing_left, mount: left, angle_deg: 45}
@@ -17,9 +18,11 @@ sensors' internal stages at the internal step, the anti-alias decimation of
 :mod:`rotor_vib_node.solver.decimate` to the sensor rate, the electronics there; out come
 :class:`~rotor_vib_node.batches.SensorBatch` es.
 
-Rates and steps. The internal step divides the sensor period (``internal_step``): at most the
-requested step, so 25.6 kHz runs at 1 / 51200 s (19.5 us, two steps a sample) and 51.2 kHz at
-1 / 102400 s (9.8 us); the anti-alias filter passes 0.4 x the sensor rate (10.2 and 20.5 kHz).
+Rates and steps. The internal step divides the sensor period in ``steps_per_sample`` (default 2)
+or more, at most the requested step: 25.6 kHz runs at 1 / 51200 s (19.5 us) and 51.2 kHz at
+1 / 102400 s (9.8 us); the anti-alias filter passes 0.4 x the sensor rate (10.2 and 20.5 kHz), so
+the band that reaches the output is at most a fifth of the internal rate, where Newmark's period
+error is under 7 % (tested: the accelerometer's spectrum converges with the step).
 The other streams' rate must then be a whole number of internal steps (5120 Hz with 25.6 kHz, not
 5000).
 """
@@ -27,6 +30,7 @@ The other streams' rate must then be a whole number of internal steps (5120 Hz w
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+import math
 from typing import Any
 
 import numpy as np
@@ -52,6 +56,13 @@ class SensorSet:
     seed: int
     sensors: list[tuple[SensorKind, Any, str]]  # (kind, params, YAML path)
     config: dict = field(default_factory=dict)  # as given (for a bag's custom_data)
+    steps_per_sample: int = 2
+
+    def internal_step(self, requested_step_s: float) -> tuple[float, int]:
+        """Return the internal step (s) and the steps a sensor sample (module docstring)."""
+        period = 1.0 / self.rate_hz
+        factor = max(self.steps_per_sample, math.ceil(period / requested_step_s - 1e-9))
+        return period / factor, factor
 
     @property
     def channels(self) -> list[Channel]:
@@ -87,6 +98,7 @@ def parse_sensors(data: Any, source: str, model) -> SensorSet | None:
     top = Fields(data, source, 'sensors')
     rate = top.number('rate_hz', 25600.0, positive=True, maximum=1e6)
     seed = top.integer('seed', 1, minimum=0)
+    steps = top.integer('steps_per_sample', 2, minimum=1, maximum=64)
     sensors = []
     names: set[str] = set()
     for f in top.subs('channels', allow_empty=False):
@@ -99,7 +111,7 @@ def parse_sensors(data: Any, source: str, model) -> SensorSet | None:
         sensors.append((kind, kind.parse(f, model, name), f.path))
         f.done()
     top.done()
-    return SensorSet(rate, seed, sensors, dict(data))
+    return SensorSet(rate, seed, sensors, dict(data), steps)
 
 
 class SensorStream:

@@ -177,6 +177,63 @@ def fault_rows(model, h: float, speed_rad_s: float, n_steps: int) -> list[dict]:
     return rows
 
 
+SENSOR_SCENARIO = 'scenarios/sensors/casing_25k6.yaml'  # the full sensor set (config/)
+
+
+def sensor_rows(defn: RotorDefinition, speed_rad_s: float, seconds: float = 0.05) -> list[dict]:
+    """Return the real-time factor of a whole simulation with the casings and the sensors.
+
+    The packaged full sensor set (:data:`SENSOR_SCENARIO`) on the flexible casings at 25.6 and
+    51.2 kHz, and at 25.6 kHz with every fault of :data:`BENCH_FAULTS`; 1 ms frames, the other
+    streams at 5120 Hz; timed in three blocks of ``seconds`` after as much again (median, best).
+    """
+    from dataclasses import replace
+    from pathlib import Path
+
+    from .simulation import Simulation
+    from ..model.faults import fault_cracks, fault_elements, parse_faults
+    from ..sensors import parse_sensors
+    from ..validation import load_yaml
+
+    channels = load_yaml(str(Path(__file__).parents[2] / 'config' / SENSOR_SCENARIO))
+    channels = channels['sensors']['channels']
+    model = assemble(replace(defn, casing_model='flexible'))
+    rows = []
+    for rate, faults in ((25600.0, []), (51200.0, []), (25600.0, BENCH_FAULTS)):
+        sensors = parse_sensors({'rate_hz': rate, 'channels': channels}, 'bench', model)
+        sim = Simulation(
+            model,
+            lambda t: Inputs(speed_rad_s),
+            5120.0,
+            2e-5,
+            sensors=sensors,
+            fault_elements=fault_elements(faults, 'bench', model),
+            fault_cracks=fault_cracks(faults, 'bench', model),
+        )
+        sim.faults = parse_faults(faults, 'bench', sim.system)
+        n = int(round(seconds / sim.h))
+        sim.run_steps(n)
+        sim.take_sensor_batches()
+        walls = []
+        for _ in range(3):
+            t0 = time.perf_counter()
+            sim.run_steps(n)
+            walls.append(time.perf_counter() - t0)
+            sim.take_sensor_batches()
+        rows.append(
+            {
+                'sensor_rate_hz': rate,
+                'faults': 'every type' if faults else 'none',
+                'internal_step_s': sim.h,
+                'channels': len(sensors.channels),
+                'dof': sim.engine.n,
+                'rtf': seconds / float(np.median(walls)),
+                'rtf_best': seconds / min(walls),
+            }
+        )
+    return rows
+
+
 def frame_costs(model, h: float, frame_s: float = 1e-3, ramp_s: float = 0.2) -> dict:
     """Measure the per-frame wall cost of the reduced engine in a 45000 -> 3000 rpm ramp."""
     e = Engine(model, h, reduced=True, output_index=np.arange(8), max_speed_rad_s=46000 * RPM)
@@ -362,6 +419,7 @@ def run_bench(
         v['ratio_to_baseline'] = v['steps_per_s'] / base
     out = {'dt_s': h, 'speed_rpm': speed_rpm, 'variants': variants}
     out['faults'] = fault_rows(model, h, speed, max(2000, n_steps // 4))
+    out['sensors'] = sensor_rows(defn, speed)
     out['frames'] = frame_costs(model, h)
     out['recorder'] = recorder_throughput()
     out['scaling'] = scaling(defn, speed, h, n_steps // 4)
@@ -406,6 +464,12 @@ def table(result: dict) -> str:
                 f'{r["faults"]} {r["rtf"]:.2f} ({r["iterations_per_step"]:.1f} it)'
                 for r in singles
             )
+        )
+    for r in result.get('sensors') or []:
+        lines.append(
+            f'reduced+casings+sensors ({r["channels"]} channels at {r["sensor_rate_hz"]:.0f} Hz, '
+            f'step {r["internal_step_s"] * 1e6:.2f} us, {r["dof"]} DOF, faults: {r["faults"]}): '
+            f'{r["rtf"]:.2f} ({r["rtf_best"]:.2f}) x real time'
         )
     f = result['frames']
     lines.append(

@@ -62,10 +62,17 @@ class Decimator:
         first_out = self._next // self.factor
         if len(centres):
             idx = centres - first_global
-            windows = np.lib.stride_tricks.sliding_window_view(
-                buf_f, self.n_taps, axis=0
-            )  # (n, ch, taps)
-            out_f = np.einsum('nct,t->nc', windows[idx - self.half], self.taps)
+            # the windows as a strided view (n, taps, ch), no copy: output k's starts `factor`
+            # rows after output k - 1's
+            buf_f = np.ascontiguousarray(buf_f)
+            rows, cols = buf_f.strides
+            windows = np.lib.stride_tricks.as_strided(
+                buf_f[idx[0] - self.half:],
+                shape=(len(idx), self.n_taps, buf_f.shape[1]),
+                strides=(self.factor * rows, rows, cols),
+                writeable=False,
+            )
+            out_f = np.einsum('ntc,t->nc', windows, self.taps)
             out_r = buf_r[idx]
             self._next = int(centres[-1]) + self.factor
         else:

@@ -107,7 +107,7 @@ class Simulation:
         if sensors is None:
             self.h, self.factor = internal_step(output_rate_hz, requested_step_s)
         else:
-            self.h, self.sensor_factor = internal_step(sensors.rate_hz, requested_step_s)
+            self.h, self.sensor_factor = sensors.internal_step(requested_step_s)
             self.factor = _whole_steps(output_rate_hz, self.h, sensors.rate_hz)
             sensors.check_step(self.h, 'sensors')
         self.output_rate_hz = output_rate_hz
