@@ -28,3 +28,8 @@ rotor_vib_node:
                                       # at run time: the ~/set_faults service (rotor_vib_msgs/srv/SetFaults)
     rub_stations: ""                  # stations where ~/set_faults may inject a rub, comma-separated (e.g. "disk2")
     crack_stations: ""                # likewise for a crack (the shaft element starting at the station)
+    sensors_file: ""                  # YAML with a `sensors:` mapping (README "Sensors"; e.g. the scenario
+                                      # config/scenarios/sensors/casing_25k6.yaml); "" = no rotor/sensors
+    sensors_yaml: ""                  # or the mapping inline; the sensor rate sets the internal step, so
+                                      # output_sample_rate_hz must be a whole number of steps (5120 at 25.6 kHz)
+    casing_model: ""                  # "" = the rotor file's; "flexible" puts its casings in (accelerometers)

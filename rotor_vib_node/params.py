@@ -60,6 +60,12 @@ class NodeParams:
     # the reduced model (the start-up faults' rub stations are kept anyway)
     rub_stations: str = ''
     crack_stations: str = ''  # likewise for a crack (the shaft element starting at the station)
+    # virtual sensors (README "Sensors"): a YAML file with a ``sensors:`` mapping, or the mapping
+    # inline as YAML text; published on rotor/sensors. The sensor rate sets the internal step:
+    # output_sample_rate_hz must then be a whole number of steps (5120 Hz with 25.6 kHz)
+    sensors_file: str = ''
+    sensors_yaml: str = ''
+    casing_model: str = ''  # "" (the rotor file's), "rigid" or "flexible" (accelerometers need it)
 
     @property
     def rated_speed_rad_s(self) -> float:
@@ -135,7 +141,14 @@ def validate_node_params(raw: Mapping[str, Any]) -> NodeParams:
         faults_yaml=_txt('faults_yaml', p['faults_yaml'], empty_ok=True),
         rub_stations=_txt('rub_stations', p['rub_stations'], empty_ok=True),
         crack_stations=_txt('crack_stations', p['crack_stations'], empty_ok=True),
+        sensors_file=_txt('sensors_file', p['sensors_file'], empty_ok=True),
+        sensors_yaml=_txt('sensors_yaml', p['sensors_yaml'], empty_ok=True),
+        casing_model=_txt(
+            'casing_model', p['casing_model'], empty_ok=True, choices=('', 'rigid', 'flexible')
+        ),
     )
+    if out.sensors_file and not os.path.isfile(out.sensors_file):
+        raise ConfigError(SOURCE, 'sensors_file', f'no such file: {out.sensors_file}')
     if out.faults_file and not os.path.isfile(out.faults_file):
         raise ConfigError(SOURCE, 'faults_file', f'no such file: {out.faults_file}')
     if out.rotor_config and not os.path.isfile(out.rotor_config):

@@ -48,17 +48,23 @@ import rclpy
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, qos_profile_sensor_data, QoSProfile, ReliabilityPolicy
-from rotor_vib_msgs.msg import BearingDisplacement, DiskOrbit, FaultState, RotorStatus
+from rotor_vib_msgs.msg import (
+    BearingDisplacement,
+    DiskOrbit,
+    FaultState,
+    RotorStatus,
+    SensorBatch,
+)
 from rotor_vib_msgs.srv import SetFaults
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
 
 from .diagnostics import DiagnosticsPublisher, node_health
-from ..errors import RotorVibError
+from ..errors import ConfigError, RotorVibError
 from ..formats import conversions as conv
 from ..live_inputs import LiveInputs
 from ..model.maneuver import body_to_rotor
-from ..params import DEFAULTS, NodeParams, validate_node_params
+from ..params import DEFAULTS, NodeParams, SOURCE, validate_node_params
 from ..scenario import default_rotor_path
 from ..status import StatusPeriod
 from ..units import RAD_S_PER_RPM
@@ -103,9 +109,16 @@ class RotorVibNode(Node):
         raw = {name: self.get_parameter(name).value for name in DEFAULTS}
         self.params: NodeParams = validate_node_params(raw)
         p = self.params
-        from ..model.assembly import load_model
+        from dataclasses import replace
 
-        self.model = load_model(p.rotor_config or default_rotor_path())
+        from ..model.assembly import assemble
+        from ..model.definition import load_rotor
+
+        defn = load_rotor(p.rotor_config or default_rotor_path())
+        if p.casing_model:
+            defn = replace(defn, casing_model=p.casing_model)
+        self.model = assemble(defn)
+        self.sensors = self._startup_sensors()
         self.inputs = LiveInputs(
             p.rated_speed_rad_s,
             p.stale_timeout_s,
@@ -143,6 +156,11 @@ class RotorVibNode(Node):
         self.disk_pub = self.create_publisher(DiskOrbit, 'rotor/disk_orbit', OUTPUT_QOS)
         self.status_pub = self.create_publisher(RotorStatus, 'rotor/status', 10)
         self.fault_pub = self.create_publisher(FaultState, 'rotor/fault_state', FAULT_QOS)
+        self.sensor_pub = (
+            None
+            if self.sensors is None
+            else self.create_publisher(SensorBatch, 'rotor/sensors', OUTPUT_QOS)
+        )
         self._active_faults = self.sim.faults.active_names(0.0)
         self._publish_faults()
         self.create_service(SetFaults, '~/set_faults', self._on_set_faults)
@@ -201,22 +219,36 @@ class RotorVibNode(Node):
         # model (maneuver_model can change at run time, which rebuilds the simulation here)
         self.inputs.accel_enabled = bool(p.accel_topic) and p.maneuver_model == 'consistent'
         faults = getattr(self, 'sim', None) and self.sim.faults
-        self.sim = Simulation(
-            self.model,
-            self._engine_inputs,
-            p.output_sample_rate_hz,
-            p.internal_step_s,
-            p.maneuver_model,
-            origin_offset_m=body_to_rotor(p.engine_position_m),
-            engine='reduced',
-            fault_elements=self._fault_elements,
-            fault_cracks=self._fault_cracks,
-        )
+        try:
+            self.sim = Simulation(
+                self.model,
+                self._engine_inputs,
+                p.output_sample_rate_hz,
+                p.internal_step_s,
+                p.maneuver_model,
+                origin_offset_m=body_to_rotor(p.engine_position_m),
+                engine='reduced',
+                fault_elements=self._fault_elements,
+                fault_cracks=self._fault_cracks,
+                sensors=self.sensors,
+            )
+        except ValueError as err:  # the output rate does not fit the sensors' internal step
+            raise ConfigError(SOURCE, 'output_sample_rate_hz', str(err)) from None
         # the Jacobians up to above the rated speed, and the compiled kernel (from numba's cache,
         # or compiled) now, so that the first real frame does not pay for them
         self.sim.prepare(1.1 * max(p.rated_speed_rad_s, self.inputs.speed_rad_s))
         if faults:  # a rebuild keeps the faults (their element indices do not change)
             self.sim.faults = faults
+
+    def _startup_sensors(self):
+        """Return the sensor set of ``sensors_file`` / ``sensors_yaml`` (or None)."""
+        from ..sensors import sensors_from_yaml
+        from ..validation import read_text
+
+        p = self.params
+        if p.sensors_file:
+            return sensors_from_yaml(read_text(p.sensors_file), p.sensors_file, self.model)
+        return sensors_from_yaml(p.sensors_yaml, 'parameter sensors_yaml', self.model)
 
     def _startup_fault_items(self) -> tuple[list, str]:
         """Return the start-up fault list (``faults_file``, ``faults_yaml``) and its source."""
@@ -297,6 +329,9 @@ class RotorVibNode(Node):
         frame = self.params.rotor_frame_id
         self.bearing_pub.publish(conv.bearing_msg(bb, frame))
         self.disk_pub.publish(conv.disk_msg(db, frame))
+        for sb in sim.take_sensor_batches():
+            sb.start_time_s += stamp_offset
+            self.sensor_pub.publish(conv.sensor_msg(sb, frame))
         self._period.add(bb)
         if self.sim.faults:
             active = self.sim.faults.active_names(sim.state.t)

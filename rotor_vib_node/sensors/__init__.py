@@ -114,6 +114,21 @@ def parse_sensors(data: Any, source: str, model) -> SensorSet | None:
     return SensorSet(rate, seed, sensors, dict(data), steps)
 
 
+def sensors_from_yaml(text: str, source: str, model) -> SensorSet | None:
+    """Return the sensor set of a YAML text: a file with a ``sensors:`` mapping, or the mapping.
+
+    None for empty text (the node's ``sensors_file`` / ``sensors_yaml``).
+    """
+    from ..validation import parse_yaml
+
+    if not text.strip():
+        return None
+    data = parse_yaml(text, source)
+    if isinstance(data, dict) and 'sensors' in data:
+        data = data['sensors']
+    return parse_sensors(data, source, model)
+
+
 class SensorStream:
     """A sensor set run beside a simulation (module docstring); restart it after a state reset.
 
