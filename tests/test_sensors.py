@@ -305,3 +305,53 @@ def test_the_sensor_signals_converge_with_the_steps_per_sample(flexible):
     assert errors[0] < 0.08 and errors[0] / errors[1] > 3 and errors[1] / errors[2] > 3, errors
     probe = np.abs(runs[2][:, 1] - ref[:, 1]).max() / np.abs(ref[:, 1]).max()
     assert probe < 1e-3
+
+
+def test_analyze_reads_the_sensor_channels(tmp_path):
+    """``rotor-vib analyze`` on a bag with sensors and an outer-race spall (onset 0.15 s).
+
+    The faulted bearing's casing accelerometer shows BPFO in its envelope far above the other's;
+    the probe pair's orbit; the keyphasor's speed is the tach's; the order spectrum resampled from
+    the keyphasor has its largest line at 1x; the HTML page lists the channels.
+    """
+    import json
+    import subprocess
+    import sys
+
+    from rotor_vib_node.validation import load_yaml
+    import yaml
+
+    sc = load_yaml(str(REPO / 'config' / 'scenarios' / 'sensors' / 'casing_25k6.yaml'))
+    sc.update(rotor=str(REPO / 'config' / 'gas_generator.yaml'), duration_s=0.45, faults=[
+        {'type': 'outer_race_spall', 'location': 'left', 'width_mm': 1.0, 'depth_mm': 0.02,
+         'clock_deg': 270, 'onset_s': 0.15},
+    ])
+    path = tmp_path / 'spall_sensors.yaml'
+    path.write_text(yaml.safe_dump(sc))
+    cli = [sys.executable, '-m', 'rotor_vib_node.cli']
+    r = subprocess.run(cli + ['simulate', str(path), '--out', str(tmp_path / 'bag')],
+                       capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    r = subprocess.run(cli + ['analyze', str(tmp_path / 'bag'), '--out', str(tmp_path / 'rep')],
+                       capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    summary = json.loads((tmp_path / 'rep' / 'summary.json').read_text())
+    sensors = summary['sensors']
+    acc = {a['channel']: a for a in sensors['accelerometers']}
+    left = acc['acc_left_y']['envelope']['at_lines']['1xBPFO']
+    right = acc['acc_right_y']['envelope']['at_lines'].get('1xBPFO', 0.0)
+    assert left > 100 * right, (left, right)
+    assert acc['acc_left_y']['envelope']['band_hz'][1] - acc['acc_left_y']['envelope'][
+        'band_hz'][0] > 2 * acc['acc_left_y']['defect_lines_hz']['BPFO']
+    kp = sensors['keyphasor']
+    assert kp['speed_rpm_median'] == pytest.approx(kp['tach_rpm_median'], rel=0.01)
+    assert kp['revolutions'] == pytest.approx(0.45 * 20000 / 60, abs=2)
+    orbit = {o['station']: o for o in sensors['probe_orbits']}
+    assert set(orbit) == {'bearing_left', 'bearing_right'}
+    assert min(orbit['bearing_left']['peak_to_peak_um']) > 1.0
+    top = max(sensors['order_spectrum']['largest_orders'], key=lambda o: o['amplitude_g'])
+    assert top['order'] == pytest.approx(1.0, abs=0.02)
+    for name in ('sensor_accelerometers', 'sensor_probe_orbits', 'sensor_order_spectrum'):
+        assert (tmp_path / 'rep' / summary['figures'][name]).is_file()
+    page = (tmp_path / 'rep' / 'report.html').read_text()
+    assert 'acc_left_y' in page and 'keyphasor' in page

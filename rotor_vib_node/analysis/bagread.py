@@ -23,6 +23,7 @@ SPEED_TOPIC = '/engine/spool_speed'
 LOAD_TOPIC = '/aircraft/load_factor'
 MANEUVER_TOPIC = '/aircraft/maneuver'
 FAULT_TOPIC = '/rotor/fault_state'
+SENSOR_TOPIC = '/rotor/sensors'
 STREAM_TOPICS = {BEARING_TOPIC, DISK_TOPIC}
 FLIGHT_TOPICS = {TWIST_TOPIC, SPEED_TOPIC, LOAD_TOPIC, MANEUVER_TOPIC}
 
@@ -52,6 +53,7 @@ class Streams:
     damage: list = field(default_factory=list)  # what was lost, one sentence each (mcap_records)
     # ground truth (rotor/fault_state): (stamp s, speed rad/s, [one dict per fault]) in time order
     faults: list = field(default_factory=list)
+    sensors: 'SensorStreams | None' = None  # rotor/sensors, if recorded
 
     def fault_onsets(self) -> dict[str, dict]:
         """Return each fault seen in the ground truth: its last record, by name."""
@@ -74,13 +76,81 @@ class Streams:
         return slice(int(edges[k]), int(edges[k + 1]))
 
 
+@dataclass
+class SensorStreams:
+    """The sensor channels (rotor/sensors) in index order, with their configuration."""
+
+    index: np.ndarray
+    t: np.ndarray  # s
+    sample_period_s: float
+    names: list[str]
+    units: list[str]
+    kinds: list[str]
+    samples: np.ndarray  # (n, channels)
+    gaps: list = field(default_factory=list)
+    config: dict = field(default_factory=dict)  # the sensors mapping (custom_data sensors_yaml)
+
+    @property
+    def fs_hz(self) -> float:
+        """Return the sensor rate (Hz)."""
+        return 1.0 / self.sample_period_s
+
+    def channel_config(self, name: str) -> dict:
+        """Return the YAML entry of channel ``name`` ({} if the bag has none)."""
+        for c in self.config.get('channels') or []:
+            if isinstance(c, dict) and c.get('name') == name:
+                return c
+        return {}
+
+    def longest_segment(self) -> slice:
+        """Return the longest run of samples without a gap."""
+        breaks = np.nonzero(np.diff(self.index) != 1)[0]
+        edges = np.concatenate([[0], breaks + 1, [len(self.index)]])
+        k = int(np.argmax(np.diff(edges)))
+        return slice(int(edges[k]), int(edges[k + 1]))
+
+
+def _sensor_streams(msgs: list, custom: dict) -> 'SensorStreams | None':
+    """Return the sensor messages as one stream (None without any)."""
+    if not msgs:
+        return None
+    msgs = sorted(msgs, key=lambda m: m.first_sample_index)
+    names = list(msgs[0].channel_names)
+    idx, t, rows, gaps = [], [], [], []
+    expected = None
+    for m in msgs:
+        n = int(m.n_samples)
+        if expected is not None and m.first_sample_index != expected:
+            if m.first_sample_index < expected:
+                continue  # a duplicate or overlapping batch: keep the first
+            gaps.append((int(expected), int(m.first_sample_index - expected)))
+        idx.append(m.first_sample_index + np.arange(n))
+        t.append(_stamp(m.header) + np.arange(n) * m.sample_period)
+        rows.append(np.asarray(m.samples).reshape(n, len(names)))
+        expected = m.first_sample_index + n
+    config = {}
+    if custom.get('sensors_yaml'):
+        config = yaml.safe_load(custom['sensors_yaml']) or {}
+    return SensorStreams(
+        np.concatenate(idx),
+        np.concatenate(t),
+        float(msgs[0].sample_period),
+        names,
+        list(msgs[0].units),
+        list(msgs[0].kinds),
+        np.concatenate(rows),
+        gaps,
+        config,
+    )
+
+
 def read_streams(bag: str | Path) -> Streams:
     """Return the rotor's output streams of ``bag``.
 
     See :func:`read_bag` for the flight inputs too.
     """
     bag = _bag_folder(bag)
-    raw, damage = raw_messages(bag, STREAM_TOPICS | {FAULT_TOPIC})
+    raw, damage = raw_messages(bag, STREAM_TOPICS | {FAULT_TOPIC, SENSOR_TOPIC})
     return _streams(bag, raw, damage)
 
 
@@ -96,9 +166,10 @@ def read_flight_inputs(bag: str | Path) -> FlightInputs:
 def read_bag(bag: str | Path) -> tuple[Streams, FlightInputs]:
     """Streams and flight inputs of ``bag`` from one pass over its files."""
     bag = _bag_folder(bag)
-    raw, damage = raw_messages(bag, STREAM_TOPICS | FLIGHT_TOPICS | {FAULT_TOPIC})
+    ours = STREAM_TOPICS | {FAULT_TOPIC, SENSOR_TOPIC}
+    raw, damage = raw_messages(bag, ours | FLIGHT_TOPICS)
     return (
-        _streams(bag, [r for r in raw if r[0] in STREAM_TOPICS | {FAULT_TOPIC}], damage),
+        _streams(bag, [r for r in raw if r[0] in ours], damage),
         _flight_inputs([r for r in raw if r[0] in FLIGHT_TOPICS]),
     )
 
@@ -114,11 +185,14 @@ def _streams(bag: Path, raw: list, damage: list[str]) -> Streams:
     from ..formats.bag import typestore
 
     store = typestore()
-    bearings, disks, faults = [], [], []
+    bearings, disks, faults, sensors = [], [], [], []
     fault_fields = ('name', 'type', 'location', 'severity', 'size', 'size_unit', 'onset_time',
                     'active', 'bpfo', 'bpfi', 'bsf', 'ftf')
     for topic, schema, data, _ in raw:
         msg = store.deserialize_cdr(data, schema)
+        if topic == SENSOR_TOPIC:
+            sensors.append(msg)
+            continue
         if topic == FAULT_TOPIC:
             faults.append(
                 (
@@ -191,6 +265,7 @@ def _streams(bag: Path, raw: list, damage: list[str]) -> Streams:
         bool(damage),
         list(damage),
         sorted(faults, key=lambda r: r[0]),
+        _sensor_streams(sensors, custom),
     )
 
 

@@ -112,32 +112,14 @@ def fault_section(s: Streams, t: np.ndarray, t0: float, seg: slice, save, plt) -
         if key in ratios:
             base = ratios[key] * f_rot * (2.0 if key == 'bsf' else 1.0)
             lines[label] = base
-    # the recording's anti-alias filter cuts at 0.4 x the rate (solver/decimate.py); bands clear of
-    # the first shaft orders, where the unbalance response and the rotor's transients live, and
-    # wide enough for the envelope to hold the defect lines: the strictest of these that some band
-    # meets
-    widest = max(lines.values(), default=0.0)
-    race = min((lines[k] for k in ('BPFO', 'BPFI') if k in lines), default=0.0)
     # in x and y: a spall at a clock position shakes the journal mostly along it
     truth = ', '.join(f'{f["name"]} ({f["type"]})' for f in bearing_faults) or 'no bearing fault'
-    bands = (
-        (MIN_ORDER * f_rot, 2 * widest),
-        (MIN_ORDER * f_rot, 2 * race),
-        (0.0, 2 * race),
-        (MIN_ORDER * f_rot, 0.0),
-        (0.0, 0.0),
-    )
     fig_k, axes_k = plt.subplots(2, 1, figsize=(10, 6), sharex=True)
     fig_e, axes_e = plt.subplots(2, 1, figsize=(10, 7), sharex=True)
     by_direction = {}
     for axis, direction in enumerate('xy'):
         acc = acceleration(xy[start:stop, axis], fs)
-        for min_hz, min_bw in bands:
-            kg = kurtogram(
-                acc, fs, 6, max_hz=PASSBAND * fs, min_hz=min_hz, min_bandwidth_hz=min_bw
-            )
-            if kg.best_kurtosis > 0.0:
-                break
+        kg = defect_band(acc, fs, lines, f_rot)
         before = None
         if onset is not None and onset - (stop - start) >= 0:
             before = acceleration(xy[onset - (stop - start): onset, axis], fs)
@@ -216,6 +198,30 @@ def fault_section(s: Streams, t: np.ndarray, t0: float, seg: slice, save, plt) -
             {**f, 'active_spans_s': spans.get(f['name'], [])} for f in faults.values()
         ],
     }
+
+
+def defect_band(acc: np.ndarray, fs: float, lines: dict, f_rot: float):
+    """Return the kurtogram whose best band the envelope of ``acc`` is demodulated in.
+
+    The recording's anti-alias filter cuts at 0.4 x the rate (solver/decimate.py); bands clear of
+    the first shaft orders, where the unbalance response and the rotor's transients live, and
+    wide enough for the envelope to hold the defect lines: the strictest of these that some band
+    meets.
+    """
+    widest = max(lines.values(), default=0.0)
+    race = min((lines[k] for k in ('BPFO', 'BPFI') if k in lines), default=0.0)
+    bands = (
+        (MIN_ORDER * f_rot, 2 * widest),
+        (MIN_ORDER * f_rot, 2 * race),
+        (0.0, 2 * race),
+        (MIN_ORDER * f_rot, 0.0),
+        (0.0, 0.0),
+    )
+    for min_hz, min_bw in bands:
+        kg = kurtogram(acc, fs, 6, max_hz=PASSBAND * fs, min_hz=min_hz, min_bandwidth_hz=min_bw)
+        if kg.best_kurtosis > 0.0:
+            break
+    return kg
 
 
 def _plot_kurtogram(ax, kg, fs: float, what: str) -> None:

@@ -162,6 +162,13 @@ def analyze(
     t0_diag = min(float(s.t[0]), flight.start_s) if not flight.empty else float(s.t[seg][0])
     diagnostics = fault_section(s, s.t[seg] - t0_diag, t0_diag, seg, save, plt)
 
+    sensors = None
+    if s.sensors is not None:
+        progress('sensors (accelerometer spectra and envelopes, probe orbits, keyphasor) ...')
+        from .sensor_report import sensor_section
+
+        sensors = sensor_section(s, t0_diag, save, plt)
+
     progress('waterfall, bifurcation and order tracking ...')
     wf, ws, rows, wt = waterfall(xy[:, 0], fs, speed, segment_s=min(0.05, t[-1] / 4), t=t)
     if len(rows) >= 2:
@@ -269,6 +276,7 @@ def analyze(
         'critical_speed_peaks': critical,
         'maneuvers': maneuvers,
         'bearing_diagnostics': diagnostics,
+        'sensors': sensors,
         'figures': figs,
     }
     (out / 'summary.json').write_text(json.dumps(summary, indent=2))
@@ -586,7 +594,41 @@ def _html(summary: dict) -> str:
         "</p><table border='1' "
         f"cellpadding='4'><tr><th>Hz</th><th>um</th><th>line</th></tr>{rows}</table>"
         f'{_maneuver_table(summary.get("maneuvers", []))}'
-        f'{_fault_table(summary.get("bearing_diagnostics", {}))}{imgs}</body></html>'
+        f'{_fault_table(summary.get("bearing_diagnostics", {}))}'
+        f'{_sensor_table(summary.get("sensors"))}{imgs}</body></html>'
+    )
+
+
+def _sensor_table(sensors: dict | None) -> str:
+    """Return the sensor channels and what they show (HTML; empty without sensors)."""
+    if not sensors:
+        return ''
+    rows = ''.join(
+        f'<tr><td>{html.escape(c["name"])}</td><td>{html.escape(c["kind"])}</td>'
+        f'<td>{html.escape(c["unit"])}</td></tr>'
+        for c in sensors['channels']
+    )
+    acc = ''.join(
+        f'<tr><td>{html.escape(a["channel"])}</td><td>{a["rms_g"]:.4f}</td>'
+        f'<td>{a["kurtosis"]:.2f}</td><td>{a["envelope"]["band_hz"][0]:.0f}-'
+        f'{a["envelope"]["band_hz"][1]:.0f}</td><td>'
+        + ', '.join(f'{k} {v:.3g}' for k, v in a['envelope']['at_lines'].items())
+        + '</td></tr>'
+        for a in sensors.get('accelerometers', [])
+    )
+    kp = sensors.get('keyphasor') or {}
+    speed = (
+        f"<p>keyphasor: {kp['revolutions']} revolutions, {kp['speed_rpm_median']:.0f} rpm "
+        f"(tach {kp.get('tach_rpm_median', float('nan')):.0f} rpm)</p>"
+        if kp.get('speed_rpm_median')
+        else ''
+    )
+    return (
+        f"<h2>sensors ({sensors['sample_rate_hz']:.0f} Hz)</h2><table border='1' cellpadding='4'>"
+        f'<tr><th>channel</th><th>kind</th><th>unit</th></tr>{rows}</table>{speed}'
+        "<table border='1' cellpadding='4'><tr><th>accelerometer</th><th>RMS (g)</th>"
+        '<th>kurtosis</th><th>envelope band (Hz)</th><th>sq. envelope at the defect lines'
+        f'</th></tr>{acc}</table>'
     )
 
 
