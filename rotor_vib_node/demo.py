@@ -8,16 +8,20 @@ A JSBSim flight through the node and the recorder, and its analysis.
 2. The default maneuver script (``config/flights/default.yaml``: an F-16 in JSBSim, trimmed at 3048
    m and 180 m/s, a full aileron roll, a 4 g pull-up, a throttle chop to idle through the rotor's
    second critical speed and back to full throttle) flown by ``flight_sim_bridge`` into
-   ``rotor_vib_node`` over DDS in real time, everything recorded by ``rotor_vib_recorder`` to an
-   MCAP bag: the three executables as ``ros2 run`` starts them
+   ``rotor_vib_node`` over DDS at half real time (on ``/clock``), everything recorded by
+   ``rotor_vib_recorder`` to an MCAP bag: the three executables as ``ros2 run`` starts them
    (:mod:`rotor_vib_node.ros.flight_session`).
    After the pull-up the script injects an outer-race spall into the left bearing through the
    node's ``~/set_faults`` service; the node records its ground truth (``rotor/fault_state``).
+   The node runs on the flexible casings with the packaged sensor set
+   (``config/scenarios/sensors/casing_25k6.yaml``: casing accelerometers, x/y probes, keyphasor,
+   speed at 25.6 kHz), recorded on ``rotor/sensors``.
 3. The bag analysed (``rotor-vib analyze``): ``report/report.html`` with the flight's body rates,
    load factor and spool speed next to the rotor response, per maneuver, the spectra, orbit,
    waterfall, bifurcation and order-tracking figures, and the bearing diagnostics (kurtogram,
    envelope spectrum before and after the spall's onset with the defect lines, condition
-   indicators with the ground truth shaded).
+   indicators with the ground truth shaded), and the sensors' figures (accelerometer spectra and
+   envelopes, probe orbits, the keyphasor's order spectrum).
 
 Results go to ``--out`` (``summary.json``, ``flight_bag/``, ``report/``, the figures). Everything
 printed is computed in this run.
@@ -75,11 +79,16 @@ def linear_analyses(out: Path) -> dict:
     }
 
 
+SENSORS = 'scenarios/sensors/casing_25k6.yaml'  # its sensors: mapping (config/)
+REAL_TIME_FACTOR = 0.5  # the flight's pace (simulated s per wall s, on /clock)
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the demo (``make demo``); returns the exit code."""
     from .analysis.report import analyze, maneuver_lines
     from .errors import RotorVibError
     from .flight.script import packaged_flight
+    from .packaged import config_path
     from .ros.flight_session import record_flight
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -107,16 +116,31 @@ def main(argv: list[str] | None = None) -> int:
     print(
         f'[2/3] flight {script}: JSBSim -> flight_sim_bridge -> rotor_vib_node -> '
         'rotor_vib_recorder, '
-        f'in real time ...',
+        f'at {REAL_TIME_FACTOR:g}x real time on /clock ...',
         flush=True,
     )
     bag = out / 'flight_bag'
     shutil.rmtree(bag, ignore_errors=True)
     try:
-        # 50 kHz output (the internal rate): room above the defect frequencies for the envelope
-        # analysis of the spall the script injects (BPFO 4.9 kHz at 45000 rpm)
+        # on the flexible casings with the packaged sensor set (casing accelerometers, probes,
+        # keyphasor at 25.6 kHz: an internal step of 1 / 51200 s); the journals at that internal
+        # rate, 51.2 kHz: room above the defect frequencies for the envelope analysis of the spall
+        # the script injects (BPFO 4.9 kHz at 45000 rpm). At half real time on /clock: with the
+        # casings and the sensors the node needs more than this 2-core machine has beside JSBSim,
+        # the bridge and the recorder (it fell behind and skipped; README "Sensors", speed)
         flight = record_flight(
-            script, bag, progress=print, node_args=('-p', 'output_sample_rate_hz:=50000.0')
+            script,
+            bag,
+            real_time_factor=REAL_TIME_FACTOR,
+            progress=print,
+            node_args=(
+                '-p',
+                'output_sample_rate_hz:=51200.0',
+                '-p',
+                f'sensors_file:={config_path(SENSORS)}',
+                '-p',
+                'casing_model:=flexible',
+            ),
         )
     except RotorVibError as err:
         print(f'demo: error: {err}', file=sys.stderr)
@@ -137,6 +161,19 @@ def main(argv: list[str] | None = None) -> int:
         f'      {report["analysed_samples"]} samples at {report["sample_rate_hz"]:.0f} Hz, gaps: '
         f'{len(report["gaps"])}; 1x maxima of the speed sweeps (order tracking): {sweeps}'
     )
+    sensors = report.get('sensors') or {}
+    acc = {a['channel']: a for a in sensors.get('accelerometers', [])}
+    for name, a in acc.items():
+        at = a['envelope']['at_lines']
+        print(
+            f"      {name}: RMS {a['rms_g']:.3f} g, kurtosis {a['kurtosis']:.1f}; "
+            + (
+                a['note']
+                if a.get('note')
+                else f"squared envelope at BPFO {at.get('1xBPFO', float('nan')):.3g} after the "
+                f"onset, {a['envelope']['before'].get('1xBPFO', float('nan')):.3g} before"
+            )
+        )
     diag = report['bearing_diagnostics']
     injected = [f for f in diag['ground_truth'] if f['active_spans_s']]
     for f in injected:
@@ -167,6 +204,7 @@ def main(argv: list[str] | None = None) -> int:
                 after.get('1xBPFO', 0.0) <= 2.0 * before.get('1xBPFO', math.inf),
                 'the spall does not show at BPFO in the envelope spectrum',
             ),
+            (not acc, 'no casing accelerometer recorded'),
             (
                 bool(report['gaps']),
                 f'{len(report["gaps"])} gaps in the recorded streams: the node fell behind real '

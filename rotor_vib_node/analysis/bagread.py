@@ -24,6 +24,7 @@ LOAD_TOPIC = '/aircraft/load_factor'
 MANEUVER_TOPIC = '/aircraft/maneuver'
 FAULT_TOPIC = '/rotor/fault_state'
 SENSOR_TOPIC = '/rotor/sensors'
+SENSOR_CONFIG_TOPIC = '/rotor/sensor_config'  # the node's sensor set (a bag it recorded)
 STREAM_TOPICS = {BEARING_TOPIC, DISK_TOPIC}
 FLIGHT_TOPICS = {TWIST_TOPIC, SPEED_TOPIC, LOAD_TOPIC, MANEUVER_TOPIC}
 
@@ -110,8 +111,12 @@ class SensorStreams:
         return slice(int(edges[k]), int(edges[k + 1]))
 
 
-def _sensor_streams(msgs: list, custom: dict) -> 'SensorStreams | None':
-    """Return the sensor messages as one stream (None without any)."""
+def _sensor_streams(msgs: list, custom: dict, latched: str = '') -> 'SensorStreams | None':
+    """Return the sensor messages as one stream (None without any).
+
+    Their configuration: ``sensors_yaml`` of custom_data (``rotor-vib simulate``), else the
+    node's latched rotor/sensor_config (a recorded run).
+    """
     if not msgs:
         return None
     msgs = sorted(msgs, key=lambda m: m.first_sample_index)
@@ -128,9 +133,8 @@ def _sensor_streams(msgs: list, custom: dict) -> 'SensorStreams | None':
         t.append(_stamp(m.header) + np.arange(n) * m.sample_period)
         rows.append(np.asarray(m.samples).reshape(n, len(names)))
         expected = m.first_sample_index + n
-    config = {}
-    if custom.get('sensors_yaml'):
-        config = yaml.safe_load(custom['sensors_yaml']) or {}
+    text = custom.get('sensors_yaml') or latched
+    config = (yaml.safe_load(text) or {}) if text else {}
     return SensorStreams(
         np.concatenate(idx),
         np.concatenate(t),
@@ -150,7 +154,8 @@ def read_streams(bag: str | Path) -> Streams:
     See :func:`read_bag` for the flight inputs too.
     """
     bag = _bag_folder(bag)
-    raw, damage = raw_messages(bag, STREAM_TOPICS | {FAULT_TOPIC, SENSOR_TOPIC})
+    topics = STREAM_TOPICS | {FAULT_TOPIC, SENSOR_TOPIC, SENSOR_CONFIG_TOPIC}
+    raw, damage = raw_messages(bag, topics)
     return _streams(bag, raw, damage)
 
 
@@ -166,7 +171,7 @@ def read_flight_inputs(bag: str | Path) -> FlightInputs:
 def read_bag(bag: str | Path) -> tuple[Streams, FlightInputs]:
     """Streams and flight inputs of ``bag`` from one pass over its files."""
     bag = _bag_folder(bag)
-    ours = STREAM_TOPICS | {FAULT_TOPIC, SENSOR_TOPIC}
+    ours = STREAM_TOPICS | {FAULT_TOPIC, SENSOR_TOPIC, SENSOR_CONFIG_TOPIC}
     raw, damage = raw_messages(bag, ours | FLIGHT_TOPICS)
     return (
         _streams(bag, [r for r in raw if r[0] in ours], damage),
@@ -185,13 +190,16 @@ def _streams(bag: Path, raw: list, damage: list[str]) -> Streams:
     from ..formats.bag import typestore
 
     store = typestore()
-    bearings, disks, faults, sensors = [], [], [], []
+    bearings, disks, faults, sensors, sensor_config = [], [], [], [], []
     fault_fields = ('name', 'type', 'location', 'severity', 'size', 'size_unit', 'onset_time',
                     'active', 'bpfo', 'bpfi', 'bsf', 'ftf')
     for topic, schema, data, _ in raw:
         msg = store.deserialize_cdr(data, schema)
         if topic == SENSOR_TOPIC:
             sensors.append(msg)
+            continue
+        if topic == SENSOR_CONFIG_TOPIC:
+            sensor_config.append(msg.data)
             continue
         if topic == FAULT_TOPIC:
             faults.append(
@@ -265,7 +273,7 @@ def _streams(bag: Path, raw: list, damage: list[str]) -> Streams:
         bool(damage),
         list(damage),
         sorted(faults, key=lambda r: r[0]),
-        _sensor_streams(sensors, custom),
+        _sensor_streams(sensors, custom, sensor_config[-1] if sensor_config else ''),
     )
 
 

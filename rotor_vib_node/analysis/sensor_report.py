@@ -60,13 +60,23 @@ def order_spectrum(t: np.ndarray, x: np.ndarray, edges: np.ndarray):
 
 
 def _probe_pairs(ss) -> list[tuple[str, str, str]]:
-    """Return (station, x channel, y channel) of probes sharing a station and mount."""
+    """Return (station, x channel, y channel) of probes sharing a station and mount.
+
+    At least 30 degrees apart (else the orbit cannot be solved for); none without the sensor
+    configuration (a bag that lacks it).
+    """
     groups = {}
     for name, kind in zip(ss.names, ss.kinds):
-        if kind == 'probe':
-            c = ss.channel_config(name)
+        c = ss.channel_config(name)
+        if kind == 'probe' and c.get('station'):
             groups.setdefault((c.get('station'), c.get('mount')), []).append(name)
-    return [(st, a[0], a[1]) for (st, _m), a in groups.items() if len(a) >= 2]
+    pairs = []
+    for (station, _mount), names in groups.items():
+        if len(names) >= 2:
+            gap = abs(math.sin(_angle_rad(ss, names[1]) - _angle_rad(ss, names[0])))
+            if gap > math.sin(math.radians(30)):
+                pairs.append((station, names[0], names[1]))
+    return pairs
 
 
 def _angle_rad(ss, name: str) -> float:
@@ -145,8 +155,16 @@ def sensor_section(s: Streams, t0: float, save, plt) -> dict | None:
             env = _envelope_panel(axes[row, 1], window, before, fs, kg, lines, f_rot,
                                   f'{name} envelope')
             axes[row, 1].set_xlabel('frequency (Hz)')
+            width = env['band_hz'][1] - env['band_hz'][0]
+            race = min((lines[k] for k in ('BPFO', 'BPFI') if k in lines), default=0.0)
+            note = ''
+            if race and width < 2 * race:
+                note = (f'the race lines ({race:.0f} Hz and up) do not fit an envelope at this '
+                        f'rate: the kept band is 0-{PASSBAND * fs:.0f} Hz and an envelope of a '
+                        f'line needs a band twice its frequency (a higher sensor rate would)')
             results.append({
                 'channel': name,
+                'note': note,
                 'support': support,
                 'rms_g': float(np.std(window) / STANDARD_GRAVITY),
                 'kurtosis': float(np.mean((window - window.mean()) ** 4)

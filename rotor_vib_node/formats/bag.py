@@ -45,6 +45,8 @@ TOPICS = {
     '/rotor/status': 'rotor_vib_msgs/msg/RotorStatus',
     '/rotor/fault_state': 'rotor_vib_msgs/msg/FaultState',
     '/rotor/sensors': 'rotor_vib_msgs/msg/SensorBatch',
+    # the sensor set's YAML (what the channels are: positions, sensitivities), latched
+    '/rotor/sensor_config': 'std_msgs/msg/String',
     '/aircraft/twist': 'geometry_msgs/msg/TwistStamped',
     '/engine/spool_speed': 'std_msgs/msg/Float64',
     # published by flight_sim_bridge besides the node's inputs
@@ -61,7 +63,7 @@ SENSOR_INPUTS = {
     '/aircraft/attitude',
 }
 # reliable + transient local: a late subscriber gets the current value
-LATCHED = {'/aircraft/maneuver', '/rotor/fault_state'}
+LATCHED = {'/aircraft/maneuver', '/rotor/fault_state', '/rotor/sensor_config'}
 
 
 @functools.lru_cache(maxsize=1)

@@ -57,7 +57,7 @@ from rotor_vib_msgs.msg import (
 )
 from rotor_vib_msgs.srv import SetFaults
 from sensor_msgs.msg import JointState
-from std_msgs.msg import Float64
+from std_msgs.msg import Float64, String
 
 from .diagnostics import DiagnosticsPublisher, node_health
 from ..errors import ConfigError, RotorVibError
@@ -156,11 +156,19 @@ class RotorVibNode(Node):
         self.disk_pub = self.create_publisher(DiskOrbit, 'rotor/disk_orbit', OUTPUT_QOS)
         self.status_pub = self.create_publisher(RotorStatus, 'rotor/status', 10)
         self.fault_pub = self.create_publisher(FaultState, 'rotor/fault_state', FAULT_QOS)
-        self.sensor_pub = (
-            None
-            if self.sensors is None
-            else self.create_publisher(SensorBatch, 'rotor/sensors', OUTPUT_QOS)
-        )
+        self.sensor_pub = None
+        if self.sensors is not None:
+            import yaml
+
+            self.sensor_pub = self.create_publisher(SensorBatch, 'rotor/sensors', OUTPUT_QOS)
+            # what the channels are (positions, sensitivities), once and latched: a recorder puts
+            # it beside the samples
+            self._sensor_config_pub = self.create_publisher(
+                String, 'rotor/sensor_config', FAULT_QOS
+            )
+            self._sensor_config_pub.publish(
+                String(data=yaml.safe_dump(self.sensors.config, sort_keys=False))
+            )
         self._active_faults = self.sim.faults.active_names(0.0)
         self._publish_faults()
         self.create_service(SetFaults, '~/set_faults', self._on_set_faults)
