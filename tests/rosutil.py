@@ -60,6 +60,21 @@ def stop_process(proc: subprocess.Popen, sig: int = signal.SIGINT, timeout_s: fl
     return proc.returncode, out, err
 
 
+def node_command(*params_files: str) -> list[str]:
+    """Return the node's command line with the packaged parameters, then ``params_files``."""
+    from conftest import REPO
+
+    cmd = [
+        package_executable('rotor_vib_node'),
+        '--ros-args',
+        '--params-file',
+        str(REPO / 'config' / 'rotor_vib_node.yaml'),
+    ]
+    for path in params_files:
+        cmd += ['--params-file', path]
+    return cmd
+
+
 def write_params(tmp_path, **params) -> str:
     """Write a ``--params-file`` for rotor_vib_node with ``params``; return its path."""
     lines = ['rotor_vib_node:', '  ros__parameters:'] + [

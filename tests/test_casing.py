@@ -16,8 +16,10 @@ from rotor_vib_node.analysis import linear
 from rotor_vib_node.errors import ConfigError
 from rotor_vib_node.model.assembly import assemble
 from rotor_vib_node.model.definition import load_rotor, parse_rotor
+from rotor_vib_node.sensors import parse_sensors
 from rotor_vib_node.solver.engine import Engine
 from rotor_vib_node.solver.newmark import Inputs
+from rotor_vib_node.solver.simulation import Simulation
 from rotors import small_nonlinear
 
 RPM = math.pi / 30
@@ -126,13 +128,13 @@ def test_the_reduced_model_keeps_the_casings_physical_and_matches_the_full_one(p
 
 
 def test_an_impulse_on_a_casing_rings_at_the_natural_frequencies_of_the_linear_analysis():
-    """A modal test: the casing struck (initial velocity), its acceleration spectrum's peaks.
+    """A modal test: the casing struck (initial velocity), its accelerometer's spectrum peaks.
 
     The small rotor on casings (ring 1 kg on 2e7 N/m to a 3 kg casing on 4e7 N/m, damping on both:
     modes near 463 and 894 Hz); the balls clear of the races and no damper, so what rings is
-    linear and the same in the transient engines and in the linear analysis; the two peaks of the
-    struck casing's x acceleration at the two modes in which it moves, within the spectrum's
-    resolution; and those two frequencies are the two-mass chain's, by hand.
+    linear and the same in the transient engines and in the linear analysis; the two peaks of an
+    accelerometer on the struck casing (x) at the two modes in which it moves, within the
+    spectrum's resolution; and those two frequencies are the two-mass chain's, by hand.
     """
     data = with_casing(small_nonlinear(0.0), mass_kg=3.0, stiffness_N_m=4e7, damping_N_s_m=40.0)
     for s in data['supports']:
@@ -150,17 +152,23 @@ def test_an_impulse_on_a_casing_rings_at_the_natural_frequencies_of_the_linear_a
     a, b, c = m1 * m2, -(k1 * m2 + (k1 + k2) * m1), k1 * k2
     w2 = np.roots([a, b, c])
     np.testing.assert_allclose(moving, np.sort(np.sqrt(w2)) / (2 * math.pi), rtol=1e-3)
-    h, duration = 1e-5, 0.5
-    for reduced in (False, True):
-        e = Engine(model, h, reduced=reduced, output_index=[cx])
-        st = e.initial_state(Inputs(0.0))
-        col = cx if not reduced else int(np.flatnonzero(e.out_rows[0])[0])
-        st.v[col] = 1e-3
-        x = np.concatenate([e.advance(st, 1000, lambda t: Inputs(0.0))[:, 0]
-                            for _ in range(int(duration / h / 1000))])
-        acc = np.diff(x, 2) / h**2
+    # struck, as a modal test is read: through a casing accelerometer (the sensor stream; its
+    # 20 kHz resonance far above these modes), with each compiled engine
+    duration = 0.5
+    for engine in ('full', 'reduced'):
+        accelerometer = {'type': 'accelerometer', 'name': 'acc', 'support': 'left',
+                         'angle_deg': 'x', 'noise_g_per_rtHz': 0.0}
+        sensors = parse_sensors({'rate_hz': 25600.0, 'steps_per_sample': 4,
+                                 'channels': [accelerometer]}, 'modal test', model)
+        sim = Simulation(model, lambda t: Inputs(0.0), 5120.0, 1e-5, engine=engine,
+                         sensors=sensors)
+        e = sim.engine
+        col = cx if engine == 'full' else e.rom.n_modes + list(e.rom.boundary_dofs).index(cx)
+        sim.state.v[col] = 1e-3
+        list(sim.run(duration))
+        acc = np.concatenate([b.samples[:, 0] for b in sim.take_sensor_batches()])
         spec = np.abs(np.fft.rfft(acc * np.hanning(len(acc))))
-        f = np.fft.rfftfreq(len(acc), h)
+        f = np.fft.rfftfreq(len(acc), 1 / 25600.0)
         top = 0.05 * spec.max()
         peaks = [i for i in range(1, len(spec) - 1)
                  if spec[i] > spec[i - 1] and spec[i] > spec[i + 1] and spec[i] > top]

@@ -2,9 +2,9 @@
 
 import subprocess
 
-from conftest import REPO
 import pytest
 from rosutil import (
+    node_command,
     package_executable,
     spin_until,
     start_process,
@@ -34,15 +34,7 @@ def node_with_faults(ros_context, tmp_path, request):
         rub_stations=getattr(request, 'param', ''),
         crack_stations=getattr(request, 'param', ''),
     )
-    cmd = [
-        package_executable('rotor_vib_node'),
-        '--ros-args',
-        '--params-file',
-        str(REPO / 'config' / 'rotor_vib_node.yaml'),
-        '--params-file',
-        params,
-    ]
-    proc = start_process(cmd)
+    proc = start_process(node_command(params))
     probe = Node('fault_probe', context=ros_context)
     executor = SingleThreadedExecutor(context=ros_context)
     executor.add_node(probe)

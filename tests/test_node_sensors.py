@@ -4,26 +4,23 @@ import subprocess
 
 from conftest import REPO
 import pytest
-from rosutil import package_executable, spin_until, start_process, stop_process, write_params
+from rosutil import node_command, spin_until, start_process, stop_process, write_params
 
 pytestmark = pytest.mark.dds
 
 SCENARIO = REPO / 'config' / 'scenarios' / 'sensors' / 'casing_25k6.yaml'
 
 
-def node_cmd(params):
-    return [
-        package_executable('rotor_vib_node'),
-        '--ros-args',
-        '--params-file',
-        str(REPO / 'config' / 'rotor_vib_node.yaml'),
-        '--params-file',
-        params,
-    ]
-
-
 def test_the_node_publishes_the_sensor_set_of_its_parameters(ros_context, tmp_path):
-    """The packaged sensor set (sensors_file) on the flexible casings, 25.6 kHz, reliable."""
+    """The packaged sensor set (sensors_file) on the flexible casings, 25.6 kHz, reliable.
+
+    And the recorder records it with the set's configuration (rotor/sensor_config, latched), which
+    the bag reader puts beside the channels.
+    """
+    import re
+
+    from rotor_vib_node.analysis.bagread import read_streams
+    from rotor_vib_node.packaged import executable
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.node import Node
     from rclpy.qos import QoSProfile, ReliabilityPolicy
@@ -31,7 +28,9 @@ def test_the_node_publishes_the_sensor_set_of_its_parameters(ros_context, tmp_pa
 
     params = write_params(tmp_path, sensors_file=str(SCENARIO), casing_model='flexible',
                           output_sample_rate_hz=5120.0, initial_speed_rpm=20000.0)
-    proc = start_process(node_cmd(params))
+    bag = tmp_path / 'bag'
+    rec = start_process([executable('rotor_vib_recorder'), '--ros-args', '-p', f'bag_path:={bag}'])
+    proc = start_process(node_command(params))
     probe = Node('sensor_probe', context=ros_context)
     executor = SingleThreadedExecutor(context=ros_context)
     executor.add_node(probe)
@@ -44,7 +43,16 @@ def test_the_node_publishes_the_sensor_set_of_its_parameters(ros_context, tmp_pa
         executor.shutdown()
         probe.destroy_node()
         code, _, err = stop_process(proc)
+        rec_code, _, rec_log = stop_process(rec)
     assert code == 0 and 'Traceback' not in err, err
+    assert rec_code == 0, rec_log
+    counts = {t: (int(r), int(w)) for t, r, w in
+              re.findall(r'(/[\w/]+): received (\d+), written (\d+)', rec_log)}
+    assert counts['/rotor/sensor_config'] == (1, 1), counts
+    assert counts['/rotor/sensors'][0] == counts['/rotor/sensors'][1] > 0, counts
+    recorded = read_streams(bag).sensors
+    assert recorded.names == list(got[0].channel_names)
+    assert recorded.channel_config('prox_left_y')['angle_deg'] == 135
     names = list(got[0].channel_names)
     assert names == ['acc_left_y', 'acc_right_y', 'prox_left_x', 'prox_left_y', 'prox_right_x',
                      'prox_right_y', 'keyphasor', 'speed']
@@ -53,8 +61,10 @@ def test_the_node_publishes_the_sensor_set_of_its_parameters(ros_context, tmp_pa
         assert m.sample_period == pytest.approx(1 / 25600)
         assert len(m.samples) == m.n_samples * len(names) and m.n_samples > 0
         assert m.header.frame_id == 'rotor'
+    # in order (where this subscriber joined the stream is a race; the node is paced by the wall
+    # clock here, so a starved machine may skip: gaps are allowed, disorder is not)
     starts = [m.first_sample_index for m in got]
-    assert starts[0] == 0 and all(a < b for a, b in zip(starts, starts[1:]))
+    assert all(a < b for a, b in zip(starts, starts[1:]))
 
 
 @pytest.mark.parametrize(
@@ -69,7 +79,7 @@ def test_the_node_publishes_the_sensor_set_of_its_parameters(ros_context, tmp_pa
 )
 def test_a_bad_sensor_parameter_stops_the_node_naming_the_field(tmp_path, params, field):
     """Exit code 2 and the field in the message, no traceback (as for the other parameters)."""
-    r = subprocess.run(node_cmd(write_params(tmp_path, **params)), capture_output=True,
+    r = subprocess.run(node_command(write_params(tmp_path, **params)), capture_output=True,
                        text=True, timeout=120)
     assert r.returncode == 2, (r.returncode, r.stderr[-2000:])
     assert field in r.stderr and 'Traceback' not in r.stderr, r.stderr[-2000:]

@@ -41,46 +41,18 @@ import math
 
 import numpy as np
 
-from .kernel import crack_factor, element_trig, phase_table, support_forces_core, trig_table
+from .kernel import (
+    add_crack_force,
+    crack_factor,
+    element_trig,
+    phase_table,
+    support_forces_core,
+    trig_table,
+)
 from ..jit import njit, parallel_njit, prange
 
 TWO_PI = 2.0 * math.pi
 CHORD_ITERATIONS = 3  # Newton iterations on one factored iteration matrix before refactoring
-
-
-@njit
-def _small_solve(A, b, x):
-    """Solve A x = b in place by Gaussian elimination with partial pivoting.
-
-    A and b are overwritten.
-    """
-    m = A.shape[0]
-    for k in range(m):
-        p = k
-        best = abs(A[k, k])
-        for i in range(k + 1, m):
-            if abs(A[i, k]) > best:
-                best = abs(A[i, k])
-                p = i
-        if p != k:
-            for j in range(m):
-                tmp = A[k, j]
-                A[k, j] = A[p, j]
-                A[p, j] = tmp
-            tmp = b[k]
-            b[k] = b[p]
-            b[p] = tmp
-        for i in range(k + 1, m):
-            f = A[i, k] / A[k, k]
-            if f != 0.0:
-                for j in range(k, m):
-                    A[i, j] -= f * A[k, j]
-                b[i] -= f * b[k]
-    for i in range(m - 1, -1, -1):
-        s = b[i]
-        for j in range(i + 1, m):
-            s -= A[i, j] * x[j]
-        x[i] = s / A[i, i]
 
 
 @njit
@@ -307,6 +279,7 @@ def run_steps(
     Cm = np.empty((p, p))
     Cinv = np.empty((p, p))
     Cw = np.empty((p, p))
+    cpiv = np.empty(p, dtype=np.int64)
     col = np.empty(p)
     unit = np.empty(p)
     BZ = np.empty((p, mN))
@@ -436,12 +409,14 @@ def run_steps(
                     for i in range(8):
                         acc += Bc[c, i, k] * ZP[cd[c, i], c2]
                     BZ[j, c2] = acc
-            for j2 in range(p):  # Cinv column by column (_small_solve overwrites its input)
+            for j in range(p):
+                for k2 in range(p):
+                    Cw[j, k2] = Cm[j, k2]
+            _lu_factor(Cw, cpiv)
+            for j2 in range(p):  # Cinv column by column
                 for j in range(p):
-                    for k2 in range(p):
-                        Cw[j, k2] = Cm[j, k2]
                     unit[j] = 1.0 if j == j2 else 0.0
-                _small_solve(Cw, unit, col)
+                _lu_solve(Cw, cpiv, unit, col)
                 for j in range(p):
                     Cinv[j, j2] = col[j]
             for r in range(m):
@@ -553,14 +528,7 @@ def run_steps(
                     for c in range(mN):
                         acc -= ZPn[r, c] * fn[c]
                     dc[r] = q_pred[nl[r]] + acc
-                for c in range(nc):
-                    b0 = 0.0
-                    b1 = 0.0
-                    for i in range(8):
-                        b0 += Bc[c, i, 0] * dc[cd[c, i]]
-                        b1 += Bc[c, i, 1] * dc[cd[c, i]]
-                    for i in range(8):
-                        fn[cd[c, i]] -= Bc[c, i, 0] * b0 + Bc[c, i, 1] * b1
+                add_crack_force(Bc, cd, dc, fn)
             for r in range(m):
                 scale = max(scale, abs(fn[r]))
             for i in range(n):

@@ -127,6 +127,17 @@ def crack_forces(qn, psi, cd, cu, cp, f, T):
     B = np.empty((cd.shape[0], 8, 2))
     if crack_factor(psi, cu, cp, B) == 0:
         return
+    add_crack_force(B, cd, qn, f)
+    for c in range(cd.shape[0]):
+        for i in range(8):
+            pi = cd[c, i]
+            for j in range(8):
+                T[pi, cd[c, j]] -= B[c, i, 0] * B[c, j, 0] + B[c, i, 1] * B[c, j, 1]
+
+
+@njit
+def add_crack_force(B, cd, qn, f):
+    """Add the cracks' internal force ``-B B^T q`` (factors of :func:`crack_factor`) to f."""
     for c in range(cd.shape[0]):
         b0 = 0.0
         b1 = 0.0
@@ -134,10 +145,7 @@ def crack_forces(qn, psi, cd, cu, cp, f, T):
             b0 += B[c, j, 0] * qn[cd[c, j]]
             b1 += B[c, j, 1] * qn[cd[c, j]]
         for i in range(8):
-            pi = cd[c, i]
-            f[pi] -= B[c, i, 0] * b0 + B[c, i, 1] * b1
-            for j in range(8):
-                T[pi, cd[c, j]] -= B[c, i, 0] * B[c, j, 0] + B[c, i, 1] * B[c, j, 1]
+            f[cd[c, i]] -= B[c, i, 0] * b0 + B[c, i, 1] * b1
 
 
 @njit
