@@ -143,7 +143,7 @@ def test_an_impulse_on_a_casing_rings_at_the_natural_frequencies_of_the_linear_a
         s['ball_bearing'].update(radial_clearance_mm=1.0, linearised_stiffness_N_m=1e-3)
     model = assemble(parse_rotor(data, 'casing test'))
     cx = model.casing_dofs[0, 0]
-    modes = [m for m in linear.modes(model, 0.0, n_modes=40)]
+    modes = linear.modes(model, 0.0, n_modes=40)
     moving = sorted({round(m.frequency_hz, 1) for m in modes
                      if abs(m.shape[cx]) > 0.1 * np.abs(m.shape).max()})
     assert len(moving) == 2, moving  # ring and casing in and out of phase

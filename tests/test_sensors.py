@@ -18,7 +18,6 @@ from rotor_vib_node.model.definition import load_rotor
 from rotor_vib_node.sensors import parse_sensors
 from rotor_vib_node.sensors.accelerometer import AccelerometerStage, discrete, transfer
 from rotor_vib_node.sensors.base import Adc, STANDARD_GRAVITY
-from rotor_vib_node.sensors.keyphasor import pulses
 from rotor_vib_node.sensors.probe import ProbeStage, runout_m
 from rotor_vib_node.solver.newmark import Inputs
 from rotor_vib_node.solver.simulation import Simulation

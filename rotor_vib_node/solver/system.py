@@ -96,7 +96,7 @@ class RotorSystem:
         # DOFs a reduced model keeps physical besides the nonlinear ones: the casings' (sensors
         # sit on them)
         self.kept_dofs = np.array(
-            sorted(set(int(d) for d in model.casing_dofs.ravel()) - set(self.nl_dofs.tolist())),
+            sorted({int(d) for d in model.casing_dofs.ravel()} - set(self.nl_dofs.tolist())),
             dtype=int,
         )
         self._nl_pos = {int(d): i for i, d in enumerate(self.nl_dofs)}
