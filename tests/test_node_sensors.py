@@ -19,6 +19,7 @@ def test_the_node_publishes_the_sensor_set_of_its_parameters(ros_context, tmp_pa
     """
     import re
 
+    from bags import metadata_counts
     from rotor_vib_node.analysis.bagread import read_streams
     from rotor_vib_node.packaged import executable
     from rclpy.executors import SingleThreadedExecutor
@@ -29,7 +30,8 @@ def test_the_node_publishes_the_sensor_set_of_its_parameters(ros_context, tmp_pa
     params = write_params(tmp_path, sensors_file=str(SCENARIO), casing_model='flexible',
                           output_sample_rate_hz=5120.0, initial_speed_rpm=20000.0)
     bag = tmp_path / 'bag'
-    rec = start_process([executable('rotor_vib_recorder'), '--ros-args', '-p', f'bag_path:={bag}'])
+    rec = start_process([executable('rotor_vib_recorder'), '--ros-args', '-p', f'bag_path:={bag}',
+                         '-p', 'metadata_period_s:=0.3'])
     proc = start_process(node_command(params))
     probe = Node('sensor_probe', context=ros_context)
     executor = SingleThreadedExecutor(context=ros_context)
@@ -39,6 +41,14 @@ def test_the_node_publishes_the_sensor_set_of_its_parameters(ros_context, tmp_pa
     probe.create_subscription(SensorBatch, 'rotor/sensors', got.append, qos)
     try:
         assert spin_until(executor, lambda: len(got) >= 5, 60.0), (len(got), proc.poll())
+        # and the recorder has written the configuration and some batches (its metadata.yaml says
+        # so every 0.3 s): it started first, but discovery takes its time on a busy machine
+        assert spin_until(
+            executor,
+            lambda: metadata_counts(bag).get('/rotor/sensors', 0) >= 3
+            and '/rotor/sensor_config' in metadata_counts(bag),
+            60.0,
+        ), (metadata_counts(bag), rec.poll())
     finally:
         executor.shutdown()
         probe.destroy_node()
