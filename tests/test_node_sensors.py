@@ -41,6 +41,16 @@ def test_the_node_publishes_the_sensor_set_of_its_parameters(ros_context, tmp_pa
     probe.create_subscription(SensorBatch, 'rotor/sensors', got.append, qos)
     try:
         assert spin_until(executor, lambda: len(got) >= 5, 60.0), (len(got), proc.poll())
+        # an output rate the sensors' internal step does not fit is refused at run time too
+        from rclpy.parameter import Parameter
+        from rclpy.parameter_client import AsyncParameterClient
+
+        client = AsyncParameterClient(probe, 'rotor_vib_node')
+        assert spin_until(executor, client.services_are_ready, 30.0)
+        future = client.set_parameters([Parameter('output_sample_rate_hz', value=5000.0)])
+        assert spin_until(executor, future.done, 30.0)
+        result = future.result().results[0]
+        assert not result.successful and '5120' in result.reason, result.reason
         # and the recorder has written the configuration and some batches (its metadata.yaml says
         # so every 0.3 s): it started first, but discovery takes its time on a busy machine
         assert spin_until(

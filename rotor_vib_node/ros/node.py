@@ -563,6 +563,14 @@ class RotorVibNode(Node):
             return SetParametersResult(
                 successful=False, reason='a batch must hold at least one sample'
             )
+        if restart and self.sensors is not None:
+            from ..solver.simulation import whole_steps
+
+            h, _ = self.sensors.internal_step(new.internal_step_s)
+            try:  # the sensors' internal step must fit the new rate (else the rebuild would fail)
+                whole_steps(new.output_sample_rate_hz, h, self.sensors.rate_hz)
+            except ValueError as err:
+                return SetParametersResult(successful=False, reason=str(err))
         self.params = new
         self.inputs.stale_timeout_s = new.stale_timeout_s
         if restart:

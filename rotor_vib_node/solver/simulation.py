@@ -108,7 +108,7 @@ class Simulation:
             self.h, self.factor = internal_step(output_rate_hz, requested_step_s)
         else:
             self.h, self.sensor_factor = sensors.internal_step(requested_step_s)
-            self.factor = _whole_steps(output_rate_hz, self.h, sensors.rate_hz)
+            self.factor = whole_steps(output_rate_hz, self.h, sensors.rate_hz)
             sensors.check_step(self.h, 'sensors')
         self.output_rate_hz = output_rate_hz
         self.layout = OutputLayout.of(model)
@@ -353,7 +353,7 @@ class Simulation:
                     yield b, d
 
 
-def _whole_steps(output_rate_hz: float, h: float, sensor_rate_hz: float) -> int:
+def whole_steps(output_rate_hz: float, h: float, sensor_rate_hz: float) -> int:
     """Return the output period in internal steps h; a ValueError if it is not whole."""
     ratio = 1.0 / (output_rate_hz * h)
     if ratio < 1.0 - 1e-9 or abs(ratio - round(ratio)) > 1e-6:
