@@ -37,6 +37,22 @@ def start_in_group(cmd, pgid=None):
 
 
 @pytest.mark.dds
+def communicate_or_dump(proc, name: str, timeout_s: float = 30.0):
+    """Return (out, err, exit code); one that does not exit in time: its threads' stacks, failed.
+
+    The executables print their stacks on SIGUSR1 (``ros/runner.py``): a hang says where it is.
+    """
+    try:
+        return proc.communicate(timeout=timeout_s) + (proc.returncode,)
+    except subprocess.TimeoutExpired:
+        proc.send_signal(signal.SIGUSR1)
+        time.sleep(1.0)
+        proc.kill()
+        out, err = proc.communicate(timeout=10)
+        raise AssertionError(f'{name} did not exit {timeout_s:g} s after the signals; its '
+                             f'stacks and log:\n{err[-6000:]}') from None
+
+
 def test_two_sigints_to_the_process_group_end_everything_cleanly(ros_context, tmp_path):
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.node import Node
@@ -102,9 +118,7 @@ def test_two_sigints_to_the_process_group_end_everything_cleanly(ros_context, tm
                     (0.0, 0.02, 0.2)[trial % 3]
                 )  # the second signal's spacing is the stimulus
                 os.killpg(group, signal.SIGINT)
-                results = {
-                    n: p.communicate(timeout=30) + (p.returncode,) for n, p in procs.items()
-                }
+                results = {n: communicate_or_dump(p, n) for n, p in procs.items()}
             finally:
                 for p in procs.values():
                     if p.poll() is None:

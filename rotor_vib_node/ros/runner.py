@@ -18,6 +18,7 @@ of its script): the same orderly shutdown follows.
 
 from __future__ import annotations
 
+import faulthandler
 import signal
 import sys
 import time
@@ -116,6 +117,9 @@ def run(
     count of the messages the node has handled; if given, what has arrived when the stop comes is
     handled first (:func:`drain`). Returns the exit code.
     """
+    # a process that hangs can be asked where: SIGUSR1 prints every thread's stack to stderr (the
+    # tests do so before they kill one that did not exit)
+    faulthandler.register(signal.SIGUSR1, all_threads=True)
     with StopRequest() as stop:
         rclpy.init(
             args=sys.argv if args is None else args, signal_handler_options=SignalHandlerOptions.NO
