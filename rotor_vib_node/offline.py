@@ -9,7 +9,6 @@ version are in the bag's ``custom_data``, so the bag explains itself.
 
 from __future__ import annotations
 
-from dataclasses import replace
 import json
 import math
 from pathlib import Path
@@ -38,14 +37,10 @@ def build_simulation(sc: Scenario, profiles: Profiles | None = None) -> Simulati
     from .model.faults import fault_cracks, fault_elements, parse_faults
 
     from .errors import ConfigError
-    from .model.assembly import assemble
-    from .model.definition import load_rotor
+    from .model.assembly import load_model
     from .sensors import parse_sensors
 
-    defn = load_rotor(sc.rotor_path)
-    if sc.casing_model is not None:
-        defn = replace(defn, casing_model=sc.casing_model)
-    model = assemble(defn)
+    model = load_model(sc.rotor_path, sc.casing_model)
     sensors = parse_sensors(sc.sensors, sc.source, model)
     try:
         sim = Simulation(

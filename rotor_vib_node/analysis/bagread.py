@@ -71,10 +71,7 @@ class Streams:
 
     def longest_segment(self) -> slice:
         """Return the longest run of samples without a gap."""
-        breaks = np.nonzero(np.diff(self.index) != 1)[0]
-        edges = np.concatenate([[0], breaks + 1, [len(self.index)]])
-        k = int(np.argmax(np.diff(edges)))
-        return slice(int(edges[k]), int(edges[k + 1]))
+        return longest_run(self.index)
 
 
 @dataclass
@@ -105,10 +102,33 @@ class SensorStreams:
 
     def longest_segment(self) -> slice:
         """Return the longest run of samples without a gap."""
-        breaks = np.nonzero(np.diff(self.index) != 1)[0]
-        edges = np.concatenate([[0], breaks + 1, [len(self.index)]])
-        k = int(np.argmax(np.diff(edges)))
-        return slice(int(edges[k]), int(edges[k + 1]))
+        return longest_run(self.index)
+
+
+def longest_run(index: np.ndarray) -> slice:
+    """Return the longest run of consecutive sample indices."""
+    breaks = np.nonzero(np.diff(index) != 1)[0]
+    edges = np.concatenate([[0], breaks + 1, [len(index)]])
+    k = int(np.argmax(np.diff(edges)))
+    return slice(int(edges[k]), int(edges[k + 1]))
+
+
+def in_order(msgs: list) -> tuple[list, list]:
+    """Return batch messages by first sample index, and the gaps between them.
+
+    A duplicate or overlapping batch is dropped (the first kept); gaps are (first missing index,
+    count).
+    """
+    kept, gaps = [], []
+    expected = None
+    for m in sorted(msgs, key=lambda m: m.first_sample_index):
+        if expected is not None and m.first_sample_index != expected:
+            if m.first_sample_index < expected:
+                continue
+            gaps.append((int(expected), int(m.first_sample_index - expected)))
+        kept.append(m)
+        expected = m.first_sample_index + int(m.n_samples)
+    return kept, gaps
 
 
 def _sensor_streams(msgs: list, custom: dict, latched: str = '') -> 'SensorStreams | None':
@@ -119,20 +139,14 @@ def _sensor_streams(msgs: list, custom: dict, latched: str = '') -> 'SensorStrea
     """
     if not msgs:
         return None
-    msgs = sorted(msgs, key=lambda m: m.first_sample_index)
+    msgs, gaps = in_order(msgs)
     names = list(msgs[0].channel_names)
-    idx, t, rows, gaps = [], [], [], []
-    expected = None
+    idx, t, rows = [], [], []
     for m in msgs:
         n = int(m.n_samples)
-        if expected is not None and m.first_sample_index != expected:
-            if m.first_sample_index < expected:
-                continue  # a duplicate or overlapping batch: keep the first
-            gaps.append((int(expected), int(m.first_sample_index - expected)))
         idx.append(m.first_sample_index + np.arange(n))
         t.append(_stamp(m.header) + np.arange(n) * m.sample_period)
         rows.append(np.asarray(m.samples).reshape(n, len(names)))
-        expected = m.first_sample_index + n
     text = custom.get('sensors_yaml') or latched
     config = (yaml.safe_load(text) or {}) if text else {}
     return SensorStreams(
@@ -213,20 +227,14 @@ def _streams(bag: Path, raw: list, damage: list[str]) -> Streams:
         (bearings if topic == BEARING_TOPIC else disks).append(msg)
     if not bearings:
         raise RotorVibError(f'{bag}: no {BEARING_TOPIC} messages')
-    bearings.sort(key=lambda m: m.first_sample_index)
+    bearings, gaps = in_order(bearings)
     disks.sort(key=lambda m: m.first_sample_index)
     nb = len(bearings[0].bearing_names)
-    idx, t, speed, psi, journal, ring, gaps = [], [], [], [], [], [], []
-    expected = None
+    idx, t, speed, psi, journal, ring = [], [], [], [], [], []
     period = float(bearings[0].sample_period)
     for m in bearings:
         n = int(m.n_samples)
-        if expected is not None and m.first_sample_index != expected:
-            if m.first_sample_index > expected:
-                gaps.append((int(expected), int(m.first_sample_index - expected)))
-            else:
-                continue  # a duplicate or overlapping batch: keep the first
-        t0 = m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec
+        t0 = _stamp(m.header)
         idx.append(m.first_sample_index + np.arange(n))
         t.append(t0 + np.arange(n) * m.sample_period)
         speed.append(np.asarray(m.spool_speed))
@@ -242,7 +250,6 @@ def _streams(bag: Path, raw: list, damage: list[str]) -> Streams:
                 [np.asarray(m.ring_x).reshape(n, nb), np.asarray(m.ring_y).reshape(n, nb)], -1
             )
         )
-        expected = m.first_sample_index + n
     index = np.concatenate(idx)
     disk_names = list(disks[0].disk_names) if disks else []
     nd = len(disk_names)

@@ -26,8 +26,9 @@ from .fault_report import (
     MARKERS,
     PASSBAND,
 )
-from ..sensors.base import STANDARD_GRAVITY
+from ..sensors.base import direction, STANDARD_GRAVITY
 from ..units import RPM_PER_RAD_S
+from ..validation import Fields
 
 SAMPLES_PER_REV = 64  # order spectrum: angle-domain samples a revolution (orders to 32)
 
@@ -80,10 +81,8 @@ def _probe_pairs(ss) -> list[tuple[str, str, str]]:
 
 
 def _angle_rad(ss, name: str) -> float:
-    value = ss.channel_config(name).get('angle_deg', 0.0)
-    if value in ('x', 'y'):
-        return 0.0 if value == 'x' else 0.5 * math.pi
-    return math.radians(float(value))
+    """Return a channel's direction as its YAML entry gives it (``sensors.base.direction``)."""
+    return direction(Fields(ss.channel_config(name), "the bag's sensor configuration"))
 
 
 def sensor_section(s: Streams, t0: float, save, plt) -> dict | None:
@@ -96,6 +95,10 @@ def sensor_section(s: Streams, t0: float, save, plt) -> dict | None:
     data = ss.samples[seg]
     fs = ss.fs_hz
     col = {n: k for k, n in enumerate(ss.names)}
+    by_kind: dict[str, list[str]] = {}
+    for name, kind in zip(ss.names, ss.kinds):
+        by_kind.setdefault(kind, []).append(name)
+    tach = by_kind.get('tach', [])
     out = {
         'sample_rate_hz': fs,
         'channels': [{'name': n, 'unit': u, 'kind': k} for n, u, k in
@@ -103,7 +106,7 @@ def sensor_section(s: Streams, t0: float, save, plt) -> dict | None:
         'gaps': [{'first_missing_index': g[0], 'missing': g[1]} for g in ss.gaps],
     }
     edges = np.zeros(0)
-    kp = [n for n, k in zip(ss.names, ss.kinds) if k == 'keyphasor']
+    kp = by_kind.get('keyphasor', [])
     if kp:
         edges = keyphasor_edges(t, data[:, col[kp[0]]])
         rev_s = np.diff(edges)
@@ -112,12 +115,11 @@ def sensor_section(s: Streams, t0: float, save, plt) -> dict | None:
             'revolutions': int(max(0, len(edges) - 1)),
             'speed_rpm_median': float(60.0 / np.median(rev_s)) if len(rev_s) else None,
         }
-        tach = [n for n, k in zip(ss.names, ss.kinds) if k == 'tach']
         if tach:
             out['keyphasor']['tach_rpm_median'] = float(
                 np.median(data[:, col[tach[0]]]) * RPM_PER_RAD_S
             )
-    accs = [n for n, k in zip(ss.names, ss.kinds) if k == 'accelerometer']
+    accs = by_kind.get('accelerometer', [])
     bearing_faults = {f['name'] for f in s.fault_onsets().values() if f['bpfo'] > 0}
     spans = active_spans(s, t0)  # on this section's time axis, as the ground truth recorded
     onset = min((sp[0][0] for n, sp in spans.items() if n in bearing_faults and sp), default=None)
@@ -126,7 +128,7 @@ def sensor_section(s: Streams, t0: float, save, plt) -> dict | None:
         start, onset = len(t) // 2, None
     stop = min(len(t), start + int(0.5 * fs))
     before_at = int(np.searchsorted(t, onset)) - (stop - start) if onset is not None else -1
-    speed = data[start:stop, col['speed']] if 'speed' in col else None
+    speed = data[start:stop, col[tach[0]]] if tach else None
     f_rot = (float(np.median(speed)) / (2 * math.pi) if speed is not None
              else (out.get('keyphasor', {}).get('speed_rpm_median') or 0.0) / 60.0)
     results = []

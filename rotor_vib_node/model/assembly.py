@@ -468,8 +468,16 @@ def _apply_rayleigh(model: RotorModel) -> None:
     model.C_rayleigh = alpha * M + beta * K
 
 
-def load_model(path) -> RotorModel:
-    """Load, validate and assemble a rotor YAML file."""
+def load_model(path, casing_model: str | None = None) -> RotorModel:
+    """Load, validate and assemble a rotor YAML file.
+
+    ``casing_model`` (``rigid`` or ``flexible``) overrides the file's; None or "" keeps it.
+    """
+    from dataclasses import replace
+
     from .definition import load_rotor
 
-    return assemble(load_rotor(path))
+    defn = load_rotor(path)
+    if casing_model:
+        defn = replace(defn, casing_model=casing_model)
+    return assemble(defn)

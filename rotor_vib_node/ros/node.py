@@ -109,15 +109,9 @@ class RotorVibNode(Node):
         raw = {name: self.get_parameter(name).value for name in DEFAULTS}
         self.params: NodeParams = validate_node_params(raw)
         p = self.params
-        from dataclasses import replace
+        from ..model.assembly import load_model
 
-        from ..model.assembly import assemble
-        from ..model.definition import load_rotor
-
-        defn = load_rotor(p.rotor_config or default_rotor_path())
-        if p.casing_model:
-            defn = replace(defn, casing_model=p.casing_model)
-        self.model = assemble(defn)
+        self.model = load_model(p.rotor_config or default_rotor_path(), p.casing_model)
         self.sensors = self._startup_sensors()
         self.inputs = LiveInputs(
             p.rated_speed_rad_s,

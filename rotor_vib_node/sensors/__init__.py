@@ -152,6 +152,7 @@ class SensorStream:
                 )
             )
         self._filtered = [kind.filtered(p) for kind, p, _ in sensors.sensors]
+        self._channels = sensors.channels
         self._rng = np.random.default_rng(sensors.seed)
         self.restart(t0, 0)
 
@@ -182,7 +183,7 @@ class SensorStream:
                 analog = out_f[:, k]
                 k += 1
             channels.append(stage.output(analog, speed_out, angle_out, self._rng))
-        ch = self.set.channels
+        ch = self._channels
         return SensorBatch(
             self.t0 + first * self.period,
             self.period,

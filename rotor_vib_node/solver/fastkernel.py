@@ -278,7 +278,6 @@ def run_steps(
     X = np.empty((m, p))
     Cm = np.empty((p, p))
     Cinv = np.empty((p, p))
-    Cw = np.empty((p, p))
     cpiv = np.empty(p, dtype=np.int64)
     col = np.empty(p)
     unit = np.empty(p)
@@ -409,14 +408,11 @@ def run_steps(
                     for i in range(8):
                         acc += Bc[c, i, k] * ZP[cd[c, i], c2]
                     BZ[j, c2] = acc
-            for j in range(p):
-                for k2 in range(p):
-                    Cw[j, k2] = Cm[j, k2]
-            _lu_factor(Cw, cpiv)
+            _lu_factor(Cm, cpiv)
             for j2 in range(p):  # Cinv column by column
                 for j in range(p):
                     unit[j] = 1.0 if j == j2 else 0.0
-                _lu_solve(Cw, cpiv, unit, col)
+                _lu_solve(Cm, cpiv, unit, col)
                 for j in range(p):
                     Cinv[j, j2] = col[j]
             for r in range(m):

@@ -5,7 +5,7 @@ Shared by the offline ``simulate`` command and the live node, so both produce th
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 import math
 from typing import Callable, Iterator
 
@@ -118,7 +118,6 @@ class Simulation:
         self._n_sensor = (len(s_disp), len(s_acc))
         s_disp, s_acc = np.asarray(s_disp, dtype=int), n_dof + np.asarray(s_acc, dtype=int)
         output_index = np.concatenate([self.layout.index, s_disp, s_acc]).astype(int)
-        self.sensor_batches: list = []  # SensorBatches completed so far (take_sensor_batches)
         self.engine: Stepper = make_stepper(
             engine,
             model,
@@ -156,7 +155,7 @@ class Simulation:
             self.sensor_stream = SensorStream(
                 self.sensors, self.model, self.h, self.sensor_factor, t0
             )
-        self.sensor_batches = []
+        self.sensor_batches = []  # SensorBatches completed so far (take_sensor_batches)
 
     def skip(self, n_steps: int) -> int:
         """Advance the clock by about ``n_steps`` internal steps without computing them.
@@ -346,7 +345,7 @@ class Simulation:
             if sensors_until is not None:
                 self.sensor_batches = _trim_sensors(self.sensor_batches, sensors_until)
             if b.n_samples:
-                keep = max(0, min(b.n_samples, emitted_until + 1 - b.first_sample_index))
+                keep = _kept(b, emitted_until)
                 if keep < b.n_samples:
                     b, d = _head(b, keep), _head_d(d, keep)
                 if b.n_samples:
@@ -366,18 +365,18 @@ def whole_steps(output_rate_hz: float, h: float, sensor_rate_hz: float) -> int:
     return int(round(ratio))
 
 
+def _kept(batch, last_index: int) -> int:
+    """Return how many of a batch's samples are at or before output index ``last_index``."""
+    return max(0, min(batch.n_samples, last_index + 1 - batch.first_sample_index))
+
+
 def _trim_sensors(batches: list, last_index: int) -> list:
     """Return the SensorBatches cut after sample ``last_index`` (the end of a run)."""
-    from ..batches import SensorBatch
-
     out = []
     for sb in batches:
-        keep = max(0, min(sb.n_samples, last_index + 1 - sb.first_sample_index))
-        if keep == sb.n_samples:
-            out.append(sb)
-        elif keep:
-            out.append(SensorBatch(sb.start_time_s, sb.sample_period_s, sb.first_sample_index,
-                                   sb.channel_names, sb.units, sb.kinds, sb.samples[:keep]))
+        keep = _kept(sb, last_index)
+        if keep:
+            out.append(sb if keep == sb.n_samples else replace(sb, samples=sb.samples[:keep]))
     return out
 
 
