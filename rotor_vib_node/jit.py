@@ -32,6 +32,7 @@ COMPILED_SOURCES = (
     'jit.py',
     'solver/kernel.py',
     'solver/fastkernel.py',
+    'solver/kernel_profile.py',
     'model/supports/*.py',
     'model/faults/crack.py',
 )

@@ -128,8 +128,9 @@ def _csr(A):
     """Compressed-sparse-row copy of the square matrix A (exact zeros dropped), where it pays.
 
     The finite-element operators of a full-order model are banded, so their products cost O(n)
-    instead of O(n^2). A matrix with 30 % or more nonzeros is not copied: ``ptr[0] = -1`` says
-    so (:func:`_matvec` then multiplies densely); an all-zero one costs nothing.
+    instead of O(n^2). A matrix with 30 % or more nonzeros is kept dense, transposed: ``ptr[0] =
+    -1`` says so and ``data`` holds A^T row by row (:func:`_matvec`); an all-zero one costs
+    nothing.
     """
     n = A.shape[0]
     nnz = 0
@@ -138,7 +139,7 @@ def _csr(A):
             if A[i, j] != 0.0:
                 nnz += 1
     if nnz >= 0.3 * n * n:
-        return np.empty(0), np.empty(0, dtype=np.int64), np.full(n + 1, -1, dtype=np.int64)
+        return _transposed(A).ravel(), np.empty(0, dtype=np.int64), np.full(n + 1, -1, np.int64)
     data = np.empty(nnz)
     idx = np.empty(nnz, dtype=np.int64)
     ptr = np.empty(n + 1, dtype=np.int64)
@@ -155,6 +156,33 @@ def _csr(A):
 
 
 @njit
+def _transposed(A):
+    """Return a C-ordered copy of A^T (rows of A^T are A's columns: :func:`_dense_matvec`)."""
+    AT = np.empty((A.shape[1], A.shape[0]))
+    for i in range(A.shape[0]):
+        for j in range(A.shape[1]):
+            AT[j, i] = A[i, j]
+    return AT
+
+
+@njit
+def _dense_matvec(AT, x, out, sign):
+    """Set out = sign A x from AT = A^T (C order), column by column.
+
+    Each out[i] is summed over j in the same order as a row-by-row dot product, so the result is
+    the same to the bit; but the inner loop runs over independent out[i] on contiguous memory,
+    which the compiler vectorises (a dot product's single accumulator it may not reorder).
+    """
+    n_out = AT.shape[1]
+    for i in range(n_out):
+        out[i] = 0.0
+    for j in range(AT.shape[0]):
+        xj = sign * x[j]
+        for i in range(n_out):
+            out[i] += AT[j, i] * xj
+
+
+@njit
 def _csr_dot_row(data, idx, ptr, i, x):
     s = 0.0
     for k in range(ptr[i], ptr[i + 1]):
@@ -164,17 +192,13 @@ def _csr_dot_row(data, idx, ptr, i, x):
 
 @njit
 def _matvec(A, data, idx, ptr, x, out):
-    """Set out = A x, by the CSR copy (data, idx, ptr) of A where :func:`_csr` made one."""
+    """Set out = A x, by the copy (data, idx, ptr) of A that :func:`_csr` made."""
     n = A.shape[0]
     if ptr[0] >= 0:
         for i in range(n):
             out[i] = _csr_dot_row(data, idx, ptr, i, x)
     else:
-        for i in range(n):
-            s = 0.0
-            for j in range(n):
-                s += A[i, j] * x[j]
-            out[i] = s
+        _dense_matvec(data.reshape((n, n)), x, out, 1.0)
 
 
 @njit
@@ -244,6 +268,7 @@ def run_steps(
     speed and the spin angle after each step; ``stats`` =
     [iterations total, max iterations of a step].
     """
+    # phase: call set-up
     n = q.shape[0]
     m = nl.shape[0]
     # the elements' compact positions come first (RotorSystem.nl_dofs): Newton runs on those mN
@@ -313,6 +338,10 @@ def run_steps(
             # from the grid speed)
             E1[i, j] = c_v * D_B[i, j] + accel * Kst[i, j] + K_B[i, j]
     a_prev = a.copy()
+    AinvT = _transposed(Ainv)  # the dense products column by column (_dense_matvec)
+    ZT = _transposed(Z)
+    out_rowsT = _transposed(out_rows)
+    acc_rowsT = _transposed(acc_rows)
     Dd, Di, Dp = _csr(D0)
     Kd, Ki, Kp = _csr(K0)
     Gd, Gi, Gp = _csr(G)
@@ -335,6 +364,7 @@ def run_steps(
     speed_prev = speed0
     zpn_cracked = False
     for step in range(n_steps):
+        # phase: predictor
         speed = speed0 + (speed1 - speed0) * (step + 1) / n_steps
         ds = speed - speed_ref
         dpsi = 0.5 * (speed_prev + speed) * h
@@ -362,6 +392,7 @@ def run_steps(
         # the predictor, in four products (G once, on speed v_pred + (speed - speed_ref) c_v
         # d_guess); and the scale of the residual's physical terms for the convergence test
         # (relative to the largest of M a, D v, K q, F, f as in the reference solver)
+        # phase: predictor residual
         _matvec(D0, Dd, Di, Dp, v_pred, t_d)
         _matvec(G, Gd, Gi, Gp, w, t_g)
         _matvec(K0, Kd, Ki, Kp, q_pred, t_k)
@@ -384,6 +415,7 @@ def run_steps(
         # (I - H B^T)^-1 = I + X B^T,  X = H (I - B^T H)^-1  (p x p, p = 2 per crack):
         # d_c = y'_c - ZPn f_el(d_N),  y'_c = (I + X B^T)(y_c + H B^T q_pred_c),
         # ZPn = (I + X B^T) ZP[:, N]; Newton on the mN element DOFs with ZPn, exact in the crack.
+        # phase: crack operator
         if cracked:
             for r in range(m):
                 for j in range(p):
@@ -441,11 +473,8 @@ def run_steps(
             dn[j] = dk[nl[j]]
         while outer < 3 and not converged:
             outer += 1
-            for i in range(n):
-                acc = 0.0
-                for j in range(n):
-                    acc += Ainv[i, j] * b[j]
-                y[i] = -acc
+            # phase: A^-1 product
+            _dense_matvec(AinvT, b, y, -1.0)
             for r in range(m):
                 yc[r] = y[nl[r]]
             if cracked:  # y'_c = (I + X B^T)(y_c + H B^T q_pred_c)
@@ -473,7 +502,9 @@ def run_steps(
                 for j in range(mN):
                     qn[j] = q_pred[nl[j]] + dn[j]
                     vn[j] = v_pred[nl[j]] + c_v * dn[j]
+                # phase: forces
                 support_forces_core(qn, vn, trig, eph, ek, ed, ep, c_v, fn, Tn)
+                # phase: condensed solve
                 # g = dn - y'_N + ZPn f;  (I + ZPn Tn) ddn = -g: the iteration matrix built and
                 # factored at a step's first iteration, then kept (chord iterations: the residual
                 # g is exact; refactored if the chord is slow to converge)
@@ -506,6 +537,7 @@ def run_steps(
                     break
             if not inner_ok:
                 break
+            # phase: linear DOFs
             # forces at the converged nonlinear DOFs by the tangent (the last increment is below
             # qtol, so the linearisation error is of its square), the cracks' at the compact d
             # that follows, the full d, and the full residual
@@ -528,10 +560,11 @@ def run_steps(
             for r in range(m):
                 scale = max(scale, abs(fn[r]))
             for i in range(n):
-                acc = y[i]
-                for c in range(m):
-                    acc -= Z[i, c] * fn[c]
-                dk[i] = acc
+                dk[i] = y[i]
+            for c in range(m):
+                fc = fn[c]
+                for i in range(n):
+                    dk[i] -= ZT[c, i] * fc
             # The step's residual R = r0 + A_ex d + P f. As d = -A^-1 b - Z f (Z = A^-1 P) and
             # b = r0 + E d_guess: R = E (d - d_guess), up to the rounding of A^-1 (1e-13 of the
             # terms). So it is bounded by |E| |d - d_guess| (norms: O(n)), and computed (E: two
@@ -552,6 +585,7 @@ def run_steps(
             if not exact and (norm_E1 + abs(ds) * c_v * norm_G) * dmax <= rtol * scale:
                 converged = True
                 break
+            # phase: residual check
             _matvec(E1, Ed, Ei, Ep, diff, t_e)
             _matvec(G, Gd, Gi, Gp, diff, t_g)
             for i in range(n):
@@ -586,6 +620,7 @@ def run_steps(
                     dk_g[i] = dk[i]
                 for j in range(mN):
                     dn[j] = dk[nl[j]]
+        # phase: update
         if not converged:
             return step + 1
         for i in range(n):
@@ -600,18 +635,11 @@ def run_steps(
         stats[0] += it
         if it > stats[1]:
             stats[1] = it
+        # phase: outputs
         n_out = out_rows.shape[0]
-        for r in range(n_out):
-            s4 = 0.0
-            for j in range(n):
-                s4 += out_rows[r, j] * q[j]
-            out[step, r] = s4
         n_acc = acc_rows.shape[0]
-        for r in range(n_acc):
-            s4 = 0.0
-            for j in range(n):
-                s4 += acc_rows[r, j] * a[j]
-            out[step, n_out + r] = s4
+        _dense_matvec(out_rowsT, q, out[step, :n_out], 1.0)
+        _dense_matvec(acc_rowsT, a, out[step, n_out: n_out + n_acc], 1.0)
         out[step, n_out + n_acc] = speed
         out[step, n_out + n_acc + 1] = ang[0]
     return 0

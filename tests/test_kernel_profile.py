@@ -1,0 +1,74 @@
+"""The kernel's per-phase profile (``rotor-vib bench --profile``, ``solver/profile.py``).
+
+The instrumented copy must step exactly as the shipped kernel does (its markers only read the
+cycle counter) and charge the cycles to the phase that spends them.
+"""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from rotor_vib_node import jit
+from rotor_vib_node.model.assembly import assemble
+from rotor_vib_node.model.definition import load_rotor
+from rotor_vib_node.model.faults import fault_cracks, parse_faults
+from rotor_vib_node.solver import kernel_profile as profile
+from rotor_vib_node.solver.newmark import Inputs
+from rotor_vib_node.solver.simulation import Simulation
+from rotor_vib_node.units import RAD_S_PER_RPM
+
+pytestmark = pytest.mark.skipif(not jit.HAVE_NUMBA, reason='the profile needs numba')
+
+PAPER = Path(__file__).resolve().parents[1] / 'config' / 'gas_generator.yaml'
+CRACK = [{'type': 'crack', 'location': 'disk2', 'depth_ratio': 0.3}]
+
+
+def test_the_phases_are_the_kernels_markers_in_order():
+    names = profile.phases()
+    assert len(names) == len(set(names)) >= 8
+    for name in ('call set-up', 'predictor', 'forces', 'condensed solve', 'crack operator'):
+        assert name in names
+    assert names.index('predictor') < names.index('forces') < names.index('outputs')
+    source, _ = profile.instrumented_source()
+    assert '# phase:' not in source and source.count('_mark(prof, ') >= len(names)
+
+
+def _simulation(faults=()):
+    model = assemble(load_rotor(PAPER))
+    w = 30000 * RAD_S_PER_RPM
+    sim = Simulation(model, lambda t: Inputs(w), 5000.0, 2e-5,
+                     fault_cracks=fault_cracks(list(faults), 'test', model))
+    sim.faults = parse_faults(list(faults), 'test', sim.system)
+    return sim
+
+
+def _share(probe, sim, name, steps=1500):
+    probe.reset()
+    sim.run_steps(steps)
+    cycles = probe.cycles
+    return cycles[probe.names.index(name)] / cycles.sum()
+
+
+def test_the_instrumented_kernel_steps_exactly_as_the_plain_one():
+    plain, timed = _simulation(CRACK), _simulation(CRACK)
+    plain.run_steps(1200)
+    with profile.Instrumented() as probe:
+        timed.run_steps(1200)
+        assert probe.cycles.sum() > 0 and probe.kernel_wall_s > 0
+    np.testing.assert_array_equal(timed.state.q, plain.state.q)
+    np.testing.assert_array_equal(timed.state.a, plain.state.a)
+
+
+def test_the_cycles_go_to_the_phase_that_spends_them():
+    # a crack's Woodbury update is the 'crack operator' phase: a few per cent of the healthy
+    # rotor's step (a branch), far more with the crack open half of each turn. Preemption only
+    # adds cycles to whatever phase runs, so each share is the best of three tries.
+    healthy, cracked = _simulation(), _simulation(CRACK)
+    with profile.Instrumented() as probe:
+        healthy.run_steps(500)
+        cracked.run_steps(500)
+        low = min(_share(probe, healthy, 'crack operator') for _ in range(3))
+        high = max(_share(probe, cracked, 'crack operator') for _ in range(3))
+        forces = max(_share(probe, healthy, 'forces') for _ in range(3))
+    assert low < 0.03 < 0.08 < high
+    assert forces > 0.08  # the support forces: a large part of every step
