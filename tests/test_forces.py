@@ -30,6 +30,36 @@ def test_closed_form_sommerfeld_integrals_match_quadrature(eps, theta1):
         assert g == pytest.approx(ref, rel=1e-9, abs=1e-12)
 
 
+@pytest.mark.parametrize('cavitation', ['pi', 'full'])
+def test_the_kernels_film_integrals_match_the_closed_form_at_every_film_angle(cavitation):
+    """The kernel's five-call form (``_film_integrals``) against ``sommerfeld_integrals``.
+
+    Velocity directions all round, with many on and next to the wraps of the ends' half-angles
+    (the film's start at multiples of pi/2), eccentricities up to the cap.
+    """
+    rng = np.random.default_rng(3)
+    angles = np.concatenate(
+        [
+            rng.uniform(-3 * math.pi, 3 * math.pi, 3000),
+            np.repeat(np.arange(-6, 7) * math.pi / 2, 40)
+            + rng.choice([0.0, 1e-15, -1e-15, 1e-9, -1e-9], 13 * 40),
+        ]
+    )
+    full = 1.0 if cavitation == 'full' else 0.0
+    for ang in angles:
+        eps = rng.uniform(0.0, sfd.EPS_CAP)
+        vr, vt = math.cos(ang), math.sin(ang)
+        if cavitation == 'full':
+            t1, t2 = 0.0, 2 * math.pi
+        else:
+            t1 = math.atan2(vt, vr) + 0.5 * math.pi
+            t2 = t1 + math.pi
+        w = 1.0 - eps * eps
+        ref = np.array(sfd.sommerfeld_integrals(eps, t1, t2)) * [w**2.5, w**2, w**1.5]
+        got = sfd._film_integrals(vr, vt, eps, full)
+        np.testing.assert_allclose(got, ref, rtol=0, atol=1e-12 * np.abs(ref).max())
+
+
 @pytest.mark.parametrize('eps', [0.05, 0.3, 0.6, 0.8])
 def test_circular_centred_orbit_pi_film_classics(eps):
     """Circular centred whirl: epsilon' = 0, phi' > 0.

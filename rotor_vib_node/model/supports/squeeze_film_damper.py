@@ -170,22 +170,55 @@ CODE = 1
 TWO_PI = 2.0 * math.pi
 
 
-@njit
-def _sommerfeld_end(theta, eps, a):
-    """(f1, f2, f3) antiderivatives of the Sommerfeld integrals at the arc end theta.
+@njit(inline=True)
+def _psi_half(s, c, a):
+    """Return (sin psi, cos psi) from s, c = sin and cos of the half-angle tau in [-pi/2, pi/2].
 
+    :func:`_psi` without calls: with ``psi/2 = atan2(a sin tau, cos tau)`` (cos tau >= 0),
+    ``sin psi = 2 a s c / r2`` and ``cos psi = (c^2 - a^2 s^2) / r2``, ``r2 = c^2 + a^2 s^2``.
+    """
+    as_ = a * s
+    r2 = c * c + as_ * as_
+    return 2.0 * as_ * c / r2, (c * c - as_ * as_) / r2
+
+
+@njit(inline=True)
+def _film_integrals(vr, vt, eps, full):
+    """Return (I1 w^2.5, I2 w^2, I3 w^1.5) of :func:`sommerfeld_integrals` (w = 1 - eps^2).
+
+    The kernel's form, in five calls instead of fifteen. Only differences of the antiderivatives
+    between the film's ends enter, so the Sommerfeld angles psi are needed only as their
+    difference and their sines and cosines: with tau the ends' half-angles (wrapped as in
+    :func:`_psi`), ``sin psi`` and ``cos psi`` follow algebraically from tau's (:func:`_psi_half`);
+    the pi-film's second end is the first plus pi, so its tau is the first's plus pi/2 minus the
+    wrap (its sine and cosine the first's cosine and minus sine, signed by the wrap's parity);
+    and ``psi2 - psi1 = 2 (atan2(a s2, c2) - atan2(a s1, c1)) + 2 pi (k2 - k1)``, the difference
+    of two angles in [-pi/2, pi/2] taken as one atan2 of their vectors' cross and dot products
+    (never +-pi: the two half-angles differ by pi/2 modulo pi). The full film's ends, 0 and 2 pi,
+    give ``psi2 - psi1 = 2 pi`` and equal sines and cosines. Tested against
     :func:`sommerfeld_integrals`.
     """
-    k = math.floor(theta / TWO_PI + 0.5)
-    tr = theta - TWO_PI * k
-    p = 2.0 * math.atan2(a * math.sin(0.5 * tr), math.cos(0.5 * tr)) + TWO_PI * k
-    sp = math.sin(p)
-    cp = math.cos(p)
-    s2 = 2.0 * sp * cp
+    if full > 0.5:
+        dp = TWO_PI
+        return dp * (0.5 + eps * eps), 0.0, 0.5 * dp
+    a = math.sqrt((1.0 - eps) / (1.0 + eps))
+    t1 = math.atan2(vt, vr) + 0.5 * math.pi
+    k1 = math.floor(t1 / TWO_PI + 0.5)
+    k2 = math.floor((t1 + math.pi) / TWO_PI + 0.5)
+    tau1 = 0.5 * (t1 - TWO_PI * k1)
+    s1, c1 = math.sin(tau1), math.cos(tau1)
+    if (k2 - k1) % 2 == 0:
+        s2, c2 = c1, -s1
+    else:
+        s2, c2 = -c1, s1
+    sp1, cp1 = _psi_half(s1, c1, a)
+    sp2, cp2 = _psi_half(s2, c2, a)
+    dp = 2.0 * math.atan2(a * (c1 * s2 - s1 * c2), c1 * c2 + a * a * s1 * s2) + TWO_PI * (k2 - k1)
+    d2 = 0.5 * (sp2 * cp2 - sp1 * cp1)  # difference of sin(2 psi) / 4
     return (
-        p / 2.0 + s2 / 4.0 - 2.0 * eps * sp + eps * eps * p,
-        sp * sp / 2.0 + eps * cp,
-        p / 2.0 - s2 / 4.0,
+        dp * (0.5 + eps * eps) + d2 - 2.0 * eps * (sp2 - sp1),
+        0.5 * (sp2 * sp2 - sp1 * sp1) + eps * (cp2 - cp1),
+        0.5 * dp - d2,
     )
 
 
@@ -223,20 +256,14 @@ def kernel_force(par, trig, eph, e, x, y, vx, vy):
     if eps > EPS_KNEE:
         span = EPS_CAP - EPS_KNEE
         eps = EPS_KNEE + span * math.tanh((eps - EPS_KNEE) / span)
-    if full > 0.5:
-        t1, t2 = 0.0, TWO_PI
-    else:
-        t1 = math.atan2(vt, vr) + 0.5 * math.pi
-        t2 = t1 + math.pi
-    a = math.sqrt((1.0 - eps) / (1.0 + eps))
-    a1, a2, a3 = _sommerfeld_end(t1, eps, a)
-    b1, b2, b3 = _sommerfeld_end(t2, eps, a)
+    j1, j2, j3 = _film_integrals(vr, vt, eps, full)
     w = 1.0 - eps * eps
     sw = math.sqrt(w)
-    i1 = (b1 - a1) / (w * w * sw)
-    i2 = (b2 - a2) / (w * w)
-    i3 = (b3 - a3) / (w * sw)
-    scale = mu * R * (L / C) ** 3
+    i1 = j1 / (w * w * sw)
+    i2 = j2 / (w * w)
+    i3 = j3 / (w * sw)
+    lc = L / C
+    scale = mu * R * lc * lc * lc
     fr = -scale * (i1 * vr + i2 * vt)
     ft = -scale * (i2 * vr + i3 * vt)
     kp = 0.0
