@@ -38,14 +38,18 @@ def steady(speed_rpm, maneuver=None):
     return lambda t: Inputs(w, 0.0, m)
 
 
-def test_full_order_kernel_equals_the_reference_solver(paper):
+@pytest.mark.parametrize('casing', ['rigid', 'flexible'])
+def test_full_order_kernel_equals_the_reference_solver(paper, casing):
     """Same model, same scheme.
 
     The compiled full-order kernel reproduces NewmarkSolver during a speed ramp under a steady
     maneuver (speed linear per frame, as the reference sees it). The iterates differ (stale damper
     tangents within a step, grid Jacobians), so agreement is to the solver tolerance accumulated
-    over the run, not to the last bit.
+    over the run, not to the last bit. On the flexible casings the condensed Newton matrix is
+    solved in its Woodbury form (12 DOFs, rank 8), on the rigid ones directly.
     """
+    if casing == 'flexible':
+        paper = load_model(REPO / 'config' / 'gas_generator.yaml', casing_model='flexible')
     m = ManeuverState.from_body([0.0, -3.0, 0.0], [50.0, 0, 0])
     rate = -2e4
 

@@ -12,8 +12,10 @@ at the compact positions ``nl``) by ``n_steps`` steps of length ``h``. It is the
   Jacobian (modified Newton) but are in the residual, which is exact;
 * Newton runs condensed on the nonlinear DOFs: with ``Z = A^-1 P`` precomputed, the linear DOFs
   follow from the nonlinear ones, ``q = y - Z f``, so an iteration costs one force evaluation and
-  a solve on the support elements' DOFs (8 for the paper's rotor), its matrix ``I + ZP T`` built
-  on the tangent's known pattern and factored at a step's first iteration, then kept (chord
+  a solve on the support elements' DOFs (8 for the paper's rotor, 12 on flexible casings), its
+  matrix ``I + ZP T`` built from the elements' 2 x 2 tangents (``T = -Q t Q^T``, rank 2 an
+  element), directly or, where the elements' rank is below the DOFs' number, in its Woodbury
+  form (:func:`_factor_iteration`), factored at a step's first iteration, then kept (chord
   iterations; refactored after ``CHORD_ITERATIONS``); one dense ``A^-1`` product per step and
   sparse products for the banded full-order operators;
 * a breathing crack's force is linear in the displacement with a stiffness known before the step
@@ -44,9 +46,9 @@ import numpy as np
 from .kernel import (
     add_crack_force,
     crack_factor,
+    element_forces,
     element_trig,
     phase_table,
-    support_forces_core,
     trig_table,
 )
 from ..jit import njit, parallel_njit, prange
@@ -100,27 +102,92 @@ def _lu_solve(A, piv, b, x):
         x[i] = s / A[i, i]
 
 
-@njit
-def tangent_pattern(ed, mN):
-    """Return, per compact column c < mN, the rows where an element's tangent can be nonzero.
+@njit(inline=True)
+def _element_columns(ZPn, ed, mN, U):
+    """Set ``U = ZPn[:mN] Q`` (mN, 2 ne): column 2e + i is a's column minus b's (a grounded: a's).
 
-    ``rows[c, :count[c]]``: the positions sharing an element with c (``support_forces_core``
-    writes the tangent only on each element's points), so ``ZP Tn`` skips the known zeros.
+    The elements' tangent on the compact vector is ``-Q tau Q^T`` with ``tau`` the elements' 2 x 2
+    tangents (:func:`rotor_vib_node.solver.kernel.element_forces`): rank 2 an element.
     """
-    pat = np.zeros((mN, mN), dtype=np.bool_)
     for e in range(ed.shape[0]):
-        for a in range(4):
-            for b in range(4):
-                if ed[e, a] >= 0 and ed[e, b] >= 0:
-                    pat[ed[e, a], ed[e, b]] = True
-    count = np.zeros(mN, dtype=np.int64)
-    rows = np.zeros((mN, mN), dtype=np.int64)
-    for c in range(mN):
-        for k in range(mN):
-            if pat[k, c]:
-                rows[c, count[c]] = k
-                count[c] += 1
-    return rows, count
+        for i in range(2):
+            a, b = ed[e, i], ed[e, 2 + i]
+            for r in range(mN):
+                U[r, 2 * e + i] = ZPn[r, a] - (ZPn[r, b] if b >= 0 else 0.0)
+
+
+@njit(inline=True)
+def _factor_iteration(ZPn, ed, te, mN, woodbury, U, Mr, S, piv):
+    """Build and factor the condensed Newton matrix ``I + ZPn Tn``, ``Tn = -Q te Q^T``.
+
+    Directly (``S``, mN x mN) or, where the elements' rank 2 ne is below mN (flexible casings: 8
+    against 12), as its Woodbury form: ``(I - U te Q^T)^-1 = I + U (I - te W)^-1 te Q^T``,
+    ``W = Q^T U`` (``Mr = I - te W``, 2 ne x 2 ne; :func:`_solve_iteration`).
+    """
+    _element_columns(ZPn, ed, mN, U)
+    ne = ed.shape[0]
+    if woodbury:
+        for e in range(ne):
+            for i in range(2):
+                row = 2 * e + i
+                for c in range(2 * ne):
+                    acc = 1.0 if row == c else 0.0
+                    for j in range(2):
+                        a, b = ed[e, j], ed[e, 2 + j]
+                        acc -= te[e, i, j] * (U[a, c] - (U[b, c] if b >= 0 else 0.0))
+                    Mr[row, c] = acc
+        _lu_factor(Mr, piv)
+    else:
+        for r in range(mN):
+            for c in range(mN):
+                S[r, c] = 1.0 if r == c else 0.0
+        for e in range(ne):
+            for i in range(2):  # column i of U_e te_e goes to -Q_e^T's column: a_i minus, b_i plus
+                a, b = ed[e, i], ed[e, 2 + i]
+                for r in range(mN):
+                    ut = U[r, 2 * e] * te[e, 0, i] + U[r, 2 * e + 1] * te[e, 1, i]
+                    S[r, a] -= ut
+                    if b >= 0:
+                        S[r, b] += ut
+        _lu_factor(S, piv)
+
+
+@njit(inline=True)
+def _solve_iteration(ed, tf, mN, woodbury, U, Mr, S, piv, rhs, corr, g, z):
+    """Solve ``(I + ZPn Tn) corr = rhs`` with the factors of :func:`_factor_iteration`.
+
+    ``tf``: the element tangents it was factored with (chord iterations keep them).
+    """
+    if not woodbury:
+        _lu_solve(S, piv, rhs, corr)
+        return
+    ne = ed.shape[0]
+    for e in range(ne):
+        a0, a1, b0, b1 = ed[e, 0], ed[e, 1], ed[e, 2], ed[e, 3]
+        g0 = rhs[a0] - (rhs[b0] if b0 >= 0 else 0.0)
+        g1 = rhs[a1] - (rhs[b1] if b1 >= 0 else 0.0)
+        for i in range(2):
+            z[2 * e + i] = tf[e, i, 0] * g0 + tf[e, i, 1] * g1
+    _lu_solve(Mr, piv, z, g)
+    for r in range(mN):
+        acc = rhs[r]
+        for c in range(2 * ne):
+            acc += U[r, c] * g[c]
+        corr[r] = acc
+
+
+@njit(inline=True)
+def _add_element_tangent(ed, te, dq, f):
+    """Add ``Tn dq`` to f, ``Tn = -Q te Q^T`` (the elements' tangent, :func:`_element_columns`)."""
+    for e in range(ed.shape[0]):
+        a0, a1, b0, b1 = ed[e, 0], ed[e, 1], ed[e, 2], ed[e, 3]
+        d0 = dq[a0] - (dq[b0] if b0 >= 0 else 0.0)
+        d1 = dq[a1] - (dq[b1] if b1 >= 0 else 0.0)
+        for i in range(2):
+            df = te[e, i, 0] * d0 + te[e, i, 1] * d1
+            f[ed[e, i]] -= df
+            if ed[e, 2 + i] >= 0:
+                f[ed[e, 2 + i]] += df
 
 
 @njit
@@ -289,10 +356,16 @@ def run_steps(
     dn = np.empty(m)
     vn = np.empty(m)
     fn = np.empty(m)
-    Tn = np.zeros((m, m))
+    ne = ek.shape[0]
+    te = np.zeros((ne, 2, 2))  # the elements' tangents (kernel.element_forces)
+    tf = np.zeros((ne, 2, 2))  # those the iteration matrix was factored with
+    woodbury = 2 * ne < mN
+    U = np.empty((mN, 2 * ne))
+    Mr = np.empty((2 * ne, 2 * ne))
     S = np.empty((mN, mN))
-    piv = np.empty(mN, dtype=np.int64)
-    t_rows, t_count = tangent_pattern(ed, mN)
+    piv = np.empty(max(mN, 2 * ne), dtype=np.int64)
+    g = np.empty(2 * ne)
+    z = np.empty(2 * ne)
     rhs = np.empty(mN)
     corr = np.empty(mN)
     dc = np.empty(m)
@@ -503,7 +576,7 @@ def run_steps(
                     qn[j] = q_pred[nl[j]] + dn[j]
                     vn[j] = v_pred[nl[j]] + c_v * dn[j]
                 # phase: forces
-                support_forces_core(qn, vn, trig, eph, ek, ed, ep, c_v, fn, Tn)
+                element_forces(qn, vn, trig, eph, ek, ed, ep, c_v, fn, te)
                 # phase: condensed solve
                 # g = dn - y'_N + ZPn f;  (I + ZPn Tn) ddn = -g: the iteration matrix built and
                 # factored at a step's first iteration, then kept (chord iterations: the residual
@@ -515,15 +588,9 @@ def run_steps(
                     rhs[r] = -acc
                 if it == 1 or it - it_factored >= CHORD_ITERATIONS:
                     it_factored = it
-                    for r in range(mN):
-                        for c in range(mN):
-                            acc2 = 1.0 if r == c else 0.0
-                            for kk in range(t_count[c]):
-                                k2 = t_rows[c, kk]
-                                acc2 += ZPn[r, k2] * Tn[k2, c]
-                            S[r, c] = acc2
-                    _lu_factor(S, piv)
-                _lu_solve(S, piv, rhs, corr)
+                    _factor_iteration(ZPn, ed, te, mN, woodbury, U, Mr, S, piv)
+                    tf[:] = te
+                _solve_iteration(ed, tf, mN, woodbury, U, Mr, S, piv, rhs, corr, g, z)
                 dqmax = 0.0
                 qmax = 0.0
                 for r in range(mN):
@@ -541,13 +608,7 @@ def run_steps(
             # forces at the converged nonlinear DOFs by the tangent (the last increment is below
             # qtol, so the linearisation error is of its square), the cracks' at the compact d
             # that follows, the full d, and the full residual
-            for r in range(mN):
-                acc = 0.0
-                for c in range(mN):
-                    acc += Tn[r, c] * corr[c]
-                rhs[r] = fn[r] + acc
-            for r in range(mN):
-                fn[r] = rhs[r]
+            _add_element_tangent(ed, te, corr, fn)
             for r in range(mN, m):
                 fn[r] = 0.0
             if cracked:

@@ -149,20 +149,20 @@ def add_crack_force(B, cd, qn, f):
 
 
 @njit
-def support_forces_core(qn, vn, trig, eph, ek, ed, ep, vel_weight, f, T):
-    """Compute the internal force f and tangent T (both rebuilt) on the compact nonlinear vector.
+def element_forces(qn, vn, trig, eph, ek, ed, ep, vel_weight, f, te):
+    """Compute the internal force f (rebuilt) and each element's tangent ``te`` (ne, 2, 2).
 
     Rolling-element angles and phases given by ``trig`` and ``eph`` (:func:`element_trig`).
 
     An element's force F on point a (relative state a - b) is the internal force -F on a and +F on
-    b; with t = dF/dd + vel_weight dF/dd', the tangent is -t on (a, a) and (b, b), +t on (a, b) and
-    (b, a).
+    b; ``te[e]`` = t = dF/dd + vel_weight dF/dd'. The internal force's tangent on the compact
+    vector is then ``-sum_e Q_e t_e Q_e^T`` (``Q_e``: +1 on a's DOFs, -1 on b's), which
+    :func:`support_forces_core` writes out and the stepping kernel uses as it stands (rank 2 an
+    element).
     """
     m = qn.shape[0]
     for i in range(m):
         f[i] = 0.0
-        for j in range(m):
-            T[i, j] = 0.0
     for e in range(ek.shape[0]):
         a0, a1, b0, b1 = ed[e, 0], ed[e, 1], ed[e, 2], ed[e, 3]
         dx, dy, vx, vy = qn[a0], qn[a1], vn[a0], vn[a1]
@@ -174,31 +174,41 @@ def support_forces_core(qn, vn, trig, eph, ek, ed, ep, vel_weight, f, T):
         fx, fy, kxx, kxy, kyx, kyy, cxx, cxy, cyx, cyy = element_force(
             ek[e], ep, trig, eph, e, dx, dy, vx, vy
         )
-        txx = kxx + vel_weight * cxx
-        txy = kxy + vel_weight * cxy
-        tyx = kyx + vel_weight * cyx
-        tyy = kyy + vel_weight * cyy
+        te[e, 0, 0] = kxx + vel_weight * cxx
+        te[e, 0, 1] = kxy + vel_weight * cxy
+        te[e, 1, 0] = kyx + vel_weight * cyx
+        te[e, 1, 1] = kyy + vel_weight * cyy
         f[a0] -= fx
         f[a1] -= fy
-        T[a0, a0] -= txx
-        T[a0, a1] -= txy
-        T[a1, a0] -= tyx
-        T[a1, a1] -= tyy
         if b0 >= 0:
             f[b0] += fx
             f[b1] += fy
-            T[b0, b0] -= txx
-            T[b0, b1] -= txy
-            T[b1, b0] -= tyx
-            T[b1, b1] -= tyy
-            T[a0, b0] += txx
-            T[a0, b1] += txy
-            T[a1, b0] += tyx
-            T[a1, b1] += tyy
-            T[b0, a0] += txx
-            T[b0, a1] += txy
-            T[b1, a0] += tyx
-            T[b1, a1] += tyy
+
+
+@njit
+def support_forces_core(qn, vn, trig, eph, ek, ed, ep, vel_weight, f, T):
+    """Compute the internal force f and tangent T (both rebuilt) on the compact nonlinear vector.
+
+    :func:`element_forces`, the tangent written out: -t on (a, a) and (b, b), +t on (a, b) and
+    (b, a).
+    """
+    te = np.empty((ek.shape[0], 2, 2))
+    element_forces(qn, vn, trig, eph, ek, ed, ep, vel_weight, f, te)
+    m = qn.shape[0]
+    for i in range(m):
+        for j in range(m):
+            T[i, j] = 0.0
+    for e in range(ek.shape[0]):
+        a = (ed[e, 0], ed[e, 1])
+        b = (ed[e, 2], ed[e, 3])
+        for i in range(2):
+            for j in range(2):
+                t = te[e, i, j]
+                T[a[i], a[j]] -= t
+                if b[0] >= 0:
+                    T[b[i], b[j]] -= t
+                    T[a[i], b[j]] += t
+                    T[b[i], a[j]] += t
 
 
 @njit
