@@ -13,7 +13,7 @@ from rotor_vib_node.solver import fastkernel as fk
 
 
 def _written_out(ed, te, m):
-    """The compact tangent as kernel.support_forces_core writes it: -t on (a, a) and (b, b)."""
+    """Return the compact tangent as kernel.support_forces_core writes it (-t on (a, a), ...)."""
     T = np.zeros((m, m))
     for e in range(ed.shape[0]):
         a, b = ed[e, :2], ed[e, 2:]
