@@ -191,6 +191,45 @@ def _add_element_tangent(ed, te, dq, f):
 
 
 @njit
+def _crack_projections(ZP, cd, cs, mN, ZUx, ZUy, UZx, UZy, UU):
+    """Project the cracks' factors U_x, U_y (``cs``) through ZP once a call.
+
+    Column j = 2 c + k: ``ZU = ZP[:, cd[c]] U[:, k]``, ``UZ = U[:, k]^T ZP[cd[c], :mN]``, and
+    ``UU[2 a + b, j, j2] = U_a[:, k]^T ZU_b[cd[c], j2]`` (a, b: x, y), from which a step's
+    Woodbury terms follow by the cracks' weights (``kernel.crack_weights``).
+    """
+    p = 2 * cd.shape[0]
+    for j in range(p):
+        c, k = j // 2, j % 2
+        for r in range(ZP.shape[0]):
+            ax = 0.0
+            ay = 0.0
+            for i in range(8):
+                ax += ZP[r, cd[c, i]] * cs[c, 0, i, k]
+                ay += ZP[r, cd[c, i]] * cs[c, 1, i, k]
+            ZUx[r, j] = ax
+            ZUy[r, j] = ay
+        for c2 in range(mN):
+            ax = 0.0
+            ay = 0.0
+            for i in range(8):
+                ax += cs[c, 0, i, k] * ZP[cd[c, i], c2]
+                ay += cs[c, 1, i, k] * ZP[cd[c, i], c2]
+            UZx[j, c2] = ax
+            UZy[j, c2] = ay
+    for j in range(p):
+        c, k = j // 2, j % 2
+        for j2 in range(p):
+            for a in range(2):
+                for b in range(2):
+                    acc = 0.0
+                    for i in range(8):
+                        zu = ZUx[cd[c, i], j2] if b == 0 else ZUy[cd[c, i], j2]
+                        acc += cs[c, a, i, k] * zu
+                    UU[2 * a + b, j, j2] = acc
+
+
+@njit
 def _csr(A):
     """Compressed-sparse-row copy of the square matrix A (exact zeros dropped), where it pays.
 
@@ -385,6 +424,13 @@ def run_steps(
     for r in range(m):
         for c in range(mN):
             ZPn[r, c] = ZP[r, c]
+    Wc = np.zeros((nc, 2))
+    ZUx = np.zeros((m, p))
+    ZUy = np.zeros((m, p))
+    UZx = np.zeros((p, mN))
+    UZy = np.zeros((p, mN))
+    UU = np.zeros((4, p, p))
+    _crack_projections(ZP, cd, cs, mN, ZUx, ZUy, UZx, UZy, UU)
     cages = np.empty(nb)
     trig = trig_table(en)
     eph = phase_table(en)
@@ -445,7 +491,7 @@ def run_steps(
         for k in range(nb):
             cages[k] = ang[1 + k] + cage_ratios[k] * dpsi
         element_trig(psi, dpsi, cages, cage_ratios, ea, en, trig, eph)
-        cracked = nc > 0 and crack_factor(psi, cs, cp, Bc) > 0
+        cracked = nc > 0 and crack_factor(psi, cs, cp, Bc, Wc) > 0
         cps, sps = math.cos(psi), math.sin(psi)
         for i in range(n):
             F[i] = (
@@ -490,29 +536,26 @@ def run_steps(
         # ZPn = (I + X B^T) ZP[:, N]; Newton on the mN element DOFs with ZPn, exact in the crack.
         # phase: crack operator
         if cracked:
-            for r in range(m):
-                for j in range(p):
-                    c, k = j // 2, j % 2
-                    acc = 0.0
-                    for i in range(8):
-                        acc += ZP[r, cd[c, i]] * Bc[c, i, k]
-                    H[r, j] = acc
+            # B = W_x U_x + W_y U_y per crack (crack_weights), so H, B^T ZP and B^T H follow from
+            # the call's projections of U_x and U_y (_crack_projections) by the weights
             for j in range(p):
-                c, k = j // 2, j % 2
+                c = j // 2
+                wx, wy = Wc[c, 0], Wc[c, 1]
+                for r in range(m):
+                    H[r, j] = wx * ZUx[r, j] + wy * ZUy[r, j]
+                for c2 in range(mN):
+                    BZ[j, c2] = wx * UZx[j, c2] + wy * UZy[j, c2]
                 acc = 0.0
                 for i in range(8):
-                    acc += Bc[c, i, k] * q_pred[nl[cd[c, i]]]
+                    acc += Bc[c, i, j % 2] * q_pred[nl[cd[c, i]]]
                 bq[j] = acc
                 for j2 in range(p):
+                    c2 = j2 // 2
                     acc = 0.0
-                    for i in range(8):
-                        acc += Bc[c, i, k] * H[cd[c, i], j2]
+                    for a_ in range(2):
+                        for b_ in range(2):
+                            acc += Wc[c, a_] * Wc[c2, b_] * UU[2 * a_ + b_, j, j2]
                     Cm[j, j2] = (1.0 if j == j2 else 0.0) - acc
-                for c2 in range(mN):
-                    acc = 0.0
-                    for i in range(8):
-                        acc += Bc[c, i, k] * ZP[cd[c, i], c2]
-                    BZ[j, c2] = acc
             _lu_factor(Cm, cpiv)
             for j2 in range(p):  # Cinv column by column
                 for j in range(p):
@@ -526,12 +569,13 @@ def run_steps(
                     for k2 in range(p):
                         acc += H[r, k2] * Cinv[k2, j]
                     X[r, j] = acc
-            for r in range(m):
+            for r in range(m):  # ZPn = ZP + X BZ, row by row (the inner loop vectorises)
                 for c2 in range(mN):
-                    acc = ZP[r, c2]
-                    for j in range(p):
-                        acc += X[r, j] * BZ[j, c2]
-                    ZPn[r, c2] = acc
+                    ZPn[r, c2] = ZP[r, c2]
+                for j in range(p):
+                    x = X[r, j]
+                    for c2 in range(mN):
+                        ZPn[r, c2] += x * BZ[j, c2]
             zpn_cracked = True
         elif zpn_cracked:
             for r in range(m):

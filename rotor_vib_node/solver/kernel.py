@@ -93,27 +93,40 @@ def element_trig(psi, dpsi, angles, ratios, ea, en, trig, eph):
 
 
 @njit
-def crack_factor(psi, cu, cp, B):
-    """Fill B (nc, 8, 2) with the cracks' stiffness factors at shaft angle psi; return the active.
+def crack_weights(psi, cp, W):
+    """Fill W (nc, 2) with sqrt(r b(theta)) (cos theta, sin theta) per crack; return the active.
 
-    Crack c's stiffness loss on its element's 8 DOFs is ``B[c] B[c]^T`` = ``r b(theta) U U^T``
-    (``model/faults/crack.py``: ``U = cos theta U_x + sin theta U_y``, ``theta = psi + phi_c``,
-    ``cu[c]`` = U_x, U_y; ``cp[c]`` = (loss r, breathing code, crack angle, load angle)); zero for
-    a closed or inactive crack.
+    The crack's stiffness factor is ``B = W[c, 0] U_x + W[c, 1] U_y`` (:func:`crack_factor`;
+    ``theta = psi + phi_c``, ``cp[c]`` = (loss r, breathing code, crack angle, load angle)); zero
+    for a closed or inactive crack.
     """
     active = 0
-    for c in range(cu.shape[0]):
+    for c in range(cp.shape[0]):
         g = 0.0
         theta = psi + cp[c, 2]
         if cp[c, 0] != 0.0 and cp[c, 1] != 0.0:
             g = cp[c, 0] * breathing_factor(theta, cp[c, 3], cp[c, 1])
         w = math.sqrt(max(g, 0.0))
-        ct, st = w * math.cos(theta), w * math.sin(theta)
-        for i in range(8):
-            for k in range(2):
-                B[c, i, k] = ct * cu[c, 0, i, k] + st * cu[c, 1, i, k]
+        W[c, 0] = w * math.cos(theta)
+        W[c, 1] = w * math.sin(theta)
         if g > 0.0:
             active += 1
+    return active
+
+
+@njit
+def crack_factor(psi, cu, cp, B, W):
+    """Fill B (nc, 8, 2) with the cracks' stiffness factors at shaft angle psi; return the active.
+
+    Crack c's stiffness loss on its element's 8 DOFs is ``B[c] B[c]^T`` = ``r b(theta) U U^T``
+    (``model/faults/crack.py``: ``U = cos theta U_x + sin theta U_y``, ``cu[c]`` = U_x, U_y), with
+    the weights of :func:`crack_weights` (filled into W).
+    """
+    active = crack_weights(psi, cp, W)
+    for c in range(cu.shape[0]):
+        for i in range(8):
+            for k in range(2):
+                B[c, i, k] = W[c, 0] * cu[c, 0, i, k] + W[c, 1] * cu[c, 1, i, k]
     return active
 
 
@@ -125,7 +138,7 @@ def crack_forces(qn, psi, cd, cu, cp, f, T):
     ``-B B^T q`` with the factor B of :func:`crack_factor`.
     """
     B = np.empty((cd.shape[0], 8, 2))
-    if crack_factor(psi, cu, cp, B) == 0:
+    if crack_factor(psi, cu, cp, B, np.empty((cd.shape[0], 2))) == 0:
         return
     add_crack_force(B, cd, qn, f)
     for c in range(cd.shape[0]):
