@@ -563,6 +563,11 @@ def _add_bench(p):
         '--steps', type=_count, default=20000, help='steps per compiled variant (default 20000)'
     )
     p.add_argument('--quick', action='store_true', help='a short run (numbers noisier)')
+    p.add_argument(
+        '--profile',
+        action='store_true',
+        help="also the kernel's cost per phase (an instrumented copy of the kernel; needs numba)",
+    )
     p.add_argument('--json', action='store_true', help='print machine-readable JSON')
 
 
@@ -580,7 +585,12 @@ def _bench(args) -> int:
     if not args.dt > 0:
         raise RotorVibError('--dt must be > 0')
     result = run_bench(
-        args.config or default_rotor_path(), args.speed_rpm, args.dt, args.steps, quick=args.quick
+        args.config or default_rotor_path(),
+        args.speed_rpm,
+        args.dt,
+        args.steps,
+        quick=args.quick,
+        profile=args.profile,
     )
     print(json.dumps(result, indent=2) if args.json else table(result))
     return 0

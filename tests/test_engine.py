@@ -222,7 +222,7 @@ def test_bench_command_prints_the_documented_json():
     import sys
 
     r = subprocess.run(
-        [sys.executable, '-m', 'rotor_vib_node.cli', 'bench', '--quick', '--json'],
+        [sys.executable, '-m', 'rotor_vib_node.cli', 'bench', '--quick', '--json', '--profile'],
         capture_output=True,
         text=True,
         timeout=600,
@@ -241,6 +241,22 @@ def test_bench_command_prints_the_documented_json():
     assert [r['faults'] for r in data['faults'][:2]] == ['none (1 ms frames)', 'all at once']
     for r in data['faults']:
         assert r['rtf_best'] >= r['rtf'] > 0 and r['iterations_per_step'] >= 1
+    # the casings with the full sensor set, healthy and with every fault, at 25.6 and 51.2 kHz
+    rows = data['sensors']
+    assert [(r['sensor_rate_hz'], r['faults']) for r in rows] == [
+        (25600.0, 'none'), (51200.0, 'none'), (25600.0, 'every type'), (51200.0, 'every type')
+    ]
+    for r in rows:
+        assert r['rtf_best'] >= r['rtf'] > 0 and r['channels'] == 8
+        assert r['internal_step_s'] == pytest.approx(0.5 / r['sensor_rate_hz'])
+    # the kernel's phases in three configurations, Python between frames last
+    from rotor_vib_node.solver import kernel_profile
+
+    assert [r['case'] for r in data['profile']][0] == 'healthy, rigid casings'
+    for r in data['profile']:
+        assert list(r['phases_us']) == kernel_profile.phases() + [kernel_profile.OUTSIDE]
+        assert min(r['phases_us'].values()) >= 0 and r['phases_us']['forces'] > 0
+        assert r['us_per_step_plain'] > 0 and r['us_per_step_instrumented'] > 0
 
 
 def test_engines_output_their_own_accelerations():

@@ -180,12 +180,11 @@ def fault_rows(model, h: float, speed_rad_s: float, n_steps: int) -> list[dict]:
 SENSOR_SCENARIO = 'scenarios/sensors/casing_25k6.yaml'  # the full sensor set (config/)
 
 
-def sensor_rows(defn: RotorDefinition, speed_rad_s: float, seconds: float = 0.05) -> list[dict]:
-    """Return the real-time factor of a whole simulation with the casings and the sensors.
+def sensor_simulation(defn: RotorDefinition, speed_rad_s: float, rate_hz: float, faults: list):
+    """Return a simulation of the packaged full sensor set on the flexible casings.
 
-    The packaged full sensor set (:data:`SENSOR_SCENARIO`) on the flexible casings at 25.6 and
-    51.2 kHz, and at 25.6 kHz with every fault of :data:`BENCH_FAULTS`; 1 ms frames, the other
-    streams at 5120 Hz; timed in three blocks of ``seconds`` after as much again (median, best).
+    :data:`SENSOR_SCENARIO`'s channels at ``rate_hz``, ``faults`` active, a steady speed, the
+    other streams at 5120 Hz, the internal step the sensor rate needs (at most 20 us).
     """
     from dataclasses import replace
     from pathlib import Path
@@ -198,21 +197,35 @@ def sensor_rows(defn: RotorDefinition, speed_rad_s: float, seconds: float = 0.05
     channels = load_yaml(str(Path(__file__).parents[2] / 'config' / SENSOR_SCENARIO))
     channels = channels['sensors']['channels']
     model = assemble(replace(defn, casing_model='flexible'))
+    sensors = parse_sensors({'rate_hz': rate_hz, 'channels': channels}, 'bench', model)
+    sim = Simulation(
+        model,
+        lambda t: Inputs(speed_rad_s),
+        5120.0,
+        2e-5,
+        sensors=sensors,
+        fault_elements=fault_elements(faults, 'bench', model),
+        fault_cracks=fault_cracks(faults, 'bench', model),
+    )
+    sim.faults = parse_faults(faults, 'bench', sim.system)
+    return sim
+
+
+SENSOR_CASES = ((25600.0, []), (51200.0, []), (25600.0, BENCH_FAULTS), (51200.0, BENCH_FAULTS))
+
+
+def sensor_rows(defn: RotorDefinition, speed_rad_s: float, seconds: float = 0.05) -> list[dict]:
+    """Return the real-time factor of a whole simulation with the casings and the sensors.
+
+    :func:`sensor_simulation` at 25.6 and 51.2 kHz, healthy and with every fault of
+    :data:`BENCH_FAULTS` (the health-monitoring configuration); 1 ms frames; timed in three blocks
+    of ``seconds`` after 0.1 s from rest (compile, caches, the contacts settle; median, best).
+    """
     rows = []
-    for rate, faults in ((25600.0, []), (51200.0, []), (25600.0, BENCH_FAULTS)):
-        sensors = parse_sensors({'rate_hz': rate, 'channels': channels}, 'bench', model)
-        sim = Simulation(
-            model,
-            lambda t: Inputs(speed_rad_s),
-            5120.0,
-            2e-5,
-            sensors=sensors,
-            fault_elements=fault_elements(faults, 'bench', model),
-            fault_cracks=fault_cracks(faults, 'bench', model),
-        )
-        sim.faults = parse_faults(faults, 'bench', sim.system)
+    for rate, faults in SENSOR_CASES:
+        sim = sensor_simulation(defn, speed_rad_s, rate, faults)
         n = int(round(seconds / sim.h))
-        sim.run_steps(n)
+        sim.run_steps(int(round(0.1 / sim.h)))
         sim.take_sensor_batches()
         walls = []
         for _ in range(3):
@@ -225,12 +238,53 @@ def sensor_rows(defn: RotorDefinition, speed_rad_s: float, seconds: float = 0.05
                 'sensor_rate_hz': rate,
                 'faults': 'every type' if faults else 'none',
                 'internal_step_s': sim.h,
-                'channels': len(sensors.channels),
+                'channels': len(sim.sensors.channels),
                 'dof': sim.engine.n,
                 'rtf': seconds / float(np.median(walls)),
                 'rtf_best': seconds / min(walls),
+                'us_per_step': float(np.median(walls)) / n * 1e6,
             }
         )
+    return rows
+
+
+def profile_rows(defn: RotorDefinition, speed_rad_s: float, h: float) -> list[dict]:
+    """Return the kernel's per-phase cost (``kernel_profile``) in the bench's configurations.
+
+    The healthy reduced engine on the paper's rigid casings at ``h``, the flexible casings with
+    the full sensor set at 25.6 kHz, and the health-monitoring configuration (every fault,
+    51.2 kHz).
+    """
+    from dataclasses import replace
+
+    from .kernel_profile import profile_simulation
+    from .simulation import Simulation
+
+    def healthy():
+        sim = Simulation(
+            assemble(replace(defn, casing_model='rigid')), lambda t: Inputs(speed_rad_s), 5000.0, h
+        )
+        sim.run_steps(int(round(0.05 / sim.h)))
+        return sim
+
+    def sensors(rate, faults):
+        def make():
+            sim = sensor_simulation(defn, speed_rad_s, rate, faults)
+            sim.run_steps(int(round(0.05 / sim.h)))  # and profile_simulation warms up as much
+            return sim
+
+        return make
+
+    cases = [
+        ('healthy, rigid casings', healthy),
+        ('casings, sensors 25.6k', sensors(25600.0, [])),
+        ('every fault, 51.2k', sensors(51200.0, BENCH_FAULTS)),
+    ]
+    rows = []
+    for name, make in cases:
+        r = profile_simulation(make)
+        r['case'] = name
+        rows.append(r)
     return rows
 
 
@@ -394,8 +448,12 @@ def run_bench(
     n_steps: int = 20000,
     naive_steps_n: int = 300,
     quick: bool = False,
+    profile: bool = False,
 ) -> dict:
-    """Run every benchmark of ``rotor-vib bench``; returns the figures as a dict."""
+    """Run every benchmark of ``rotor-vib bench``; returns the figures as a dict.
+
+    ``profile``: also the kernel's cost per phase (:func:`profile_rows`).
+    """
     defn = load_rotor(rotor_path)
     model = assemble(defn)
     speed = speed_rpm * RPM
@@ -434,6 +492,8 @@ def run_bench(
         ]
     except ImportError:
         out['batched'] = 'numba not available'
+    if profile:
+        out['profile'] = profile_rows(defn, speed, h)
     return out
 
 
@@ -469,7 +529,7 @@ def table(result: dict) -> str:
         lines.append(
             f'reduced+casings+sensors ({r["channels"]} channels at {r["sensor_rate_hz"]:.0f} Hz, '
             f'step {r["internal_step_s"] * 1e6:.2f} us, {r["dof"]} DOF, faults: {r["faults"]}): '
-            f'{r["rtf"]:.2f} ({r["rtf_best"]:.2f}) x real time'
+            f'{r["rtf"]:.2f} ({r["rtf_best"]:.2f}) x real time, {r["us_per_step"]:.2f} us a step'
         )
     f = result['frames']
     lines.append(
@@ -492,6 +552,8 @@ def table(result: dict) -> str:
             'MB/s, '
             f"{r['headroom']:.0f}x the node's output ({r['node_output_mb_per_s']:.2f} MB/s)"
         )
+    if result.get('profile'):
+        lines.append(profile_table(result['profile']))
     if isinstance(result['batched'], list):
         lines.append(
             'batched, 16 reduced rotors: '
@@ -500,4 +562,22 @@ def table(result: dict) -> str:
                 for b in result['batched']
             )
         )
+    return '\n'.join(lines)
+
+
+def profile_table(rows: list[dict]) -> str:
+    """Return the per-phase profile (:func:`profile_rows`) as a text table, us a step."""
+    names = list(rows[0]['phases_us'])
+    width = max(len(n) for n in names) + 2
+    head = ''.join(f'{r["case"][:26]:>28}' for r in rows)
+    lines = ['kernel profile, us a step (instrumented run; phases from the cycle counter)',
+             f'{"phase":<{width}}{head}']
+    for name in names:
+        lines.append(f'{name:<{width}}' + ''.join(f'{r["phases_us"][name]:>28.2f}' for r in rows))
+    lines.append(f'{"total (instrumented)":<{width}}'
+                 + ''.join(f'{r["us_per_step_instrumented"]:>28.2f}' for r in rows))
+    lines.append(f'{"total (plain kernel)":<{width}}'
+                 + ''.join(f'{r["us_per_step_plain"]:>28.2f}' for r in rows))
+    lines.append(f'{"internal step, us":<{width}}'
+                 + ''.join(f'{r["internal_step_s"] * 1e6:>28.2f}' for r in rows))
     return '\n'.join(lines)

@@ -27,6 +27,7 @@ import numpy as np
 from . import engine as engine_module
 from . import fastkernel
 from .. import jit
+from ..errors import RotorVibError
 
 if jit.HAVE_NUMBA:
     from llvmlite import ir
@@ -117,7 +118,7 @@ def load_instrumented():
     sources' hash), rewritten only when it changes, so the compiled copy is cached too.
     """
     if not jit.HAVE_NUMBA:
-        raise RuntimeError('the kernel profile needs numba (the cycle counter: an LLVM intrinsic)')
+        raise RotorVibError('the kernel profile needs numba (its cycle counter is LLVM code)')
     source, names = instrumented_source()
     try:
         folder = jit.cache_dir() / 'profile'
@@ -178,17 +179,21 @@ def profile_simulation(make_sim, seconds: float = 0.05) -> dict:
     """Return the per-phase cost (us a step) of a simulation's kernel, and the Python's.
 
     ``make_sim()`` returns a fresh :class:`~rotor_vib_node.solver.simulation.Simulation`; it is
-    run for ``seconds`` to warm up, then timed plain and instrumented for ``seconds`` each.
+    run for ``seconds`` to warm up, then timed plain (three times, the median) and instrumented for
+    ``seconds`` each.
     """
     probe = Instrumented()
     sim = make_sim()
     n = int(round(seconds / sim.h))
     sim.run_steps(n)  # warm-up: compile, caches
     sim.take_sensor_batches()
-    t0 = time.perf_counter()
-    sim.run_steps(n)
-    plain = time.perf_counter() - t0
-    sim.take_sensor_batches()
+    walls = []
+    for _ in range(3):  # the plain kernel: median of three (the machine's speed varies)
+        t0 = time.perf_counter()
+        sim.run_steps(n)
+        walls.append(time.perf_counter() - t0)
+        sim.take_sensor_batches()
+    plain = float(np.median(walls))
     with probe:
         sim.run_steps(max(1, n // 10))  # compiles the instrumented kernel
         sim.take_sensor_batches()
