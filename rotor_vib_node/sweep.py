@@ -236,16 +236,82 @@ def _summary_case(sc, sweep: dict, npz: Path) -> dict:
     }
 
 
-def read_manifest(out: Path) -> dict[int, dict]:
-    """Return the latest line of every case in the manifest."""
+def read_manifest(out: Path, key: str = 'case') -> dict[int, dict]:
+    """Return the latest line of every case (or ``key``: a dataset's run) in the manifest.
+
+    A line cut short by a killed process (the last, unterminated) is ignored: its task runs again.
+    """
     lines = {}
-    path = out / 'manifest.jsonl'
+    path = Path(out) / 'manifest.jsonl'
     if path.exists():
         for text in path.read_text().splitlines():
             if text.strip():
-                rec = json.loads(text)
-                lines[int(rec['case'])] = rec
+                try:
+                    rec = json.loads(text)
+                except json.JSONDecodeError:
+                    continue
+                lines[int(rec[key])] = rec
     return lines
+
+
+def run_tasks(
+    tasks: list,
+    fn,
+    manifest_path: Path,
+    key_prefix: str,
+    noun: str,
+    scheduler: str | None = None,
+    n_workers: int | None = None,
+    progress=print,
+    describe=None,
+) -> dict:
+    """Run ``fn(task_id, *args)`` for every ``(task_id, args)`` of ``tasks`` on Dask.
+
+    ``fn`` returns its manifest line (a dict with ``status``: done or failed, and ``noun``: the
+    task's id), appended to ``manifest_path`` as it finishes, with a progress line (``describe
+    (line)`` adds to it). A LocalCluster of ``n_workers`` processes (all cores) is started and
+    stopped here unless ``scheduler`` names one; Dask reruns a dead worker's tasks elsewhere.
+    Returns the counts of done and failed tasks.
+    """
+    from distributed import as_completed, Client, LocalCluster
+
+    counts = {'done': 0, 'failed': 0}
+    if not tasks:
+        return counts
+    t0 = time.time()
+    cluster = None
+    if scheduler is None:
+        cluster = LocalCluster(
+            n_workers=n_workers or os.cpu_count() or 1,
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address=None,
+            silence_logs=40,
+        )
+    try:
+        with Client(scheduler or cluster) as client:
+            futures = [
+                client.submit(fn, i, *args, key=f'{key_prefix}-{i}', pure=False)
+                for i, args in tasks
+            ]
+            with open(manifest_path, 'a', encoding='utf-8') as manifest:
+                for k, fut in enumerate(as_completed(futures), 1):
+                    line = fut.result()
+                    manifest.write(json.dumps(line) + '\n')
+                    manifest.flush()
+                    counts[line['status']] += 1
+                    rate = k / max(time.time() - t0, 1e-9)
+                    failed = line['status'] == 'failed'
+                    extra = describe(line) if describe and not failed else ''
+                    progress(
+                        f'  [{k}/{len(tasks)}] {noun} {line[noun]} {line["status"]}'
+                        f'{" (" + line["error"] + ")" if failed else ""}{extra}; '
+                        f'{rate * 60:.1f} {noun}s/min, ~{(len(tasks) - k) / rate:.0f} s left'
+                    )
+    finally:
+        if cluster is not None:
+            cluster.close()
+    return counts
 
 
 def run_sweep(
@@ -256,8 +322,6 @@ def run_sweep(
     progress=print,
 ) -> dict:
     """Run the cases not yet done (module docstring); returns counts and timings."""
-    from distributed import as_completed, Client, LocalCluster
-
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     (out / 'sweep.json').write_text(
@@ -270,46 +334,16 @@ def run_sweep(
         f'sweep {sweep["name"]}: {total} cases, {len(done)} already done, {len(pending)} to run'
     )
     t0 = time.time()
-    counts = {'done': 0, 'failed': 0}
-    if pending:
-        cluster = None
-        if scheduler is None:
-            cluster = LocalCluster(
-                n_workers=n_workers or os.cpu_count() or 1,
-                threads_per_worker=1,
-                processes=True,
-                dashboard_address=None,
-                silence_logs=40,
-            )
-        try:
-            with Client(scheduler or cluster) as client:
-                futures = [
-                    client.submit(
-                        run_case,
-                        i,
-                        c,
-                        sweep,
-                        str(out),
-                        key=f'{sweep["name"]}-case-{i}',
-                        pure=False,
-                    )
-                    for i, c in pending
-                ]
-                with open(out / 'manifest.jsonl', 'a', encoding='utf-8') as manifest:
-                    for k, fut in enumerate(as_completed(futures), 1):
-                        line = fut.result()
-                        manifest.write(json.dumps(line) + '\n')
-                        manifest.flush()
-                        counts[line['status']] += 1
-                        rate = k / max(time.time() - t0, 1e-9)
-                        progress(
-                            f'  [{k}/{len(pending)}] case {line["case"]} {line["status"]}'
-                            f'{" (" + line["error"] + ")" if line["status"] == "failed" else ""}; '
-                            f'{rate * 60:.1f} cases/min, ~{(len(pending) - k) / rate:.0f} s left'
-                        )
-        finally:
-            if cluster is not None:
-                cluster.close()
+    counts = run_tasks(
+        [(i, (c, sweep, str(out))) for i, c in pending],
+        run_case,
+        out / 'manifest.jsonl',
+        f'{sweep["name"]}-case',
+        'case',
+        scheduler,
+        n_workers,
+        progress,
+    )
     final = read_manifest(out)
     return {
         'cases': total,

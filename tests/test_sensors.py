@@ -15,7 +15,7 @@ import pytest
 from rotor_vib_node.errors import ConfigError
 from rotor_vib_node.model.assembly import assemble
 from rotor_vib_node.model.definition import load_rotor
-from rotor_vib_node.sensors import parse_sensors
+from rotor_vib_node.sensors import parse_sensors, ScaledNoise
 from rotor_vib_node.sensors.accelerometer import AccelerometerStage, discrete, transfer
 from rotor_vib_node.sensors.base import Adc, STANDARD_GRAVITY
 from rotor_vib_node.sensors.probe import ProbeStage, runout_m
@@ -82,6 +82,12 @@ def test_the_accelerometer_noise_and_adc_are_as_specified(flexible):
     np.testing.assert_array_equal(again, y[:1000])
     assert not np.array_equal(stage.output(np.zeros(1000), None, None,
                                            np.random.default_rng(5)), again)
+    # the set's noise_scale (a dataset's noise axis) scales every noise draw, nothing else
+    scaled = stage.output(np.zeros(1000), None, None, ScaledNoise(np.random.default_rng(4), 3.0))
+    np.testing.assert_allclose(scaled, 3.0 * again, rtol=1e-12)
+    assert parse_sensors({'noise_scale': 3.0, 'channels': [ACC]}, 's', flexible).noise_scale == 3.0
+    with pytest.raises(ConfigError, match='sensors.noise_scale'):
+        parse_sensors({'noise_scale': -1.0, 'channels': [ACC]}, 's', flexible)
     # 8 bits over +-10 g at 100 mV/g: clipped at 10 g, steps of 20 g / 256
     s8 = sensors(flexible, {**ACC, 'noise_g_per_rtHz': 0.0, 'adc_bits': 8, 'range_g': 10.0})
     p8 = s8.sensors[0][1]

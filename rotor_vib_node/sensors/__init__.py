@@ -5,6 +5,7 @@ A scenario's (or the node's) ``sensors`` mapping::
     sensors:
       rate_hz: 25600          # the sensor rate: 12000, 25600, 48000, 51200 ... (datasets' rates)
       seed: 1                 # the noise's (reproducible)
+      noise_scale: 1.0        # a factor on every channel's noise density (datasets' noise axis)
       steps_per_sample: 2     # internal steps a sample, at least (the band's resolution)
       channels:
         - {type: accelerometer, name: acc_left_y, support: left, angle_deg: y}
@@ -57,6 +58,7 @@ class SensorSet:
     sensors: list[tuple[SensorKind, Any, str]]  # (kind, params, YAML path)
     config: dict = field(default_factory=dict)  # as given (for a bag's custom_data)
     steps_per_sample: int = 2
+    noise_scale: float = 1.0
 
     def internal_step(self, requested_step_s: float) -> tuple[float, int]:
         """Return the internal step (s) and the steps a sensor sample (module docstring)."""
@@ -99,6 +101,7 @@ def parse_sensors(data: Any, source: str, model) -> SensorSet | None:
     rate = top.number('rate_hz', 25600.0, positive=True, maximum=1e6)
     seed = top.integer('seed', 1, minimum=0)
     steps = top.integer('steps_per_sample', 2, minimum=1, maximum=64)
+    noise_scale = top.number('noise_scale', 1.0, nonnegative=True, maximum=1e6)
     sensors = []
     names: set[str] = set()
     for f in top.subs('channels', allow_empty=False):
@@ -111,7 +114,7 @@ def parse_sensors(data: Any, source: str, model) -> SensorSet | None:
         sensors.append((kind, kind.parse(f, model, name), f.path))
         f.done()
     top.done()
-    return SensorSet(rate, seed, sensors, dict(data), steps)
+    return SensorSet(rate, seed, sensors, dict(data), steps, noise_scale)
 
 
 def sensors_from_yaml(text: str, source: str, model) -> SensorSet | None:
@@ -127,6 +130,17 @@ def sensors_from_yaml(text: str, source: str, model) -> SensorSet | None:
     if isinstance(data, dict) and 'sensors' in data:
         data = data['sensors']
     return parse_sensors(data, source, model)
+
+
+class ScaledNoise:
+    """A random generator whose normal draws are scaled (``noise_scale``: every noise density)."""
+
+    def __init__(self, rng: np.random.Generator, scale: float):
+        self.rng, self.scale = rng, scale
+
+    def standard_normal(self, n: int) -> np.ndarray:
+        """Return n standard normal draws times the scale."""
+        return self.rng.standard_normal(n) * self.scale
 
 
 class SensorStream:
@@ -153,7 +167,7 @@ class SensorStream:
             )
         self._filtered = [kind.filtered(p) for kind, p, _ in sensors.sensors]
         self._channels = sensors.channels
-        self._rng = np.random.default_rng(sensors.seed)
+        self._rng = ScaledNoise(np.random.default_rng(sensors.seed), sensors.noise_scale)
         self.restart(t0, 0)
 
     def restart(self, t0: float, index_offset: int) -> None:
