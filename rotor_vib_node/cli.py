@@ -491,6 +491,39 @@ def _sweep(args) -> int:
     return 0 if result['all_done'] else 1
 
 
+def _add_dataset(p):
+    p.add_argument('spec', help='dataset spec YAML (e.g. config/datasets/smoke.yaml)')
+    p.add_argument(
+        '--out', required=True, help='folder for waveforms.zarr, labels and the datasheet'
+    )
+    p.add_argument(
+        '--scheduler',
+        default=None,
+        help='address of a running Dask scheduler (default: a LocalCluster)',
+    )
+    p.add_argument(
+        '--workers', type=_count, default=None, help='LocalCluster workers (default: all cores)'
+    )
+
+
+@command(
+    'dataset',
+    'generate a labelled dataset of faulty runs as sensors see them (resumable, on Dask)',
+    _add_dataset,
+)
+def _dataset(args) -> int:
+    from .dataset import generate, load_spec
+
+    result = generate(load_spec(args.spec), args.out, args.scheduler, args.workers)
+    print(
+        f'{result["done"]} done, {result["failed"]} failed of {result["ran"]} run '
+        f'({result["runs"]} in the spec, {result["rows"]} labelled snapshots) in '
+        f'{result["wall_s"]:.1f} s, {result["simulated_s_per_core_s"]:.2f} simulated s per '
+        f'core-second; datasheet: {args.out}/README.md'
+    )
+    return 0 if result['all_done'] else 1
+
+
 def _add_bifurcation(p):
     p.add_argument('--maneuver', choices=('roll', 'pitch', 'yaw'), default='roll')
     p.add_argument(

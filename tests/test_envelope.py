@@ -102,3 +102,33 @@ def test_condition_indicators_of_known_signals():
     sine = condition_indicators(t, np.sin(psi), psi, 0.1)
     np.testing.assert_allclose(sine['crest'], math.sqrt(2), rtol=1e-3)
     np.testing.assert_allclose(sine['kurtosis'], 1.5, rtol=1e-3)
+
+
+def test_snapshot_features_see_the_line_that_modulates_the_ringing():
+    """The dataset baseline's features: impacts at a bearing's BPFO ringing at 6 kHz.
+
+    The BPFO feature stands out, the other lines' far below it; the probe's 1x and 2x come from
+    the tach's integrated angle; RMS as defined.
+    """
+    from rotor_vib_node.analysis.features import snapshot_features
+
+    fs = 25600.0
+    t = np.arange(int(0.5 * fs)) / fs
+    rng = np.random.default_rng(2)
+    bearings = {'left': {'bpfo': 303.0, 'bpfi': 467.0, 'bsf': 133.0, 'ftf': 14.0}}
+    acc = 0.05 * rng.standard_normal(len(t))
+    for t0 in np.arange(0.0, t[-1], 1 / 303.0):  # an impact every outer-race pass, ringing
+        k = t >= t0
+        acc[k] += np.exp(-(t[k] - t0) / 3e-4) * np.sin(2 * math.pi * 6000.0 * (t[k] - t0))
+    speed = np.full(len(t), 2 * math.pi * 300.0)
+    probe = 2e-6 * np.cos(2 * math.pi * 300.0 * t) + 0.5e-6 * np.cos(2 * math.pi * 600.0 * t)
+    x = np.vstack([acc, probe, speed])
+    f = snapshot_features(x, ['acc', 'prox', 'speed'], ['accelerometer', 'probe', 'tach'], fs,
+                          bearings)
+    assert f['acc.bpfo_left'] > 4.0  # log of the prominence: e^4 above the envelope's floor
+    for line in ('bpfi', 'bsf', 'ftf'):
+        assert f[f'acc.{line}_left'] < f['acc.bpfo_left'] - 3.0
+    assert f['prox.amp_1x'] == pytest.approx(2e-6, rel=1e-3)
+    assert f['prox.amp_2x'] == pytest.approx(0.5e-6, rel=1e-3)
+    assert f['speed_hz'] == pytest.approx(300.0)
+    assert f['acc.rms'] == pytest.approx(np.std(acc), rel=1e-6)

@@ -1,0 +1,275 @@
+"""Labelled datasets: ``rotor-vib dataset SPEC.yaml --out DIR [--workers N | --scheduler ADDR]``.
+
+A spec crosses fault classes (each a fault and its severities) with speeds, maneuvers (steady
+body rates, a scenario's profiles, or a recorded flight's inputs from a bag), sensor sets and a
+noise scale, as a grid (``repeats`` seeds each) or ``n_runs`` seeded random draws; and adds
+run-to-failure progressions::
+
+    name: smoke
+    base_scenario: ../scenarios/sensors/casing_25k6.yaml  # rotor, casings, step, sensor set
+    settle_s: 0.05            # simulated and dropped before each snapshot (start from rest)
+    snapshot_s: 0.2           # signal kept per snapshot
+    seed: 7
+    sampling: grid            # or random (n_runs draws)
+    repeats: 5
+    splits: {train: 0.6, validation: 0.2, test: 0.2}     # by run, stratified by class
+    expected_accuracy: 0.9    # what scripts/baseline_detector.py must reach (the datasheet)
+    classes:
+      - {label: healthy}
+      - {label: outer_race, severities: [0.5, 1.0, 1.5],
+         fault: {type: outer_race_spall, location: left, width_mm: 1.0, depth_mm: 0.02}}
+    speed_rpm: [18000, 22000]                 # a list, or {min, max} for random draws
+    maneuvers:
+      level: {}
+      pull_up: {angular_velocity_rad_s: [0, -0.5, 0], velocity_m_s: [150, 0, 0]}
+      flight: {bag: ../../demo_output/flight_bag, start_s: 20}   # its speed and twist
+    sensor_sets: {casing: ../scenarios/sensors/casing_25k6.yaml}  # default: the base's
+    noise_scale: [1.0]
+    progressions:             # run to failure: snapshots of a growing defect, with its RUL
+      - {label: outer_race, severity: 0.5, failure_severity: 3.0, snapshot_every_s: 600,
+         snapshots: 10, runs: 2, fault: {type: outer_race_spall, location: left,
+         width_mm: 1.0, depth_mm: 0.02, growth: {law: exponential, rate_per_s: 3.0e-4}}}
+
+DIR then holds ``waveforms.zarr`` (a Zarr group: one float32 array per sensor set, shape
+(snapshots, channels, samples), one chunk per snapshot, zstd-compressed), ``labels.parquet`` and
+``labels.csv`` (a row per snapshot; ``file`` and ``offset`` locate its samples), ``README.md``
+(the datasheet), ``spec.yaml`` (the spec as given), ``manifest.jsonl`` (a line per finished run)
+and, with ``bags: true``, an MCAP bag per steady run's first snapshot in ``bags/``. Load::
+
+    import pandas as pd, zarr
+    labels, waves = pd.read_parquet('DIR/labels.parquet'), zarr.open_group('DIR/waveforms.zarr')
+    x = waves[labels.sensor_set[0]][labels.offset[0]]   # (channels, samples) of the first row
+
+Why Zarr and not HDF5: workers write their own chunks of one array concurrently (HDF5 needs one
+writer or MPI), so a dataset grows run by run on many machines, a killed run only leaves chunks
+that its rerun overwrites, and Dask and object stores read it chunk by chunk.
+
+Resumable and fault tolerant as sweeps are (:func:`rotor_vib_node.sweep.run_tasks`): a rerun
+skips the runs in the manifest and retries the failed; Dask reruns a dead worker's runs.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+import shutil
+import subprocess
+import time
+
+from .spec import CODES, load_spec, make_runs, run_seed, SPLITS
+from ..errors import RotorVibError
+
+__all__ = ['CODES', 'SPLITS', 'generate', 'load_spec', 'make_runs', 'run_seed']
+
+
+def source_commit() -> str:
+    """Return the package's git commit (short), or '' outside a checkout."""
+    try:
+        r = subprocess.run(
+            ['git', '-C', str(Path(__file__).resolve().parent), 'rev-parse', '--short', 'HEAD'],
+            capture_output=True, text=True, timeout=10,
+        )
+    except (OSError, subprocess.SubprocessError):
+        return ''
+    return r.stdout.strip() if r.returncode == 0 else ''
+
+
+def _create_store(spec: dict, out: Path) -> dict:
+    """Create (or check) the Zarr group: one array per sensor set. Returns {set: shape}."""
+    import zarr
+
+    from ..model.assembly import load_model
+    from ..scenario import load_scenario
+    from ..sensors import parse_sensors
+
+    base = load_scenario(spec['base_scenario'])
+    model = load_model(base.rotor_path, base.casing_model)
+    rows: dict[str, int] = {}
+    for r in spec['runs']:
+        rows[r['sensor_set']] = max(rows.get(r['sensor_set'], 0),
+                                    r['first_row'] + len(r['snapshots']))
+    group = zarr.open_group(str(out / 'waveforms.zarr'), mode='a')
+    shapes = {}
+    for name, data in spec['sensor_sets'].items():
+        if name not in rows:
+            continue
+        sensors = parse_sensors(data, name, model)
+        channels = sensors.channels
+        shape = (rows[name], len(channels), int(round(spec['snapshot_s'] * sensors.rate_hz)))
+        if name in group:
+            if tuple(group[name].shape) != shape:
+                raise RotorVibError(
+                    f'{out}: waveforms.zarr/{name} holds {tuple(group[name].shape)}, this spec '
+                    f'makes {shape}: a different spec; use another --out'
+                )
+        else:
+            arr = group.create_array(
+                name,
+                shape=shape,
+                chunks=(1, shape[1], shape[2]),
+                dtype='float32',
+                fill_value=math.nan,
+                compressors=zarr.codecs.BloscCodec(cname='zstd', clevel=5, shuffle='shuffle'),
+            )
+            arr.attrs.update(
+                channels=[c.name for c in channels],
+                units=[c.unit for c in channels],
+                kinds=[c.kind for c in channels],
+                sample_rate_hz=sensors.rate_hz,
+                dims=['snapshot', 'channel', 'sample'],
+            )
+        shapes[name] = shape
+    return shapes
+
+
+def generate(
+    spec: dict,
+    out: str | Path,
+    scheduler: str | None = None,
+    n_workers: int | None = None,
+    progress=print,
+) -> dict:
+    """Generate the runs not yet done (module docstring); returns counts and throughput."""
+    from ..sweep import read_manifest, run_tasks
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    spec_copy = out / 'spec.yaml'
+    if spec_copy.exists() and spec_copy.read_text() != Path(spec['source']).read_text():
+        previous = read_manifest(out, 'run')
+        if previous:
+            raise RotorVibError(f'{out} holds a dataset of another spec ({spec_copy}); use '
+                                'another --out')
+    shutil.copyfile(spec['source'], spec_copy)
+    _create_store(spec, out)
+    commit = source_commit()
+    done = {i for i, rec in read_manifest(out, 'run').items() if rec.get('status') == 'done'}
+    runs = spec['runs']
+    pending = [r for r in runs if r['id'] not in done]
+    progress(f'dataset {spec["name"]}: {len(runs)} runs, {len(done)} already done, '
+             f'{len(pending)} to run')
+    t0 = time.time()
+    simulated = [0.0]
+
+    def describe(line):
+        simulated[0] += line.get('simulated_s', 0.0)
+        return f' ({line["name"]}, {simulated[0] / max(time.time() - t0, 1e-9):.2f} sim s/s)'
+
+    counts = run_tasks(
+        [(r['id'], (r, spec, str(out), commit)) for r in pending],
+        _run,
+        out / 'manifest.jsonl',
+        f'{spec["name"]}-run',
+        'run',
+        scheduler,
+        n_workers,
+        progress,
+        describe,
+    )
+    wall = time.time() - t0
+    final = read_manifest(out, 'run')
+    labels = write_labels(out, runs, final)
+    write_datasheet(out, spec, labels, final, commit)
+    all_done = all(final.get(r['id'], {}).get('status') == 'done' for r in runs)
+    sim_total = sum(rec.get('simulated_s', 0.0) for rec in final.values())
+    wall_total = sum(rec.get('wall_s', 0.0) for rec in final.values() if rec.get('status') ==
+                     'done')
+    return {
+        'runs': len(runs),
+        'ran': len(pending),
+        'done': counts['done'],
+        'failed': counts['failed'],
+        'all_done': all_done,
+        'rows': len(labels),
+        'wall_s': wall,
+        'simulated_s_per_core_s': sim_total / wall_total if wall_total > 0 else 0.0,
+    }
+
+
+def _run(run_id, run, spec, out, commit):
+    from .runs import run_dataset_run
+
+    return run_dataset_run(run_id, run, spec, out, commit)
+
+
+def write_labels(out: Path, runs: list[dict], manifest: dict):
+    """Write labels.parquet and labels.csv from the finished runs; returns the table."""
+    import pandas as pd
+
+    rows = []
+    for r in runs:
+        rec = manifest.get(r['id'])
+        if rec and rec.get('status') == 'done':
+            rows += rec['rows']
+    table = pd.DataFrame(rows)
+    if len(table):
+        table = table.sort_values(['run_id', 'snapshot']).reset_index(drop=True)
+    table.to_parquet(out / 'labels.parquet', index=False)
+    table.to_csv(out / 'labels.csv', index=False)
+    return table
+
+
+def write_datasheet(out: Path, spec: dict, labels, manifest: dict, commit: str) -> None:
+    """Write the dataset's README.md: what it holds, how it was made, how to load it."""
+    runs = spec['runs']
+    done = [r for r in runs if manifest.get(r['id'], {}).get('status') == 'done']
+    failed = [r for r in runs if manifest.get(r['id'], {}).get('status') == 'failed']
+    sim_s = sum(manifest[r['id']].get('simulated_s', 0.0) for r in done)
+    core_s = sum(manifest[r['id']].get('wall_s', 0.0) for r in done)
+    lines = [
+        f'# Dataset `{spec["name"]}`',
+        '',
+        f'Made by `rotor-vib dataset {Path(spec["source"]).name}` (rotor_vib '
+        f'{labels.software_version.iloc[0] if len(labels) else "?"}, commit {commit or "?"}) '
+        f'from `spec.yaml` (a copy of the spec). {len(done)} of {len(runs)} runs done'
+        + (f', {len(failed)} failed (rerun the command to retry them)' if failed else '') + '.',
+        '',
+        '## Load',
+        '',
+        '```python',
+        'import pandas as pd, zarr',
+        "labels, waves = pd.read_parquet('labels.parquet'), zarr.open_group('waveforms.zarr')",
+        'x = waves[labels.sensor_set[0]][labels.offset[0]]  # (channels, samples) of row 0',
+        '```',
+        '',
+        '`labels.parquet` (and `labels.csv`): a row per snapshot; `file` and `offset` locate its '
+        'samples (`waveforms.zarr/<sensor set>`, row `offset`); `channels`, `units` and '
+        '`sample_rate_hz` say what the rows hold; `split` is by run (stratified by `label`); '
+        "`rul_s` is the remaining useful life of a progression's snapshot (empty otherwise); "
+        "`*_hz` columns are the bearings' characteristic frequencies at the snapshot's speed.",
+        '',
+        '## Counts',
+        '',
+    ]
+    if len(labels):
+        counts = labels.groupby(['label', 'split']).size().unstack(fill_value=0)
+        cols = [s for s in SPLITS if s in counts.columns]
+        lines.append('| label | ' + ' | '.join(cols) + ' | runs |')
+        lines.append('| --- |' + ' --- |' * (len(cols) + 1))
+        per_run = labels.groupby('label').run_id.nunique()
+        for label, row in counts.iterrows():
+            lines.append(f'| {label} | ' + ' | '.join(str(int(row[c])) for c in cols)
+                         + f' | {per_run[label]} |')
+        lines += ['', '## Parameter ranges', '']
+        for col in ('speed_rpm', 'severity', 'noise_scale', 'rul_s', 'sample_rate_hz'):
+            v = labels[col].dropna()
+            if len(v):
+                lines.append(f'- `{col}`: {v.min():g} to {v.max():g}')
+        for col in ('maneuver', 'sensor_set', 'fault_type'):
+            lines.append(f'- `{col}`: {", ".join(sorted(labels[col].astype(str).unique()))}')
+    lines += [
+        '',
+        '## How it was made',
+        '',
+        f'Each snapshot is simulated from rest: {spec["settle_s"]:g} s dropped, then '
+        f'{spec["snapshot_s"]:g} s of the sensor set kept (reduced-order engine, flexible '
+        f'casings as the base scenario `{Path(spec["base_scenario"]).name}` sets them). '
+        f'Sampling: {spec["sampling"]}, seed {spec["seed"]}; each run its own seed (noise, '
+        'bearing slip). Faults as in `rotor-vib simulate` (README, "Faults"); a progression '
+        "holds each snapshot's severity where its growth law reaches it at that operating time.",
+        '',
+        f'Throughput: {sim_s:.1f} simulated s in {core_s:.1f} core-s '
+        f'({sim_s / core_s if core_s else 0:.2f} simulated s per core-second, set-up included).',
+        '',
+    ]
+    (out / 'README.md').write_text('\n'.join(lines))

@@ -1,0 +1,191 @@
+"""One dataset run on a worker: its snapshots simulated, written into the store, labelled.
+
+Each snapshot is its own simulation from rest: ``settle_s`` simulated and dropped (the contacts
+and the start-up transient), then ``snapshot_s`` of the sensor set kept. A progression's
+snapshots hold its fault at the severity its growth law reaches at each snapshot's operating time
+(the slow growth between snapshots applied, not simulated at full rate).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from pathlib import Path
+import time
+
+import numpy as np
+
+from .. import __version__
+from ..scenario import load_scenario, PiecewiseLinear, Profiles
+from ..units import RAD_S_PER_RPM as RPM
+
+
+def _profiles(run: dict, spec: dict, duration_s: float) -> Profiles | None:
+    """Return the run's input profiles, or None for a steady run (set on the scenario)."""
+    m = spec['maneuvers'][run['maneuver']]
+    if m['kind'] == 'steady':
+        return None
+    t0 = m['start_s']
+    if m['kind'] == 'scenario':
+        prof = load_scenario(m['scenario']).profiles()
+
+        def shifted(p):
+            return None if p is None else PiecewiseLinear(p.t - t0, p.y)
+
+        return Profiles(shifted(prof.speed_rad_s), shifted(prof.angular_velocity_body),
+                        shifted(prof.velocity_body))
+    from ..analysis.bagread import read_flight_inputs
+
+    fl = read_flight_inputs(m['bag'])
+    if len(fl.speed_t) == 0 or len(fl.twist_t) == 0:
+        raise ValueError(f'{m["bag"]}: no spool speed or twist recorded')
+    start = fl.start_s + t0
+    if start + duration_s > max(fl.speed_t[-1], fl.twist_t[-1]):
+        raise ValueError(f'{m["bag"]}: the flight ends before {t0 + duration_s:g} s')
+    return Profiles(
+        PiecewiseLinear(fl.speed_t - start, fl.speed_rpm * RPM),
+        PiecewiseLinear(fl.twist_t - start, fl.rates_rad_s),
+        PiecewiseLinear(fl.twist_t - start, fl.velocity_m_s),
+    )
+
+
+def snapshot_scenario(spec: dict, run: dict, k: int):
+    """Return the scenario of snapshot ``k`` of ``run`` and its input profiles (or None)."""
+    sc = load_scenario(spec['base_scenario'])
+    snap = run['snapshots'][k]
+    sc.name = f'{run["name"]}_{k:04d}'
+    sc.duration_s = spec['settle_s'] + spec['snapshot_s']
+    m = spec['maneuvers'][run['maneuver']]
+    sc.speed_times_s, sc.speeds_rpm = [0.0], [run['speed_rpm']]
+    if m['kind'] == 'steady':
+        w, v = m['angular_velocity_rad_s'], m['velocity_m_s']
+        if any(w) or any(v):
+            sc.maneuver_times_s, sc.angular_velocity_body, sc.velocity_body = [0.0], [w], [v]
+        else:
+            sc.maneuver_times_s, sc.angular_velocity_body, sc.velocity_body = [], [], []
+    seed = (run['seed'] + 7919 * k) % 2**31
+    sensors = dict(spec['sensor_sets'][run['sensor_set']])
+    sensors['seed'] = seed
+    sensors['noise_scale'] = run['noise_scale']
+    sc.sensors = sensors
+    if run['fault'] is None:
+        sc.faults = []
+    else:
+        sc.faults = [dict(run['fault'], severity=snap['severity'], seed=seed)]
+    return sc, _profiles(run, spec, sc.duration_s)
+
+
+def simulate_snapshot(spec: dict, run: dict, k: int) -> dict:
+    """Simulate snapshot ``k``; returns its samples (channels, n), channels and ground truth."""
+    from ..offline import build_simulation
+
+    sc, profiles = snapshot_scenario(spec, run, k)
+    sim = build_simulation(sc, profiles)
+    batches = []
+    for _ in sim.run(sc.duration_s):
+        batches += sim.take_sensor_batches()
+    batches += sim.take_sensor_batches()
+    rate = sim.sensors.rate_hz
+    first = int(round(spec['settle_s'] * rate))
+    n = int(round(spec['snapshot_s'] * rate))
+    samples = np.concatenate([b.samples for b in batches])
+    index = np.concatenate([b.first_sample_index + np.arange(len(b.samples)) for b in batches])
+    keep = (index >= first) & (index < first + n)
+    if keep.sum() != n or np.any(np.diff(index[keep]) != 1):
+        raise RuntimeError(f'snapshot {k}: {keep.sum()} of {n} sensor samples')
+    if not np.all(np.isfinite(samples[keep])):
+        raise RuntimeError(f'snapshot {k}: the simulation gave non-finite samples')
+    b0 = batches[0]
+    speed_rad_s = profiles.speed_rad_s(sc.duration_s)[0] if profiles else run['speed_rpm'] * RPM
+    truth = sim.faults.truth(sc.duration_s, speed_rad_s, sim.system) if sim.faults else []
+    bearings = {
+        s.name: {key: r * speed_rad_s / (2 * math.pi)
+                 for key, r in s.ball_bearing.frequency_ratios().items()}
+        for s in sim.model.definition.supports if s.ball_bearing is not None
+    }
+    return {
+        'samples': samples[keep].T.astype(np.float32),
+        'channels': list(b0.channel_names),
+        'units': list(b0.units),
+        'kinds': list(b0.kinds),
+        'rate_hz': rate,
+        'truth': truth,
+        'bearings': bearings,
+        'speed_rpm': speed_rad_s / RPM,
+        'simulated_s': sc.duration_s,
+    }
+
+
+def label_row(spec: dict, run: dict, k: int, snap: dict, out: dict, commit: str) -> dict:
+    """Return the labels table's row for snapshot ``k`` of ``run`` (see the datasheet)."""
+    s = run['snapshots'][k]
+    truth = out['truth'][0] if out['truth'] else None
+    row = {
+        'run_id': run['id'],
+        'run_name': run['name'],
+        'snapshot': k,
+        'split': run['split'],
+        'label': run['label'],
+        'fault_type': run['fault_type'],
+        'location': truth.location if truth else '',
+        'severity': s['severity'],
+        'severity_level': run['severity_level'],
+        'fault_size': truth.size if truth else 0.0,
+        'fault_size_unit': truth.size_unit if truth else '',
+        'onset_s': 0.0 if truth else math.nan,
+        'operating_time_s': s['operating_time_s'],
+        'rul_s': s['rul_s'],
+        'speed_rpm': out['speed_rpm'],
+        'maneuver': run['maneuver'],
+        'sensor_set': run['sensor_set'],
+        'channels': ','.join(out['channels']),
+        'units': ','.join(out['units']),
+        'sample_rate_hz': out['rate_hz'],
+        'n_samples': out['samples'].shape[1],
+        'noise_scale': run['noise_scale'],
+        'seed': run['seed'],
+        'software_version': __version__,
+        'commit': commit,
+        'file': f'waveforms.zarr/{run["sensor_set"]}',
+        'offset': run['first_row'] + k,
+    }
+    for bearing, freqs in out['bearings'].items():
+        for key, f in freqs.items():
+            row[f'{key}_{bearing}_hz'] = f
+    return row
+
+
+def run_dataset_run(run_id: int, run: dict, spec: dict, out_dir: str, commit: str) -> dict:
+    """Simulate every snapshot of one run into the store; returns its manifest line.
+
+    Never raises: a failure is reported in the line (the rerun retries it). The samples are
+    written row by row into the run's own chunks, so workers never write the same chunk and a
+    run killed half-way is simply rewritten.
+    """
+    import zarr
+
+    t0 = time.time()
+    line = {'run': run_id, 'name': run['name'], 'version': __version__, 'worker_pid': os.getpid()}
+    try:
+        store = zarr.open_array(str(Path(out_dir) / 'waveforms.zarr' / run['sensor_set']),
+                                mode='r+')
+        rows, simulated = [], 0.0
+        for k in range(len(run['snapshots'])):
+            out = simulate_snapshot(spec, run, k)
+            if tuple(store.shape[1:]) != out['samples'].shape:
+                raise RuntimeError(f'snapshot {k}: {out["samples"].shape} samples, the store '
+                                   f'holds {tuple(store.shape[1:])}')
+            store[run['first_row'] + k] = out['samples']
+            rows.append(label_row(spec, run, k, run['snapshots'][k], out, commit))
+            simulated += out['simulated_s']
+        if spec['bags']:
+            from ..offline import simulate_to_bag
+
+            sc, profiles = snapshot_scenario(spec, run, 0)
+            if profiles is None:  # a bag of the first snapshot, to replay into ROS
+                simulate_to_bag(sc, Path(out_dir) / 'bags' / run['name'])
+        line.update(status='done', rows=rows, simulated_s=simulated)
+    except Exception as err:  # noqa: BLE001 - a failing run is reported, the dataset goes on
+        line.update(status='failed', error=f'{type(err).__name__}: {err}')
+    line['wall_s'] = time.time() - t0
+    return line

@@ -1,0 +1,354 @@
+"""A dataset spec (``rotor-vib dataset SPEC.yaml``): validated, and expanded into runs.
+
+See :mod:`rotor_vib_node.dataset` for the file's fields. Everything a worker needs goes into
+plain dicts (sent to Dask workers); a run's identity (its id, name, seed and split) follows from
+the spec alone, so a rerun of the same spec finds the same runs.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+import os
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..errors import ConfigError
+from ..validation import Fields, load_yaml
+
+# fault type -> the code in run names (CWRU and Paderborn style: OR, IR, B; N for normal)
+CODES = {
+    'healthy': 'N',
+    'outer_race_spall': 'OR',
+    'inner_race_spall': 'IR',
+    'ball_spall': 'B',
+    'rub': 'RUB',
+    'crack': 'CRK',
+    'unbalance_change': 'UNB',
+    'oil_loss': 'OIL',
+    'damper_wear': 'SFD',
+    'spring_crack': 'SPR',
+}
+SPLITS = ('train', 'validation', 'test')
+
+
+def _path(spec_path: str, value: str) -> str:
+    return os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(spec_path)), value))
+
+
+def _file(f: Fields, key: str, spec_path: str, folder: bool = False) -> str:
+    path = _path(spec_path, f.text(key))
+    if not (os.path.isdir(path) if folder else os.path.isfile(path)):
+        raise ConfigError(f.source, f.field(key), f'no such {"folder" if folder else "file"}: '
+                          f'{path}')
+    return path
+
+
+def _choices(f: Fields, key: str, default, bounds: dict) -> Any:
+    """Return a list of numbers (grid or random pick) or {min, max} (random draws)."""
+    raw = f.raw(key, default)
+    if isinstance(raw, dict):
+        r = f.sub(key)
+        out = {'min': r.number('min', **bounds), 'max': r.number('max', **bounds)}
+        r.done()
+        if out['max'] < out['min']:
+            raise ConfigError(f.source, f.field(key), 'max is below min')
+        return out
+    if not isinstance(raw, list):
+        raw = [raw]
+        f.data = {**f.data, key: raw}
+    values = f.numbers(key, default=default, **bounds)
+    if not values:
+        raise ConfigError(f.source, f.field(key), 'must not be empty')
+    return values
+
+
+def _maneuver(f: Fields, spec_path: str) -> dict:
+    """Return a steady maneuver (body rates, velocity), a scenario's profiles or a flight's."""
+    if f.has('bag'):
+        m = {'kind': 'bag', 'bag': _file(f, 'bag', spec_path, folder=True),
+             'start_s': f.number('start_s', 0.0, nonnegative=True)}
+    elif f.has('scenario'):
+        m = {'kind': 'scenario', 'scenario': _file(f, 'scenario', spec_path),
+             'start_s': f.number('start_s', 0.0, nonnegative=True)}
+    else:
+        m = {
+            'kind': 'steady',
+            'angular_velocity_rad_s': f.numbers('angular_velocity_rad_s', 3, [0.0, 0.0, 0.0],
+                                                minimum=-20.0, maximum=20.0),
+            'velocity_m_s': f.numbers('velocity_m_s', 3, [0.0, 0.0, 0.0], minimum=-1000.0,
+                                      maximum=1000.0),
+        }
+    f.done()
+    return m
+
+
+def load_spec(path: str | Path) -> dict:
+    """Validate a dataset spec (module docstring); returns a plain dict with its ``runs``."""
+    from ..model.assembly import load_model
+    from ..model.faults import fault_cracks, fault_elements, parse_fault
+    from ..scenario import load_scenario
+    from ..sensors import parse_sensors
+    from ..solver.system import RotorSystem
+
+    path = str(path)
+    f = Fields(load_yaml(path), path)
+    base_path = _file(f, 'base_scenario', path)
+    base = load_scenario(base_path)
+    spec: dict[str, Any] = {
+        'name': f.text('name'),
+        'source': path,
+        'base_scenario': base_path,
+        'settle_s': f.number('settle_s', 0.05, nonnegative=True, maximum=60.0),
+        'snapshot_s': f.number('snapshot_s', 0.5, positive=True, maximum=600.0),
+        'seed': f.integer('seed', 0, minimum=0),
+        'sampling': f.text('sampling', 'grid', choices=('grid', 'random')),
+        'n_runs': f.integer('n_runs', 100, minimum=1, maximum=10**6),
+        'repeats': f.integer('repeats', 1, minimum=1, maximum=10**5),
+        'bags': f.boolean('bags', False),
+        'expected_accuracy': f.number('expected_accuracy', 0.0, minimum=0.0, maximum=1.0),
+    }
+    sp = f.sub('splits', {'train': 0.6, 'validation': 0.2, 'test': 0.2})
+    splits = {k: sp.number(k, 0.0, minimum=0.0, maximum=1.0) for k in SPLITS}
+    sp.done()
+    if not math.isclose(sum(splits.values()), 1.0, abs_tol=1e-9):
+        raise ConfigError(path, 'splits', f'the fractions add up to {sum(splits.values()):g}, '
+                          'not 1')
+    spec['splits'] = splits
+    spec['speed_rpm'] = _choices(f, 'speed_rpm', base.speeds_rpm[-1:],
+                                 {'minimum': 0.0, 'maximum': 2e5})
+    spec['noise_scale'] = _choices(f, 'noise_scale', [1.0], {'minimum': 0.0, 'maximum': 1e6})
+    mf = f.sub('maneuvers', {'level': {}})
+    spec['maneuvers'] = {str(k): _maneuver(mf.sub(k), path) for k in list(mf.data)}
+    mf.done()
+    if not spec['maneuvers']:
+        raise ConfigError(path, 'maneuvers', 'must not be empty')
+    # the sensor sets: files with a sensors mapping (default: the base scenario's)
+    model = load_model(base.rotor_path, base.casing_model)
+    sets_f = f.sub('sensor_sets', {})
+    sets = {}
+    for key in list(sets_f.data):
+        file = _file(sets_f, key, path)
+        data = load_yaml(file)
+        data = data.get('sensors') if isinstance(data, dict) and 'sensors' in data else data
+        parse_sensors(data, file, model)  # refused here, naming the file's field
+        sets[str(key)] = data
+    sets_f.done()
+    if not sets:
+        if base.sensors is None:
+            raise ConfigError(path, 'sensor_sets', 'the base scenario has no sensors: name a '
+                              'sensor set')
+        sets = {'base': base.sensors}
+    spec['sensor_sets'] = sets
+    # the classes: a label, a fault (none: healthy) and its severities
+    classes = []
+    for c in f.subs('classes', allow_empty=False):
+        fault = c.raw('fault', None)
+        entry = {'label': c.text('label'), 'fault': fault,
+                 'severities': c.numbers('severities', default=[1.0], positive=True)}
+        c.done()
+        classes.append(entry)
+    labels = [c['label'] for c in classes]
+    if len(set(labels)) != len(labels):
+        raise ConfigError(path, 'classes', 'labels must be unique')
+    spec['classes'] = classes
+    progressions = []
+    for p in f.subs('progressions', []):
+        entry = {
+            'label': p.text('label'),
+            'fault': p.raw('fault'),
+            'severity': p.number('severity', 1.0, positive=True),
+            'failure_severity': p.number('failure_severity', positive=True),
+            'snapshot_every_s': p.number('snapshot_every_s', positive=True),
+            'snapshots': p.integer('snapshots', minimum=1, maximum=10**4),
+            'runs': p.integer('runs', 1, minimum=1, maximum=10**4),
+        }
+        p.done()
+        progressions.append(entry)
+    spec['progressions'] = progressions
+    f.done()
+    # every fault is checked against the model now (the error names the spec's field)
+    system = None
+    for where, items in [(f'classes[{i}].fault', c['fault']) for i, c in enumerate(classes)
+                         if c['fault'] is not None] + [
+            (f'progressions[{i}].fault', p['fault']) for i, p in enumerate(progressions)]:
+        fault = _fault_dict(items, 1.0)
+        if not isinstance(fault, dict):
+            raise ConfigError(path, where, f'expected a fault mapping, got {fault!r}')
+        if system is None or fault.get('type') in ('rub', 'crack'):
+            system = RotorSystem(
+                model,
+                fault_elements=fault_elements([fault], path, model, path=where),
+                fault_cracks=fault_cracks([fault], path, model, path=where),
+            )
+        parse_fault(Fields(fault, path, where), system)
+        if isinstance(items, dict) and 'growth' in items and where.startswith('classes'):
+            raise ConfigError(path, f'{where}.growth', 'a class is a snapshot at one severity; '
+                              'growth belongs to a progression')
+    for i, p in enumerate(progressions):
+        if not isinstance(p['fault'], dict) or 'growth' not in p['fault']:
+            raise ConfigError(path, f'progressions[{i}].fault.growth', 'missing (a progression '
+                              'grows its fault with operating time)')
+        if p['failure_severity'] <= p['severity']:
+            raise ConfigError(path, f'progressions[{i}].failure_severity', 'must exceed severity')
+    spec['runs'] = make_runs(spec)
+    return spec
+
+
+def _fault_dict(fault: Any, severity: float, growth: bool = False) -> dict:
+    """Return a class's or progression's fault mapping at ``severity``, onset 0."""
+    if not isinstance(fault, dict):
+        return fault  # parse_faults names the problem
+    out = {k: v for k, v in fault.items() if growth or k != 'growth'}
+    out['severity'] = float(severity)
+    out['onset_s'] = 0.0
+    return out
+
+
+def _pick(rng: np.random.Generator, values):
+    if isinstance(values, dict):
+        return float(rng.uniform(values['min'], values['max']))
+    return values[int(rng.integers(len(values)))]
+
+
+def run_seed(spec_seed: int, run_id: int) -> int:
+    """Return the seed of run ``run_id`` (noise, slip): distinct per run, from the spec's seed."""
+    return int(np.random.SeedSequence([spec_seed, run_id]).generate_state(1)[0])
+
+
+def make_runs(spec: dict) -> list[dict]:
+    """Return the runs of a validated spec: grid or seeded random, then the progressions.
+
+    Each: id, name, class label, fault mapping (None healthy), severity and its level, speed,
+    maneuver, sensor set, noise scale, seed, split, and its snapshots (operating time, severity,
+    remaining useful life; one for a class run).
+    """
+    combos = []
+    classes = spec['classes']
+    class_levels = [(c, k) for c in classes for k in range(len(c['severities']))]
+    axes = (spec['speed_rpm'], list(spec['maneuvers']), list(spec['sensor_sets']),
+            spec['noise_scale'])
+    if spec['sampling'] == 'grid':
+        for name, v in (('speed_rpm', axes[0]), ('noise_scale', axes[3])):
+            if isinstance(v, dict):
+                raise ConfigError(spec['source'], name, 'a grid needs a list of values')
+        for (c, k), speed, man, sset, noise in itertools.product(class_levels, *axes):
+            for rep in range(spec['repeats']):
+                combos.append((c, k, speed, man, sset, noise, rep))
+    else:
+        rng = np.random.default_rng(spec['seed'])
+        for rep in range(spec['n_runs']):
+            c, k = class_levels[int(rng.integers(len(class_levels)))]
+            combos.append((c, k, _pick(rng, axes[0]), _pick(rng, axes[1]), _pick(rng, axes[2]),
+                           _pick(rng, axes[3]), rep))
+    runs = []
+    for c, k, speed, man, sset, noise, rep in combos:
+        sev = c['severities'][k] if c['fault'] is not None else 0.0
+        runs.append({
+            'label': c['label'],
+            'fault': None if c['fault'] is None else _fault_dict(c['fault'], sev),
+            'severity': sev,
+            'severity_level': k + 1 if c['fault'] is not None else 0,
+            'speed_rpm': float(speed),
+            'maneuver': man,
+            'sensor_set': sset,
+            'noise_scale': float(noise),
+            'repeat': rep,
+            'snapshots': [{'operating_time_s': 0.0, 'severity': sev, 'rul_s': math.nan}],
+        })
+    first = (_pick(np.random.default_rng(0), axes[0]) if isinstance(axes[0], dict)
+             else axes[0][0])
+    for p in spec['progressions']:
+        for rep in range(p['runs']):
+            snaps = _progression(p)
+            runs.append({
+                'label': p['label'],
+                'fault': _fault_dict(p['fault'], p['severity']),
+                'severity': p['severity'],
+                'severity_level': 0,
+                'speed_rpm': float(first),
+                'maneuver': axes[1][0],
+                'sensor_set': axes[2][0],
+                'noise_scale': float(axes[3][0] if isinstance(axes[3], list) else 1.0),
+                'repeat': rep,
+                'snapshots': snaps,
+                'progression': True,
+            })
+    rows: dict[str, int] = {}  # per sensor set: its array's rows so far
+    for i, r in enumerate(runs):
+        r['id'] = i
+        r['seed'] = run_seed(spec['seed'], i)
+        fault_type = 'healthy' if r['fault'] is None else r['fault'].get('type', '?')
+        location = '' if r['fault'] is None else f'_{r["fault"].get("location", "")}'
+        level = r['severity_level'] if not r.get('progression') else 'P'
+        r['name'] = (f'{CODES.get(fault_type, "F")}{level}{location}_{r["speed_rpm"]:.0f}rpm_'
+                     f'{r["maneuver"]}_{i:05d}')
+        r['fault_type'] = fault_type
+        r['first_row'] = rows.get(r['sensor_set'], 0)
+        rows[r['sensor_set']] = r['first_row'] + len(r['snapshots'])
+    _assign_splits(runs, spec)
+    return runs
+
+
+def _progression(p: dict) -> list[dict]:
+    """Return a progression's snapshots: operating time, severity, remaining useful life.
+
+    The severity grows by the fault's law with operating time (``growth.factor``: the faults'
+    own law); the run fails where it reaches ``failure_severity`` (found by bisection on the
+    law, which grows monotonically), so the remaining useful life of snapshot k is that time
+    minus its own.
+    """
+    from ..model.faults.base import parse_growth
+
+    growth = parse_growth(Fields(dict(p['fault']['growth']), 'progression'))
+
+    def severity(t: float) -> float:
+        return p['severity'] * growth.factor(t)
+
+    lo, hi = 0.0, p['snapshot_every_s']
+    while severity(hi) < p['failure_severity'] and hi < 1e12:
+        lo, hi = hi, 2.0 * hi
+    if severity(hi) < p['failure_severity']:
+        t_fail = math.inf  # capped below the failure severity: it never fails
+    else:
+        for _ in range(200):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if severity(mid) < p['failure_severity'] else (lo, mid)
+        t_fail = hi
+    snaps = []
+    for k in range(p['snapshots']):
+        t = k * p['snapshot_every_s']
+        if t >= t_fail:
+            break
+        snaps.append({'operating_time_s': t, 'severity': severity(t), 'rul_s': t_fail - t})
+    return snaps
+
+
+def _assign_splits(runs: list[dict], spec: dict) -> None:
+    """Give every run a split, by run (its snapshots with it), stratified by class label.
+
+    Per label, the runs in an order drawn from the spec's seed, cut by the fractions (rounded,
+    every split that has a fraction getting at least one run where the label has enough).
+    """
+    rng = np.random.default_rng([spec['seed'], 1])
+    fractions = spec['splits']
+    by_label: dict[str, list[dict]] = {}
+    for r in runs:
+        by_label.setdefault(r['label'], []).append(r)
+    for group in by_label.values():
+        order = rng.permutation(len(group))
+        n = len(group)
+        counts = {k: int(round(fractions[k] * n)) for k in SPLITS}
+        for k in SPLITS:
+            wanted = sum(1 for s in SPLITS if fractions[s] > 0)
+            if fractions[k] > 0 and counts[k] == 0 and n >= wanted:
+                counts[k] = 1
+        while sum(counts.values()) > n:
+            biggest = max(SPLITS, key=lambda s: counts[s])
+            counts[biggest] -= 1
+        counts['train'] += n - sum(counts.values())
+        names = [s for s in SPLITS for _ in range(counts[s])]
+        for pos, j in enumerate(order):
+            group[j]['split'] = names[pos]

@@ -1,0 +1,163 @@
+"""The baseline that proves a dataset's labels: features, a classifier, a severity regression.
+
+``python scripts/baseline_detector.py DIR [--target fault_type] [--shuffle-labels SEED]
+[--min-accuracy A] [--out DIR/baseline]``
+
+Extracts standard features of every snapshot (``rotor_vib_node.analysis.features``: RMS,
+kurtosis, crest factor, envelope-spectrum lines at the bearings' characteristic frequencies,
+1x/2x of the probes on the tach's shaft angle), trains a random forest on the train split and
+reports on the test split: accuracy and the confusion matrix (``confusion.png``,
+``baseline.json``), and a random-forest regression of the severity of the faulted snapshots (mean
+absolute error; R^2 where the test split's severities vary). Exits 1 if the accuracy is below
+``--min-accuracy`` (default: the spec's ``expected_accuracy``, from DIR/spec.yaml): labels that
+do not match their signals fail loudly. ``--shuffle-labels SEED`` permutes the labels between
+runs first (a run's snapshots keep one label): the accuracy must then drop to chance.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+import sys
+
+import numpy as np
+
+
+def load_features(folder: Path):
+    """Return (labels table, feature matrix, feature names) of the dataset in ``folder``."""
+    import pandas as pd
+    import zarr
+
+    from rotor_vib_node.analysis.features import LINES, snapshot_features
+
+    labels = pd.read_parquet(folder / 'labels.parquet')
+    group = zarr.open_group(str(folder / 'waveforms.zarr'), mode='r')
+    rows = []
+    for _, row in labels.iterrows():
+        arr = group[row.sensor_set]
+        bearings = {}
+        for col in labels.columns:
+            if col.endswith('_hz') and col.split('_')[0] in LINES:
+                key, bearing = col[:-3].split('_', 1)
+                bearings.setdefault(bearing, {})[key] = float(row[col])
+        rows.append(snapshot_features(arr[int(row.offset)], arr.attrs['channels'],
+                                      arr.attrs['kinds'], float(row.sample_rate_hz), bearings))
+    names = sorted(set().union(*rows))
+    X = np.array([[r.get(k, 0.0) for k in names] for r in rows])
+    return labels, X, names
+
+
+def shuffled(labels, target: str, seed: int):
+    """Return ``labels[target]`` permuted between runs (a run's snapshots keep one label)."""
+    per_run = labels.groupby('run_id')[target].first()
+    perm = np.random.default_rng(seed).permutation(per_run.values)
+    mapping = dict(zip(per_run.index, perm))
+    return labels.run_id.map(mapping).values
+
+
+def evaluate(labels, X, y, out: Path | None = None, seed: int = 0) -> dict:
+    """Train on the train split, test on the test split; returns the figures (and plots)."""
+    from sklearn.ensemble import RandomForestClassifier, RandomForestRegressor
+    from sklearn.metrics import confusion_matrix, r2_score
+
+    train = (labels.split == 'train').values
+    test = (labels.split == 'test').values
+    clf = RandomForestClassifier(n_estimators=300, random_state=seed, class_weight='balanced')
+    clf.fit(X[train], y[train])
+    pred = clf.predict(X[test])
+    classes = sorted(set(y))
+    cm = confusion_matrix(y[test], pred, labels=classes)
+    accuracy = float(np.mean(pred == y[test]))
+    result = {
+        'accuracy': accuracy,
+        'chance': float(max(np.mean(y[test] == c) for c in classes)),
+        'classes': classes,
+        'confusion': cm.tolist(),
+        'n_train': int(train.sum()),
+        'n_test': int(test.sum()),
+    }
+    faulted = (labels.fault_type != 'healthy').values
+    tr, te = train & faulted, test & faulted
+    sev = labels.severity.values
+    if tr.sum() >= 2 and te.sum() >= 1 and np.ptp(sev[tr]) > 0:
+        reg = RandomForestRegressor(n_estimators=300, random_state=seed).fit(X[tr], sev[tr])
+        p = reg.predict(X[te])
+        result['severity'] = {
+            'mae': float(np.mean(np.abs(p - sev[te]))),
+            'r2': float(r2_score(sev[te], p)) if np.ptp(sev[te]) > 0 else None,
+            'n_test': int(te.sum()),
+        }
+    if out is not None:
+        out.mkdir(parents=True, exist_ok=True)
+        (out / 'baseline.json').write_text(json.dumps(result, indent=2))
+        import matplotlib
+
+        matplotlib.use('Agg')
+        import matplotlib.pyplot as plt
+
+        fig, ax = plt.subplots(figsize=(1.2 * len(classes) + 3, 1.0 * len(classes) + 2.5))
+        ax.imshow(cm, cmap='Blues')
+        for i in range(len(classes)):
+            for j in range(len(classes)):
+                ax.text(j, i, cm[i, j], ha='center', va='center')
+        ax.set_xticks(range(len(classes)), classes, rotation=30, ha='right')
+        ax.set_yticks(range(len(classes)), classes)
+        ax.set_xlabel('predicted')
+        ax.set_ylabel('true')
+        ax.set_title(f'test split: accuracy {accuracy:.2f} ({result["n_test"]} snapshots)')
+        fig.tight_layout()
+        fig.savefig(out / 'confusion.png', dpi=110)
+        plt.close(fig)
+    return result
+
+
+def main(argv=None) -> int:
+    """Run the baseline (module docstring)."""
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument('dataset', type=Path)
+    p.add_argument('--target', default='fault_type', help='label column (default fault_type)')
+    p.add_argument('--shuffle-labels', type=int, default=None, metavar='SEED')
+    p.add_argument('--min-accuracy', type=float, default=None)
+    p.add_argument('--out', type=Path, default=None, help='default: DATASET/baseline')
+    args = p.parse_args(argv)
+    folder = args.dataset
+    if not (folder / 'labels.parquet').exists():
+        print(f'error: {folder} holds no dataset (no labels.parquet)', file=sys.stderr)
+        return 2
+    labels, X, names = load_features(folder)
+    if args.target not in labels.columns:
+        print(f'error: no label column {args.target!r}', file=sys.stderr)
+        return 2
+    y = labels[args.target].astype(str).values
+    if args.shuffle_labels is not None:
+        y = shuffled(labels, args.target, args.shuffle_labels).astype(str)
+    out = args.out or folder / ('baseline' if args.shuffle_labels is None else
+                                f'baseline_shuffled_{args.shuffle_labels}')
+    result = evaluate(labels, X, y, out)
+    minimum = args.min_accuracy
+    if minimum is None:
+        import yaml
+
+        spec = yaml.safe_load((folder / 'spec.yaml').read_text()) or {}
+        minimum = float(spec.get('expected_accuracy', 0.0))
+    result['min_accuracy'] = minimum
+    (out / 'baseline.json').write_text(json.dumps(result, indent=2))
+    sev = result.get('severity')
+    severity = ''
+    if sev:
+        severity = f'; severity MAE {sev["mae"]:.3f}'
+        if sev['r2'] is not None:
+            severity += f', R^2 {sev["r2"]:.2f}'
+    print(f'{args.target}: accuracy {result["accuracy"]:.3f} on {result["n_test"]} test '
+          f'snapshots (chance {result["chance"]:.3f}, stated {minimum:.2f}); {len(names)} '
+          f'features{severity}; {out}/confusion.png')
+    if result['accuracy'] < minimum:
+        print(f'FAILED: accuracy {result["accuracy"]:.3f} below the stated {minimum:.2f}: do the '
+              'labels match the signals?', file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

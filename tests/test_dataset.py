@@ -1,0 +1,234 @@
+"""Labelled datasets (``rotor-vib dataset``): generated from a clean clone, loaded in one line.
+
+The packaged smoke spec end to end on two workers (the layout, the labels, splits by run,
+run-to-failure labels), the baseline detector reaching the stated accuracy and dropping to
+chance on shuffled labels, a rerun skipping finished runs, a worker killed mid-dataset, the same
+run reproduced bit for bit, and bad specs refused naming the field.
+"""
+
+import json
+import math
+import os
+from pathlib import Path
+import signal
+import subprocess
+import sys
+
+from conftest import REPO
+import numpy as np
+import pytest
+from rotor_vib_node.dataset import generate, load_spec
+from rotor_vib_node.dataset.runs import simulate_snapshot
+from rotor_vib_node.errors import ConfigError
+
+SMOKE = REPO / 'config' / 'datasets' / 'smoke.yaml'
+BASELINE = REPO / 'scripts' / 'baseline_detector.py'
+
+
+def quiet(_message):
+    pass
+
+
+@pytest.fixture(scope='module')
+def smoke(tmp_path_factory):
+    out = tmp_path_factory.mktemp('smoke')
+    spec = load_spec(SMOKE)
+    result = generate(spec, out, n_workers=2, progress=quiet)
+    return spec, out, result
+
+
+def test_the_smoke_dataset_loads_in_one_line_with_its_labels(smoke):
+    spec, out, result = smoke
+    assert result['all_done'] and result['failed'] == 0
+    import pandas as pd
+    import zarr
+
+    # the datasheet's one-liner
+    labels = pd.read_parquet(out / 'labels.parquet')
+    waves = zarr.open_group(out / 'waveforms.zarr')
+    x = waves[labels.sensor_set[0]][labels.offset[0]]
+    assert x.shape == (8, 2560) and x.dtype == np.float32  # 8 channels, 0.1 s at 25.6 kHz
+    assert len(labels) == sum(len(r['snapshots']) for r in spec['runs']) == result['rows']
+    assert pd.read_csv(out / 'labels.csv').shape == labels.shape
+    arr = waves['base']
+    assert arr.attrs['channels'][:2] == ['acc_left_y', 'acc_right_y']
+    assert not np.isnan(arr[:]).any()  # every row written
+    assert sorted(labels.offset) == list(range(arr.shape[0]))
+    # splits by run: a run (and its seed) in one split only, every class in every split
+    assert (labels.groupby('run_id').split.nunique() == 1).all()
+    seeds = labels.groupby('run_id').seed.first()
+    assert seeds.is_unique
+    for split in ('train', 'validation', 'test'):
+        assert set(labels[labels.split == split].label) == set(labels.label)
+    # names as CWRU / Paderborn users read them
+    assert {n[:2] for n in labels.run_name} >= {'N0', 'OR', 'IR', 'B1'}
+    # run to failure: severity grows by the law, the RUL falls by the snapshot interval
+    prog = labels[labels.label == 'outer_race_progression'].sort_values(['run_id', 'snapshot'])
+    one = prog[prog.run_id == prog.run_id.iloc[0]]
+    np.testing.assert_allclose(np.diff(one.operating_time_s), 1200.0)
+    np.testing.assert_allclose(np.diff(one.rul_s), -1200.0)
+    np.testing.assert_allclose(one.severity, 0.5 * np.exp(3e-4 * one.operating_time_s), rtol=1e-9)
+    t_fail = one.operating_time_s.iloc[0] + one.rul_s.iloc[0]
+    assert 0.5 * math.exp(3e-4 * t_fail) == pytest.approx(1.5, rel=1e-9)
+    assert labels[labels.label != 'outer_race_progression'].rul_s.isna().all()
+    # ground truth carried: the faulted bearing's lines at the snapshot's speed
+    row = labels[labels.label == 'outer_race'].iloc[0]
+    assert row.location == 'left' and row.fault_size == pytest.approx(1e-3)  # spall width
+    assert row.fault_size_unit == 'm'
+    assert row.bpfo_left_hz > row.speed_rpm / 60.0 > row.ftf_left_hz
+    sheet = (out / 'README.md').read_text()
+    assert '| outer_race | 6 | 2 | 2 | 10 |' in sheet and 'simulated s per core-second' in sheet
+
+
+def _baseline(out, *args):
+    return subprocess.run([sys.executable, str(BASELINE), str(out), *args],
+                          capture_output=True, text=True, timeout=600)
+
+
+def test_the_baseline_learns_the_labels_and_drops_to_chance_when_they_are_shuffled(smoke):
+    spec, out, _ = smoke
+    r = _baseline(out)
+    assert r.returncode == 0, r.stderr
+    result = json.loads((out / 'baseline' / 'baseline.json').read_text())
+    assert result['accuracy'] >= spec['expected_accuracy'] == 0.8
+    assert (out / 'baseline' / 'confusion.png').stat().st_size > 10000
+    assert result['severity']['mae'] < 0.25  # the progression's severity, on its test run
+    shuffled = []
+    for seed in (1, 2, 3, 4):
+        r = _baseline(out, '--shuffle-labels', str(seed))
+        shuffled.append(json.loads((out / f'baseline_shuffled_{seed}' / 'baseline.json')
+                                   .read_text())['accuracy'])
+        if shuffled[-1] < spec['expected_accuracy']:
+            assert r.returncode == 1 and 'do the labels match the signals' in r.stderr
+    # four classes: chance is about 0.25-0.4 on this test split
+    assert np.mean(shuffled) < 0.55 < result['accuracy']
+
+
+def test_a_rerun_skips_the_finished_runs(smoke):
+    spec, out, _ = smoke
+    lines = (out / 'manifest.jsonl').read_text().splitlines()
+    again = generate(spec, out, n_workers=1, progress=quiet)
+    assert again['ran'] == 0 and again['all_done']
+    assert (out / 'manifest.jsonl').read_text().splitlines() == lines
+
+
+def test_a_run_is_reproduced_bit_for_bit(smoke):
+    spec, out, _ = smoke
+    import zarr
+
+    run = spec['runs'][13]  # an inner-race run
+    got = simulate_snapshot(spec, run, 0)['samples']
+    stored = zarr.open_group(out / 'waveforms.zarr')[run['sensor_set']][run['first_row']]
+    np.testing.assert_array_equal(got, stored)
+    other = dict(run, seed=run['seed'] + 1)
+    assert not np.array_equal(simulate_snapshot(spec, other, 0)['samples'], stored)
+
+
+def _small_spec(tmp_path, text_extra=''):
+    text = SMOKE.read_text().replace('../scenarios/', str(REPO / 'config' / 'scenarios') + '/')
+    text = text.replace('repeats: 5', 'repeats: 2') + text_extra
+    path = tmp_path / 'small.yaml'
+    path.write_text(text)
+    return path
+
+
+def test_a_worker_killed_mid_dataset_loses_no_run(tmp_path):
+    """SIGKILL a worker that holds runs at the first finished one: every run done exactly once.
+
+    The kill is decided on an event (the first finished run), not after a sleep.
+    """
+    from distributed import Client, LocalCluster
+
+    spec = load_spec(_small_spec(tmp_path))
+    cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                           dashboard_address=None, silence_logs=40)
+    killed = []
+    try:
+        with Client(cluster) as client:
+            pids = client.run(os.getpid)
+
+            def kill_a_busy_worker(message):
+                if killed or '[1/' not in message:
+                    return
+                for address, keys in client.processing().items():
+                    if keys and address in pids:
+                        try:
+                            os.kill(pids[address], signal.SIGKILL)
+                        except ProcessLookupError:
+                            continue
+                        killed.append(pids[address])
+                        return
+
+            result = generate(spec, tmp_path / 'out', scheduler=cluster.scheduler_address,
+                              progress=kill_a_busy_worker)
+    finally:
+        cluster.close()
+    assert killed, 'no worker held a run after the first one finished'
+    lines = [json.loads(t) for t in (tmp_path / 'out' / 'manifest.jsonl').read_text().splitlines()]
+    assert sorted(line['run'] for line in lines) == list(range(len(spec['runs'])))
+    assert result['all_done']
+    import zarr
+
+    assert not np.isnan(zarr.open_group(tmp_path / 'out' / 'waveforms.zarr')['base'][:]).any()
+
+
+@pytest.mark.parametrize(
+    'extra,field',
+    [
+        ('splits: {train: 0.5, validation: 0.2, test: 0.2}\n', 'splits'),
+        ('noise_scale: [-1]\n', 'noise_scale[0]'),
+        ('maneuvers: {flight: {bag: nowhere}}\n', 'maneuvers.flight.bag'),
+        ('sensor_sets: {x: nowhere.yaml}\n', 'sensor_sets.x'),
+    ],
+)
+def test_bad_specs_are_refused_naming_the_field(tmp_path, extra, field):
+    text = _small_spec(tmp_path).read_text()
+    key = extra.split(':')[0]
+    kept, inside = [], False
+    for line in text.splitlines():  # the top-level entry and its block go
+        if line.startswith(key + ':'):
+            inside = True
+            continue
+        if inside and line.startswith((' ', '#')):
+            continue
+        inside = False
+        kept.append(line)
+    text = '\n'.join(kept)
+    path = tmp_path / 'bad.yaml'
+    path.write_text(text + '\n' + extra)
+    with pytest.raises(ConfigError, match=field.replace('[', r'\[').replace(']', r'\]')):
+        load_spec(path)
+
+
+def test_a_bad_fault_in_a_class_names_its_field(tmp_path):
+    text = _small_spec(tmp_path).read_text().replace('width_mm: 1.0, depth_mm: 0.02, slip',
+                                                     'width_mm: -1.0, depth_mm: 0.02, slip', 1)
+    path = tmp_path / 'bad.yaml'
+    path.write_text(text)
+    with pytest.raises(ConfigError, match=r'classes\[2\]\.fault\.width_mm'):  # inner race
+        load_spec(path)
+
+
+def test_the_cli_generates_and_reports(tmp_path):
+    spec = _small_spec(tmp_path).read_text()
+    # two classes, one speed: a quick run of the command itself
+    lines = spec.splitlines()
+    keep = []
+    skip = False
+    for line in lines:
+        if line.startswith('  - label: inner_race') or line.startswith('  - label: ball'):
+            skip = True
+        elif line.startswith('  - ') or not line.startswith('  '):
+            skip = False
+        if not skip:
+            keep.append(line)
+    text = '\n'.join(keep).replace('speed_rpm: [18000, 22000]', 'speed_rpm: [20000]')
+    text = text.split('progressions:')[0]
+    path = tmp_path / 'cli.yaml'
+    path.write_text(text)
+    r = subprocess.run([sys.executable, '-m', 'rotor_vib_node.cli', 'dataset', str(path), '--out',
+                        str(tmp_path / 'cli'), '--workers', '1'],
+                       capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    assert '4 done, 0 failed of 4 run' in r.stdout and 'simulated s per core-second' in r.stdout
+    assert Path(tmp_path / 'cli' / 'README.md').exists()
