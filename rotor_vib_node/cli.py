@@ -504,6 +504,12 @@ def _add_dataset(p):
     p.add_argument(
         '--workers', type=_count, default=None, help='LocalCluster workers (default: all cores)'
     )
+    p.add_argument(
+        '--limit',
+        type=_count,
+        default=None,
+        help='only the runs with ids below this, now (a sample to time; rerun to complete)',
+    )
 
 
 @command(
@@ -514,7 +520,9 @@ def _add_dataset(p):
 def _dataset(args) -> int:
     from .dataset import generate, load_spec
 
-    result = generate(load_spec(args.spec), args.out, args.scheduler, args.workers)
+    result = generate(
+        load_spec(args.spec), args.out, args.scheduler, args.workers, limit=args.limit
+    )
     print(
         f'{result["done"]} done, {result["failed"]} failed of {result["ran"]} run '
         f'({result["runs"]} in the spec, {result["rows"]} labelled snapshots) in '

@@ -27,10 +27,11 @@ STATUS_PERIOD_S = 0.25
 INPUT_PERIOD_S = 0.01
 
 
-def build_simulation(sc: Scenario, profiles: Profiles | None = None) -> Simulation:
+def build_simulation(sc: Scenario, profiles: Profiles | None = None, model=None) -> Simulation:
     """Return the scenario's simulation.
 
-    Its rotor read once, its profiles built once unless given.
+    Its rotor read once (or ``model``: the scenario's rotor already assembled, which nothing
+    modifies), its profiles built once unless given.
     """
     from .model.maneuver import body_to_rotor
 
@@ -40,7 +41,8 @@ def build_simulation(sc: Scenario, profiles: Profiles | None = None) -> Simulati
     from .model.assembly import load_model
     from .sensors import parse_sensors
 
-    model = load_model(sc.rotor_path, sc.casing_model)
+    if model is None:
+        model = load_model(sc.rotor_path, sc.casing_model)
     sensors = parse_sensors(sc.sensors, sc.source, model)
     try:
         sim = Simulation(

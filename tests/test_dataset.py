@@ -223,7 +223,7 @@ def test_the_cli_generates_and_reports(tmp_path):
         if not skip:
             keep.append(line)
     text = '\n'.join(keep).replace('speed_rpm: [18000, 22000]', 'speed_rpm: [20000]')
-    text = text.split('progressions:')[0]
+    text = text.split('progressions:')[0] + 'bags: true\n'
     path = tmp_path / 'cli.yaml'
     path.write_text(text)
     r = subprocess.run([sys.executable, '-m', 'rotor_vib_node.cli', 'dataset', str(path), '--out',
@@ -232,3 +232,76 @@ def test_the_cli_generates_and_reports(tmp_path):
     assert r.returncode == 0, r.stderr
     assert '4 done, 0 failed of 4 run' in r.stdout and 'simulated s per core-second' in r.stdout
     assert Path(tmp_path / 'cli' / 'README.md').exists()
+    # an MCAP bag per run (steady runs: their first snapshot), readable as the recorder's are
+    from rotor_vib_node.analysis.bagread import read_streams
+
+    bags = sorted((tmp_path / 'cli' / 'bags').iterdir())
+    assert len(bags) == 4
+    streams = read_streams(bags[0])
+    assert streams.sensors is not None and streams.sensors.names[0] == 'acc_left_y'
+    assert len(streams.sensors.t) == pytest.approx(0.13 * 25600, abs=2)
+
+
+def test_runs_flown_from_a_scenario_and_from_a_recorded_bag(tmp_path):
+    """A maneuver from a scenario's profiles and from a bag's recorded inputs drive the runs.
+
+    The bag is `rotor-vib simulate`'s of the same scenario (its twist and spool speed at 100 Hz):
+    both runs see the same falling speed (the label: its mean over the snapshot) and a casing
+    signal of the same size; their names say the speed was flown. An MCAP bag per run with
+    ``bags: true``: none for flown runs (a bag's inputs are a scenario's).
+    """
+    from rotor_vib_node.offline import simulate_to_bag
+    from rotor_vib_node.scenario import load_scenario
+
+    rundown = REPO / 'config' / 'scenarios' / 'rundown_pitch_3.yaml'
+    simulate_to_bag(load_scenario(rundown), tmp_path / 'flight', duration_s=0.8)
+    text = _small_spec(tmp_path).read_text().split('classes:')[0]
+    text += (
+        'classes:\n  - {label: healthy}\n'
+        'maneuvers:\n'
+        f'  scenario_rundown: {{scenario: {rundown}, start_s: 0.6}}\n'
+        f'  bag_rundown: {{bag: {tmp_path / "flight"}, start_s: 0.6}}\n'
+        'bags: true\n'
+    )
+    text = text.replace('repeats: 2', 'repeats: 1')
+    path = tmp_path / 'flown.yaml'
+    path.write_text(text)
+    spec = load_spec(path)
+    result = generate(spec, tmp_path / 'out', n_workers=1, progress=quiet)
+    assert result['all_done'] and result['rows'] == 2
+    import pandas as pd
+    import zarr
+
+    labels = pd.read_parquet(tmp_path / 'out' / 'labels.parquet').set_index('maneuver')
+    # 45000 -> 3000 rpm over 0.5 .. 1.5 s: 0.63 .. 0.73 s of it averages about 39600 rpm
+    expected = 45000 - 42000 * (0.68 - 0.5)
+    for m in ('scenario_rundown', 'bag_rundown'):
+        assert labels.loc[m, 'speed_rpm'] == pytest.approx(expected, rel=0.01)
+        assert '_flown_' in labels.loc[m, 'run_name']
+    waves = zarr.open_group(tmp_path / 'out' / 'waveforms.zarr')['base']
+    a = waves[labels.loc['scenario_rundown', 'offset']]
+    b = waves[labels.loc['bag_rundown', 'offset']]
+    for ch in (0, 2):  # the left casing accelerometer, the left x probe
+        assert np.std(b[ch]) == pytest.approx(np.std(a[ch]), rel=0.05)
+    bags = sorted((tmp_path / 'out' / 'bags').iterdir()) if (tmp_path / 'out' / 'bags').exists() \
+        else []
+    assert bags == []  # flown runs have no bag (their inputs are not a scenario's)
+
+
+def test_the_packaged_real_sized_spec_expands_reproducibly():
+    """config/datasets/bearing_faults.yaml: 2000 seeded draws and 20 progressions, by run."""
+    spec = load_spec(REPO / 'config' / 'datasets' / 'bearing_faults.yaml')
+    again = load_spec(REPO / 'config' / 'datasets' / 'bearing_faults.yaml')
+    assert spec['runs'] == again['runs']
+    runs = spec['runs']
+    assert len(runs) == 2020 and len({r['seed'] for r in runs}) == 2020
+    labels = [r['label'] for r in runs if not r.get('progression')]
+    counts = {k: labels.count(k) for k in set(labels)}
+    assert len(counts) == 8 and min(counts.values()) > 0.7 * 2000 / 8  # classes equally likely
+    assert all(15000 <= r['speed_rpm'] <= 45000 for r in runs)
+    for label in counts:
+        splits = [r['split'] for r in runs if r['label'] == label]
+        assert splits.count('test') == pytest.approx(0.15 * len(splits), abs=1)
+    prog = [r for r in runs if r.get('progression')]
+    assert len(prog) == 20 and all(len(r['snapshots']) == 16 for r in prog)
+    assert all(s['rul_s'] > 0 for r in prog for s in r['snapshots'])

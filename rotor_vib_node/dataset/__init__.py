@@ -128,8 +128,13 @@ def generate(
     scheduler: str | None = None,
     n_workers: int | None = None,
     progress=print,
+    limit: int | None = None,
 ) -> dict:
-    """Generate the runs not yet done (module docstring); returns counts and throughput."""
+    """Generate the runs not yet done (module docstring); returns counts and throughput.
+
+    ``limit``: only the runs with ids below it this time (a sample to measure the per-run cost
+    on, or a share of the work; a later call without it completes the dataset).
+    """
     from ..sweep import read_manifest, run_tasks
 
     out = Path(out)
@@ -145,7 +150,7 @@ def generate(
     commit = source_commit()
     done = {i for i, rec in read_manifest(out, 'run').items() if rec.get('status') == 'done'}
     runs = spec['runs']
-    pending = [r for r in runs if r['id'] not in done]
+    pending = [r for r in runs if r['id'] not in done and (limit is None or r['id'] < limit)]
     progress(f'dataset {spec["name"]}: {len(runs)} runs, {len(done)} already done, '
              f'{len(pending)} to run')
     t0 = time.time()
@@ -171,7 +176,8 @@ def generate(
     labels = write_labels(out, runs, final)
     write_datasheet(out, spec, labels, final, commit)
     all_done = all(final.get(r['id'], {}).get('status') == 'done' for r in runs)
-    sim_total = sum(rec.get('simulated_s', 0.0) for rec in final.values())
+    sim_total = sum(rec.get('simulated_s', 0.0) for rec in final.values()
+                    if rec.get('status') == 'done')
     wall_total = sum(rec.get('wall_s', 0.0) for rec in final.values() if rec.get('status') ==
                      'done')
     return {

@@ -8,9 +8,12 @@ snapshots hold its fault at the severity its growth law reaches at each snapshot
 
 from __future__ import annotations
 
+import copy
+import functools
 import math
 import os
 from pathlib import Path
+import shutil
 import time
 
 import numpy as np
@@ -49,15 +52,24 @@ def _profiles(run: dict, spec: dict, duration_s: float) -> Profiles | None:
     )
 
 
+@functools.lru_cache(maxsize=8)
+def _base(path: str):
+    """Return the base scenario and its assembled rotor, read once per worker process."""
+    from ..model.assembly import load_model
+
+    sc = load_scenario(path)
+    return sc, load_model(sc.rotor_path, sc.casing_model)
+
+
 def snapshot_scenario(spec: dict, run: dict, k: int):
     """Return the scenario of snapshot ``k`` of ``run`` and its input profiles (or None)."""
-    sc = load_scenario(spec['base_scenario'])
+    sc = copy.deepcopy(_base(spec['base_scenario'])[0])
     snap = run['snapshots'][k]
     sc.name = f'{run["name"]}_{k:04d}'
     sc.duration_s = spec['settle_s'] + spec['snapshot_s']
     m = spec['maneuvers'][run['maneuver']]
-    sc.speed_times_s, sc.speeds_rpm = [0.0], [run['speed_rpm']]
     if m['kind'] == 'steady':
+        sc.speed_times_s, sc.speeds_rpm = [0.0], [run['speed_rpm']]
         w, v = m['angular_velocity_rad_s'], m['velocity_m_s']
         if any(w) or any(v):
             sc.maneuver_times_s, sc.angular_velocity_body, sc.velocity_body = [0.0], [w], [v]
@@ -80,7 +92,7 @@ def simulate_snapshot(spec: dict, run: dict, k: int) -> dict:
     from ..offline import build_simulation
 
     sc, profiles = snapshot_scenario(spec, run, k)
-    sim = build_simulation(sc, profiles)
+    sim = build_simulation(sc, profiles, _base(spec['base_scenario'])[1])
     batches = []
     for _ in sim.run(sc.duration_s):
         batches += sim.take_sensor_batches()
@@ -96,7 +108,11 @@ def simulate_snapshot(spec: dict, run: dict, k: int) -> dict:
     if not np.all(np.isfinite(samples[keep])):
         raise RuntimeError(f'snapshot {k}: the simulation gave non-finite samples')
     b0 = batches[0]
-    speed_rad_s = profiles.speed_rad_s(sc.duration_s)[0] if profiles else run['speed_rpm'] * RPM
+    if profiles is None:
+        speed_rad_s = run['speed_rpm'] * RPM
+    else:  # a flown profile: its mean over the kept snapshot
+        ts = np.linspace(spec['settle_s'], sc.duration_s, 64)
+        speed_rad_s = float(np.mean([profiles.speed_rad_s(t)[0] for t in ts]))
     truth = sim.faults.truth(sc.duration_s, speed_rad_s, sim.system) if sim.faults else []
     bearings = {
         s.name: {key: r * speed_rad_s / (2 * math.pi)
@@ -183,7 +199,11 @@ def run_dataset_run(run_id: int, run: dict, spec: dict, out_dir: str, commit: st
 
             sc, profiles = snapshot_scenario(spec, run, 0)
             if profiles is None:  # a bag of the first snapshot, to replay into ROS
-                simulate_to_bag(sc, Path(out_dir) / 'bags' / run['name'])
+                folder = Path(out_dir) / 'bags'
+                folder.mkdir(exist_ok=True)
+                if (folder / run['name']).exists():  # a killed attempt's: made again
+                    shutil.rmtree(folder / run['name'])
+                simulate_to_bag(sc, folder / run['name'])
         line.update(status='done', rows=rows, simulated_s=simulated)
     except Exception as err:  # noqa: BLE001 - a failing run is reported, the dataset goes on
         line.update(status='failed', error=f'{type(err).__name__}: {err}')

@@ -240,7 +240,8 @@ def make_runs(spec: dict) -> list[dict]:
     else:
         rng = np.random.default_rng(spec['seed'])
         for rep in range(spec['n_runs']):
-            c, k = class_levels[int(rng.integers(len(class_levels)))]
+            c = classes[int(rng.integers(len(classes)))]  # classes equally often
+            k = int(rng.integers(len(c['severities'])))
             combos.append((c, k, _pick(rng, axes[0]), _pick(rng, axes[1]), _pick(rng, axes[2]),
                            _pick(rng, axes[3]), rep))
     runs = []
@@ -283,8 +284,12 @@ def make_runs(spec: dict) -> list[dict]:
         fault_type = 'healthy' if r['fault'] is None else r['fault'].get('type', '?')
         location = '' if r['fault'] is None else f'_{r["fault"].get("location", "")}'
         level = r['severity_level'] if not r.get('progression') else 'P'
-        r['name'] = (f'{CODES.get(fault_type, "F")}{level}{location}_{r["speed_rpm"]:.0f}rpm_'
-                     f'{r["maneuver"]}_{i:05d}')
+        steady = spec['maneuvers'][r['maneuver']]['kind'] == 'steady'
+        speed = f'{r["speed_rpm"]:.0f}rpm' if steady else 'flown'  # a profile brings its speed
+        code = CODES.get(fault_type, 'F')
+        r['name'] = f'{code}{level}{location}_{speed}_{r["maneuver"]}_{i:05d}'
+        if not steady:
+            r['speed_rpm'] = math.nan
         r['fault_type'] = fault_type
         r['first_row'] = rows.get(r['sensor_set'], 0)
         rows[r['sensor_set']] = r['first_row'] + len(r['snapshots'])
