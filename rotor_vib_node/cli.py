@@ -463,9 +463,7 @@ def _fly(args) -> int:
     return 0
 
 
-def _add_sweep(p):
-    p.add_argument('sweep', help='sweep YAML (e.g. config/sweeps/smoke.yaml)')
-    p.add_argument('--out', required=True, help="folder for the cases' outputs and manifest.jsonl")
+def _add_cluster(p):
     p.add_argument(
         '--scheduler',
         default=None,
@@ -474,6 +472,12 @@ def _add_sweep(p):
     p.add_argument(
         '--workers', type=_count, default=None, help='LocalCluster workers (default: all cores)'
     )
+
+
+def _add_sweep(p):
+    p.add_argument('sweep', help='sweep YAML (e.g. config/sweeps/smoke.yaml)')
+    p.add_argument('--out', required=True, help="folder for the cases' outputs and manifest.jsonl")
+    _add_cluster(p)
 
 
 @command(
@@ -496,14 +500,7 @@ def _add_dataset(p):
     p.add_argument(
         '--out', required=True, help='folder for waveforms.zarr, labels and the datasheet'
     )
-    p.add_argument(
-        '--scheduler',
-        default=None,
-        help='address of a running Dask scheduler (default: a LocalCluster)',
-    )
-    p.add_argument(
-        '--workers', type=_count, default=None, help='LocalCluster workers (default: all cores)'
-    )
+    _add_cluster(p)
     p.add_argument(
         '--limit',
         type=_count,

@@ -8,9 +8,7 @@ run reproduced bit for bit, and bad specs refused naming the field.
 
 import json
 import math
-import os
 from pathlib import Path
-import signal
 import subprocess
 import sys
 
@@ -20,6 +18,7 @@ import pytest
 from rotor_vib_node.dataset import generate, load_spec
 from rotor_vib_node.dataset.runs import simulate_snapshot
 from rotor_vib_node.errors import ConfigError
+from workers import killer_at_first_finish
 
 SMOKE = REPO / 'config' / 'datasets' / 'smoke.yaml'
 BASELINE = REPO / 'scripts' / 'baseline_detector.py'
@@ -145,20 +144,7 @@ def test_a_worker_killed_mid_dataset_loses_no_run(tmp_path):
     killed = []
     try:
         with Client(cluster) as client:
-            pids = client.run(os.getpid)
-
-            def kill_a_busy_worker(message):
-                if killed or '[1/' not in message:
-                    return
-                for address, keys in client.processing().items():
-                    if keys and address in pids:
-                        try:
-                            os.kill(pids[address], signal.SIGKILL)
-                        except ProcessLookupError:
-                            continue
-                        killed.append(pids[address])
-                        return
-
+            kill_a_busy_worker = killer_at_first_finish(client, killed)
             result = generate(spec, tmp_path / 'out', scheduler=cluster.scheduler_address,
                               progress=kill_a_busy_worker)
     finally:

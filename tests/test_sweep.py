@@ -5,13 +5,12 @@ stopping the others, and a worker killed mid-sweep.
 """
 
 import json
-import os
-import signal
 
 from conftest import REPO
 import pytest
 from rotor_vib_node.errors import ConfigError
 from rotor_vib_node.sweep import load_sweep, read_manifest, run_case, run_sweep
+from workers import killer_at_first_finish
 
 SMOKE = REPO / 'config' / 'sweeps' / 'smoke.yaml'
 
@@ -75,22 +74,8 @@ def test_a_worker_killed_mid_sweep_does_not_lose_or_repeat_cases(tmp_path):
     killed = []
     try:
         with Client(cluster) as client:
-            pids = client.run(os.getpid)  # worker address -> pid, before any restart
-
-            def kill_a_busy_worker(message):
-                # called by run_sweep after each finished case: at the first, 11 cases are still to
-                # run and the scheduler has handed some to each worker; kill one that holds a case
-                if killed or '[1/' not in message:
-                    return
-                for address, keys in client.processing().items():
-                    if keys and address in pids:
-                        try:
-                            os.kill(pids[address], signal.SIGKILL)
-                        except ProcessLookupError:  # that worker is gone already: try the other
-                            continue
-                        killed.append((pids[address], len(keys)))
-                        return
-
+            # at the first finished case 11 are still to run and each worker holds some
+            kill_a_busy_worker = killer_at_first_finish(client, killed)
             result = run_sweep(
                 sweep,
                 tmp_path / 'c',
