@@ -100,7 +100,8 @@ def evaluate(labels, X, y, out: Path | None = None, seed: int = 0) -> dict:
         ax.imshow(cm, cmap='Blues')
         for i in range(len(classes)):
             for j in range(len(classes)):
-                ax.text(j, i, cm[i, j], ha='center', va='center')
+                ax.text(j, i, cm[i, j], ha='center', va='center',
+                        color='white' if cm[i, j] > 0.5 * cm.max() else 'black')
         ax.set_xticks(range(len(classes)), classes, rotation=30, ha='right')
         ax.set_yticks(range(len(classes)), classes)
         ax.set_xlabel('predicted')
