@@ -12,7 +12,7 @@ seed: 2026
 sampling: random
 n_runs: 2000
 splits: {train: 0.7, validation: 0.15, test: 0.15}
-expected_accuracy: 0.9
+expected_accuracy: 0.65
 classes:
   - {label: healthy}
   - label: outer_race

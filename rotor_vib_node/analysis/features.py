@@ -17,6 +17,7 @@ import numpy as np
 from .envelope import condition_indicators, envelope_spectrum, kurtogram
 
 LINES = ('bpfo', 'bpfi', 'bsf', 'ftf')  # bsf: its twice (a ball defect meets both races a spin)
+BANDS_HZ = ((0.0, 1000.0), (1000.0, 3000.0), (3000.0, 6000.0), (6000.0, 10240.0))
 
 
 def line_prominence(freqs: np.ndarray, amp: np.ndarray, f_hz: float, rel: float = 0.02) -> float:
@@ -41,6 +42,12 @@ def snapshot_features(x: np.ndarray, names, kinds, fs_hz: float,
     tach = [i for i, k in enumerate(kinds) if k == 'tach']
     speed = x[tach[0]] if tach else None
     psi = np.cumsum(speed) / fs_hz if speed is not None else None
+    kp = [i for i, k in enumerate(kinds) if k == 'keyphasor']
+    if psi is not None and kp:  # the angle from the keyphasor's first pulse: phases comparable
+        pulse = x[kp[0]] - x[kp[0]].min()
+        edges = np.flatnonzero((pulse[1:] > 0.5 * pulse.max()) & (pulse[:-1] <= 0.5 * pulse.max()))
+        if len(edges):
+            psi = psi - psi[edges[0] + 1]
     out: dict[str, float] = {}
     if speed is not None:
         out['speed_hz'] = float(np.mean(speed)) / (2 * math.pi)
@@ -50,6 +57,12 @@ def snapshot_features(x: np.ndarray, names, kinds, fs_hz: float,
             ci = condition_indicators(t, xi, np.zeros(n), n / fs_hz)
             for key in ('rms', 'kurtosis', 'crest'):
                 out[f'{name}.{key}'] = float(ci[key][0])
+            spec = np.abs(np.fft.rfft(xi)) ** 2
+            freqs = np.fft.rfftfreq(n, 1.0 / fs_hz)
+            for lo, hi in BANDS_HZ:  # where the energy is: shaft orders, modes, impacts
+                band = (freqs >= lo) & (freqs < hi)
+                out[f'{name}.band_{lo / 1e3:g}_{hi / 1e3:g}k'] = float(
+                    np.log(np.sum(spec[band]) / max(np.sum(spec), 1e-300) + 1e-12))
             k = kurtogram(xi, fs_hz, n_levels=4, max_hz=0.4 * fs_hz, min_hz=1000.0)
             f, a = envelope_spectrum(xi, fs_hz, k.best_center_hz, k.best_bandwidth_hz)
             for bearing, freqs in bearings.items():
@@ -61,4 +74,12 @@ def snapshot_features(x: np.ndarray, names, kinds, fs_hz: float,
             ci = condition_indicators(t, xi, psi, n / fs_hz)
             out[f'{name}.amp_1x'] = float(ci['amp_1x'][0])
             out[f'{name}.amp_2x'] = float(ci['amp_2x'][0])
+            # the 1x phase against the keyphasor (where an unbalance change shows) and the 1x per
+            # speed^2 (the unbalance response's scaling)
+            out[f'{name}.cos_1x'] = float(math.cos(ci['phase_1x_rad'][0]))
+            out[f'{name}.sin_1x'] = float(math.sin(ci['phase_1x_rad'][0]))
+            if 'speed_hz' in out and out['speed_hz'] > 0:
+                out[f'{name}.amp_1x_per_speed2'] = float(ci['amp_1x'][0]) / out['speed_hz'] ** 2
+            out[f'{name}.rms_residual'] = float(np.sqrt(max(
+                np.mean(xi * xi) - 0.5 * ci['amp_1x'][0] ** 2 - 0.5 * ci['amp_2x'][0] ** 2, 0.0)))
     return out
