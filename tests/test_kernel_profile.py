@@ -70,5 +70,6 @@ def test_the_cycles_go_to_the_phase_that_spends_them():
         low = min(_share(probe, healthy, 'crack operator') for _ in range(3))
         high = max(_share(probe, cracked, 'crack operator') for _ in range(3))
         forces = max(_share(probe, healthy, 'forces') for _ in range(3))
-    assert low < 0.03 < 0.08 < high
+    # measured: about 0.009 healthy, 0.08 cracked (the update made once a call where it can be)
+    assert low < 0.025 and high > 0.04 and high > 4 * low
     assert forces > 0.08  # the support forces: a large part of every step
