@@ -268,9 +268,10 @@ def run_tasks(
     """Run ``fn(task_id, *args)`` for every ``(task_id, args)`` of ``tasks`` on Dask.
 
     ``fn`` returns its manifest line (a dict with ``status``: done or failed, and ``noun``: the
-    task's id), appended to ``manifest_path`` as it finishes, with a progress line (``describe
-    (line)`` adds to it). A LocalCluster of ``n_workers`` processes (all cores) is started and
-    stopped here unless ``scheduler`` names one; Dask reruns a dead worker's tasks elsewhere.
+    task's id), or a list of them (a task that did several), appended to ``manifest_path`` as it
+    finishes, with a progress line each (``describe(line)`` adds to it). A LocalCluster of
+    ``n_workers`` processes (all cores) is started and stopped here unless ``scheduler`` names
+    one; Dask reruns a dead worker's tasks elsewhere.
     Returns the counts of done and failed tasks.
     """
     from distributed import as_completed, Client, LocalCluster
@@ -294,20 +295,24 @@ def run_tasks(
                 client.submit(fn, i, *args, key=f'{key_prefix}-{i}', pure=False)
                 for i, args in tasks
             ]
+            total = sum(len(args[0]) if isinstance(args[0], list) else 1 for _, args in tasks)
+            k = 0
             with open(manifest_path, 'a', encoding='utf-8') as manifest:
-                for k, fut in enumerate(as_completed(futures), 1):
-                    line = fut.result()
-                    manifest.write(json.dumps(line) + '\n')
-                    manifest.flush()
-                    counts[line['status']] += 1
-                    rate = k / max(time.time() - t0, 1e-9)
-                    failed = line['status'] == 'failed'
-                    extra = describe(line) if describe and not failed else ''
-                    progress(
-                        f'  [{k}/{len(tasks)}] {noun} {line[noun]} {line["status"]}'
-                        f'{" (" + line["error"] + ")" if failed else ""}{extra}; '
-                        f'{rate * 60:.1f} {noun}s/min, ~{(len(tasks) - k) / rate:.0f} s left'
-                    )
+                for fut in as_completed(futures):
+                    result = fut.result()
+                    for line in result if isinstance(result, list) else [result]:
+                        k += 1
+                        manifest.write(json.dumps(line) + '\n')
+                        manifest.flush()
+                        counts[line['status']] += 1
+                        rate = k / max(time.time() - t0, 1e-9)
+                        failed = line['status'] == 'failed'
+                        extra = describe(line) if describe and not failed else ''
+                        progress(
+                            f'  [{k}/{total}] {noun} {line[noun]} {line["status"]}'
+                            f'{" (" + line["error"] + ")" if failed else ""}{extra}; '
+                            f'{rate * 60:.1f} {noun}s/min, ~{(total - k) / rate:.0f} s left'
+                        )
     finally:
         if cluster is not None:
             cluster.close()

@@ -291,3 +291,33 @@ def test_the_packaged_real_sized_spec_expands_reproducibly():
     prog = [r for r in runs if r.get('progression')]
     assert len(prog) == 20 and all(len(r['snapshots']) == 16 for r in prog)
     assert all(s['rul_s'] > 0 for r in prog for s in r['snapshots'])
+
+
+def test_runs_that_share_a_rotor_run_batched_and_equal_the_per_run_path(smoke):
+    """Healthy (and blade-loss) runs go through the batched engine, several rotors a task.
+
+    Noise off, the batched samples equal the per-run simulation's to an ADC step (the solver's
+    tolerance, 1 ms frames against one call); the smoke dataset ran its healthy runs so.
+    """
+    from rotor_vib_node.dataset.runs import batchable, simulate_batch
+
+    spec, out, _ = smoke
+    lines = [json.loads(t) for t in (out / 'manifest.jsonl').read_text().splitlines()]
+    healthy = {r['id'] for r in spec['runs'] if r['fault'] is None}
+    assert {ln['run'] for ln in lines if 'batch' in ln} == healthy
+    runs = [dict(r, noise_scale=0.0) for r in spec['runs'] if batchable(spec, r)][:4]
+    runs[1] = dict(runs[1], fault={'type': 'unbalance_change', 'location': 'disk1',
+                                   'magnitude_kg_m': 3e-5, 'phase_deg': 60, 'severity': 1.0,
+                                   'onset_s': 0.0}, fault_type='unbalance_change',
+                   snapshots=[{'operating_time_s': 0.0, 'severity': 1.0, 'rul_s': math.nan}])
+    batched = simulate_batch(spec, runs)
+    for r, b in zip(runs, batched):
+        one = simulate_snapshot(spec, r, 0)['samples'].astype(float)
+        # per channel within 2e-4 of its RMS: an accelerometer's ADC step (24 bits over +-50 g)
+        # is 5e-5 of it here; the keyphasor's pulses and the tach's speed exactly
+        scale = np.std(one, axis=1, keepdims=True) + 1e-30
+        assert (np.abs(b['samples'] - one) / scale).max() < 2e-4
+    # the blade loss is its rotor's own: runs 0 and 1 share the speed (noise off) and differ
+    assert runs[0]['speed_rpm'] == runs[1]['speed_rpm']
+    prox = [b['samples'][2].astype(float) for b in batched[:2]]
+    assert np.abs(prox[1] - prox[0]).max() > 0.02 * np.std(prox[0])

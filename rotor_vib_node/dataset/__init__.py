@@ -161,7 +161,7 @@ def generate(
         return f' ({line["name"]}, {simulated[0] / max(time.time() - t0, 1e-9):.2f} sim s/s)'
 
     counts = run_tasks(
-        [(r['id'], (r, spec, str(out), commit)) for r in pending],
+        tasks(pending, spec, str(out), commit),
         _run,
         out / 'manifest.jsonl',
         f'{spec["name"]}-run',
@@ -192,10 +192,40 @@ def generate(
     }
 
 
-def _run(run_id, run, spec, out, commit):
-    from .runs import run_dataset_run
+BATCH_SIZE = 16  # rotors a batched task steps together
 
-    return run_dataset_run(run_id, run, spec, out, commit)
+
+def tasks(pending: list[dict], spec: dict, out: str, commit: str) -> list:
+    """Return the Dask tasks of the pending runs: batches where runs share a rotor, else one each.
+
+    Runs the batched engine can step together (:func:`.runs.batchable`: healthy and blade-loss
+    runs of one steady snapshot) go in groups of up to :data:`BATCH_SIZE` with the same maneuver
+    and sensor set (``batched: false`` in the spec, or ``bags: true``, runs every run alone).
+    """
+    from .runs import batchable
+
+    groups: dict[tuple, list] = {}
+    single = []
+    for r in pending:
+        if spec['batched'] and not spec['bags'] and batchable(spec, r):
+            groups.setdefault((r['maneuver'], r['sensor_set']), []).append(r)
+        else:
+            single.append(r)
+    out_tasks = [(r['id'], (r, spec, out, commit)) for r in single]
+    for group in groups.values():
+        for i in range(0, len(group), BATCH_SIZE):
+            chunk = group[i:i + BATCH_SIZE]
+            out_tasks.append((-1 - chunk[0]['id'], (chunk, spec, out, commit)))
+    return sorted(out_tasks, key=lambda t: t[1][0][0]['id'] if isinstance(t[1][0], list)
+                  else t[1][0]['id'])
+
+
+def _run(task_id, what, spec, out, commit):
+    from .runs import run_dataset_batch, run_dataset_run
+
+    if isinstance(what, list):
+        return run_dataset_batch(-1 - task_id, what, spec, out, commit)
+    return run_dataset_run(task_id, what, spec, out, commit)
 
 
 def write_labels(out: Path, runs: list[dict], manifest: dict):

@@ -114,11 +114,7 @@ def simulate_snapshot(spec: dict, run: dict, k: int) -> dict:
         ts = np.linspace(spec['settle_s'], sc.duration_s, 64)
         speed_rad_s = float(np.mean([profiles.speed_rad_s(t)[0] for t in ts]))
     truth = sim.faults.truth(sc.duration_s, speed_rad_s, sim.system) if sim.faults else []
-    bearings = {
-        s.name: {key: r * speed_rad_s / (2 * math.pi)
-                 for key, r in s.ball_bearing.frequency_ratios().items()}
-        for s in sim.model.definition.supports if s.ball_bearing is not None
-    }
+    bearings = _bearing_lines(sim, speed_rad_s)
     return {
         'samples': samples[keep].T.astype(np.float32),
         'channels': list(b0.channel_names),
@@ -129,6 +125,98 @@ def simulate_snapshot(spec: dict, run: dict, k: int) -> dict:
         'bearings': bearings,
         'speed_rpm': speed_rad_s / RPM,
         'simulated_s': sc.duration_s,
+    }
+
+
+BATCHABLE = (None, 'unbalance_change')  # faults that change a rotor's unbalance only
+
+
+def batchable(spec: dict, run: dict) -> bool:
+    """Return whether a run can share the batched engine: one steady snapshot, no other fault.
+
+    :func:`rotor_vib_node.solver.fastkernel.run_batch` steps rotors of one model that differ in
+    speed and unbalance, under one steady maneuver: healthy runs and blade losses.
+    """
+    fault_type = None if run['fault'] is None else run['fault'].get('type')
+    return (fault_type in BATCHABLE and len(run['snapshots']) == 1
+            and spec['maneuvers'][run['maneuver']]['kind'] == 'steady')
+
+
+def simulate_batch(spec: dict, runs: list[dict]) -> list[dict]:
+    """Simulate the one snapshot of each of ``runs`` together (:func:`batchable`, one maneuver).
+
+    The batched engine steps every rotor at its speed with its unbalance (a blade loss's added
+    to the healthy one) from rest; each rotor's outputs then go through its own sensor stream
+    (its seed and noise), as a simulation's do. The same physics as :func:`simulate_snapshot`,
+    to the solver's tolerance (the per-run path steps in 1 ms frames, this in one call); the
+    noise is drawn in one block per channel instead of one per frame, so it is another
+    realisation of the same noise.
+    """
+    from ..model.faults import parse_faults
+    from ..offline import build_simulation
+    from ..sensors import parse_sensors, SensorStream
+    from ..solver.engine import Batch
+    from ..solver.newmark import RotorState
+
+    base, model = _base(spec['base_scenario'])
+    sc, _ = snapshot_scenario(spec, runs[0], 0)
+    sc.faults = []
+    sim = build_simulation(sc, None, model)
+    e = sim.engine
+    maneuver = sc.inputs()(0.0).maneuver
+    speeds = [r['speed_rpm'] * RPM for r in runs]
+    batch = Batch(e, speeds, maneuver)
+    for k, r in enumerate(runs):
+        if r['fault'] is not None:
+            fault = dict(r['fault'], severity=r['snapshots'][0]['severity'])
+            frame = parse_faults([fault], sc.source, sim.system).frame(0.0, sim.system, speeds[k])
+            batch.UA[k] = e._healthy[0] + e.T.T @ frame.unbalance[0]
+            batch.UB[k] = e._healthy[1] + e.T.T @ frame.unbalance[1]
+    first_rows = []
+    for k in range(len(runs)):  # the initial state is sample 0, as a simulation's
+        st = RotorState(0.0, batch.Q[k].copy(), batch.V[k].copy(), batch.A[k].copy(), 0.0,
+                        np.zeros(len(e.cage_ratios)), speeds[k])
+        first_rows.append(np.concatenate([e.outputs(st), [speeds[k], 0.0]]))
+    out = batch.advance(sim.steps_for(sc.duration_s, flush=True), threads=1)
+    nl = len(sim.layout.index)
+    nd, na = sim._n_sensor
+    results = []
+    for k, r in enumerate(runs):
+        s_sc, _ = snapshot_scenario(spec, r, 0)
+        sensors = parse_sensors(s_sc.sensors, s_sc.source, model)
+        stream = SensorStream(sensors, model, sim.h, sim.sensor_factor, 0.0)
+        rows = np.vstack([first_rows[k], out[k]])
+        b = stream.push(rows[:, nl:nl + nd], rows[:, nl + nd:nl + nd + na], rows[:, -2],
+                        rows[:, -1])
+        rate = sensors.rate_hz
+        first = int(round(spec['settle_s'] * rate))
+        n = int(round(spec['snapshot_s'] * rate))
+        index = b.first_sample_index + np.arange(len(b.samples))
+        keep = (index >= first) & (index < first + n)
+        if keep.sum() != n or not np.all(np.isfinite(b.samples[keep])):
+            raise RuntimeError(f'{r["name"]}: {keep.sum()} of {n} finite sensor samples')
+        faults = (parse_faults([dict(r['fault'], severity=r['snapshots'][0]['severity'])],
+                               sc.source, sim.system) if r['fault'] else None)
+        results.append({
+            'samples': b.samples[keep].T.astype(np.float32),
+            'channels': list(b.channel_names),
+            'units': list(b.units),
+            'kinds': list(b.kinds),
+            'rate_hz': rate,
+            'truth': faults.truth(sc.duration_s, speeds[k], sim.system) if faults else [],
+            'bearings': _bearing_lines(sim, speeds[k]),
+            'speed_rpm': r['speed_rpm'],
+            'simulated_s': sc.duration_s,
+        })
+    return results
+
+
+def _bearing_lines(sim, speed_rad_s: float) -> dict:
+    """Return every bearing's characteristic frequencies (Hz) at the speed."""
+    return {
+        s.name: {key: r * speed_rad_s / (2 * math.pi)
+                 for key, r in s.ball_bearing.frequency_ratios().items()}
+        for s in sim.model.definition.supports if s.ball_bearing is not None
     }
 
 
@@ -209,3 +297,31 @@ def run_dataset_run(run_id: int, run: dict, spec: dict, out_dir: str, commit: st
         line.update(status='failed', error=f'{type(err).__name__}: {err}')
     line['wall_s'] = time.time() - t0
     return line
+
+
+def run_dataset_batch(batch_id: int, runs: list[dict], spec: dict, out_dir: str,
+                      commit: str) -> list[dict]:
+    """Simulate ``runs`` on the batched engine into the store; returns their manifest lines.
+
+    As :func:`run_dataset_run`; a failure fails every run of the batch (the rerun retries them).
+    """
+    import zarr
+
+    t0 = time.time()
+    lines = [{'run': r['id'], 'name': r['name'], 'version': __version__,
+              'worker_pid': os.getpid(), 'batch': batch_id} for r in runs]
+    try:
+        outs = simulate_batch(spec, runs)
+        store = zarr.open_array(str(Path(out_dir) / 'waveforms.zarr' / runs[0]['sensor_set']),
+                                mode='r+')
+        for line, r, out in zip(lines, runs, outs):
+            store[r['first_row']] = out['samples']
+            row = label_row(spec, r, 0, r['snapshots'][0], out, commit)
+            line.update(status='done', rows=[row], simulated_s=out['simulated_s'])
+    except Exception as err:  # noqa: BLE001 - reported, the dataset goes on
+        for line in lines:
+            line.update(status='failed', error=f'{type(err).__name__}: {err}')
+    wall = (time.time() - t0) / len(runs)
+    for line in lines:
+        line['wall_s'] = wall
+    return lines

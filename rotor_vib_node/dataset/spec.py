@@ -108,6 +108,7 @@ def load_spec(path: str | Path) -> dict:
         'n_runs': f.integer('n_runs', 100, minimum=1, maximum=10**6),
         'repeats': f.integer('repeats', 1, minimum=1, maximum=10**5),
         'bags': f.boolean('bags', False),
+        'batched': f.boolean('batched', True),
         'expected_accuracy': f.number('expected_accuracy', 0.0, minimum=0.0, maximum=1.0),
     }
     sp = f.sub('splits', {'train': 0.6, 'validation': 0.2, 'test': 0.2})
