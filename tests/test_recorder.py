@@ -8,8 +8,9 @@ import os
 import re
 import signal
 import subprocess
+import time
 
-from bags import analyze_json, simulate_bag
+from bags import analyze_json, metadata_counts, simulate_bag
 from conftest import REPO
 import pytest
 from rosutil import package_executable as exe
@@ -82,6 +83,16 @@ def test_recorded_flight_is_complete_and_analysable(ros_context, node, tmp_path)
         rec,
         [Phase('steady 20000 rpm, pull-up 3 rad/s', 3.0, 20000.0, rates_body=(0, -3.0, 0))],
     )
+    # the node computes up to the flight's last /clock; on a busy machine it may still be a
+    # second behind when the script ends, so stop the recorder once it has written what the
+    # test asks (its metadata.yaml every 0.3 s), with a deadline, not at once
+    deadline = time.monotonic() + 60.0
+    while (
+        metadata_counts(bag).get('/rotor/bearing_displacement', 0) <= 100
+        and time.monotonic() < deadline
+        and rec.poll() is None
+    ):
+        time.sleep(0.1)
     code, _, err = stop_process(rec, signal.SIGINT)
     assert code == 0 and 'Traceback' not in err, err
     counts = received_and_written(err)
