@@ -36,7 +36,7 @@ def main() -> int:
                              casing_model='flexible'))
     cfg = load_yaml(str(REPO / 'config' / 'scenarios' / 'sensors' / 'casing_25k6.yaml'))['sensors']
     w = 20000 * math.pi / 30
-    bpfo = model.definition.supports[0].ball_bearing.frequency_ratios()['bpfo'] * w / (2 * math.pi)
+    bpfo = model.definition.supports[0].ball_bearing.frequencies_hz(w)['bpfo']
     fig, axes = plt.subplots(2, 2, figsize=(12, 7))
     for col, faults in enumerate(([], [SPALL])):
         sim = Simulation(model, lambda t: Inputs(w), 5120.0, 2e-5,

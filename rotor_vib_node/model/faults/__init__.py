@@ -134,7 +134,6 @@ class FaultSet:
     def truth(self, t_s: float, speed_rad_s: float, system) -> list[FaultTruth]:
         """Return every fault's ground truth at ``t_s`` and the shaft speed."""
         out = []
-        shaft_hz = speed_rad_s / (2.0 * math.pi)
         for f in self.faults:
             s = f.severity_at(t_s)
             size, unit = f.kind.size(f, s)
@@ -142,7 +141,7 @@ class FaultSet:
             support = getattr(f.params, 'support', None)
             if support is not None:
                 bearing = system.model.definition.supports[support].ball_bearing
-                freqs = {k: r * shaft_hz for k, r in bearing.frequency_ratios().items()}
+                freqs = bearing.frequencies_hz(speed_rad_s)
             truth = FaultTruth(
                 f.name, f.kind.key, f.location, s, size, unit, f.onset_s, s > 0.0, freqs
             )

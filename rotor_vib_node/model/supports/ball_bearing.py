@@ -228,6 +228,11 @@ class BallBearing:
             'bsf': self.pitch_diameter_m / (2.0 * self.ball_diameter_m) * (1.0 - g * g),
         }
 
+    def frequencies_hz(self, speed_rad_s: float) -> dict[str, float]:
+        """Return FTF, BPFO, BPFI, BSF in Hz at a shaft speed (:meth:`frequency_ratios`)."""
+        shaft_hz = speed_rad_s / (2.0 * math.pi)
+        return {k: r * shaft_hz for k, r in self.frequency_ratios().items()}
+
     def race_radius_m(self, where: str) -> float:
         """Radius of the surface a defect at ``where`` lies on (to turn a width into an angle)."""
         return {
