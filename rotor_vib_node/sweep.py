@@ -264,12 +264,14 @@ def run_tasks(
     n_workers: int | None = None,
     progress=print,
     describe=None,
+    total: int | None = None,
 ) -> dict:
     """Run ``fn(task_id, *args)`` for every ``(task_id, args)`` of ``tasks`` on Dask.
 
     ``fn`` returns its manifest line (a dict with ``status``: done or failed, and ``noun``: the
     task's id), or a list of them (a task that did several), appended to ``manifest_path`` as it
-    finishes, with a progress line each (``describe(line)`` adds to it). A LocalCluster of
+    finishes, with a progress line each (``describe(line)`` adds to it; ``total``: the lines to
+    expect, default one a task). A LocalCluster of
     ``n_workers`` processes (all cores) is started and stopped here unless ``scheduler`` names
     one; Dask reruns a dead worker's tasks elsewhere.
     Returns the counts of done and failed tasks.
@@ -295,7 +297,7 @@ def run_tasks(
                 client.submit(fn, i, *args, key=f'{key_prefix}-{i}', pure=False)
                 for i, args in tasks
             ]
-            total = sum(len(args[0]) if isinstance(args[0], list) else 1 for _, args in tasks)
+            total = total or len(tasks)
             k = 0
             with open(manifest_path, 'a', encoding='utf-8') as manifest:
                 for fut in as_completed(futures):

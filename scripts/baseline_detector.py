@@ -56,8 +56,11 @@ def shuffled(labels, target: str, seed: int):
     return labels.run_id.map(mapping).values
 
 
-def evaluate(labels, X, y, out: Path | None = None, seed: int = 0) -> dict:
-    """Train on the train split, test on the test split; returns the figures (and plots)."""
+def evaluate(labels, X, y, out: Path | None = None, seed: int = 0, extra=None) -> dict:
+    """Train on the train split, test on the test split; returns the figures (and plots).
+
+    ``extra``: more entries for the result (and its ``baseline.json`` in ``out``).
+    """
     from sklearn.ensemble import RandomForestClassifier, RandomForestRegressor
     from sklearn.metrics import confusion_matrix, r2_score
 
@@ -88,6 +91,7 @@ def evaluate(labels, X, y, out: Path | None = None, seed: int = 0) -> dict:
             'r2': float(r2_score(sev[te], p)) if np.ptp(sev[te]) > 0 else None,
             'n_test': int(te.sum()),
         }
+    result.update(extra or {})
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
         (out / 'baseline.json').write_text(json.dumps(result, indent=2))
@@ -135,15 +139,13 @@ def main(argv=None) -> int:
         y = shuffled(labels, args.target, args.shuffle_labels).astype(str)
     out = args.out or folder / ('baseline' if args.shuffle_labels is None else
                                 f'baseline_shuffled_{args.shuffle_labels}')
-    result = evaluate(labels, X, y, out)
     minimum = args.min_accuracy
     if minimum is None:
         import yaml
 
         spec = yaml.safe_load((folder / 'spec.yaml').read_text()) or {}
         minimum = float(spec.get('expected_accuracy', 0.0))
-    result['min_accuracy'] = minimum
-    (out / 'baseline.json').write_text(json.dumps(result, indent=2))
+    result = evaluate(labels, X, y, out, extra={'min_accuracy': minimum})
     sev = result.get('severity')
     severity = ''
     if sev:

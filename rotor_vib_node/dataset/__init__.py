@@ -170,6 +170,7 @@ def generate(
         n_workers,
         progress,
         describe,
+        total=len(pending),
     )
     wall = time.time() - t0
     final = read_manifest(out, 'run')

@@ -87,6 +87,43 @@ def snapshot_scenario(spec: dict, run: dict, k: int):
     return sc, _profiles(run, spec, sc.duration_s)
 
 
+def _snapshot(spec: dict, batches: list, name: str, truth: list, bearings: dict,
+              speed_rad_s: float, simulated_s: float) -> dict:
+    """Return a snapshot's result from its sensor batches: the kept samples, channels, truth.
+
+    Keeps the samples ``settle_s`` to ``settle_s + snapshot_s`` (refused unless all there, in
+    order and finite).
+    """
+    rate = 1.0 / batches[0].sample_period_s
+    first = int(round(spec['settle_s'] * rate))
+    n = int(round(spec['snapshot_s'] * rate))
+    samples = np.concatenate([b.samples for b in batches])
+    index = np.concatenate([b.first_sample_index + np.arange(len(b.samples)) for b in batches])
+    keep = (index >= first) & (index < first + n)
+    if keep.sum() != n or np.any(np.diff(index[keep]) != 1):
+        raise RuntimeError(f'{name}: {keep.sum()} of {n} sensor samples')
+    if not np.all(np.isfinite(samples[keep])):
+        raise RuntimeError(f'{name}: the simulation gave non-finite samples')
+    b0 = batches[0]
+    return {
+        'samples': samples[keep].T.astype(np.float32),
+        'channels': list(b0.channel_names),
+        'units': list(b0.units),
+        'kinds': list(b0.kinds),
+        'rate_hz': rate,
+        'truth': truth,
+        'bearings': bearings,
+        'speed_rpm': speed_rad_s / RPM,
+        'simulated_s': simulated_s,
+    }
+
+
+def _bearing_lines(model, speed_rad_s: float) -> dict:
+    """Return every bearing's characteristic frequencies (Hz) at the speed."""
+    return {s.name: s.ball_bearing.frequencies_hz(speed_rad_s)
+            for s in model.definition.supports if s.ball_bearing is not None}
+
+
 def simulate_snapshot(spec: dict, run: dict, k: int) -> dict:
     """Simulate snapshot ``k``; returns its samples (channels, n), channels and ground truth."""
     from ..offline import build_simulation
@@ -97,35 +134,14 @@ def simulate_snapshot(spec: dict, run: dict, k: int) -> dict:
     for _ in sim.run(sc.duration_s):
         batches += sim.take_sensor_batches()
     batches += sim.take_sensor_batches()
-    rate = sim.sensors.rate_hz
-    first = int(round(spec['settle_s'] * rate))
-    n = int(round(spec['snapshot_s'] * rate))
-    samples = np.concatenate([b.samples for b in batches])
-    index = np.concatenate([b.first_sample_index + np.arange(len(b.samples)) for b in batches])
-    keep = (index >= first) & (index < first + n)
-    if keep.sum() != n or np.any(np.diff(index[keep]) != 1):
-        raise RuntimeError(f'snapshot {k}: {keep.sum()} of {n} sensor samples')
-    if not np.all(np.isfinite(samples[keep])):
-        raise RuntimeError(f'snapshot {k}: the simulation gave non-finite samples')
-    b0 = batches[0]
     if profiles is None:
         speed_rad_s = run['speed_rpm'] * RPM
     else:  # a flown profile: its mean over the kept snapshot
         ts = np.linspace(spec['settle_s'], sc.duration_s, 64)
         speed_rad_s = float(np.mean([profiles.speed_rad_s(t)[0] for t in ts]))
     truth = sim.faults.truth(sc.duration_s, speed_rad_s, sim.system) if sim.faults else []
-    bearings = _bearing_lines(sim, speed_rad_s)
-    return {
-        'samples': samples[keep].T.astype(np.float32),
-        'channels': list(b0.channel_names),
-        'units': list(b0.units),
-        'kinds': list(b0.kinds),
-        'rate_hz': rate,
-        'truth': truth,
-        'bearings': bearings,
-        'speed_rpm': speed_rad_s / RPM,
-        'simulated_s': sc.duration_s,
-    }
+    return _snapshot(spec, batches, f'snapshot {k}', truth, _bearing_lines(sim.model, speed_rad_s),
+                     speed_rad_s, sc.duration_s)
 
 
 BATCHABLE = (None, 'unbalance_change')  # faults that change a rotor's unbalance only
@@ -158,18 +174,18 @@ def simulate_batch(spec: dict, runs: list[dict]) -> list[dict]:
     from ..solver.engine import Batch
     from ..solver.newmark import RotorState
 
-    base, model = _base(spec['base_scenario'])
-    sc, _ = snapshot_scenario(spec, runs[0], 0)
+    model = _base(spec['base_scenario'])[1]
+    scenarios = [snapshot_scenario(spec, r, 0)[0] for r in runs]  # each run's faults, sensors
+    sc = copy.deepcopy(scenarios[0])
     sc.faults = []
     sim = build_simulation(sc, None, model)
     e = sim.engine
-    maneuver = sc.inputs()(0.0).maneuver
     speeds = [r['speed_rpm'] * RPM for r in runs]
-    batch = Batch(e, speeds, maneuver)
-    for k, r in enumerate(runs):
-        if r['fault'] is not None:
-            fault = dict(r['fault'], severity=r['snapshots'][0]['severity'])
-            frame = parse_faults([fault], sc.source, sim.system).frame(0.0, sim.system, speeds[k])
+    batch = Batch(e, speeds, sc.inputs()(0.0).maneuver)
+    faults = [parse_faults(s.faults, s.source, sim.system) for s in scenarios]
+    for k, fs in enumerate(faults):
+        if fs:
+            frame = fs.frame(0.0, sim.system, speeds[k])
             batch.UA[k] = e._healthy[0] + e.T.T @ frame.unbalance[0]
             batch.UB[k] = e._healthy[1] + e.T.T @ frame.unbalance[1]
     first_rows = []
@@ -181,46 +197,19 @@ def simulate_batch(spec: dict, runs: list[dict]) -> list[dict]:
     nl = len(sim.layout.index)
     nd, na = sim._n_sensor
     results = []
-    for k, r in enumerate(runs):
-        s_sc, _ = snapshot_scenario(spec, r, 0)
+    for k, (r, s_sc, fs) in enumerate(zip(runs, scenarios, faults)):
         sensors = parse_sensors(s_sc.sensors, s_sc.source, model)
         stream = SensorStream(sensors, model, sim.h, sim.sensor_factor, 0.0)
         rows = np.vstack([first_rows[k], out[k]])
         b = stream.push(rows[:, nl:nl + nd], rows[:, nl + nd:nl + nd + na], rows[:, -2],
                         rows[:, -1])
-        rate = sensors.rate_hz
-        first = int(round(spec['settle_s'] * rate))
-        n = int(round(spec['snapshot_s'] * rate))
-        index = b.first_sample_index + np.arange(len(b.samples))
-        keep = (index >= first) & (index < first + n)
-        if keep.sum() != n or not np.all(np.isfinite(b.samples[keep])):
-            raise RuntimeError(f'{r["name"]}: {keep.sum()} of {n} finite sensor samples')
-        faults = (parse_faults([dict(r['fault'], severity=r['snapshots'][0]['severity'])],
-                               sc.source, sim.system) if r['fault'] else None)
-        results.append({
-            'samples': b.samples[keep].T.astype(np.float32),
-            'channels': list(b.channel_names),
-            'units': list(b.units),
-            'kinds': list(b.kinds),
-            'rate_hz': rate,
-            'truth': faults.truth(sc.duration_s, speeds[k], sim.system) if faults else [],
-            'bearings': _bearing_lines(sim, speeds[k]),
-            'speed_rpm': r['speed_rpm'],
-            'simulated_s': sc.duration_s,
-        })
+        truth = fs.truth(sc.duration_s, speeds[k], sim.system) if fs else []
+        results.append(_snapshot(spec, [b], r['name'], truth, _bearing_lines(model, speeds[k]),
+                                 speeds[k], sc.duration_s))
     return results
 
 
-def _bearing_lines(sim, speed_rad_s: float) -> dict:
-    """Return every bearing's characteristic frequencies (Hz) at the speed."""
-    return {
-        s.name: {key: r * speed_rad_s / (2 * math.pi)
-                 for key, r in s.ball_bearing.frequency_ratios().items()}
-        for s in sim.model.definition.supports if s.ball_bearing is not None
-    }
-
-
-def label_row(spec: dict, run: dict, k: int, snap: dict, out: dict, commit: str) -> dict:
+def label_row(spec: dict, run: dict, k: int, out: dict, commit: str) -> dict:
     """Return the labels table's row for snapshot ``k`` of ``run`` (see the datasheet)."""
     s = run['snapshots'][k]
     truth = out['truth'][0] if out['truth'] else None
@@ -280,7 +269,7 @@ def run_dataset_run(run_id: int, run: dict, spec: dict, out_dir: str, commit: st
                 raise RuntimeError(f'snapshot {k}: {out["samples"].shape} samples, the store '
                                    f'holds {tuple(store.shape[1:])}')
             store[run['first_row'] + k] = out['samples']
-            rows.append(label_row(spec, run, k, run['snapshots'][k], out, commit))
+            rows.append(label_row(spec, run, k, out, commit))
             simulated += out['simulated_s']
         if spec['bags']:
             from ..offline import simulate_to_bag
@@ -316,7 +305,7 @@ def run_dataset_batch(batch_id: int, runs: list[dict], spec: dict, out_dir: str,
                                 mode='r+')
         for line, r, out in zip(lines, runs, outs):
             store[r['first_row']] = out['samples']
-            row = label_row(spec, r, 0, r['snapshots'][0], out, commit)
+            row = label_row(spec, r, 0, out, commit)
             line.update(status='done', rows=[row], simulated_s=out['simulated_s'])
     except Exception as err:  # noqa: BLE001 - reported, the dataset goes on
         for line in lines:
