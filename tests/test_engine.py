@@ -249,6 +249,20 @@ def test_bench_command_prints_the_documented_json():
     for r in rows:
         assert r['rtf_best'] >= r['rtf'] > 0 and r['channels'] == 8
         assert r['internal_step_s'] == pytest.approx(0.5 / r['sensor_rate_hz'])
+    # the health-monitoring configuration built up ingredient by ingredient (casings and the
+    # crack add DOFs), the increments over the named rows; costs are figures, not asserted
+    ing = data['ingredients']
+    assert [r['base'] for r in ing[:5]] == [None, 0, 1, 2, 3]
+    assert ing[2]['dof'] > ing[1]['dof'] and ing[4]['dof'] > ing[3]['dof']
+    assert len(ing) == 5 + len(data['faults']) - 2  # and each fault type alone
+    for r in ing[1:]:
+        assert r['increment_us'] == pytest.approx(r['us_per_step'] - ing[r['base']]['us_per_step'])
+    assert ing[1]['internal_step_s'] == pytest.approx(0.5 / 51200)
+    # the targets are printed against this run's figures
+    from rotor_vib_node.solver.bench import target_figures
+
+    figures = target_figures(data)
+    assert figures['hm_rtf'] == rows[3]['rtf'] and figures['p99_ms'] == data['frames']['p99_ms']
     # the kernel's phases in three configurations, Python between frames last
     from rotor_vib_node.solver import kernel_profile
 

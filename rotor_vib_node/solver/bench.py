@@ -10,8 +10,11 @@ Variants, all on the same rotor, speed and step:
 Reported per variant: steps per second, real-time factor at the step (simulated s per wall s),
 ratio to the baseline, peak resident memory of the process so far. Also: the per-frame cost
 distribution of the reduced engine in 1 ms frames during a speed ramp (median, p99, max against the
-1 ms deadline), how the cost grows with mesh refinement and ball count, and batched stepping of
-many rotors with 1 and 2 threads.
+1 ms deadline), how the cost grows with mesh refinement and ball count, batched stepping of many
+rotors with 1 and 2 threads, the faults' and the sensors' rows, what each ingredient of the
+health-monitoring configuration costs a step (:func:`ingredient_rows`), and issue 19's targets
+against this run's figures (:data:`TARGETS`). ``scripts/bench_against.py`` runs this benchmark
+and an earlier commit's in one run, for ratios against that code.
 """
 
 from __future__ import annotations
@@ -180,11 +183,20 @@ def fault_rows(model, h: float, speed_rad_s: float, n_steps: int) -> list[dict]:
 SENSOR_SCENARIO = 'scenarios/sensors/casing_25k6.yaml'  # the full sensor set (config/)
 
 
-def sensor_simulation(defn: RotorDefinition, speed_rad_s: float, rate_hz: float, faults: list):
+def sensor_simulation(
+    defn: RotorDefinition,
+    speed_rad_s: float,
+    rate_hz: float | None,
+    faults: list,
+    casing_model: str = 'flexible',
+    step_s: float = 2e-5,
+):
     """Return a simulation of the packaged full sensor set on the flexible casings.
 
     :data:`SENSOR_SCENARIO`'s channels at ``rate_hz``, ``faults`` active, a steady speed, the
-    other streams at 5120 Hz, the internal step the sensor rate needs (at most 20 us).
+    other streams at 5120 Hz, the internal step the sensor rate needs (at most ``step_s``).
+    ``rate_hz=None``: no sensors (the step is then ``step_s``, rounded to divide the streams'
+    period); ``casing_model``: the rotor's (``rigid``: the paper's).
     """
     from dataclasses import replace
     from pathlib import Path
@@ -194,21 +206,42 @@ def sensor_simulation(defn: RotorDefinition, speed_rad_s: float, rate_hz: float,
     from ..sensors import parse_sensors
     from ..validation import load_yaml
 
-    channels = load_yaml(str(Path(__file__).parents[2] / 'config' / SENSOR_SCENARIO))
-    channels = channels['sensors']['channels']
-    model = assemble(replace(defn, casing_model='flexible'))
-    sensors = parse_sensors({'rate_hz': rate_hz, 'channels': channels}, 'bench', model)
+    model = assemble(replace(defn, casing_model=casing_model))
+    sensors = None
+    if rate_hz is not None:
+        channels = load_yaml(str(Path(__file__).parents[2] / 'config' / SENSOR_SCENARIO))
+        channels = channels['sensors']['channels']
+        sensors = parse_sensors({'rate_hz': rate_hz, 'channels': channels}, 'bench', model)
     sim = Simulation(
         model,
         lambda t: Inputs(speed_rad_s),
         5120.0,
-        2e-5,
+        step_s,
         sensors=sensors,
         fault_elements=fault_elements(faults, 'bench', model),
         fault_cracks=fault_cracks(faults, 'bench', model),
     )
     sim.faults = parse_faults(faults, 'bench', sim.system)
     return sim
+
+
+def simulation_walls(sim, seconds: float = 0.05, blocks: int = 5) -> list[float]:
+    """Return the wall times of ``blocks`` blocks of ``seconds`` of ``sim``, after 0.1 s from rest.
+
+    1 ms frames, as a simulation runs; the first 0.1 s (compile, caches, the contacts settle) is
+    not timed. Several blocks, since this machine's speed varies by up to 1.7x from minute to
+    minute (callers report the median and the best).
+    """
+    n = int(round(seconds / sim.h))
+    sim.run_steps(int(round(0.1 / sim.h)))
+    sim.take_sensor_batches()
+    walls = []
+    for _ in range(blocks):
+        t0 = time.perf_counter()
+        sim.run_steps(n)
+        walls.append(time.perf_counter() - t0)
+        sim.take_sensor_batches()
+    return walls
 
 
 SENSOR_CASES = ((25600.0, []), (51200.0, []), (25600.0, BENCH_FAULTS), (51200.0, BENCH_FAULTS))
@@ -218,21 +251,13 @@ def sensor_rows(defn: RotorDefinition, speed_rad_s: float, seconds: float = 0.05
     """Return the real-time factor of a whole simulation with the casings and the sensors.
 
     :func:`sensor_simulation` at 25.6 and 51.2 kHz, healthy and with every fault of
-    :data:`BENCH_FAULTS` (the health-monitoring configuration); 1 ms frames; timed in three blocks
-    of ``seconds`` after 0.1 s from rest (compile, caches, the contacts settle; median, best).
+    :data:`BENCH_FAULTS` (the health-monitoring configuration); 1 ms frames; timed in five blocks
+    of ``seconds`` after 0.1 s from rest (:func:`simulation_walls`; median, best).
     """
     rows = []
     for rate, faults in SENSOR_CASES:
         sim = sensor_simulation(defn, speed_rad_s, rate, faults)
-        n = int(round(seconds / sim.h))
-        sim.run_steps(int(round(0.1 / sim.h)))
-        sim.take_sensor_batches()
-        walls = []
-        for _ in range(3):
-            t0 = time.perf_counter()
-            sim.run_steps(n)
-            walls.append(time.perf_counter() - t0)
-            sim.take_sensor_batches()
+        walls = simulation_walls(sim, seconds)
         rows.append(
             {
                 'sensor_rate_hz': rate,
@@ -242,7 +267,57 @@ def sensor_rows(defn: RotorDefinition, speed_rad_s: float, seconds: float = 0.05
                 'dof': sim.engine.n,
                 'rtf': seconds / float(np.median(walls)),
                 'rtf_best': seconds / min(walls),
-                'us_per_step': float(np.median(walls)) / n * 1e6,
+                'us_per_step': float(np.median(walls)) * sim.h / seconds * 1e6,
+            }
+        )
+    return rows
+
+
+HM_RATE_HZ = 51200.0  # the health-monitoring configuration's sensor rate (issue 19)
+
+
+def ingredient_rows(
+    defn: RotorDefinition, speed_rad_s: float, rate_hz: float = HM_RATE_HZ, seconds: float = 0.05
+) -> list[dict]:
+    """Return what each ingredient of the health-monitoring configuration costs a step.
+
+    The configuration: flexible casings, the full sensor set at ``rate_hz``, every fault type of
+    :data:`BENCH_FAULTS`, at the step the sensors need (``steps_per_sample`` steps a sample: 9.77
+    us at 51.2 kHz). Built up one ingredient a row, each row on the one named in ``base``: the
+    healthy reduced engine on the paper's rigid casings at the real-time engine's 20 us step, the
+    same at the configuration's step, the flexible casings, the sensors, every fault; then each
+    fault type alone on the casings and sensors. A whole simulation in 1 ms frames
+    (:func:`simulation_walls`, median of five blocks); ``us_per_step`` and its increment over the
+    base row; ``rtf`` at the row's own step.
+    """
+    probe = sensor_simulation(defn, speed_rad_s, rate_hz, [])  # the step and the channels
+    h = probe.h
+    rigid, flexible = {'rate_hz': None, 'casing_model': 'rigid'}, {'rate_hz': None, 'step_s': h}
+    sensed = {'rate_hz': rate_hz}
+    cases = [
+        ('healthy, rigid casings, real-time step', None, rigid),
+        (f'the same at the {h * 1e6:.2f} us step', 0, {**rigid, 'step_s': h}),
+        ('+ flexible casings', 1, flexible),
+        (f'+ {len(probe.sensors.channels)} sensor channels at {rate_hz / 1e3:g} kHz', 2, sensed),
+        ('+ every fault type', 3, {**sensed, 'faults': BENCH_FAULTS}),
+    ]
+    cases += [(f'+ {f["type"]} alone', 3, {**sensed, 'faults': [f]}) for f in BENCH_FAULTS]
+    rows: list[dict] = []
+    for name, base, kw in cases:
+        kw = {'faults': [], **kw}
+        sim = sensor_simulation(defn, speed_rad_s, **kw)
+        walls = simulation_walls(sim, seconds)
+        us = float(np.median(walls)) * sim.h / seconds * 1e6
+        rows.append(
+            {
+                'ingredient': name,
+                'base': base,
+                'internal_step_s': sim.h,
+                'dof': sim.engine.n,
+                'us_per_step': us,
+                'increment_us': None if base is None else us - rows[base]['us_per_step'],
+                'rtf': seconds / float(np.median(walls)),
+                'rtf_best': seconds / min(walls),
             }
         )
     return rows
@@ -478,6 +553,7 @@ def run_bench(
     out = {'dt_s': h, 'speed_rpm': speed_rpm, 'variants': variants}
     out['faults'] = fault_rows(model, h, speed, max(2000, n_steps // 4))
     out['sensors'] = sensor_rows(defn, speed)
+    out['ingredients'] = ingredient_rows(defn, speed, seconds=0.02 if quick else 0.05)
     out['frames'] = frame_costs(model, h)
     out['recorder'] = recorder_throughput()
     out['scaling'] = scaling(defn, speed, h, n_steps // 4)
@@ -531,6 +607,8 @@ def table(result: dict) -> str:
             f'step {r["internal_step_s"] * 1e6:.2f} us, {r["dof"]} DOF, faults: {r["faults"]}): '
             f'{r["rtf"]:.2f} ({r["rtf_best"]:.2f}) x real time, {r["us_per_step"]:.2f} us a step'
         )
+    if result.get('ingredients'):
+        lines.append(ingredient_table(result['ingredients']))
     f = result['frames']
     lines.append(
         f'frames of {f["frame_ms"]:g} ms during a 45000->3000 rpm ramp: median '
@@ -562,6 +640,71 @@ def table(result: dict) -> str:
                 for b in result['batched']
             )
         )
+    lines.append(targets_table(result))
+    return '\n'.join(lines)
+
+
+def ingredient_table(rows: list[dict]) -> str:
+    """Return :func:`ingredient_rows` as a text table."""
+    width = max(len(r['ingredient']) for r in rows) + 2
+    lines = [
+        'health-monitoring configuration, ingredient by ingredient (whole simulation, 1 ms '
+        'frames, median of 5 blocks; + us: over the row named)',
+        f'{"ingredient":<{width}}{"step us":>9}{"DOF":>5}{"us/step":>9}{"+ us":>7}{"over":>6}'
+        f'{"RTF":>7}',
+    ]
+    for i, r in enumerate(rows):
+        inc = '' if r['base'] is None else f'{r["increment_us"]:+.2f}'
+        base = '' if r['base'] is None else str(r['base'] + 1)
+        lines.append(
+            f'{r["ingredient"]:<{width}}{r["internal_step_s"] * 1e6:>9.2f}{r["dof"]:>5}'
+            f'{r["us_per_step"]:>9.2f}{inc:>7}{base:>6}{r["rtf"]:>7.2f}'
+        )
+    lines[2:] = [f'{i + 1:>2} {line}' for i, line in enumerate(lines[2:])]
+    lines[1] = '   ' + lines[1]
+    return '\n'.join(lines)
+
+
+TARGETS = (  # issue 19: (what, key, target, at least?)
+    ('healthy reduced engine, 20 us step: RTF', 'reduced_rtf', 5.0, True),
+    ('p99 frame cost in the 45000->3000 rpm ramp, ms (1 ms deadline)', 'p99_ms', 0.4, False),
+    ('late frames in that ramp', 'late_frames', 0, False),
+    ('health-monitoring configuration (51.2 kHz, casings, sensors, every fault): RTF',
+     'hm_rtf', 2.0, True),
+)
+
+
+def target_figures(result: dict) -> dict:
+    """Return the figures :data:`TARGETS` name, from a :func:`run_bench` result."""
+    out = {}
+    for v in result['variants']:
+        if v['name'] == 'reduced':
+            out['reduced_rtf'] = v['rtf']
+    out['p99_ms'] = result['frames']['p99_ms']
+    out['late_frames'] = result['frames']['late_frames']
+    for r in result.get('sensors') or []:
+        if r['sensor_rate_hz'] == HM_RATE_HZ and r['faults'] != 'none':
+            out['hm_rtf'] = r['rtf']
+    return out
+
+
+def targets_table(result: dict) -> str:
+    """Return the issue's targets against this run's figures, each met or not."""
+    figures = target_figures(result)
+    lines = ['targets (issue 19), this run:']
+    for what, key, target, at_least in TARGETS:
+        if key not in figures:
+            continue
+        x = figures[key]
+        met = x >= target if at_least else x <= target
+        lines.append(
+            f'  {what}: {x:.3g} ({">=" if at_least else "<="} {target:g}: '
+            f'{"met" if met else "NOT met"})'
+        )
+    lines.append(
+        '  batched rotor-steps/s per core against the code before this round: '
+        'scripts/bench_against.py (both in one run)'
+    )
     return '\n'.join(lines)
 
 
