@@ -32,7 +32,7 @@ def test_closed_form_sommerfeld_integrals_match_quadrature(eps, theta1):
 
 @pytest.mark.parametrize('cavitation', ['pi', 'full'])
 def test_the_kernels_film_integrals_match_the_closed_form_at_every_film_angle(cavitation):
-    """The kernel's five-call form (``_film_integrals``) against ``sommerfeld_integrals``.
+    """The kernel's form (``_film_integrals``, almost no trigonometry) against the closed form.
 
     Velocity directions all round, with many on and next to the wraps of the ends' half-angles
     (the film's start at multiples of pi/2), eccentricities up to the cap.
@@ -46,9 +46,13 @@ def test_the_kernels_film_integrals_match_the_closed_form_at_every_film_angle(ca
         ]
     )
     full = 1.0 if cavitation == 'full' else 0.0
-    for ang in angles:
+    # and on the axes exactly, with both signs of zero (atan2 tells them apart), and scaled
+    axes = [(x, y) for x in (1.0, -1.0, 0.0, -0.0) for y in (1.0, -1.0, 0.0, -0.0)
+            if (x == 0.0) != (y == 0.0)]
+    cases = [(math.cos(ang), math.sin(ang)) for ang in angles] + axes
+    cases += [(3e-4 * x, 3e-4 * y) for x, y in cases[:200]]
+    for vr, vt in cases:
         eps = rng.uniform(0.0, sfd.EPS_CAP)
-        vr, vt = math.cos(ang), math.sin(ang)
         if cavitation == 'full':
             t1, t2 = 0.0, 2 * math.pi
         else:

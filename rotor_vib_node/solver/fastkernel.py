@@ -59,7 +59,11 @@ CHORD_ITERATIONS = 3  # Newton iterations on one factored iteration matrix befor
 
 @njit
 def _lu_factor(A, piv):
-    """Factor A in place (LU with partial pivoting, the row order in piv) for :func:`_lu_solve`."""
+    """Factor A in place (LU with partial pivoting, the row order in piv) for :func:`_lu_solve`.
+
+    The diagonal holds U's reciprocals (the solves then multiply: a division's latency is the
+    substitution's critical path at these sizes).
+    """
     m = A.shape[0]
     for k in range(m):
         piv[k] = k
@@ -78,8 +82,10 @@ def _lu_factor(A, piv):
             t = piv[k]
             piv[k] = piv[p]
             piv[p] = t
+        r = 1.0 / A[k, k]
+        A[k, k] = r
         for i in range(k + 1, m):
-            f = A[i, k] / A[k, k]
+            f = A[i, k] * r
             A[i, k] = f
             if f != 0.0:
                 for j in range(k + 1, m):
@@ -88,18 +94,24 @@ def _lu_factor(A, piv):
 
 @njit
 def _lu_solve(A, piv, b, x):
-    """Solve A x = b with the factors of :func:`_lu_factor` (b is kept)."""
+    """Solve A x = b with the factors of :func:`_lu_factor` (b is kept).
+
+    Column by column: each solved unknown is eliminated from the rows still to solve at once
+    (independent updates the compiler pipelines), instead of one dot product per row whose sum
+    waits on every unknown before it.
+    """
     m = A.shape[0]
     for i in range(m):
-        s = b[piv[i]]
-        for j in range(i):
-            s -= A[i, j] * x[j]
-        x[i] = s
-    for i in range(m - 1, -1, -1):
-        s = x[i]
-        for j in range(i + 1, m):
-            s -= A[i, j] * x[j]
-        x[i] = s / A[i, i]
+        x[i] = b[piv[i]]
+    for j in range(m):  # L (unit diagonal)
+        xj = x[j]
+        for i in range(j + 1, m):
+            x[i] -= A[i, j] * xj
+    for j in range(m - 1, -1, -1):  # U (its reciprocal diagonal)
+        xj = x[j] * A[j, j]
+        x[j] = xj
+        for i in range(j):
+            x[i] -= A[i, j] * xj
 
 
 @njit(inline=True)
@@ -273,19 +285,27 @@ def _transposed(A):
 
 @njit
 def _dense_matvec(AT, x, out, sign):
-    """Set out = sign A x from AT = A^T (C order), column by column.
+    """Set out = sign A x from AT = A^T (C order), four columns at a time.
 
-    Each out[i] is summed over j in the same order as a row-by-row dot product, so the result is
-    the same to the bit; but the inner loop runs over independent out[i] on contiguous memory,
-    which the compiler vectorises (a dot product's single accumulator it may not reorder).
+    The inner loop runs over independent out[i] on contiguous memory, which the compiler
+    vectorises (a dot product's single accumulator it may not reorder); taking four of A's
+    columns a pass loads and stores ``out`` a quarter as often.
     """
     n_out = AT.shape[1]
+    n = AT.shape[0]
     for i in range(n_out):
         out[i] = 0.0
-    for j in range(AT.shape[0]):
+    j = 0
+    while j + 4 <= n:
+        x0, x1, x2, x3 = sign * x[j], sign * x[j + 1], sign * x[j + 2], sign * x[j + 3]
+        for i in range(n_out):
+            out[i] += (AT[j, i] * x0 + AT[j + 1, i] * x1) + (AT[j + 2, i] * x2 + AT[j + 3, i] * x3)
+        j += 4
+    while j < n:
         xj = sign * x[j]
         for i in range(n_out):
             out[i] += AT[j, i] * xj
+        j += 1
 
 
 @njit
@@ -516,10 +536,15 @@ def run_steps(
         _matvec(G, Gd, Gi, Gp, w, t_g)
         _matvec(K0, Kd, Ki, Kp, q_pred, t_k)
         _matvec(E1, Ed, Ei, Ep, dk, t_e)
-        scale = 1e-12
+        s_d = s_k = s_f = 1e-12  # three running maxima, not one chain three times as long
         for i in range(n):
-            b[i] = t_d[i] + t_g[i] + t_k[i] + t_e[i] - F[i]
-            scale = max(scale, abs(t_d[i] + t_g[i]), abs(t_k[i] + t_e[i]), abs(F[i]))
+            td = t_d[i] + t_g[i]
+            tk = t_k[i] + t_e[i]
+            b[i] = td + tk - F[i]
+            s_d = max(s_d, abs(td))
+            s_k = max(s_k, abs(tk))
+            s_f = max(s_f, abs(F[i]))
+        scale = max(s_d, s_k, s_f)
         exact = exact_mode or step == 0
         # Condensed Newton. The step's equations are A_ex d + r0 + P f(P^T (q_pred + d)) = 0
         # with the exact linear operator A_ex = A + E (A: the prepared Jacobian at the grid speed;

@@ -178,35 +178,60 @@ def _psi_half(s, c, a):
     ``sin psi = 2 a s c / r2`` and ``cos psi = (c^2 - a^2 s^2) / r2``, ``r2 = c^2 + a^2 s^2``.
     """
     as_ = a * s
-    r2 = c * c + as_ * as_
-    return 2.0 * as_ * c / r2, (c * c - as_ * as_) / r2
+    r = 1.0 / (c * c + as_ * as_)
+    return 2.0 * as_ * c * r, (c * c - as_ * as_) * r
 
 
 @njit(inline=True)
 def _film_integrals(vr, vt, eps, full):
     """Return (I1 w^2.5, I2 w^2, I3 w^1.5) of :func:`sommerfeld_integrals` (w = 1 - eps^2).
 
-    The kernel's form, in five calls instead of fifteen. Only differences of the antiderivatives
-    between the film's ends enter, so the Sommerfeld angles psi are needed only as their
-    difference and their sines and cosines: with tau the ends' half-angles (wrapped as in
-    :func:`_psi`), ``sin psi`` and ``cos psi`` follow algebraically from tau's (:func:`_psi_half`);
-    the pi-film's second end is the first plus pi, so its tau is the first's plus pi/2 minus the
-    wrap (its sine and cosine the first's cosine and minus sine, signed by the wrap's parity);
-    and ``psi2 - psi1 = 2 (atan2(a s2, c2) - atan2(a s1, c1)) + 2 pi (k2 - k1)``, the difference
-    of two angles in [-pi/2, pi/2] taken as one atan2 of their vectors' cross and dot products
-    (never +-pi: the two half-angles differ by pi/2 modulo pi). The full film's ends, 0 and 2 pi,
-    give ``psi2 - psi1 = 2 pi`` and equal sines and cosines. Tested against
-    :func:`sommerfeld_integrals`.
+    The kernel's form, with one call of a trigonometric function instead of fifteen. Only
+    differences of the antiderivatives between the film's ends enter, so the Sommerfeld angles
+    psi are needed only as their difference and their sines and cosines: with tau the ends'
+    half-angles (wrapped as in :func:`_psi`), ``sin psi`` and ``cos psi`` follow algebraically from
+    tau's (:func:`_psi_half`); the pi-film's second end is the first plus pi, so its tau is the
+    first's plus pi/2 minus the wrap (its sine and cosine the first's cosine and minus sine,
+    signed by the wrap's parity); and ``psi2 - psi1 = 2 (atan2(a s2, c2) - atan2(a s1, c1)) + 2 pi
+    (k2 - k1)``, the difference of two angles in [-pi/2, pi/2] taken as one atan2 of their
+    vectors' cross and dot products (never +-pi: the two half-angles differ by pi/2 modulo pi).
+    The full film's ends, 0 and 2 pi, give ``psi2 - psi1 = 2 pi`` and equal sines and cosines.
+
+    The first end and its half-angle without trigonometry: the film starts at ``t1 = phi + pi/2``
+    (``phi = atan2(v_t, v_r)``), so ``cos t1 = -v_t / |v|`` and ``sin t1 = v_r / |v|``. Its wraps
+    ``k = floor(t / 2 pi + 1/2)`` (t1 and t1 + pi, t1 in (-pi/2, 3pi/2]) depend only on phi's
+    quadrant off the axes: ``k1 = 1`` for phi in (pi/2, pi) (v_r < 0 < v_t), else 0; ``k2 = 0`` for
+    phi in (-pi, -pi/2) (v_r < 0, v_t < 0), else 1. The wrapped angle ``t1 - 2 pi k1`` lies in [-pi,
+    pi), so its half tau1 has ``cos tau1 = sqrt((1 + cos t1) / 2)`` (>= 0) and ``sin tau1 = sin t1 /
+    (2 cos tau1)`` where cos t1 >= 0, and where it is negative (the first would cancel) ``|sin
+    tau1| = sqrt((1 - cos t1) / 2)``, negative for k1 = 1, and ``cos tau1 = sin t1 / (2 sin tau1)``.
+    On an axis (a zero component) atan2's signed zeros decide, so it is called there. Tested
+    against :func:`sommerfeld_integrals` all round and at the wraps.
     """
     if full > 0.5:
         dp = TWO_PI
         return dp * (0.5 + eps * eps), 0.0, 0.5 * dp
     a = math.sqrt((1.0 - eps) / (1.0 + eps))
-    t1 = math.atan2(vt, vr) + 0.5 * math.pi
-    k1 = math.floor(t1 / TWO_PI + 0.5)
-    k2 = math.floor((t1 + math.pi) / TWO_PI + 0.5)
-    tau1 = 0.5 * (t1 - TWO_PI * k1)
-    s1, c1 = math.sin(tau1), math.cos(tau1)
+    if vr != 0.0 and vt != 0.0:
+        r = 1.0 / math.sqrt(vr * vr + vt * vt)
+        cos_t1, sin_t1 = -vt * r, vr * r
+        k1 = 1 if (vr < 0.0 and vt > 0.0) else 0
+        k2 = 0 if (vr < 0.0 and vt < 0.0) else 1
+        # each half-angle formula where it does not cancel: |tau1| <= pi/4 or >= pi/4
+        if cos_t1 >= 0.0:
+            c1 = math.sqrt(0.5 * (1.0 + cos_t1))
+            s1 = sin_t1 / (2.0 * c1)
+        else:
+            s1 = math.sqrt(0.5 * (1.0 - cos_t1))
+            if k1 == 1:
+                s1 = -s1
+            c1 = sin_t1 / (2.0 * s1)
+    else:  # on an axis: atan2's signed zeros decide the quadrant, so its own way
+        t1 = math.atan2(vt, vr) + 0.5 * math.pi
+        k1 = math.floor(t1 / TWO_PI + 0.5)
+        k2 = math.floor((t1 + math.pi) / TWO_PI + 0.5)
+        tau1 = 0.5 * (t1 - TWO_PI * k1)
+        s1, c1 = math.sin(tau1), math.cos(tau1)
     if (k2 - k1) % 2 == 0:
         s2, c2 = c1, -s1
     else:
@@ -244,25 +269,28 @@ def kernel_force(par, trig, eph, e, x, y, vx, vy):
         par[e, FULL_FILM],
         par[e, CONTACT_STIFFNESS],
     )
-    e = math.hypot(x, y)
+    e = math.sqrt(x * x + y * y)
     if e > 1e-15 * C:
-        urx, ury = x / e, y / e
+        r = 1.0 / e
+        urx, ury = x * r, y * r
     else:
         urx, ury = 1.0, 0.0
     utx, uty = -ury, urx
     vr = vx * urx + vy * ury
     vt = vx * utx + vy * uty
-    eps = e / C
+    inv_c = 1.0 / C
+    eps = e * inv_c
     if eps > EPS_KNEE:
         span = EPS_CAP - EPS_KNEE
         eps = EPS_KNEE + span * math.tanh((eps - EPS_KNEE) / span)
     j1, j2, j3 = _film_integrals(vr, vt, eps, full)
     w = 1.0 - eps * eps
-    sw = math.sqrt(w)
-    i1 = j1 / (w * w * sw)
-    i2 = j2 / (w * w)
-    i3 = j3 / (w * sw)
-    lc = L / C
+    inv_sw = 1.0 / math.sqrt(w)  # one division for w^-1.5, w^-2 and w^-2.5
+    inv_w = inv_sw * inv_sw
+    i3 = j3 * inv_w * inv_sw
+    i2 = j2 * inv_w * inv_w
+    i1 = j1 * inv_w * inv_w * inv_sw
+    lc = L * inv_c
     scale = mu * R * lc * lc * lc
     fr = -scale * (i1 * vr + i2 * vt)
     ft = -scale * (i2 * vr + i3 * vt)
