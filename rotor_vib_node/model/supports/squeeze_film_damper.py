@@ -197,15 +197,16 @@ def _film_integrals(vr, vt, eps, full):
     vectors' cross and dot products (never +-pi: the two half-angles differ by pi/2 modulo pi).
     The full film's ends, 0 and 2 pi, give ``psi2 - psi1 = 2 pi`` and equal sines and cosines.
 
-    The first end and its half-angle without trigonometry: the film starts at ``t1 = phi + pi/2``
-    (``phi = atan2(v_t, v_r)``), so ``cos t1 = -v_t / |v|`` and ``sin t1 = v_r / |v|``. Its wraps
-    ``k = floor(t / 2 pi + 1/2)`` (t1 and t1 + pi, t1 in (-pi/2, 3pi/2]) depend only on phi's
-    quadrant off the axes: ``k1 = 1`` for phi in (pi/2, pi) (v_r < 0 < v_t), else 0; ``k2 = 0`` for
-    phi in (-pi, -pi/2) (v_r < 0, v_t < 0), else 1. The wrapped angle ``t1 - 2 pi k1`` lies in [-pi,
-    pi), so its half tau1 has ``cos tau1 = sqrt((1 + cos t1) / 2)`` (>= 0) and ``sin tau1 = sin t1 /
-    (2 cos tau1)`` where cos t1 >= 0, and where it is negative (the first would cancel) ``|sin
-    tau1| = sqrt((1 - cos t1) / 2)``, negative for k1 = 1, and ``cos tau1 = sin t1 / (2 sin tau1)``.
-    On an axis (a zero component) atan2's signed zeros decide, so it is called there. Tested
+    The first end and its half-angle without trigonometry: the film starts at ``t1 = phi +
+    pi/2`` (``phi = atan2(v_t, v_r)``), so ``cos t1 = -v_t / |v|`` and ``sin t1 = v_r / |v|``.
+    Its wraps ``k = floor(t / 2 pi + 1/2)`` (t1 and t1 + pi, t1 in (-pi/2, 3pi/2]) depend only on
+    phi's quadrant off the axes: ``k1 = 1`` for phi in (pi/2, pi) (v_r < 0 < v_t), else 0; ``k2 =
+    0`` for phi in (-pi, -pi/2) (v_r < 0, v_t < 0), else 1. The wrapped angle ``t1 - 2 pi k1``
+    lies in [-pi, pi), so its half tau1 has ``cos tau1 = sqrt((1 + cos t1) / 2)`` (>= 0) and
+    ``sin tau1 = sin t1 / (2 cos tau1)`` where cos t1 >= 0, and where it is negative (the first
+    would cancel) ``|sin tau1| = sqrt((1 - cos t1) / 2)``, negative for k1 = 1, and ``cos tau1 =
+    sin t1 / (2 sin tau1)``. On an axis (a zero component) atan2's signed zeros decide, so it is
+    called there. Tested
     against :func:`sommerfeld_integrals` all round and at the wraps.
     """
     if full > 0.5:
