@@ -235,7 +235,11 @@ def test_bench_command_prints_the_documented_json():
         assert set(v) >= {'name', 'steps_per_s', 'rtf', 'ratio_to_baseline', 'peak_rss_mb'}
         assert v['steps_per_s'] > 0 and v['rtf'] == pytest.approx(v['steps_per_s'] * 2e-5)
     assert data['variants'][0]['ratio_to_baseline'] == 1.0
-    assert {'median_ms', 'p99_ms', 'max_ms'} <= set(data['frames'])
+    f = data['frames']
+    assert {'median_ms', 'p99_ms', 'max_ms'} <= set(f)
+    assert len(f['p99_per_ramp_ms']) == f['ramps'] == 3  # the median of three ramps' p99s
+    assert f['p99_ms'] == pytest.approx(float(np.median(f['p99_per_ramp_ms'])))
+    assert f['max_ms'] >= max(f['p99_per_ramp_ms']) and f['frames'] >= 3 * 199
     assert [r['case'] for r in data['scaling']] == ['paper mesh', 'mesh 2x', 'mesh 4x', '2x balls']
     assert data['scaling'][1]['dof'] > data['scaling'][0]['dof']
     assert [r['faults'] for r in data['faults'][:2]] == ['none (1 ms frames)', 'all at once']

@@ -363,37 +363,50 @@ def profile_rows(defn: RotorDefinition, speed_rad_s: float, h: float) -> list[di
     return rows
 
 
-def frame_costs(model, h: float, frame_s: float = 1e-3, ramp_s: float = 0.2) -> dict:
-    """Measure the per-frame wall cost of the reduced engine in a 45000 -> 3000 rpm ramp."""
+def frame_costs(
+    model, h: float, frame_s: float = 1e-3, ramp_s: float = 0.2, ramps: int = 3
+) -> dict:
+    """Measure the per-frame wall cost of the reduced engine in a 45000 -> 3000 rpm ramp.
+
+    ``ramps`` ramps, one after the other from 45000 rpm (a state at rest each): a ramp has 200
+    frames, so its p99 is its second-worst frame, and this machine's speed drifts from minute to
+    minute; ``p99_ms`` is the median of the ramps' p99s (each in ``p99_per_ramp_ms``), ``max_ms``
+    and ``late_frames`` over every frame of every ramp.
+    """
     e = Engine(model, h, reduced=True, output_index=np.arange(8), max_speed_rad_s=46000 * RPM)
     rate = (3000 - 45000) * RPM / ramp_s
 
     def inputs(t):
         return Inputs(max(3000 * RPM, 45000 * RPM + rate * t), rate)
 
-    st = e.initial_state(inputs(0.0))
     n = max(1, int(round(frame_s / h)))
-    e.advance(st, n, inputs)
-    costs = []
+    per_ramp = []
     # as a real-time loop should: collect once, then keep the cyclic garbage collector out of the
     # frames (a collection of this process's heap, grown by the other variants, takes several ms)
     import gc
 
-    gc.collect()
-    gc.disable()
-    try:
-        while st.t < ramp_s:
-            t0 = time.perf_counter()
-            e.advance(st, n, inputs)
-            costs.append(time.perf_counter() - t0)
-    finally:
-        gc.enable()
-    c = np.array(costs) * 1e3
+    for _ in range(ramps):
+        st = e.initial_state(inputs(0.0))
+        e.advance(st, n, inputs)
+        costs = []
+        gc.collect()
+        gc.disable()
+        try:
+            while st.t < ramp_s:
+                t0 = time.perf_counter()
+                e.advance(st, n, inputs)
+                costs.append(time.perf_counter() - t0)
+        finally:
+            gc.enable()
+        per_ramp.append(np.array(costs) * 1e3)
+    c = np.concatenate(per_ramp)
     return {
         'frame_ms': frame_s * 1e3,
         'frames': len(c),
+        'ramps': ramps,
         'median_ms': float(np.median(c)),
-        'p99_ms': float(np.percentile(c, 99)),
+        'p99_ms': float(np.median([np.percentile(r, 99) for r in per_ramp])),
+        'p99_per_ramp_ms': [float(np.percentile(r, 99)) for r in per_ramp],
         'max_ms': float(c.max()),
         'late_frames': int(np.sum(c > frame_s * 1e3)),
         'factorisations_prepared': len(e._factors),
@@ -610,10 +623,11 @@ def table(result: dict) -> str:
     if result.get('ingredients'):
         lines.append(ingredient_table(result['ingredients']))
     f = result['frames']
+    each = ', '.join(f'{x:.3f}' for x in f.get('p99_per_ramp_ms', []))
     lines.append(
-        f'frames of {f["frame_ms"]:g} ms during a 45000->3000 rpm ramp: median '
-        f'{f["median_ms"]:.3f} ms, p99 {f["p99_ms"]:.3f} ms, max {f["max_ms"]:.3f} ms, late '
-        f'{f["late_frames"]}/{f["frames"]}'
+        f'frames of {f["frame_ms"]:g} ms during a 45000->3000 rpm ramp ({f.get("ramps", 1)} '
+        f'ramps): median {f["median_ms"]:.3f} ms, p99 {f["p99_ms"]:.3f} ms (median of the '
+        f'ramps\' {each}), max {f["max_ms"]:.3f} ms, late {f["late_frames"]}/{f["frames"]}'
     )
     lines.append(
         'scaling (us/step): '
