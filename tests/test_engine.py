@@ -162,6 +162,39 @@ def test_speed_grid_is_prepared_ahead_and_shared(paper):
     assert abs(e.grid_speed(e.grid_index(20000 * RPM)) / (20000 * RPM) - 1) < 0.003
 
 
+def test_a_steady_speed_is_stepped_on_its_own_jacobian(paper):
+    """From a steady speed's second call on, the Jacobian at exactly that speed; same answer.
+
+    45000 rpm is not a grid speed: the first call runs on the nearest grid point's Jacobian, the
+    next ones on one factored at 45000 rpm (no speed offset left for the kernel to check), and
+    the response is the grid-stepped one within the engine's tolerances. A ramp never uses it.
+    """
+    w = 45000 * RPM
+    steady = Engine(paper, 2e-5, reduced=True, output_index=np.arange(8))
+    gridded = Engine(paper, 2e-5, reduced=True, output_index=np.arange(8))
+    assert steady.grid_speed(steady.grid_index(w)) != w
+    runs = {}
+    for name, e in (('steady', steady), ('gridded', gridded)):
+        st = e.initial_state(Inputs(w))
+        parts = []
+        for k in range(40):
+            if name == 'gridded':
+                e._last_steady = None  # as if the speed had just changed: the grid's Jacobian
+            parts.append(e.advance(st, 50, lambda t: Inputs(w)))
+            if name == 'steady':
+                assert (e._exact is not None) == (k >= 1)
+        runs[name] = np.concatenate(parts)
+    assert steady._exact[0] == w and gridded._exact is None
+    peak = np.abs(runs['gridded']).max()
+    assert np.abs(runs['steady'] - runs['gridded']).max() < 1e-5 * peak
+    # a ramp: the speed differs from call to call
+    ramp = Engine(paper, 2e-5, reduced=True, output_index=np.arange(8))
+    st = ramp.initial_state(Inputs(w))
+    for k in range(5):
+        ramp.advance(st, 50, lambda t: Inputs(w - 1000.0 * t, -1000.0))
+    assert ramp._exact is None
+
+
 def test_python_fallback_gives_the_same_numbers(paper, tmp_path):
     """The kernel without numba (same code, interpreted) against the compiled one, a few steps."""
     import subprocess

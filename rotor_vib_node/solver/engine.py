@@ -101,6 +101,8 @@ class Engine(Stepper):
         self.P = np.zeros((self.n, len(self.nl)))
         self.P[self.nl, np.arange(len(self.nl))] = 1.0
         self._factors: dict[tuple[int, int], tuple] = {}
+        self._exact: tuple | None = None  # (speed, factors) at a steady speed (_reference)
+        self._last_steady: float | None = None  # the last call's speed, if it was steady
         self._maneuver_key = None
         self._DB = np.zeros((self.n, self.n))
         self._KB = np.zeros((self.n, self.n))
@@ -130,22 +132,49 @@ class Engine(Stepper):
         key = (self.grid_index(speed_rad_s), level)
         f = self._factors.get(key)
         if f is None:
-            s = self.settings
-            h = self.h / 2**level
-            A = (
-                self.M / (s.beta * h * h)
-                + (s.gamma / (s.beta * h)) * (self.C + self.grid_speed(key[0]) * self.G)
-                + self._K_jac
-            )
-            Ainv = scipy.linalg.inv(A, check_finite=False)
-            Z = Ainv @ self.P
-            f = (
-                np.ascontiguousarray(Ainv),
-                np.ascontiguousarray(Z),
-                np.ascontiguousarray(Z[self.nl, :]),
-            )
-            self._factors[key] = f
+            f = self._factors[key] = self.factors_at(self.grid_speed(key[0]), level)
         return f
+
+    def factors_at(self, speed_rad_s: float, level: int = 0):
+        """(A^-1, Z, ZP) at exactly ``speed_rad_s``, step h / 2^level (not cached)."""
+        s = self.settings
+        h = self.h / 2**level
+        A = (
+            self.M / (s.beta * h * h)
+            + (s.gamma / (s.beta * h)) * (self.C + speed_rad_s * self.G)
+            + self._K_jac
+        )
+        Ainv = scipy.linalg.inv(A, check_finite=False)
+        Z = Ainv @ self.P
+        return (
+            np.ascontiguousarray(Ainv),
+            np.ascontiguousarray(Z),
+            np.ascontiguousarray(Z[self.nl, :]),
+        )
+
+    def _clear_factors(self) -> None:
+        """Forget every prepared Jacobian (their linear part changed)."""
+        self._factors.clear()
+        self._exact = None
+
+    def _reference(self, speed0: float, speed1: float, level: int):
+        """Return the prepared (A^-1, Z, ZP) for a call from speed0 to speed1, and their speed.
+
+        The grid speed nearest the call's mid speed; the kernel's residual carries the offset from
+        it exactly, and its check costs a product a step wherever the offset's bound does not
+        settle it. At a steady speed (this call's and the last one's the same: sweeps, datasets,
+        steady scenarios, a flight holding its spool speed) the Jacobian at exactly that speed
+        instead, factored once on the second call (a few tens of us at the reduced model's size):
+        the offset is then zero and, without a maneuver, the check is never needed.
+        """
+        steady = speed0 == speed1 and level == 0
+        if steady and speed0 == self._last_steady:
+            if self._exact is None or self._exact[0] != speed0:
+                self._exact = (speed0, self.factors_at(speed0))
+            return self._exact[1], speed0
+        self._last_steady = speed0 if steady else None
+        mid = 0.5 * (speed0 + speed1)
+        return self.factors(mid, level), self.grid_speed(self.grid_index(mid))
 
     def prepare(self, max_speed_rad_s: float) -> int:
         """Factorise the whole speed grid up to ``max_speed_rad_s`` now.
@@ -212,7 +241,7 @@ class Engine(Stepper):
         if KF is None:
             if jac is not None:  # the fault went: the healthy Jacobians again
                 self._KF_jac, self._K_jac, self._dKF = None, self.K, None
-                self._factors.clear()
+                self._clear_factors()
         else:
             moved = jac is None or np.abs(KF - jac).max() > REFACTOR_FAULT_TOL * np.abs(KF).max()
             if moved:
@@ -220,7 +249,7 @@ class Engine(Stepper):
                 # stiffness) saves the kernel's outer iterations; refactored lazily, per grid
                 # speed, only when it moves
                 self._KF_jac, self._K_jac = KF, self.K + KF
-                self._factors.clear()
+                self._clear_factors()
             self._dKF = KF - self._KF_jac
         a, b = self._healthy
         if frame.unbalance is not None:
@@ -271,9 +300,7 @@ class Engine(Stepper):
         stats: np.ndarray,
     ) -> int:
         s = self.settings
-        mid = 0.5 * (speed0 + speed1)
-        Ainv, Z, ZP = self.factors(mid, level)
-        speed_ref = self.grid_speed(self.grid_index(mid))
+        (Ainv, Z, ZP), speed_ref = self._reference(speed0, speed1, level)
         ang = np.concatenate([[st.spin_angle_rad], st.cage_angles_rad])
         code = run_steps(
             n_steps,
@@ -391,7 +418,8 @@ class Batch:
     """Many independent rotors of one engine's model.
 
     Stepped together at steady speeds (:func:`rotor_vib_node.solver.fastkernel.run_batch`, numba
-    threads): same operators and maneuver, a state, an unbalance and a prepared Jacobian per rotor.
+    threads): same operators and maneuver, a state, an unbalance and a Jacobian per rotor, factored
+    at exactly its speed (``Engine.factors_at``: no speed offset for the kernel to check).
     """
 
     def __init__(self, engine: Engine, speeds_rad_s, maneuver=None):
@@ -403,14 +431,14 @@ class Batch:
         states = [
             e.initial_state(Inputs(s, 0.0, m)) for s in self.speeds
         ]  # also sets the maneuver terms
-        facs = [e.factors(s) for s in self.speeds]
+        facs = [e.factors_at(s) for s in self.speeds]  # steady: each at exactly its speed
         n = len(self.speeds)
         self.Q = np.array([s.q for s in states])
         self.V = np.array([s.v for s in states])
         self.A = np.array([s.a for s in states])
         self.ANG = np.zeros((n, 1 + len(e.cage_ratios)))
         self.AINV = np.array([f[0] for f in facs])
-        self.SPEED_REF = np.array([e.grid_speed(e.grid_index(s)) for s in self.speeds])
+        self.SPEED_REF = self.speeds.copy()
         self.Z = np.array([f[1] for f in facs])
         self.ZP = np.array([f[2] for f in facs])
         self.UA = np.tile(e.unb_a, (n, 1))
