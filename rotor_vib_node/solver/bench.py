@@ -462,8 +462,12 @@ def _refine_nodes(defn, base, factor):
     return replace(defn, stations={**defn.stations, **extra})
 
 
-def batched(model, h: float, n_rotors: int, n_steps: int, threads: int) -> float:
-    """Rotor-steps per second stepping ``n_rotors`` reduced rotors at spread speeds together."""
+def batched(model, h: float, n_rotors: int, n_steps: int, threads: int, blocks: int = 3) -> dict:
+    """Rotor-steps per second stepping ``n_rotors`` reduced rotors at spread speeds together.
+
+    Timed in ``blocks`` blocks of ``n_steps`` steps after a warm-up: ``rotor_steps_per_s`` of the
+    median block, ``rotor_steps_per_s_best`` of the best (this machine's speed drifts).
+    """
     from .engine import Batch
 
     batch = Batch(
@@ -471,9 +475,17 @@ def batched(model, h: float, n_rotors: int, n_steps: int, threads: int) -> float
         np.linspace(10000, 45000, n_rotors) * RPM,
     )
     batch.advance(10, threads)  # compile / warm up
-    t0 = time.perf_counter()
-    batch.advance(n_steps, threads)
-    return n_rotors * n_steps / (time.perf_counter() - t0)
+    rates = []
+    for _ in range(blocks):
+        t0 = time.perf_counter()
+        batch.advance(n_steps, threads)
+        rates.append(n_rotors * n_steps / (time.perf_counter() - t0))
+    return {
+        'threads': threads,
+        'rotors': n_rotors,
+        'rotor_steps_per_s': float(np.median(rates)),
+        'rotor_steps_per_s_best': max(rates),
+    }
 
 
 def recorder_throughput(n_messages: int = 400) -> dict:
@@ -571,14 +583,7 @@ def run_bench(
     out['recorder'] = recorder_throughput()
     out['scaling'] = scaling(defn, speed, h, n_steps // 4)
     try:
-        out['batched'] = [
-            {
-                'threads': t,
-                'rotors': 16,
-                'rotor_steps_per_s': batched(model, h, 16, max(200, n_steps // 10), t),
-            }
-            for t in (1, 2)
-        ]
+        out['batched'] = [batched(model, h, 16, max(200, n_steps // 10), t) for t in (1, 2)]
     except ImportError:
         out['batched'] = 'numba not available'
     if profile:
@@ -648,9 +653,10 @@ def table(result: dict) -> str:
         lines.append(profile_table(result['profile']))
     if isinstance(result['batched'], list):
         lines.append(
-            'batched, 16 reduced rotors: '
+            'batched, 16 reduced rotors (median of 3 blocks, best in brackets): '
             + ', '.join(
-                f'{b["threads"]} thread(s) {b["rotor_steps_per_s"]:.0f} rotor-steps/s'
+                f'{b["threads"]} thread(s) {b["rotor_steps_per_s"]:.0f} '
+                f'({b["rotor_steps_per_s_best"]:.0f}) rotor-steps/s'
                 for b in result['batched']
             )
         )
