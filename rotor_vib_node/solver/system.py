@@ -113,6 +113,11 @@ class RotorSystem:
         """Return the number of DOFs."""
         return self.M.shape[0]
 
+    @property
+    def n_angles(self) -> int:
+        """Return the number of rotating angles (slots of :meth:`angle_ratios`)."""
+        return len(self._ratios)
+
     def angle_ratios(self) -> np.ndarray:
         """Speed / shaft speed of each rotating angle (cages, ball spins), in slot order."""
         return np.array(

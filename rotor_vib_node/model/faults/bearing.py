@@ -111,7 +111,7 @@ class SpallType(FaultType):
         if p.slip > 0.0:
             e = system.elements[p.element]
             if frame.angle_ratio_factors is None:
-                frame.angle_ratio_factors = np.ones(len(system.angle_ratios()))
+                frame.angle_ratio_factors = np.ones(system.n_angles)
             jitter = 1.0 + p.slip * seeded_uniform(fault.seed, int(t_s / SLIP_FRAME_S))
             frame.angle_ratio_factors[e.angle_slot: e.angle_slot + 2] *= jitter
 
