@@ -82,10 +82,11 @@ def test_dense_products_column_by_column_equal_numpys():
         out = np.empty(n_out)
         fk._dense_matvec(fk._transposed(A), x, out, -1.0)
         np.testing.assert_allclose(out, -A @ x, rtol=1e-12, atol=1e-13)
-    # and the sparse-or-dense copy the kernel makes of an operator
-    for density in (0.05, 0.9):
+    # and the sparse, dense or zero copy the kernel makes of an operator
+    for density, kind in ((0.05, 'sparse'), (0.9, fk.DENSE), (0.0, fk.ZERO)):
         A = rng.normal(size=(20, 20)) * (rng.random((20, 20)) < density)
-        data, idx, ptr = fk._csr(A)
-        out = np.empty(20)
-        fk._matvec(A, data, idx, ptr, x[:20], out)
+        AT, data, idx, ptr = fk._csr(A)
+        assert ptr[0] == kind if kind != 'sparse' else ptr[0] == 0
+        out = np.full(20, np.nan)
+        fk._matvec(AT, data, idx, ptr, x[:20], out)
         np.testing.assert_allclose(out, A @ x[:20], rtol=1e-12, atol=1e-13)

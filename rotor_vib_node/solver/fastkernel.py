@@ -241,14 +241,18 @@ def _crack_projections(ZP, cd, cs, mN, ZUx, ZUy, UZx, UZy, UU):
                     UU[2 * a + b, j, j2] = acc
 
 
+DENSE, ZERO = -1, -2  # ptr[0] of a dense or an all-zero operator (_csr)
+
+
 @njit
 def _csr(A):
-    """Compressed-sparse-row copy of the square matrix A (exact zeros dropped), where it pays.
+    """Return ``(AT, data, idx, ptr)``: the copy of the square matrix A its products use.
 
     The finite-element operators of a full-order model are banded, so their products cost O(n)
-    instead of O(n^2). A matrix with 30 % or more nonzeros is kept dense, transposed: ``ptr[0] =
-    -1`` says so and ``data`` holds A^T row by row (:func:`_matvec`); an all-zero one costs
-    nothing.
+    instead of O(n^2): compressed sparse rows (exact zeros dropped) in ``data, idx, ptr``. A
+    matrix with 30 % or more nonzeros is kept dense, transposed, in ``AT`` (``ptr[0] = DENSE``;
+    :func:`_dense_matvec`); an all-zero one (``ptr[0] = ZERO``: the maneuver terms at rest) costs
+    a fill of zeros.
     """
     n = A.shape[0]
     nnz = 0
@@ -256,8 +260,11 @@ def _csr(A):
         for j in range(n):
             if A[i, j] != 0.0:
                 nnz += 1
+    no_data, no_idx = np.empty(0), np.empty(0, dtype=np.int64)
+    if nnz == 0:
+        return np.empty((0, 0)), no_data, no_idx, np.full(n + 1, ZERO, np.int64)
     if nnz >= 0.3 * n * n:
-        return _transposed(A).ravel(), np.empty(0, dtype=np.int64), np.full(n + 1, -1, np.int64)
+        return _transposed(A), no_data, no_idx, np.full(n + 1, DENSE, np.int64)
     data = np.empty(nnz)
     idx = np.empty(nnz, dtype=np.int64)
     ptr = np.empty(n + 1, dtype=np.int64)
@@ -270,7 +277,7 @@ def _csr(A):
                 idx[k] = j
                 k += 1
     ptr[n] = k
-    return data, idx, ptr
+    return np.empty((0, 0)), data, idx, ptr
 
 
 @njit
@@ -317,14 +324,17 @@ def _csr_dot_row(data, idx, ptr, i, x):
 
 
 @njit
-def _matvec(A, data, idx, ptr, x, out):
-    """Set out = A x, by the copy (data, idx, ptr) of A that :func:`_csr` made."""
-    n = A.shape[0]
-    if ptr[0] >= 0:
+def _matvec(AT, data, idx, ptr, x, out):
+    """Set out = A x, by the copy ``(AT, data, idx, ptr)`` of A that :func:`_csr` made."""
+    n = out.shape[0]
+    if ptr[0] == DENSE:
+        _dense_matvec(AT, x, out, 1.0)
+    elif ptr[0] == ZERO:
+        for i in range(n):
+            out[i] = 0.0
+    else:
         for i in range(n):
             out[i] = _csr_dot_row(data, idx, ptr, i, x)
-    else:
-        _dense_matvec(data.reshape((n, n)), x, out, 1.0)
 
 
 @njit
@@ -481,11 +491,11 @@ def run_steps(
     ZT = _transposed(Z)
     out_rowsT = _transposed(out_rows)
     acc_rowsT = _transposed(acc_rows)
-    Dd, Di, Dp = _csr(D0)
-    Kd, Ki, Kp = _csr(K0)
-    Gd, Gi, Gp = _csr(G)
-    Md, Mi, Mp = _csr(M)
-    Ed, Ei, Ep = _csr(E1)
+    DT, Dd, Di, Dp = _csr(D0)
+    KT, Kd, Ki, Kp = _csr(K0)
+    GT, Gd, Gi, Gp = _csr(G)
+    MT, Md, Mi, Mp = _csr(M)
+    ET, Ed, Ei, Ep = _csr(E1)
     norm_E1 = _row_sum_norm(E1)
     norm_G = _row_sum_norm(G)
     t_d = np.empty(n)
@@ -532,10 +542,10 @@ def run_steps(
         # d_guess); and the scale of the residual's physical terms for the convergence test
         # (relative to the largest of M a, D v, K q, F, f as in the reference solver)
         # phase: predictor residual
-        _matvec(D0, Dd, Di, Dp, v_pred, t_d)
-        _matvec(G, Gd, Gi, Gp, w, t_g)
-        _matvec(K0, Kd, Ki, Kp, q_pred, t_k)
-        _matvec(E1, Ed, Ei, Ep, dk, t_e)
+        _matvec(DT, Dd, Di, Dp, v_pred, t_d)
+        _matvec(GT, Gd, Gi, Gp, w, t_g)
+        _matvec(KT, Kd, Ki, Kp, q_pred, t_k)
+        _matvec(ET, Ed, Ei, Ep, dk, t_e)
         s_d = s_k = s_f = 1e-12  # three running maxima, not one chain three times as long
         for i in range(n):
             td = t_d[i] + t_g[i]
@@ -716,19 +726,19 @@ def run_steps(
                 converged = True
                 break
             # phase: residual check
-            _matvec(E1, Ed, Ei, Ep, diff, t_e)
-            _matvec(G, Gd, Gi, Gp, diff, t_g)
+            _matvec(ET, Ed, Ei, Ep, diff, t_e)
+            _matvec(GT, Gd, Gi, Gp, diff, t_g)
             for i in range(n):
                 R[i] = t_e[i] + ds * c_v * t_g[i]
             if exact:
                 # r0 + (c_a M + c_v (D0 + speed G) + K0) d + P f, from the operators themselves
-                _matvec(G, Gd, Gi, Gp, v_pred, t_g)
-                _matvec(M, Md, Mi, Mp, dk, w)
-                _matvec(G, Gd, Gi, Gp, dk, diff)
-                _matvec(D0, Dd, Di, Dp, dk, t_e)
+                _matvec(GT, Gd, Gi, Gp, v_pred, t_g)
+                _matvec(MT, Md, Mi, Mp, dk, w)
+                _matvec(GT, Gd, Gi, Gp, dk, diff)
+                _matvec(DT, Dd, Di, Dp, dk, t_e)
                 for i in range(n):
                     w[i] = c_a * w[i] + c_v * (t_e[i] + speed * diff[i])
-                _matvec(K0, Kd, Ki, Kp, dk, t_e)
+                _matvec(KT, Kd, Ki, Kp, dk, t_e)
                 gap = 0.0
                 for i in range(n):
                     full = t_d[i] + speed * t_g[i] + t_k[i] - F[i] + w[i] + t_e[i] + Pf[i]
