@@ -502,6 +502,7 @@ def run_steps(
     t_k = np.empty(n)
     t_g = np.empty(n)
     t_e = np.empty(n)
+    t_z = np.empty(n)
     w = np.empty(n)
     b = np.empty(n)
     dk_g = np.empty(n)
@@ -699,12 +700,9 @@ def run_steps(
                 add_crack_force(Bc, cd, dc, fn)
             for r in range(m):
                 scale = max(scale, abs(fn[r]))
+            _dense_matvec(ZT, fn, t_z, -1.0)  # d = y - Z f
             for i in range(n):
-                dk[i] = y[i]
-            for c in range(m):
-                fc = fn[c]
-                for i in range(n):
-                    dk[i] -= ZT[c, i] * fc
+                dk[i] = y[i] + t_z[i]
             # The step's residual R = r0 + A_ex d + P f. As d = -A^-1 b - Z f (Z = A^-1 P) and
             # b = r0 + E d_guess: R = E (d - d_guess), up to the rounding of A^-1 (1e-13 of the
             # terms). So it is bounded by |E| |d - d_guess| (norms: O(n)), and computed (E: two
