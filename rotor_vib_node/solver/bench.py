@@ -81,16 +81,24 @@ def naive_steps(model, speed_rad_s: float, h: float, n_steps: int) -> float:
     return time.perf_counter() - t0
 
 
-def engine_steps(engine: Engine, speed_rad_s: float, n_steps: int, frame: int = 100) -> float:
-    """Return the wall time of ``n_steps`` engine steps at a steady speed, in frames."""
+def engine_steps(
+    engine: Engine, speed_rad_s: float, n_steps: int, frame: int = 100, blocks: int = 3
+) -> float:
+    """Return the wall time of ``n_steps`` engine steps at a steady speed, in frames.
+
+    Timed in ``blocks`` blocks (this machine's speed drifts from minute to minute): the median
+    block's wall time, scaled to ``n_steps``.
+    """
     st = engine.initial_state(Inputs(speed_rad_s))
     engine.advance(st, frame, lambda t: Inputs(speed_rad_s))  # warm-up: compile, caches
-    t0 = time.perf_counter()
-    done = 0
-    while done < n_steps:
-        engine.advance(st, frame, lambda t: Inputs(speed_rad_s))
-        done += frame
-    return time.perf_counter() - t0
+    per_block = max(1, -(-n_steps // (frame * blocks)))  # frames per block
+    walls = []
+    for _ in range(blocks):
+        t0 = time.perf_counter()
+        for _ in range(per_block):
+            engine.advance(st, frame, lambda t: Inputs(speed_rad_s))
+        walls.append(time.perf_counter() - t0)
+    return float(np.median(walls)) * n_steps / (per_block * frame)
 
 
 BENCH_FAULTS = [
