@@ -233,12 +233,13 @@ def sensor_simulation(
     return sim
 
 
-def simulation_walls(sim, seconds: float = 0.05, blocks: int = 5) -> list[float]:
-    """Return the wall times of ``blocks`` blocks of ``seconds`` of ``sim``, after 0.1 s from rest.
+def timed_simulation(sim, seconds: float = 0.05, blocks: int = 5) -> dict:
+    """Time ``blocks`` blocks of ``seconds`` of ``sim`` after 0.1 s from rest; return the figures.
 
     1 ms frames, as a simulation runs; the first 0.1 s (compile, caches, the contacts settle) is
     not timed. Several blocks, since this machine's speed varies by up to 1.7x from minute to
-    minute (callers report the median and the best).
+    minute: ``rtf`` and ``us_per_step`` of the median block, ``rtf_best`` of the best; with the
+    simulation's ``internal_step_s`` and ``dof``.
     """
     n = int(round(seconds / sim.h))
     sim.run_steps(int(round(0.1 / sim.h)))
@@ -249,7 +250,14 @@ def simulation_walls(sim, seconds: float = 0.05, blocks: int = 5) -> list[float]
         sim.run_steps(n)
         walls.append(time.perf_counter() - t0)
         sim.take_sensor_batches()
-    return walls
+    median = float(np.median(walls))
+    return {
+        'internal_step_s': sim.h,
+        'dof': sim.engine.n,
+        'rtf': seconds / median,
+        'rtf_best': seconds / min(walls),
+        'us_per_step': median * sim.h / seconds * 1e6,
+    }
 
 
 SENSOR_CASES = ((25600.0, []), (51200.0, []), (25600.0, BENCH_FAULTS), (51200.0, BENCH_FAULTS))
@@ -260,22 +268,17 @@ def sensor_rows(defn: RotorDefinition, speed_rad_s: float, seconds: float = 0.05
 
     :func:`sensor_simulation` at 25.6 and 51.2 kHz, healthy and with every fault of
     :data:`BENCH_FAULTS` (the health-monitoring configuration); 1 ms frames; timed in five blocks
-    of ``seconds`` after 0.1 s from rest (:func:`simulation_walls`; median, best).
+    of ``seconds`` after 0.1 s from rest (:func:`timed_simulation`; median, best).
     """
     rows = []
     for rate, faults in SENSOR_CASES:
         sim = sensor_simulation(defn, speed_rad_s, rate, faults)
-        walls = simulation_walls(sim, seconds)
         rows.append(
             {
                 'sensor_rate_hz': rate,
                 'faults': 'every type' if faults else 'none',
-                'internal_step_s': sim.h,
                 'channels': len(sim.sensors.channels),
-                'dof': sim.engine.n,
-                'rtf': seconds / float(np.median(walls)),
-                'rtf_best': seconds / min(walls),
-                'us_per_step': float(np.median(walls)) * sim.h / seconds * 1e6,
+                **timed_simulation(sim, seconds),
             }
         )
     return rows
@@ -295,7 +298,7 @@ def ingredient_rows(
     healthy reduced engine on the paper's rigid casings at the real-time engine's 20 us step, the
     same at the configuration's step, the flexible casings, the sensors, every fault; then each
     fault type alone on the casings and sensors. A whole simulation in 1 ms frames
-    (:func:`simulation_walls`, median of five blocks); ``us_per_step`` and its increment over the
+    (:func:`timed_simulation`, median of five blocks); ``us_per_step`` and its increment over the
     base row; ``rtf`` at the row's own step.
     """
     probe = sensor_simulation(defn, speed_rad_s, rate_hz, [])  # the step and the channels
@@ -312,22 +315,14 @@ def ingredient_rows(
     cases += [(f'+ {f["type"]} alone', 3, {**sensed, 'faults': [f]}) for f in BENCH_FAULTS]
     rows: list[dict] = []
     for name, base, kw in cases:
-        kw = {'faults': [], **kw}
-        sim = sensor_simulation(defn, speed_rad_s, **kw)
-        walls = simulation_walls(sim, seconds)
-        us = float(np.median(walls)) * sim.h / seconds * 1e6
-        rows.append(
-            {
-                'ingredient': name,
-                'base': base,
-                'internal_step_s': sim.h,
-                'dof': sim.engine.n,
-                'us_per_step': us,
-                'increment_us': None if base is None else us - rows[base]['us_per_step'],
-                'rtf': seconds / float(np.median(walls)),
-                'rtf_best': seconds / min(walls),
-            }
-        )
+        # the sensors' row is the probe's configuration: time the probe, not a second build
+        if kw is sensed:
+            sim = probe
+        else:
+            sim = sensor_simulation(defn, speed_rad_s, **{'faults': [], **kw})
+        r = {'ingredient': name, 'base': base, **timed_simulation(sim, seconds)}
+        r['increment_us'] = None if base is None else r['us_per_step'] - rows[base]['us_per_step']
+        rows.append(r)
     return rows
 
 
