@@ -46,9 +46,10 @@ setup(
     tests_require=['pytest'],
     entry_points={
         'console_scripts': [
-            'rotor_vib_node = rotor_vib_node.ros.node:main',
-            'rotor_vib_recorder = rotor_vib_node.ros.recorder:main',
-            'flight_sim_bridge = rotor_vib_node.ros.bridge:main',
+            # ros/entry.py: a Ctrl-C during start-up ends the process cleanly; no hang on exit
+            'rotor_vib_node = rotor_vib_node.ros.entry:rotor_vib_node',
+            'rotor_vib_recorder = rotor_vib_node.ros.entry:rotor_vib_recorder',
+            'flight_sim_bridge = rotor_vib_node.ros.entry:flight_sim_bridge',
             'rotor-vib = rotor_vib_node.cli:main',
         ],
     },

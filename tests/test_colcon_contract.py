@@ -10,11 +10,14 @@ workspace, and checks the install tree and the executable the way `ros2 run` fin
 
 import os
 import shutil
+import signal
 import subprocess
 import sys
+import time
 
 from conftest import REPO, VENV
 import pytest
+from rclpy.executors import SingleThreadedExecutor
 from rosutil import check_node_runs, share_files_as_ros2_launch_walks
 
 pytestmark = [pytest.mark.packaging, pytest.mark.dds]
@@ -132,3 +135,81 @@ def test_ros2_run_contract(workspace, ros_context):
         {'status_rate_hz': 5.0, 'output_sample_rate_hz': 25000.0, 'rotor_frame_id': 'rotor'},
         env=underlay_env(),
     )
+
+
+def _exit_within(proc, limit_s: float, what: str) -> float:
+    """Wait for ``proc`` to exit (killing it after 15 s); assert it took at most ``limit_s``."""
+    sent = time.monotonic()
+    try:
+        proc.wait(timeout=15.0)
+    except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait()
+    took = time.monotonic() - sent
+    err = proc.stderr.read()
+    assert proc.returncode == 0 and 'Traceback' not in err, (
+        f'{what}: exit {proc.returncode}\n{err}'
+    )
+    # a wall-clock limit: on a starved machine it says so rather than failing as a hang would
+    assert took <= limit_s, (
+        f'{what}: exited {took:.2f} s after SIGINT (limit {limit_s:g} s; load average '
+        f'{os.getloadavg()[0]:.1f}: if that exceeds the cores, the process did not get the CPU)'
+    )
+    return took
+
+
+def test_a_fresh_install_answers_while_it_compiles_and_stops_at_any_moment(
+    workspace, ros_context, tmp_path
+):
+    """Issue 26: no compiled kernel yet, as on a new machine after colcon build.
+
+    The node answers ros2 param get within a few seconds (its kernel compiles in a thread,
+    RotorStatus says so), and a Ctrl-C at any moment of its start-up (imports, constructor,
+    compilation) ends it with exit code 0 within 2 s.
+    """
+    from rclpy.node import Node
+    from rclpy.parameter import parameter_value_to_python
+    from rclpy.parameter_client import AsyncParameterClient
+    from rosutil import spin_until, start_process
+    from rotor_vib_msgs.msg import RotorStatus
+
+    exe = workspace / 'install' / 'rotor_vib_node' / 'lib' / 'rotor_vib_node' / 'rotor_vib_node'
+    # an empty kernel cache: the installed copy must compile (what a fresh machine does)
+    env = {**underlay_env(), 'NUMBA_CACHE_DIR': str(tmp_path / 'empty_numba_cache')}
+    cmd = sourced(workspace, f'exec {exe}')
+
+    probe = Node('fresh_install_probe', context=ros_context)
+    executor = SingleThreadedExecutor(context=ros_context)
+    executor.add_node(probe)
+    statuses = []
+    probe.create_subscription(RotorStatus, 'rotor/status', statuses.append, 10)
+    client = AsyncParameterClient(probe, 'rotor_vib_node')
+    started = time.monotonic()
+    proc = start_process(cmd, env=env)
+    try:
+        assert spin_until(executor, client.services_are_ready, 30.0), 'no parameter service'
+        future = client.get_parameters(['status_rate_hz'])
+        assert spin_until(executor, future.done, 30.0), 'get_parameters timed out'
+        answered_s = time.monotonic() - started
+        assert parameter_value_to_python(future.result().values[0]) == 2.0
+        assert spin_until(executor, lambda: bool(statuses), 30.0), 'no rotor/status'
+        assert 'preparing: compiling the stepping kernel' in statuses[-1].message, (
+            statuses[-1].message
+        )
+    finally:
+        executor.shutdown()
+        probe.destroy_node()
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGINT)
+    _exit_within(proc, 2.0, 'SIGINT while compiling')
+    assert answered_s <= 5.0, (
+        f'parameters answered {answered_s:.1f} s after the start (limit 5 s; load average '
+        f'{os.getloadavg()[0]:.1f})'
+    )
+
+    # Ctrl-C at fixed moments: during the imports, the constructor, the start of the compilation
+    for delay_s in (0.1, 0.5, 1.0, 1.5, 2.5):
+        proc = start_process(cmd, env=env)
+        time.sleep(delay_s)  # the moment is the stimulus, not a wait for a condition
+        os.killpg(proc.pid, signal.SIGINT)
+        _exit_within(proc, 2.0, f'SIGINT {delay_s:g} s after the start')

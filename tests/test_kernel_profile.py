@@ -42,11 +42,21 @@ def _simulation(faults=()):
     return sim
 
 
-def _share(probe, sim, name, steps=1500):
-    probe.reset()
-    sim.run_steps(steps)
-    cycles = probe.cycles
-    return cycles[probe.names.index(name)] / cycles.sum()
+def _share(probe, sim, name, blocks=12, steps=250):
+    """Return the phase's share of a step's cycles, from each phase's least count over blocks.
+
+    The counter runs on while the process is preempted, which charges a busy machine's time to
+    whatever phase was running: it only ever adds. Each phase's minimum over short blocks is what
+    that phase costs undisturbed (every block would have to be preempted in that same phase to
+    move it), so the shares do not depend on a free core.
+    """
+    per_block = []
+    for _ in range(blocks):
+        probe.reset()
+        sim.run_steps(steps)
+        per_block.append(probe.cycles)
+    least = np.min(per_block, axis=0)
+    return least[probe.names.index(name)] / least.sum()
 
 
 def test_the_instrumented_kernel_steps_exactly_as_the_plain_one():
@@ -61,15 +71,15 @@ def test_the_instrumented_kernel_steps_exactly_as_the_plain_one():
 
 def test_the_cycles_go_to_the_phase_that_spends_them():
     # a crack's Woodbury update is the 'crack operator' phase: a few per cent of the healthy
-    # rotor's step (a branch), far more with the crack open half of each turn. Preemption only
-    # adds cycles to whatever phase runs, so each share is the best of three tries.
+    # rotor's step (a branch), far more with the crack open half of each turn (shares from the
+    # phases' least counts over blocks: _share)
     healthy, cracked = _simulation(), _simulation(CRACK)
     with profile.Instrumented() as probe:
         healthy.run_steps(500)
         cracked.run_steps(500)
-        low = min(_share(probe, healthy, 'crack operator') for _ in range(3))
-        high = max(_share(probe, cracked, 'crack operator') for _ in range(3))
-        forces = max(_share(probe, healthy, 'forces') for _ in range(3))
+        low = _share(probe, healthy, 'crack operator')
+        high = _share(probe, cracked, 'crack operator')
+        forces = _share(probe, healthy, 'forces')
     # measured: about 0.009 healthy, 0.08 cracked (the update made once a call where it can be)
     assert low < 0.025 and high > 0.04 and high > 4 * low
     assert forces > 0.08  # the support forces: a large part of every step

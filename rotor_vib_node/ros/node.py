@@ -18,6 +18,13 @@ steps are counted in RotorStatus.dropped_steps. The executor is never blocked fo
 that jumps backwards (a simulator restarted or rewound) resets the state, says so, and counts it in
 RotorStatus.state_resets and starts the inputs afresh.
 
+Start-up. The node joins the graph, answers its parameter services and publishes its status at
+once; its simulation is prepared in a thread meanwhile (:mod:`rotor_vib_node.solver.preparation`:
+the Jacobians, and the compiled kernel, loaded from numba's cache in about a second or, on the
+first start after an install, compiled in tens of seconds). Until then RotorStatus.message and
+``/diagnostics`` (WARN) say "preparing: ..., ~N s left"; then the step timer, ``~/set_faults`` and
+the input subscriptions start. SIGINT and SIGTERM are honoured at any moment of it.
+
 Status comes on the steady clock at ``status_rate_hz``, also when a simulator that drives
 ``/clock`` (use_sim_time) stops: inputs stale by ROS time or silent in wall time
 (:mod:`rotor_vib_node.live_inputs`) are reported (RotorStatus.inputs_stale and its message).
@@ -59,13 +66,14 @@ from rotor_vib_msgs.srv import SetFaults
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64, String
 
-from .diagnostics import DiagnosticsPublisher, node_health
+from .diagnostics import DiagnosticsPublisher, node_health, WARN
 from ..errors import ConfigError, RotorVibError
 from ..formats import conversions as conv
 from ..live_inputs import LiveInputs
 from ..model.maneuver import body_to_rotor
 from ..params import DEFAULTS, NodeParams, SOURCE, validate_node_params
 from ..scenario import default_rotor_path
+from ..solver.preparation import Preparation
 from ..status import StatusPeriod
 from ..units import RAD_S_PER_RPM
 
@@ -77,6 +85,7 @@ FAULT_QOS = QoSProfile(
     depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL
 )
 SET_FAULTS_MODES = ('replace', 'add', 'remove', 'clear')
+PREPARATION_POLL_S = 0.1  # how often the node looks whether its simulation is prepared
 MAX_CATCHUP_S = 0.5  # backlog computed late (caught up at RTF ~2 in ~0.4 s); beyond it, skipped
 
 
@@ -136,7 +145,7 @@ class RotorVibNode(Node):
         self._fault_cracks = fault_cracks(
             self._fault_items, self._fault_source, self.model, cracks
         )
-        self._build_simulation()
+        self._build_simulation(prepare=False)
         self.sim.faults = parse_faults(self._fault_items, self._fault_source, self.sim.system)
         self._origin = None  # ROS time (s) of simulated time 0
         self._last_now = None
@@ -165,8 +174,6 @@ class RotorVibNode(Node):
             )
         self._active_faults = self.sim.faults.active_names(0.0)
         self._publish_faults()
-        self.create_service(SetFaults, '~/set_faults', self._on_set_faults)
-        self.step_timer = self.create_timer(p.publish_period_s, self._tick)
         # status on the steady clock: it keeps coming (and says the inputs are stale) when a
         # simulator that drives /clock stops
         self.status_timer = self.create_timer(
@@ -178,6 +185,38 @@ class RotorVibNode(Node):
         self.input_counts = {p.twist_topic: 0, p.spool_speed_topic: 0}
         self._diag_mark = self._diagnostic_mark()
         self.diagnostics = DiagnosticsPublisher(self, self._health)
+        # the Jacobians and the compiled kernel in a thread (solver/preparation.py): a first start
+        # after an install compiles for tens of seconds, while the node answers and can be stopped;
+        # stepping, ~/set_faults and the inputs start when it is done (_start_stepping)
+        self.preparation = Preparation(self.sim, self._max_speed_rad_s())
+        self._preparation_timer = self.create_timer(
+            PREPARATION_POLL_S,
+            self._check_preparation,
+            clock=Clock(clock_type=ClockType.STEADY_TIME),
+        )
+        self.get_logger().info(self.preparation.describe())
+
+    @property
+    def ready(self) -> bool:
+        """Return True once the simulation is prepared and stepping."""
+        return self.preparation.done and self._preparation_timer is None
+
+    def _check_preparation(self) -> None:
+        prep = self.preparation
+        if not prep.done:
+            return
+        self.destroy_timer(self._preparation_timer)
+        self._preparation_timer = None
+        if prep.error is not None:
+            raise RotorVibError(f'preparing the simulation failed: {prep.error}')
+        self._start_stepping()
+
+    def _start_stepping(self) -> None:
+        """Once prepared: the status period afresh, ~/set_faults, the step timer, the inputs."""
+        p = self.params
+        self._period = StatusPeriod(self.sim, time.monotonic())
+        self.create_service(SetFaults, '~/set_faults', self._on_set_faults)
+        self.step_timer = self.create_timer(p.publish_period_s, self._tick)
         gc.collect()
         # keep the start-up objects out of later collections (shorter pauses in the loop)
         gc.freeze()
@@ -200,10 +239,10 @@ class RotorVibNode(Node):
                 JointState, p.spool_speed_topic, self._on_joint_state, qos_profile_sensor_data
             )
         self.get_logger().info(
-            f'started: rotor {self.model.definition.name} ({self.sim.engine.n} DOF reduced from '
-            f'{self.model.n_dof}), output {p.output_sample_rate_hz:g} Hz in batches of '
-            f'{p.publish_period_s * 1e3:g} ms, internal step {self.sim.h * 1e6:g} us; inputs '
-            f'{p.twist_topic} '
+            f'started ({self.preparation.describe()}): rotor {self.model.definition.name} '
+            f'({self.sim.engine.n} DOF reduced from {self.model.n_dof}), output '
+            f'{p.output_sample_rate_hz:g} Hz in batches of {p.publish_period_s * 1e3:g} ms, '
+            f'internal step {self.sim.h * 1e6:g} us; inputs {p.twist_topic} '
             f'and {p.spool_speed_topic} ({p.spool_speed_source}, {p.spool_speed_unit})'
             + (
                 f'; flight loads from {p.accel_topic} when published'
@@ -212,8 +251,12 @@ class RotorVibNode(Node):
             )
         )
 
+    def _max_speed_rad_s(self) -> float:
+        """Return the speed up to which the Jacobians are prepared (above rated and initial)."""
+        return 1.1 * max(self.params.rated_speed_rad_s, self.inputs.speed_rad_s)
+
     # ------------------------------------------------------------------ simulation
-    def _build_simulation(self) -> None:
+    def _build_simulation(self, prepare: bool = True) -> None:
         from ..solver.simulation import Simulation
 
         p = self.params
@@ -236,9 +279,10 @@ class RotorVibNode(Node):
             )
         except ValueError as err:  # the output rate does not fit the sensors' internal step
             raise ConfigError(SOURCE, 'output_sample_rate_hz', str(err)) from None
-        # the Jacobians up to above the rated speed, and the compiled kernel (from numba's cache,
-        # or compiled) now, so that the first real frame does not pay for them
-        self.sim.prepare(1.1 * max(p.rated_speed_rad_s, self.inputs.speed_rad_s))
+        if prepare:
+            # a rebuild at run time: the Jacobians up to above the rated speed now, so that the
+            # first real frame does not pay for them (the kernel is compiled in this process)
+            self.sim.prepare(self._max_speed_rad_s())
         if faults:  # a rebuild keeps the faults (their element indices do not change)
             self.sim.faults = faults
 
@@ -466,7 +510,9 @@ class RotorVibNode(Node):
         silent = self.inputs.silent(now_wall)
         stale = self._inputs_stale(now_wall)
         events = list(self.events)
-        if stale:
+        if not self.ready:  # (the inputs are subscribed to once it is)
+            events.insert(0, self.preparation.describe())
+        elif stale:
             why = (
                 f' (no {" or ".join(silent)} message for {self.inputs.silent_limit_s():g} s)'
                 if silent
@@ -532,6 +578,8 @@ class RotorVibNode(Node):
             dict(self.counters),
         )
         health.values['maneuver loads from'] = self.inputs.loads_source(mark['ros'])
+        if not self.ready:
+            health.flag(WARN, self.preparation.describe())
         return {f'{NODE_NAME}: simulation': health}
 
     # ------------------------------------------------------------------ parameters at run time
@@ -556,6 +604,12 @@ class RotorVibNode(Node):
         if new.output_sample_rate_hz * new.publish_period_s < 1.0:
             return SetParametersResult(
                 successful=False, reason='a batch must hold at least one sample'
+            )
+        if restart and not self.ready:
+            return SetParametersResult(
+                successful=False,
+                reason=f'the simulation is not ready yet ({self.preparation.describe()}); '
+                'try again when rotor/status no longer says "preparing"',
             )
         if restart and self.sensors is not None:
             from ..solver.simulation import whole_steps

@@ -21,6 +21,7 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 from .diagnostics import DiagnosticsPublisher, recorder_health
+from .runner import hold_start_up_interrupts, run
 from .. import __version__
 from ..errors import ConfigError, RotorVibError
 from ..formats.bag import BagWriter, LATCHED, SENSOR_INPUTS, TOPICS
@@ -79,6 +80,8 @@ class Recorder(Node):
             'rotor_file': rotor,
             'rotor_yaml': Path(rotor).read_text(),
         }
+        # a Ctrl-C from here on closes the bag (finish) instead of leaving it half-written
+        hold_start_up_interrupts()
         self.bag = BagWriter(
             path,
             {t: TOPICS[t] for t in topics},
@@ -167,8 +170,6 @@ def main(args: list[str] | None = None) -> int:
 
     Returns the process exit code.
     """
-    from .runner import run
-
     # on SIGINT/SIGTERM the messages that have arrived are written before the bag is closed
     return run(
         NODE_NAME, Recorder, _finish, args, drained=lambda node: sum(node.received.values())

@@ -11,6 +11,14 @@ order, with the context still valid: take what has already arrived (``drain``), 
 status, close the bag), destroy the node, shut rclpy down. Further signals while that runs are
 counted and otherwise ignored, so any number of them ends the process with exit code 0.
 
+Exit. Once ``finish`` has run (the bag is closed, the last status sent), a watchdog is armed
+(:data:`EXIT_WATCHDOG_S`, ``faulthandler.dump_traceback_later``, a C thread that needs no GIL): if
+destroying the node, shutting rclpy down and destroying the DDS context take longer, every
+thread's stack goes to stderr and the process exits with code 1, well before ``ros2 launch``
+escalates to SIGTERM and SIGKILL (5 s after its SIGINT), and a hang says where it hangs. The
+executables then leave without the interpreter's finalization (``ros/entry.py``). SIGUSR1 prints
+every thread's stack at any time.
+
 A :class:`~rotor_vib_node.errors.RotorVibError` (bad parameters, an unwritable bag) is one line on
 stderr and exit code 2. A node ends itself by setting its ``done`` attribute (the bridge at the end
 of its script): the same orderly shutdown follows.
@@ -27,20 +35,33 @@ from typing import Callable
 import rclpy
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.signals import SignalHandlerOptions
+from rclpy.utilities import get_default_context
 
 from ..errors import RotorVibError
 
+EXIT_WATCHDOG_S = 2.0  # after finish: destroy, rclpy shutdown and context destruction take less
 POLL_S = 0.05  # how long a spin waits for work before it looks at the stop flag again
 DRAIN_LIMIT_S = 2.0  # at most this long taking messages that had arrived when the stop came
 
 
+class StartUpInterrupted(BaseException):
+    """A stop request that came while the node was being constructed (see :class:`StopRequest`)."""
+
+
 class StopRequest:
-    """SIGINT and SIGTERM set a flag (and count); installed for the life of the ``with`` block."""
+    """SIGINT and SIGTERM set a flag (and count); installed for the life of the ``with`` block.
+
+    While :attr:`interrupting` is set (the node's constructor: reading the model, a second or
+    more), the first signal also raises :class:`StartUpInterrupted`, so that a Ctrl-C then ends the
+    process at once instead of when the constructor is done.
+    """
 
     SIGNALS = (signal.SIGINT, signal.SIGTERM)
+    active: StopRequest | None = None  # the one installed now (for hold_start_up_interrupts)
 
     def __init__(self) -> None:
         self.count = 0
+        self.interrupting = False
 
     @property
     def requested(self) -> bool:
@@ -49,10 +70,14 @@ class StopRequest:
 
     def _handle(self, signum, frame) -> None:
         self.count += 1
+        if self.interrupting:
+            self.interrupting = False
+            raise StartUpInterrupted
 
     def __enter__(self) -> StopRequest:
         for sig in self.SIGNALS:
             signal.signal(sig, self._handle)
+        StopRequest.active = self
         return self
 
     def __exit__(self, *exc) -> None:
@@ -60,6 +85,17 @@ class StopRequest:
         # exit)
         for sig in self.SIGNALS:
             signal.signal(sig, signal.SIG_IGN)
+
+
+def hold_start_up_interrupts() -> None:
+    """From here to its end, a node's constructor is not interrupted by a stop request.
+
+    For a constructor that opens what its ``finish`` must close (the recorder's bag): a signal
+    after this call only sets the flag, so the node is built whole, and the orderly shutdown that
+    follows at once closes it.
+    """
+    if StopRequest.active is not None:
+        StopRequest.active.interrupting = False
 
 
 def drain(
@@ -128,25 +164,37 @@ def run(
         code = 0
         executor = SingleThreadedExecutor()
         try:
-            node = make_node()
+            if stop.requested:  # during rclpy.init
+                raise StartUpInterrupted
+            stop.interrupting = True
+            try:
+                node = make_node()
+            finally:
+                stop.interrupting = False
             executor.add_node(node)
             while not stop.requested and not getattr(node, 'done', False) and rclpy.ok():
                 executor.spin_once(timeout_sec=POLL_S)
             if stop.requested and drained is not None and rclpy.ok():
                 drain(executor, lambda: drained(node))
-        except ExternalShutdownException:
+        except (ExternalShutdownException, StartUpInterrupted):
             pass
         except RotorVibError as err:
             print(f'{name}: error: {err}', file=sys.stderr)
             code = 2
         finally:
             try:
-                if node is not None:
-                    if finish is not None:
-                        code = finish(node, code)
-                    executor.remove_node(node)
-                    node.destroy_node()
+                if node is not None and finish is not None:
+                    code = finish(node, code)
             finally:
-                executor.shutdown()
-                rclpy.try_shutdown()
+                faulthandler.dump_traceback_later(EXIT_WATCHDOG_S, exit=True)
+                try:
+                    if node is not None:
+                        executor.remove_node(node)
+                        node.destroy_node()
+                finally:
+                    executor.shutdown()
+                    rclpy.try_shutdown()
+                    # the DDS participant goes now, under the watchdog, not at interpreter exit
+                    get_default_context().destroy()
+                    faulthandler.cancel_dump_traceback_later()
     return code
