@@ -93,12 +93,13 @@ def check_node_runs(
     sig: int = signal.SIGINT,
     node_name: str = 'rotor_vib_node',
     timeout_s: float = 30.0,
+    stepping: bool = True,
 ) -> str:
     """Start the node executable ``cmd``.
 
     Assert it joins the graph, holds ``expected_params`` (read back over its parameter service),
-    publishes rotor/status, and exits 0 without a traceback on ``sig``. Returns the node's stderr
-    (its log).
+    publishes rotor/status (``stepping``: one from after its preparation, when it steps), and exits
+    0 without a traceback on ``sig``. Returns the node's stderr (its log).
     """
     from rclpy.node import Node
     from rclpy.parameter_client import AsyncParameterClient
@@ -129,6 +130,10 @@ def check_node_runs(
         got = dict(zip(expected_params, (parameter_value_to_python(v) for v in values)))
         assert got == expected_params
         assert spin_until(executor, lambda: bool(statuses), timeout_s), 'no rotor/status received'
+        if stepping:  # (a first start after an install compiles: ~25 s, longer on a busy machine)
+            assert spin_until(
+                executor, lambda: not statuses[-1].message.startswith('preparing'), 120.0
+            ), f'still {statuses[-1].message}'
     finally:
         executor.shutdown()
         probe.destroy_node()

@@ -134,6 +134,7 @@ def test_ros2_run_contract(workspace, ros_context):
         cmd,
         {'status_rate_hz': 5.0, 'output_sample_rate_hz': 25000.0, 'rotor_frame_id': 'rotor'},
         env=underlay_env(),
+        stepping=False,  # it may still compile: test_a_fresh_install_answers_... covers that
     )
 
 

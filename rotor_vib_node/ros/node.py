@@ -239,7 +239,7 @@ class RotorVibNode(Node):
                 JointState, p.spool_speed_topic, self._on_joint_state, qos_profile_sensor_data
             )
         self.get_logger().info(
-            f'started ({self.preparation.describe()}): rotor {self.model.definition.name} '
+            f'started: rotor {self.model.definition.name} '
             f'({self.sim.engine.n} DOF reduced from {self.model.n_dof}), output '
             f'{p.output_sample_rate_hz:g} Hz in batches of {p.publish_period_s * 1e3:g} ms, '
             f'internal step {self.sim.h * 1e6:g} us; inputs {p.twist_topic} '
@@ -249,6 +249,7 @@ class RotorVibNode(Node):
                 if self.inputs.accel_enabled
                 else ''
             )
+            + f' ({self.preparation.describe()})'
         )
 
     def _max_speed_rad_s(self) -> float:

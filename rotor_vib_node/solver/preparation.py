@@ -111,7 +111,7 @@ class Preparation:
         when = (
             f'~{left:.0f} s left'
             if left >= 1.0
-            else f'longer than the ~{self.expected_s:.0f} s expected (a busy machine?)'
+            else f'longer than the {self.expected_s:.1f} s expected (a busy machine?)'
         )
         return f'preparing: {what}, {self.elapsed_s:.0f} s so far, {when}'
 
