@@ -42,6 +42,31 @@ def test_complex_gaussian_noise_has_zero_envelope_kurtosis():
     assert envelope_kurtosis(np.exp(1j * np.linspace(0, 100, 1000))) == pytest.approx(-1.0)
 
 
+def _bands_above(kg, fs, min_hz):
+    """Every band's kurtosis whose band starts at or above ``min_hz``."""
+    out = []
+    for row in kg.kurtosis:
+        width = fs / 2 / len(row)
+        out += [k for i, k in enumerate(row) if i * width >= min_hz]
+    return np.array(out)
+
+
+@pytest.mark.parametrize('seed', [0, 1, 2])
+def test_the_kurtogram_of_noise_is_its_signal_not_the_records_edges(seed):
+    """Issue 27: Gaussian noise scores about 0 in every band, with or without a large 1x below.
+
+    A record whose last sample does not join its first (here a 1x 200 times the noise and a
+    drift) used to score hundreds in the upper bands: the FFT's wrap is a step, band-passed into a
+    burst at each end of the record. Tapered, with the envelopes' interiors, it is noise again.
+    """
+    n = int(0.5 * FS)
+    t = np.arange(n) / FS
+    noise = np.random.default_rng(seed).normal(size=n)
+    for x in (noise, noise + 200.0 * np.sin(2 * math.pi * 333.3 * t + 0.4) + 50.0 * t):
+        k = _bands_above(kurtogram(x, FS, n_levels=6), FS, 1000.0)
+        assert abs(np.median(k)) < 0.1 and k.max() < 1.5, (np.median(k), k.max())
+
+
 def test_the_kurtogram_finds_the_band_of_the_ringing_impacts():
     """Impacts at 97 Hz ring a 7 kHz resonance under strong noise and a large 1x at 300 Hz.
 
@@ -132,3 +157,20 @@ def test_snapshot_features_see_the_line_that_modulates_the_ringing():
     assert f['prox.amp_2x'] == pytest.approx(0.5e-6, rel=1e-3)
     assert f['speed_hz'] == pytest.approx(300.0)
     assert f['acc.rms'] == pytest.approx(np.std(acc), rel=1e-6)
+
+
+def test_a_pure_1x_has_no_2x():
+    """Issue 27: 100 um of 1x at 20000 rpm, 5120 Hz, windows of 3.33 revolutions.
+
+    Fitted separately over part of a revolution, 1x leaked into 2x (7.6-8.0 um, a sawtoothing
+    phase): read as misalignment or a crack. Fitted together over whole revolutions: none.
+    """
+    fs, rpm = 5120.0, 20000.0
+    t = np.arange(int(1.0 * fs)) / fs
+    psi = 2 * math.pi * rpm / 60 * t + 0.3
+    x = 100e-6 * np.cos(psi + 0.7)
+    ci = condition_indicators(t, x, psi, window_s=0.01)
+    assert len(ci['amp_1x']) > 50
+    np.testing.assert_allclose(ci['amp_1x'], 100e-6, rtol=1e-9)
+    np.testing.assert_allclose(ci['phase_1x_rad'], 0.7, atol=1e-9)
+    assert ci['amp_2x'].max() < 1e-12

@@ -11,6 +11,15 @@ the signal (the band's bins, tapered, shifted to zero frequency, inverse-transfo
 quantity on the same grid, at O(N log N) per level, simpler to check. No maintained Python
 library provides it (checked the package index for kurtogram / spectral kurtosis packages).
 
+Edges. An FFT treats the record as periodic: where the last sample does not join the first (any
+large low-frequency content, a 1x of a rotor, a drift), the join is a step whose band-passed
+response is a burst at the record's first and last samples, and a burst is exactly what kurtosis
+measures (healthy records scored 284-1550 that way). So the record is tapered
+(:data:`TAPER_FRACTION` at each end, raised cosine) before its FFT, and each band's kurtosis is
+taken over its envelope's interior (:data:`EDGE_SKIP` of it skipped at each end: the taper and the
+band filter's response to it). Gaussian noise then scores about 0 in every band, whatever else the
+record holds below them.
+
 The band of largest kurtosis is the one to demodulate: the squared envelope's spectrum there shows
 the fault's repetition rate (BPFO, BPFI, 2 BSF, FTF; Randall & Antoni, "Rolling element bearing
 diagnostics - a tutorial", MSSP 25 (2011) 485-520).
@@ -22,6 +31,10 @@ from dataclasses import dataclass
 import math
 
 import numpy as np
+from scipy.signal.windows import tukey
+
+TAPER_FRACTION = 0.05  # of the record, raised-cosine tapered at each end before the kurtogram's FFT
+EDGE_SKIP = 0.1  # of a band's envelope, left out of its kurtosis at each end
 
 
 @dataclass(frozen=True)
@@ -84,14 +97,15 @@ def kurtogram(
     nothing). Bands that begin below ``min_hz`` are not candidates (kurtosis 0): a report keeps
     the band clear of the low shaft orders and the rotor's own transients; nor are bands narrower
     than ``min_bandwidth_hz`` (an envelope holds frequencies up to half its band: a band meant to
-    show BPFI must be twice as wide). Levels whose bands would
+    show BPFI must be twice as wide). The record is tapered and each band's envelope taken over its
+    interior (module docstring: edges). Levels whose bands would
     hold fewer than 16 frequency bins are left out; a band with less than 1e-12 of the signal's
     energy has kurtosis 0.
     """
     x = np.asarray(x, dtype=float)
     x = x - x.mean()
     n = len(x)
-    spectrum = np.fft.rfft(x)
+    spectrum = np.fft.rfft(x * tukey(n, 2 * TAPER_FRACTION))  # no step at the wrap (docstring)
     floor = 1e-12 * float(np.sum(np.abs(spectrum) ** 2)) / n
     rows, levels = [], []
     half = min(fs_hz / 2.0, max_hz or fs_hz / 2.0)
@@ -109,6 +123,8 @@ def kurtogram(
                 if i * width < min_hz or width < min_bandwidth_hz:
                     continue
                 c = band_envelope(spectrum, fs_hz, n, i * width, (i + 1) * width)
+                skip = int(math.ceil(EDGE_SKIP * len(c)))
+                c = c[skip: len(c) - skip]  # the interior (module docstring: edges)
                 if len(c) and np.mean(np.abs(c) ** 2) * len(c) > floor:
                     ks[i] = envelope_kurtosis(c)
             rows.append(ks)
@@ -165,8 +181,8 @@ def condition_indicators(
     """Return condition indicators of ``x`` per window of ``window_s``.
 
     Time (window centre), RMS, peak (largest |x - mean|), crest factor (peak / RMS), kurtosis
-    (of ``x - mean``, 3 for Gaussian), and the 1x and 2x amplitude and phase (least squares on the
-    shaft angle ``psi``, phase relative to it).
+    (of ``x - mean``, 3 for Gaussian), and the 1x and 2x amplitude and phase (phase relative to the
+    shaft angle ``psi``): :func:`synchronous_fit`.
     """
     fs = 1.0 / np.median(np.diff(t))
     n = max(16, int(round(window_s * fs)))
@@ -195,9 +211,28 @@ def condition_indicators(
         out['peak'][i] = peak
         out['crest'][i] = peak / rms if rms > 0 else 0.0
         out['kurtosis'][i] = float(np.mean(xi**4) / rms**4) if rms > 0 else 0.0
-        for order in (1, 2):
-            A = np.column_stack([np.cos(order * psi[sl]), np.sin(order * psi[sl])])
-            a, b = np.linalg.lstsq(A, xi, rcond=None)[0]
-            out[f'amp_{order}x'][i] = math.hypot(a, b)
-            out[f'phase_{order}x_rad'][i] = math.atan2(-b, a)
+        for order, (amp, phase) in zip((1, 2), synchronous_fit(xi, psi[sl], (1, 2))):
+            out[f'amp_{order}x'][i] = amp
+            out[f'phase_{order}x_rad'][i] = phase
     return out
+
+
+def synchronous_fit(x: np.ndarray, psi: np.ndarray, orders=(1, 2)) -> list[tuple[float, float]]:
+    """Return (amplitude, phase) of each order of the shaft angle in ``x``, fitted together.
+
+    ``x ~ c + sum_k A_k cos(k psi + phase_k)``, least squares over the whole revolutions the
+    window holds (all of it if less than one). Fitted one at a time over a part of a revolution,
+    1x leaked into 2x (a pure 100 um 1x read as a 2x of 8 um with a sawtoothing phase, issue 27):
+    together, with the mean, the orders are orthogonal over whole turns and each gets only its own.
+    """
+    turns = (psi - psi[0]) / (2 * math.pi)
+    whole = math.floor(turns[-1]) if len(turns) else 0
+    m = int(np.searchsorted(turns, whole, side='left')) if whole >= 1 else len(x)
+    m = max(m, min(len(x), 2 * len(orders) + 1))
+    cols = [np.ones(m)]
+    for k in orders:
+        cols += [np.cos(k * psi[:m]), np.sin(k * psi[:m])]
+    coef = np.linalg.lstsq(np.column_stack(cols), x[:m], rcond=None)[0]
+    return [
+        (math.hypot(a, b), math.atan2(-b, a)) for a, b in zip(coef[1::2], coef[2::2])
+    ]
