@@ -33,7 +33,7 @@ import math
 import numpy as np
 from scipy.signal.windows import tukey
 
-TAPER_FRACTION = 0.05  # of the record, raised-cosine tapered at each end before the kurtogram's FFT
+TAPER_FRACTION = 0.05  # of the record, raised-cosine tapered at each end before the kurtogram FFT
 EDGE_SKIP = 0.1  # of a band's envelope, left out of its kurtosis at each end
 
 
