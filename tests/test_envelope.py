@@ -174,3 +174,34 @@ def test_a_pure_1x_has_no_2x():
     np.testing.assert_allclose(ci['amp_1x'], 100e-6, rtol=1e-9)
     np.testing.assert_allclose(ci['phase_1x_rad'], 0.7, atol=1e-9)
     assert ci['amp_2x'].max() < 1e-12
+
+
+def test_a_shaft_harmonic_is_not_read_as_the_bearing_line_beside_it():
+    """Issue 27: the 5x shaft line 1.5 % from a 2xBSF harmonic.
+
+    A +-2 % window gave the bearing line the shaft line's amplitude (an inner-race spall read as a
+    ball defect). Now the line is looked for within its slip and two bins, shaft harmonics
+    excluded: it gets its own amplitude (2 m of a carrier modulated by m).
+    """
+    import types
+
+    import matplotlib
+
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    from rotor_vib_node.analysis.fault_report import _envelope_panel
+
+    f_rot, fs = 100.0, FS
+    line = 5 * f_rot * 1.015 / 3  # its 3rd harmonic 1.5 % above 5x
+    t = np.arange(int(1.0 * fs)) / fs
+    shaft_5x = 0.5 * np.cos(2 * math.pi * 5 * f_rot * t)
+    envelope = 1 + shaft_5x + 0.05 * np.cos(2 * math.pi * 3 * line * t)
+    x = envelope * np.cos(2 * math.pi * 7000.0 * t)
+    kg = types.SimpleNamespace(best_center_hz=7000.0, best_bandwidth_hz=3000.0, best_level=3.0,
+                               best_kurtosis=0.0)
+    fig, ax = plt.subplots()
+    try:
+        out = _envelope_panel(ax, x, None, fs, kg, {'2xBSF': line}, f_rot, 'test')
+    finally:
+        plt.close(fig)
+    assert out['at_lines']['3x2xBSF'] == pytest.approx(0.1, rel=0.25), out['at_lines']

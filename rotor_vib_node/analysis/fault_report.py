@@ -14,6 +14,7 @@ import numpy as np
 
 from .bagread import Streams
 from .envelope import condition_indicators, envelope_spectrum, kurtogram
+from .signals import line_amplitude
 from ..units import RPM_PER_RAD_S
 
 MARKERS = (
@@ -272,9 +273,9 @@ def _envelope_panel(ax, acc, before, fs: float, kg, lines: dict, f_rot: float, w
                 continue
             ax.axvline(fh, color=colour, ls='--', lw=0.8, label=label if h == 1 else None)
             for f, a, out in ((f_env, a_env, after_amps), (f_bef, a_bef, before_amps)):
-                near = np.abs(f - fh) <= max(0.02 * fh, 2 * (f[1] if len(f) > 1 else 1.0))
-                if near.any():
-                    out[f'{h}x{label}'] = float(a[near].max())
+                value = line_amplitude(f, a, fh, f_rot)
+                if value is not None:
+                    out[f'{h}x{label}'] = value
     ax.axvline(f_rot, color='tab:blue', ls=':', lw=0.8, label='1x shaft')
     ax.set_ylabel('sq. envelope (m^2/s^4)')
     ax.set_xlim(0, fmax)

@@ -274,3 +274,33 @@ def waterfall(
     if t is None:
         return freqs, np.array(speeds), np.array(rows)
     return freqs, np.array(speeds), np.array(rows), np.array(times)
+
+
+SLIP_FRACTION = 0.01  # how far a bearing line may sit from its kinematic frequency (slip)
+
+
+def line_amplitude(
+    freqs: np.ndarray,
+    amp: np.ndarray,
+    line_hz: float,
+    rotation_hz: float | None = None,
+    slip: float = SLIP_FRACTION,
+) -> float | None:
+    """Return the largest amplitude of a bearing line at ``line_hz``, or None if it has no bins.
+
+    The line is looked for within its expected slip (``slip`` of its frequency: rolling elements
+    slip by 1-2 % at most, Randall & Antoni, MSSP 25 (2011) 485-520; CWRU's BPFO sits 0.3 % above
+    its kinematic value) or two bins, whichever is wider. Bins within two bins of a harmonic of the
+    shaft are not the bearing's: a shaft harmonic is named before any bearing line it coincides
+    with (a +-2 % window once named the 5x shaft line "2xBSF", issue 27).
+    """
+    if len(freqs) < 2:
+        return None
+    df = freqs[1] - freqs[0]
+    near = np.abs(freqs - line_hz) <= max(slip * line_hz, 2.0 * df)
+    if rotation_hz:
+        orders = np.round(freqs / rotation_hz)
+        shaft = (orders >= 1) & (np.abs(freqs - orders * rotation_hz) <= 2.0 * df)
+        if abs(line_hz - round(line_hz / rotation_hz) * rotation_hz) > 2.0 * df:
+            near &= ~shaft  # (a line that is itself on a shaft harmonic keeps its bins)
+    return float(amp[near].max()) if near.any() else None
