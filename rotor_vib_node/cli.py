@@ -391,6 +391,113 @@ def _analyze(args) -> int:
     return 0
 
 
+def _add_diagnose(p):
+    p.add_argument('recording', help='measured recording: .mat (CWRU layout), .wav, .csv, '
+                   '.parquet, .npy or .npz')
+    p.add_argument('--out', default=None,
+                   help='folder for diagnosis.png and summary.json (default: <name>_diagnosis)')
+    p.add_argument('--spec', default=None,
+                   help='YAML with any of the options below (channel, fs_hz, rpm, speed_channel, '
+                   'tach_channel, pulses_per_rev, bearing: a name or balls / ball_diameter_mm / '
+                   'pitch_diameter_mm / contact_angle_deg); options given win')
+    p.add_argument('--channel', default=None,
+                   help='variable, column or index of the accelerometer (CWRU: DE, FE or BA; '
+                   'default: the drive end, else the first signal)')
+    p.add_argument('--fs', type=float, default=None,
+                   help='sample rate in Hz (default: from the file: WAV header, a time column, an '
+                   'fs variable, a CWRU name)')
+    p.add_argument('--rpm', type=float, default=None, help='shaft speed in rpm')
+    p.add_argument('--speed-channel', default=None,
+                   help='channel holding the shaft speed in rpm (CWRU: its *RPM variable, the '
+                   'default)')
+    p.add_argument('--tach-channel', default=None,
+                   help='tachometer or keyphasor channel (pulses) to measure the speed from')
+    p.add_argument('--pulses-per-rev', type=_count, default=1,
+                   help='tachometer pulses per shaft turn (default 1)')
+    p.add_argument('--bearing', default=None,
+                   help='catalogue name (config/bearings.yaml, e.g. SKF-6205), or give the '
+                   'geometry with the next four')
+    p.add_argument('--balls', type=_count, default=None, help='number of rolling elements')
+    p.add_argument('--ball-mm', type=float, default=None, help='ball diameter in mm')
+    p.add_argument('--pitch-mm', type=float, default=None, help='pitch diameter in mm')
+    p.add_argument('--contact-deg', type=float, default=0.0,
+                   help='contact angle in degrees (default 0)')
+    p.add_argument('--no-plot', action='store_true', help='write summary.json only')
+    p.add_argument('--json', action='store_true', help='print the summary as JSON')
+
+
+def _diagnose_options(args) -> dict:
+    """Return the recording and bearing options: the --spec YAML's, then the command line's."""
+    from .validation import Fields, load_yaml
+
+    opts = {}
+    if args.spec:
+        spec = Fields(load_yaml(args.spec), args.spec)
+        for key in ('channel', 'speed_channel', 'tach_channel'):
+            if spec.has(key):
+                opts[key] = str(spec.raw(key))
+        for key in ('fs_hz', 'rpm'):
+            if spec.has(key):
+                opts[key] = spec.number(key, positive=True)
+        if spec.has('pulses_per_rev'):
+            opts['pulses_per_rev'] = spec.integer('pulses_per_rev', minimum=1)
+        if spec.has('bearing'):
+            value = spec.raw('bearing')
+            opts['bearing'] = value if isinstance(value, str) else spec.sub('bearing').data
+        spec.done()
+    given = {'channel': args.channel, 'fs_hz': args.fs, 'rpm': args.rpm,
+             'speed_channel': args.speed_channel, 'tach_channel': args.tach_channel}
+    opts.update({k: v for k, v in given.items() if v is not None})
+    if args.pulses_per_rev != 1:
+        opts['pulses_per_rev'] = args.pulses_per_rev
+    if args.bearing:
+        opts['bearing'] = args.bearing
+    if args.balls is not None or args.ball_mm is not None or args.pitch_mm is not None:
+        opts['bearing'] = {'balls': args.balls, 'ball_diameter_mm': args.ball_mm,
+                           'pitch_diameter_mm': args.pitch_mm,
+                           'contact_angle_deg': args.contact_deg}
+    return opts
+
+
+@command('diagnose', 'bearing diagnosis of a measured recording (MAT, WAV, CSV, Parquet, NumPy)',
+         _add_diagnose)
+def _diagnose(args) -> int:
+    import json
+    from pathlib import Path
+
+    from .analysis.bearings import bearing, geometry
+    from .analysis.recording import read_recording
+    from .analysis.recording_report import diagnose_recording
+
+    opts = _diagnose_options(args)
+    which = opts.pop('bearing', None)
+    if which is None:
+        raise RotorVibError('no bearing: give --bearing NAME (e.g. SKF-6205) or its geometry '
+                            '(--balls, --ball-mm, --pitch-mm)')
+    if isinstance(which, str):
+        geom = bearing(which)
+    else:
+        missing = [k for k in ('balls', 'ball_diameter_mm', 'pitch_diameter_mm')
+                   if which.get(k) is None]
+        if missing:
+            raise RotorVibError(f'bearing geometry: missing {", ".join(missing)}')
+        geom = geometry('given', **{k: v for k, v in which.items() if v is not None},
+                        source='bearing geometry')
+    rec = read_recording(args.recording, **opts)
+    out = args.out or f'{Path(args.recording).stem}_diagnosis'
+    summary = diagnose_recording(rec, geom, out, plot=not args.no_plot)
+    if args.json:
+        print(json.dumps(summary, indent=2))
+    else:
+        r = summary['recording']
+        print(f'{r["source"]} [{r["channel"]}]: {r["samples"]} samples at {r["fs_hz"]:g} Hz '
+              f'({r["duration_s"]:.2f} s), {r["speed_rpm"]:.0f} rpm from {r["speed_from"]}')
+        print(f'diagnosis: {summary["diagnosis"]["summary"]}')
+        print(f'fixed-band rule: {summary["fixed_band_rule"]["summary"]}')
+        print(f'wrote {out}/summary.json' + ('' if args.no_plot else ' and diagnosis.png'))
+    return 0
+
+
 def _add_bag_repair(p):
     p.add_argument('bag', help='bag folder whose recorder was killed, or with a corrupt chunk')
     p.add_argument('--json', action='store_true', help='print what was found and done as JSON')

@@ -148,7 +148,14 @@ def _exit_within(proc, limit_s: float, what: str) -> float:
         proc.wait()
     took = time.monotonic() - sent
     err = proc.stderr.read()
-    assert proc.returncode == 0 and 'Traceback' not in err, (
+    # before any code of ours runs (the shell sourcing the workspace, the interpreter starting),
+    # Ctrl-C ends the process as it ends any: by the signal itself, or KeyboardInterrupt in the
+    # interpreter's own start-up; from ros/entry.py on, with exit code 0 and no traceback
+    before_ours = proc.returncode == -signal.SIGINT or (
+        proc.returncode == 1 and err.rstrip().endswith('KeyboardInterrupt')
+        and 'rotor_vib_node' not in err
+    )
+    assert before_ours or (proc.returncode == 0 and 'Traceback' not in err), (
         f'{what}: exit {proc.returncode}\n{err}'
     )
     # a wall-clock limit: on a starved machine it says so rather than failing as a hang would

@@ -94,6 +94,25 @@ def ball_bearing_stiffness(
     return (k_i ** (-2.0 / 3.0) + k_o ** (-2.0 / 3.0)) ** (-1.5)
 
 
+def kinematic_ratios(
+    n_balls: int, ball_diameter_m: float, pitch_diameter_m: float, contact_angle_rad: float = 0.0
+) -> dict[str, float]:
+    """Return FTF, BPFO, BPFI, BSF as multiples of the shaft frequency (outer race fixed).
+
+    The kinematic frequencies of pure rolling (e.g. Randall & Antoni, MSSP 25 (2011) 485,
+    eqs. 1-4), with ``g = d cos(alpha) / D``: ``FTF = (1 - g) / 2``, ``BPFO = n (1 - g) / 2``,
+    ``BPFI = n (1 + g) / 2``, ``BSF = D / (2 d) (1 - g^2)`` (the ball's spin; a ball defect
+    strikes the races at 2 BSF).
+    """
+    g = ball_diameter_m * math.cos(contact_angle_rad) / pitch_diameter_m
+    return {
+        'ftf': 0.5 * (1.0 - g),
+        'bpfo': 0.5 * n_balls * (1.0 - g),
+        'bpfi': 0.5 * n_balls * (1.0 + g),
+        'bsf': pitch_diameter_m / (2.0 * ball_diameter_m) * (1.0 - g * g),
+    }
+
+
 def cage_ratio(inner_race_diameter_m: float, outer_race_diameter_m: float) -> float:
     """Cage speed / shaft speed, ``r_i / (r_i + r_o)`` (outer race fixed)."""
     return inner_race_diameter_m / (inner_race_diameter_m + outer_race_diameter_m)
@@ -212,21 +231,10 @@ class BallBearing:
         return 0.5 * (self.outer_race_diameter_m + self.inner_race_diameter_m)
 
     def frequency_ratios(self) -> dict[str, float]:
-        """Return FTF, BPFO, BPFI, BSF as multiples of the shaft frequency (outer race fixed).
-
-        The kinematic frequencies of pure rolling (e.g. Randall & Antoni, MSSP 25 (2011) 485,
-        eqs. 1-4), with ``g = d cos(alpha) / D``: ``FTF = (1 - g) / 2``, ``BPFO = n (1 - g) / 2``,
-        ``BPFI = n (1 + g) / 2``, ``BSF = D / (2 d) (1 - g^2)`` (the ball's spin; a ball defect
-        strikes the races at 2 BSF).
-        """
-        g = self.ball_diameter_m * math.cos(self.contact_angle_rad) / self.pitch_diameter_m
-        n = self.n_balls
-        return {
-            'ftf': 0.5 * (1.0 - g),
-            'bpfo': 0.5 * n * (1.0 - g),
-            'bpfi': 0.5 * n * (1.0 + g),
-            'bsf': self.pitch_diameter_m / (2.0 * self.ball_diameter_m) * (1.0 - g * g),
-        }
+        """Return FTF, BPFO, BPFI, BSF in shaft orders (:func:`kinematic_ratios`)."""
+        return kinematic_ratios(
+            self.n_balls, self.ball_diameter_m, self.pitch_diameter_m, self.contact_angle_rad
+        )
 
     def frequencies_hz(self, speed_rad_s: float) -> dict[str, float]:
         """Return FTF, BPFO, BPFI, BSF in Hz at a shaft speed (:meth:`frequency_ratios`)."""
