@@ -121,23 +121,31 @@ def confusion(rows: list[dict], key: str) -> str:
     return '\n'.join(lines)
 
 
+def balanced_accuracy(rows: list[dict], evid: str, threshold: float) -> float:
+    """Return the mean over the classes (normal, inner, ball, outer) of the share found right."""
+    right: dict[str, list[bool]] = {}
+    for r in rows:
+        best = max(r[evid], key=r[evid].get)
+        guess = best if r[evid][best] >= threshold else None
+        right.setdefault(r['class'].split(' @')[0], []).append(correct(r['class'], guess))
+    return float(np.mean([np.mean(v) for v in right.values()]))
+
+
 def fit(rows: list[dict]) -> dict:
-    """Return the thresholds that classify the 0 hp records best (ties: the middle one)."""
+    """Return the thresholds of best balanced accuracy on the 0 hp records (ties: the middle).
+
+    Balanced: the one normal record weighs as much as the 16 outer-race ones, so a threshold low
+    enough to call the normal record faulty does not win by the faulty records it gains.
+    """
     train = [r for r in rows if r['load_hp'] == 0]
     out = {}
+    grid = np.round(np.arange(0.5, 4.01, 0.05), 2)
     for key, evid in (('diagnosis', 'evidence'), ('fixed_band', 'fixed_band_evidence')):
-        grid = np.round(np.arange(0.5, 4.01, 0.05), 2)
-        scores = []
-        for th in grid:
-            ok = 0
-            for r in train:
-                best = max(r[evid], key=r[evid].get)
-                guess = best if r[evid][best] >= th else None
-                ok += correct(r['class'], guess)
-            scores.append(ok)
+        scores = [balanced_accuracy(train, evid, th) for th in grid]
         top = max(scores)
         best = grid[[i for i, s in enumerate(scores) if s == top]]
-        out[key] = {'threshold': float(np.median(best)), 'correct': top, 'of': len(train)}
+        out[key] = {'threshold': float(np.median(best)), 'balanced_accuracy_0hp': top,
+                    'records_0hp': len(train)}
     return out
 
 

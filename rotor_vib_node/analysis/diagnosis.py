@@ -39,11 +39,11 @@ from .signals import line_amplitude, SLIP_FRACTION
 FAULTS = (('outer race', 'bpfo', 1.0), ('inner race', 'bpfi', 1.0), ('ball', 'bsf', 2.0))
 HARMONICS = 3
 # the score a fault needs (mean log prominence of its best two of three harmonics): fitted on the
-# CWRU 0 hp drive-end records only (scripts/cwru_benchmark.py --fit; the 1-3 hp records are the
-# evaluation), where it separates the normal record and the undiagnosable records from the rest
-DETECTION_THRESHOLD = 2.3
+# CWRU 0 hp drive-end records only, for the best balanced accuracy (scripts/cwru_benchmark.py
+# --fit: the middle of the best plateau, 1.40-1.65); the 1-3 hp records are the evaluation
+DETECTION_THRESHOLD = 1.525
 FIXED_BAND_HZ = (2000.0, 5000.0)
-FIXED_BAND_THRESHOLD = 2.3  # log prominence of the fundamental (the same fit)
+FIXED_BAND_THRESHOLD = 1.075  # log prominence of the fundamental (the same fit, 0.85-1.30)
 
 
 @dataclass
