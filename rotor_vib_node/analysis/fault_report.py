@@ -27,6 +27,7 @@ HARMONICS = 3
 PASSBAND = 0.4  # of the sample rate: the decimation filter's cut-off
 MIN_ORDER = 5.0  # the demodulation band starts above this order of the shaft speed
 WINDOW_S = 1.5  # longest stretch analysed after a fault's onset (and compared with before it)
+MIN_COMPARE_SAMPLES = 256  # the shortest stretch before an onset that is compared with after it
 
 
 def acceleration(x: np.ndarray, fs_hz: float) -> np.ndarray:
@@ -118,16 +119,20 @@ def fault_section(s: Streams, t: np.ndarray, t0: float, seg: slice, save, plt) -
     fig_k, axes_k = plt.subplots(2, 1, figsize=(10, 6), sharex=True)
     fig_e, axes_e = plt.subplots(2, 1, figsize=(10, 7), sharex=True)
     by_direction = {}
+    n_before, before_note = before_onset_samples(onset, stop - start, fs)
     for axis, direction in enumerate('xy'):
         acc = acceleration(xy[start:stop, axis], fs)
         kg = defect_band(acc, fs, lines, f_rot)
         before = None
-        if onset is not None and onset - (stop - start) >= 0:
-            before = acceleration(xy[onset - (stop - start): onset, axis], fs)
+        if n_before:
+            before = acceleration(xy[onset - n_before: onset, axis], fs)
         _plot_kurtogram(axes_k[axis], kg, fs, f'journal {where} {direction}')
         by_direction[direction] = _envelope_panel(
             axes_e[axis], acc, before, fs, kg, lines, f_rot, f'journal {where} {direction}'
         )
+        if before_note:
+            axes_e[axis].text(0.01, 0.97, before_note, transform=axes_e[axis].transAxes,
+                              fontsize=7, va='top', color='0.3')
     axes_k[1].set_xlabel('frequency (Hz)')
     save(fig_k, 'kurtogram.png')
     axes_e[0].set_title(
@@ -193,12 +198,30 @@ def fault_section(s: Streams, t: np.ndarray, t0: float, seg: slice, save, plt) -
         'defect_lines_hz': lines,
         'envelope_amplitudes_at_lines': head['at_lines'],
         'envelope_amplitudes_before_onset': head['before'],
+        'before_onset_note': before_note,
         'by_direction': by_direction,
         'shaft_rpm': f_rot * 2 * math.pi * RPM_PER_RAD_S,
         'ground_truth': [
             {**f, 'active_spans_s': spans.get(f['name'], [])} for f in faults.values()
         ],
     }
+
+
+def before_onset_samples(onset: int | None, window_n: int, fs: float) -> tuple[int, str]:
+    """Return how many samples before the onset to compare with after it, and why none if none.
+
+    As many as the window after it, or all there are if fewer (a short run whose onset comes less
+    than a window after its start: the envelope spectrum's line amplitudes do not depend on its
+    length), but at least :data:`MIN_COMPARE_SAMPLES`; with fewer, none and a note saying so.
+    """
+    if onset is None:
+        return 0, 'no onset of a bearing fault in the ground truth: nothing to compare before'
+    n = min(window_n, onset)
+    if n < MIN_COMPARE_SAMPLES:
+        return 0, (f'no before-onset comparison: the onset leaves {onset / fs * 1e3:.1f} ms of '
+                   f'signal before it ({MIN_COMPARE_SAMPLES / fs * 1e3:.1f} ms needed)')
+    note = '' if n == window_n else f'before the onset: the {n / fs:.3f} s there are'
+    return n, note
 
 
 def defect_band(acc: np.ndarray, fs: float, lines: dict, f_rot: float):
@@ -230,19 +253,29 @@ def _plot_kurtogram(ax, kg, fs: float, what: str) -> None:
     nrow = len(kg.levels)
     width = max(len(r) for r in kg.kurtosis)
     img = np.zeros((nrow, width))
-    for i, row in enumerate(kg.kurtosis):
-        img[i] = np.interp(
-            (np.arange(width) + 0.5) / width * len(row) - 0.5, np.arange(len(row)), row
-        )
-    ax.imshow(img, aspect='auto', extent=[0, PASSBAND * fs, nrow, 0], cmap='magma')
+    for i, row in enumerate(kg.kurtosis):  # each band its own cells (no smearing across bands)
+        img[i] = row[(np.arange(width) * len(row)) // width]
+    image = ax.imshow(img, aspect='auto', extent=[0, PASSBAND * fs, nrow, 0], cmap='magma')
+    ax.figure.colorbar(image, ax=ax, pad=0.01, label='spectral kurtosis (0: Gaussian)')
+    row = int(np.flatnonzero(np.asarray(kg.levels) == kg.best_level)[0])
+    lo = kg.best_center_hz - kg.best_bandwidth_hz / 2
+    ax.add_patch(matplotlib_rectangle((lo, row), kg.best_bandwidth_hz, 1.0))
     ax.set_yticks(np.arange(nrow) + 0.5)
     ax.set_yticklabels([f'{lv:g}' for lv in kg.levels])
     ax.set_ylabel('level')
     ax.set_title(
-        f'kurtogram of {what} acceleration: best band {kg.best_center_hz:.0f} '
-        f'+- {kg.best_bandwidth_hz / 2:.0f} Hz (kurtosis {kg.best_kurtosis:.2f})',
-        fontsize=9,
+        f'kurtogram of {what} acceleration: chosen band {lo:.0f}-{lo + kg.best_bandwidth_hz:.0f}'
+        f' Hz (boxed), the largest kurtosis ({kg.best_kurtosis:.2f}) among bands clear of the '
+        f'first {MIN_ORDER:g} shaft orders and wide enough for the defect lines',
+        fontsize=8,
     )
+
+
+def matplotlib_rectangle(xy, width: float, height: float):
+    """Return an unfilled cyan rectangle (the kurtogram's chosen band)."""
+    from matplotlib.patches import Rectangle
+
+    return Rectangle(xy, width, height, fill=False, edgecolor='cyan', lw=1.5)
 
 
 def _envelope_panel(ax, acc, before, fs: float, kg, lines: dict, f_rot: float, what: str) -> dict:
@@ -271,12 +304,13 @@ def _envelope_panel(ax, acc, before, fs: float, kg, lines: dict, f_rot: float, w
             fh = h * lines[label]
             if fh >= fmax:
                 continue
-            ax.axvline(fh, color=colour, ls='--', lw=0.8, label=label if h == 1 else None)
+            ax.axvline(fh, color=colour, ls='--', lw=0.8,
+                       label=f'{label} {lines[label]:.1f} Hz and harmonics' if h == 1 else None)
             for f, a, out in ((f_env, a_env, after_amps), (f_bef, a_bef, before_amps)):
                 value = line_amplitude(f, a, fh, f_rot)
                 if value is not None:
                     out[f'{h}x{label}'] = value
-    ax.axvline(f_rot, color='tab:blue', ls=':', lw=0.8, label='1x shaft')
+    ax.axvline(f_rot, color='tab:blue', ls=':', lw=0.8, label=f'1x shaft {f_rot:.1f} Hz')
     ax.set_ylabel('sq. envelope (m^2/s^4)')
     ax.set_xlim(0, fmax)
     ax.set_title(

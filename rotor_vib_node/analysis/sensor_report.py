@@ -22,6 +22,7 @@ from .fault_report import (
     _envelope_panel,
     _ratios_from_rotor,
     active_spans,
+    before_onset_samples,
     defect_band,
     MARKERS,
     PASSBAND,
@@ -127,7 +128,8 @@ def sensor_section(s: Streams, t0: float, save, plt) -> dict | None:
     if len(t) - start < 1024:
         start, onset = len(t) // 2, None
     stop = min(len(t), start + int(0.5 * fs))
-    before_at = int(np.searchsorted(t, onset)) - (stop - start) if onset is not None else -1
+    onset_i = int(np.searchsorted(t, onset)) if onset is not None else None
+    n_before, before_note = before_onset_samples(onset_i, stop - start, fs)
     speed = data[start:stop, col[tach[0]]] if tach else None
     f_rot = (float(np.median(speed)) / (2 * math.pi) if speed is not None
              else (out.get('keyphasor', {}).get('speed_rpm_median') or 0.0) / 60.0)
@@ -153,9 +155,12 @@ def sensor_section(s: Streams, t0: float, save, plt) -> dict | None:
             ax.set_title(f'{name} (casing {support}) spectrum, {t[start]:.2f}-{t[stop - 1]:.2f} s',
                          fontsize=9)
             kg = defect_band(window, fs, lines, f_rot)
-            before = x[before_at: before_at + len(window)] if before_at >= 0 else None
+            before = x[onset_i - n_before: onset_i] if n_before else None
             env = _envelope_panel(axes[row, 1], window, before, fs, kg, lines, f_rot,
                                   f'{name} envelope')
+            if before_note:
+                axes[row, 1].text(0.01, 0.97, before_note, transform=axes[row, 1].transAxes,
+                                  fontsize=7, va='top', color='0.3')
             axes[row, 1].set_xlabel('frequency (Hz)')
             width = env['band_hz'][1] - env['band_hz'][0]
             race = min((lines[k] for k in ('BPFO', 'BPFI') if k in lines), default=0.0)
@@ -167,6 +172,7 @@ def sensor_section(s: Streams, t0: float, save, plt) -> dict | None:
             results.append({
                 'channel': name,
                 'note': note,
+                'before_onset_note': before_note,
                 'support': support,
                 'rms_g': float(np.std(window) / STANDARD_GRAVITY),
                 'kurtosis': float(np.mean((window - window.mean()) ** 4)
