@@ -205,3 +205,14 @@ def test_a_shaft_harmonic_is_not_read_as_the_bearing_line_beside_it():
     finally:
         plt.close(fig)
     assert out['at_lines']['3x2xBSF'] == pytest.approx(0.1, rel=0.25), out['at_lines']
+
+
+def test_bands_that_cannot_be_chosen_still_show_their_kurtosis():
+    """Issue 27: a kurtogram restricted to wide bands lit only its first level (the rest 0)."""
+    fs = 25600.0
+    rng = np.random.default_rng(4)
+    x = impacts_ringing(fs, 1.0, 97.0, 7000.0, jitter=0.01) + 0.15 * rng.normal(size=int(fs))
+    kg = kurtogram(x, fs, n_levels=6, min_hz=1000.0, min_bandwidth_hz=4000.0)
+    narrow = [row for row, mask in zip(kg.kurtosis, kg.candidates) if not mask.any()]
+    assert narrow and max(r.max() for r in narrow) > 1.0  # the resonance's narrow bands
+    assert kg.best_bandwidth_hz >= 4000.0  # the choice stays within the candidates

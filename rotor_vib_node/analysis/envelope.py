@@ -47,6 +47,8 @@ class Kurtogram:
     best_bandwidth_hz: float
     best_kurtosis: float
     best_level: float
+    # per row, which bands could be chosen (min_hz, min_bandwidth_hz); None: every band
+    candidates: list[np.ndarray] | None = None
 
 
 def band_envelope(spectrum: np.ndarray, fs_hz: float, n: int, lo_hz: float, hi_hz: float):
@@ -94,10 +96,11 @@ def kurtogram(
 
     ``max_hz`` (default ``fs / 2``): the top of the grid, the end of the band the signal is valid
     in (a recording's anti-alias filter: above it are rounding errors, whose kurtosis means
-    nothing). Bands that begin below ``min_hz`` are not candidates (kurtosis 0): a report keeps
-    the band clear of the low shaft orders and the rotor's own transients; nor are bands narrower
-    than ``min_bandwidth_hz`` (an envelope holds frequencies up to half its band: a band meant to
-    show BPFI must be twice as wide). The record is tapered and each band's envelope taken over its
+    nothing). Bands that begin below ``min_hz`` are not candidates: a report keeps the band clear
+    of the low shaft orders and the rotor's own transients; nor are bands narrower than
+    ``min_bandwidth_hz`` (an envelope holds frequencies up to half its band: a band meant to show
+    BPFI must be twice as wide). Both still get their kurtosis (for the figure; ``candidates``
+    says which could be chosen). The record is tapered and each band's envelope taken over its
     interior (module docstring: edges). Levels whose bands would
     hold fewer than 16 frequency bins are left out; a band with less than 1e-12 of the signal's
     energy has kurtosis 0.
@@ -107,7 +110,7 @@ def kurtogram(
     n = len(x)
     spectrum = np.fft.rfft(x * tukey(n, 2 * TAPER_FRACTION))  # no step at the wrap (docstring)
     floor = 1e-12 * float(np.sum(np.abs(spectrum) ** 2)) / n
-    rows, levels = [], []
+    rows, levels, masks = [], [], []
     half = min(fs_hz / 2.0, max_hz or fs_hz / 2.0)
     for k in range(0, n_levels + 1):
         for n_bands, level in ((2**k, float(k)), (3 * 2 ** (k - 1), k + 0.6)):
@@ -119,9 +122,9 @@ def kurtogram(
             if width / (fs_hz / n) < 16:
                 continue
             ks = np.zeros(n_bands)
+            mask = np.array([i * width >= min_hz and width >= min_bandwidth_hz
+                             for i in range(n_bands)])
             for i in range(n_bands):
-                if i * width < min_hz or width < min_bandwidth_hz:
-                    continue
                 c = band_envelope(spectrum, fs_hz, n, i * width, (i + 1) * width)
                 skip = int(math.ceil(EDGE_SKIP * len(c)))
                 c = c[skip: len(c) - skip]  # the interior (module docstring: edges)
@@ -129,21 +132,25 @@ def kurtogram(
                     ks[i] = envelope_kurtosis(c)
             rows.append(ks)
             levels.append(level)
+            masks.append(mask)
     order = np.argsort(levels)
     levels = np.array(levels)[order]
     rows = [rows[i] for i in order]
+    masks = [masks[i] for i in order]
     best = max(
         ((r, i) for r in range(len(rows)) for i in range(len(rows[r]))),
-        key=lambda ri: rows[ri[0]][ri[1]],
+        key=lambda ri: rows[ri[0]][ri[1]] if masks[ri[0]][ri[1]] else -np.inf,
     )
     width = half / len(rows[best[0]])
+    value = float(rows[best[0]][best[1]]) if masks[best[0]][best[1]] else 0.0
     return Kurtogram(
         levels,
         rows,
         (best[1] + 0.5) * width,
         width,
-        float(rows[best[0]][best[1]]),
+        value,
         float(levels[best[0]]),
+        masks,
     )
 
 

@@ -253,9 +253,14 @@ def _plot_kurtogram(ax, kg, fs: float, what: str) -> None:
     nrow = len(kg.levels)
     width = max(len(r) for r in kg.kurtosis)
     img = np.zeros((nrow, width))
+    shade = np.zeros((nrow, width, 4))
     for i, row in enumerate(kg.kurtosis):  # each band its own cells (no smearing across bands)
-        img[i] = row[(np.arange(width) * len(row)) // width]
+        cells = (np.arange(width) * len(row)) // width
+        img[i] = row[cells]
+        if kg.candidates is not None:  # bands that could not be chosen: greyed over
+            shade[i, ~kg.candidates[i][cells]] = (0.55, 0.55, 0.55, 0.75)
     image = ax.imshow(img, aspect='auto', extent=[0, PASSBAND * fs, nrow, 0], cmap='magma')
+    ax.imshow(shade, aspect='auto', extent=[0, PASSBAND * fs, nrow, 0])
     ax.figure.colorbar(image, ax=ax, pad=0.01, label='spectral kurtosis (0: Gaussian)')
     row = int(np.flatnonzero(np.asarray(kg.levels) == kg.best_level)[0])
     lo = kg.best_center_hz - kg.best_bandwidth_hz / 2
@@ -264,9 +269,9 @@ def _plot_kurtogram(ax, kg, fs: float, what: str) -> None:
     ax.set_yticklabels([f'{lv:g}' for lv in kg.levels])
     ax.set_ylabel('level')
     ax.set_title(
-        f'kurtogram of {what} acceleration: chosen band {lo:.0f}-{lo + kg.best_bandwidth_hz:.0f}'
-        f' Hz (boxed), the largest kurtosis ({kg.best_kurtosis:.2f}) among bands clear of the '
-        f'first {MIN_ORDER:g} shaft orders and wide enough for the defect lines',
+        f'kurtogram, {what} acceleration: chosen {lo:.0f}-{lo + kg.best_bandwidth_hz:.0f} Hz '
+        f'(boxed), kurtosis {kg.best_kurtosis:.2f}\nthe largest of the bands above '
+        f'{MIN_ORDER:g}x and wide enough for the defect lines (the others greyed)',
         fontsize=8,
     )
 
