@@ -367,3 +367,28 @@ def bearing_lines_hz(custom: dict, speed_rad_s: float) -> dict[str, float]:
         lines[f'cage {s.name}'] = f_cage
         lines[f'VC {s.name}'] = bb.n_balls * f_cage
     return lines
+
+
+def mode_lines_hz(custom: dict, speed_rad_s: float, max_hz: float) -> dict[str, float]:
+    """Return the rotor's damped natural frequencies at a speed, named by whirl direction.
+
+    From the rotor YAML recorded in the bag, linearised (:func:`rotor_vib_node.analysis.linear.
+    modes`), up to ``max_hz``; empty without a rotor YAML. A spectral line that is no order of the
+    shaft is often one of these, excited by the bearings' forces: the report names it so.
+    """
+    text = custom.get('rotor_yaml')
+    if not text:
+        return {}
+    from .linear import modes
+    from ..model.assembly import assemble
+    from ..model.definition import parse_rotor
+    from ..validation import parse_yaml
+
+    model = assemble(parse_rotor(parse_yaml(text, 'bag rotor'), 'bag rotor'))
+    out, count = {}, {}
+    for m in modes(model, speed_rad_s, max_frequency_hz=max_hz):
+        count[m.whirl] = count.get(m.whirl, 0) + 1
+        k = count[m.whirl]
+        nth = {1: '1st', 2: '2nd', 3: '3rd'}.get(k, f'{k}th')
+        out[f'{nth} {m.whirl} whirl mode'] = float(m.frequency_hz)
+    return out

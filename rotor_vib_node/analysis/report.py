@@ -18,7 +18,7 @@ import sys
 
 import numpy as np
 
-from .bagread import bearing_lines_hz, FlightInputs, read_bag, Streams
+from .bagread import bearing_lines_hz, FlightInputs, mode_lines_hz, read_bag, Streams
 from .signals import (
     amplitude_spectrum,
     distinct_peaks,
@@ -303,9 +303,11 @@ def steady_spectrum(t, x, speed, psi, fs: float, custom: dict, fallback: slice) 
         lines = bearing_lines_hz(custom, w)
         axis, amp = amplitude_spectrum(x[sl], fs)
         # vibration lines: above a tenth of the shaft speed (below are the maneuvers' quasi-static
-        # responses, seconds long)
+        # responses, seconds long); named as orders first, then the bearings' lines, then the
+        # rotor's natural frequencies at this speed (the lines that are no order)
         keep = axis >= 0.1 * f_rot
-        raw = spectral_peaks(axis[keep], amp[keep], n=400, rotation_hz=f_rot, extra_lines=lines)
+        names = {**lines, **mode_lines_hz(custom, w, float(axis[-1]))}
+        raw = spectral_peaks(axis[keep], amp[keep], n=400, rotation_hz=f_rot, extra_lines=names)
         peaks = sorted(
             sorted(distinct_peaks(raw), key=lambda p: -p.amplitude)[:8],
             key=lambda p: p.frequency_hz,
