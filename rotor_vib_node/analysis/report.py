@@ -129,7 +129,7 @@ def analyze(
     if spectrum['kind'] == 'frequency':
         for name, f in lines.items():
             if name.startswith('VC') and f < spectrum['axis'][-1]:
-                ax.axvline(f, color='g', ls=':', lw=0.8)
+                ax.axvline(f, color='g', ls=':', lw=0.8, label=f'{name} {f:.0f} Hz')
         ax.set_xlim(
             0,
             min(spectrum['axis'][-1], max(10 * f_rot, 1.2 * max(lines.values(), default=0), 100)),
@@ -152,6 +152,8 @@ def analyze(
             for p in peaks
         ],
     )
+    if ax.get_legend_handles_labels()[0]:  # the varying-compliance lines, named
+        ax.legend(loc='upper right', fontsize=7)
     save(fig, 'spectrum.png')
 
     progress('bearing diagnostics (kurtogram, envelope spectrum, condition indicators) ...')
