@@ -11,7 +11,9 @@ it. Each trial:
    does; launch then forwards another SIGINT to each child);
 3. watches the children: one still alive ``--watchdog`` s after the first SIGINT gets SIGUSR1,
    which makes the executables print every thread's stack (``faulthandler``, registered in
-   ``ros/runner.py``), so that a hang says where it hangs;
+   ``ros/runner.py``), so that a hang says where it hangs; when every child has gone and
+   ``ros2 launch`` itself is still there, its own stacks are taken with ``py-spy dump`` if
+   py-spy is on PATH (launch registers no faulthandler);
 4. classifies the trial: clean (launch exits, every process "finished cleanly", nothing escalated
    to SIGTERM or SIGKILL) or not, and checks that the bag opens with ``rosbags``.
 
@@ -103,12 +105,21 @@ def trial(k: int, args, rng: random.Random, workdir: Path) -> tuple[bool, str, s
                         pass
         time.sleep(0.05)
     exit_s = time.monotonic() - t_int
+    launch_stacks = ''
     if proc.poll() is None:
+        if not any(Path(f'/proc/{pid}').exists() for pid in kids) and shutil.which('py-spy'):
+            launch_stacks = subprocess.run(['py-spy', 'dump', '--pid', str(proc.pid)],
+                                           capture_output=True, text=True).stdout
         os.killpg(proc.pid, signal.SIGKILL)
     log = proc.communicate()[0]
+    if launch_stacks:
+        log += '\n--- ros2 launch itself, after every child had exited (py-spy dump) ---\n'
+        log += launch_stacks
     problems = [w for w in ESCALATED if w in log]
     if dumped:
         problems.append(f'still alive {args.watchdog:g} s after SIGINT: pids {dumped}')
+    elif proc.returncode == -signal.SIGKILL:
+        problems.append('ros2 launch did not exit after every child had (launch itself hung)')
     if proc.returncode not in (0, -signal.SIGINT, 130):
         problems.append(f'launch exit code {proc.returncode}')
     if bag.exists():
