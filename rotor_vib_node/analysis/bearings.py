@@ -13,9 +13,8 @@ import math
 
 from ..errors import RotorVibError
 from ..model.supports.ball_bearing import kinematic_ratios
+from ..units import MM
 from ..validation import Fields, load_yaml
-
-MM = 1e-3
 
 
 @dataclass(frozen=True)
