@@ -506,12 +506,22 @@ class RotorVibNode(Node):
                 )
 
     # ------------------------------------------------------------------ status
+    def _ready_now(self) -> bool:
+        """Return :attr:`ready`, starting to step first if the preparation has just finished.
+
+        So that no status or diagnostic reports "prepared" of a node that does not step yet.
+        """
+        if not self.ready and self.preparation.done and self.preparation.error is None:
+            self._check_preparation()  # (a failed preparation is raised by the poll's timer)
+        return self.ready
+
     def _publish_status(self) -> None:
+        ready = self._ready_now()
         now_wall = time.monotonic()
         silent = self.inputs.silent(now_wall)
         stale = self._inputs_stale(now_wall)
         events = list(self.events)
-        if not self.ready:  # (the inputs are subscribed to once it is)
+        if not ready:  # (the inputs are subscribed to once it is)
             events.insert(0, self.preparation.describe())
         elif stale:
             why = (
@@ -579,7 +589,7 @@ class RotorVibNode(Node):
             dict(self.counters),
         )
         health.values['maneuver loads from'] = self.inputs.loads_source(mark['ros'])
-        if not self.ready:
+        if not self._ready_now():
             health.flag(WARN, self.preparation.describe())
         return {f'{NODE_NAME}: simulation': health}
 
