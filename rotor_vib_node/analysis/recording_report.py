@@ -21,19 +21,23 @@ import numpy as np
 
 from .bearings import BearingGeometry
 from .diagnosis import diagnose, FAULTS, fixed_band_rule, prewhiten, squared_envelope_spectrum
+from .envelope import condition_indicators
 from .recording import Recording
 
 COLOURS = {'outer race': 'tab:red', 'inner race': 'tab:orange', 'ball': 'tab:green'}
 LINE_NAMES = {'outer race': 'BPFO', 'inner race': 'BPFI', 'ball': '2xBSF'}
 
 
-def indicators(x: np.ndarray) -> dict[str, float]:
-    """Return RMS, peak, crest factor and kurtosis (3 for Gaussian) of the whole record."""
-    xi = np.asarray(x, dtype=float) - float(np.mean(x))
-    rms = float(np.sqrt(np.mean(xi * xi)))
-    peak = float(np.max(np.abs(xi)))
-    return {'rms': rms, 'peak': peak, 'crest': peak / rms if rms > 0 else 0.0,
-            'kurtosis': float(np.mean(xi**4) / rms**4) if rms > 0 else 0.0}
+def indicators(x: np.ndarray, fs_hz: float) -> dict[str, float]:
+    """Return RMS, peak, crest factor and kurtosis (3 for Gaussian) of the whole record.
+
+    :func:`~rotor_vib_node.analysis.envelope.condition_indicators` over one window (no shaft
+    angle: its 1x and 2x are not used).
+    """
+    n = len(x)
+    ci = condition_indicators(np.arange(n) / fs_hz, np.asarray(x, dtype=float), np.zeros(n),
+                              n / fs_hz)
+    return {key: float(ci[key][0]) for key in ('rms', 'peak', 'crest', 'kurtosis')}
 
 
 def _figure(rec: Recording, result, path: Path) -> None:
@@ -93,7 +97,7 @@ def diagnose_recording(rec: Recording, bearing: BearingGeometry, out, plot: bool
                     'pitch_diameter_m': bearing.pitch_diameter_m,
                     'contact_angle_rad': bearing.contact_angle_rad, 'orders': orders,
                     'lines_hz': lines_hz},
-        'indicators': indicators(rec.signal),
+        'indicators': indicators(rec.signal, rec.fs_hz),
         'diagnosis': result.as_dict(),
         'fixed_band_rule': plain.as_dict(),
         'faults_considered': [name for name, _, _ in FAULTS],
