@@ -114,8 +114,3 @@ class Preparation:
             else f'longer than the {self.expected_s:.1f} s expected (a busy machine?)'
         )
         return f'preparing: {what}, {self.elapsed_s:.0f} s so far, {when}'
-
-    def wait(self, timeout_s: float | None = None) -> bool:
-        """Block until done (at most ``timeout_s``); return :attr:`done`."""
-        self._thread.join(timeout_s)
-        return self.done
