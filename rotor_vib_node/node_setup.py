@@ -61,6 +61,7 @@ def node_simulation(setup: NodeSetup, p: NodeParams, inputs):
     ``output_sample_rate_hz``.
     """
     from .solver.simulation import Simulation
+    from .solver.stepper import EngineOptions
 
     try:
         return Simulation(
@@ -68,11 +69,13 @@ def node_simulation(setup: NodeSetup, p: NodeParams, inputs):
             inputs,
             p.output_sample_rate_hz,
             p.internal_step_s,
-            p.maneuver_model,
-            origin_offset_m=body_to_rotor(p.engine_position_m),
+            EngineOptions(
+                maneuver_model=p.maneuver_model,
+                origin_offset_m=body_to_rotor(p.engine_position_m),
+                fault_elements=setup.fault_elements,
+                fault_cracks=setup.fault_cracks,
+            ),
             engine='reduced',
-            fault_elements=setup.fault_elements,
-            fault_cracks=setup.fault_cracks,
             sensors=setup.sensors,
         )
     except ValueError as err:  # the output rate does not fit the sensors' internal step

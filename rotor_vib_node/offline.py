@@ -21,6 +21,7 @@ from .errors import RotorVibError
 from .scenario import Profiles, Scenario
 from .solver.newmark import SolverFailure
 from .solver.simulation import Simulation
+from .solver.stepper import EngineOptions
 from .units import RPM_PER_RAD_S
 
 STATUS_PERIOD_S = 0.25
@@ -50,13 +51,15 @@ def build_simulation(sc: Scenario, profiles: Profiles | None = None, model=None)
             sc.inputs(profiles),
             sc.output_sample_rate_hz,
             sc.time_step_s,
-            sc.maneuver_model,
-            body_to_rotor(sc.origin_offset_body_m),
-            sc.solver,
-            sc.unbalance_scale,
+            EngineOptions(
+                maneuver_model=sc.maneuver_model,
+                origin_offset_m=body_to_rotor(sc.origin_offset_body_m),
+                settings=sc.solver,
+                unbalance_scale=sc.unbalance_scale,
+                fault_elements=fault_elements(sc.faults, sc.source, model),
+                fault_cracks=fault_cracks(sc.faults, sc.source, model),
+            ),
             engine=sc.engine,
-            fault_elements=fault_elements(sc.faults, sc.source, model),
-            fault_cracks=fault_cracks(sc.faults, sc.source, model),
             sensors=sensors,
         )
     except ValueError as err:  # the rates do not fit one internal step

@@ -19,8 +19,9 @@ import scipy.linalg
 from .fastkernel import Held, Operators, Rotor, run_steps, Settings
 from .newmark import InputFn, Inputs, RotorState, SolverFailure, SolverSettings
 from .reduced import craig_bampton, DEFAULT_CUTOFF_HZ
-from .stepper import ENGINES, ReferenceEngine, split_output_index, Stepper
-from .system import RotorSystem
+from .stepper import (
+    engine_options, EngineOptions, ENGINES, ReferenceEngine, split_output_index, Stepper,
+)
 from ..model.assembly import RotorModel
 from ..units import RPM_PER_RAD_S
 
@@ -37,17 +38,20 @@ class Engine(Stepper):
         self,
         model: RotorModel,
         h: float,
-        maneuver_model: str = 'consistent',
-        origin_offset_m=(0.0, 0.0, 0.0),
-        settings: SolverSettings | None = None,
+        options: EngineOptions | None = None,
         reduced: bool = True,
-        cutoff_hz: float = DEFAULT_CUTOFF_HZ,
-        unbalance_scale: float = 1.0,
         max_speed_rad_s: float | None = None,
-        output_index: np.ndarray | None = None,
-        fault_elements=(),
-        fault_cracks=(),
+        **fields_,
     ):
+        """Build the engine of ``model`` at step ``h``.
+
+        ``options``: :class:`~rotor_vib_node.solver.stepper.EngineOptions`, or its fields as
+        keywords; ``reduced``: the Craig-Bampton model (else full order); ``max_speed_rad_s``:
+        :meth:`prepare` up to it now.
+        """
+        o = self.options = engine_options(options, **fields_)
+        settings, unbalance_scale, output_index = o.settings, o.unbalance_scale, o.output_index
+        cutoff_hz = DEFAULT_CUTOFF_HZ if o.cutoff_hz is None else o.cutoff_hz
         self.model = model
         self.h = float(h)
         # the engine's default tolerances: 1e-6 on the residual, 1e-7 on the increment (the
@@ -55,10 +59,7 @@ class Engine(Stepper):
         # (1 %) is tested with them
         self.settings = settings or SolverSettings(rtol=1e-6, qtol=1e-7)
         self.settings.validate()
-        self.system = RotorSystem(
-            model, maneuver_model, origin_offset_m, fault_elements, fault_cracks
-        )
-        sys_ = self.system
+        sys_ = self.system = o.system(model)
         unb_a, unb_b = sys_.unb_a * unbalance_scale, sys_.unb_b * unbalance_scale
         self.reduced = reduced
         if reduced:
@@ -473,21 +474,17 @@ def kernel_settings(s: SolverSettings, h: float) -> Settings:
                     float(s.q_ref_m), int(s.max_iterations))
 
 
-def make_stepper(engine: str, model: RotorModel, h: float, **options) -> Stepper:
+def make_stepper(
+    engine: str, model: RotorModel, h: float, options: EngineOptions | None = None, **fields_
+) -> Stepper:
     """Return the engine named ``engine`` (one of ENGINES; module docstring).
 
-    ``options`` are the engine's keyword arguments: ``maneuver_model``, ``origin_offset_m``,
-    ``settings``, ``unbalance_scale``, ``output_index``, ``fault_elements`` and ``fault_cracks``
-    (what faults add to the model, ``RotorSystem``), and ``cutoff_hz`` of the reduced model
-    (None: the default; the full-order engines have none).
+    ``options``: :class:`~rotor_vib_node.solver.stepper.EngineOptions`, or its fields as keywords
+    (``cutoff_hz`` is the reduced model's; the full-order engines have none).
     """
     if engine not in ENGINES:
         raise ValueError(f'engine must be one of {", ".join(ENGINES)}, got {engine!r}')
-    cutoff_hz = options.pop('cutoff_hz', None)
+    o = engine_options(options, **fields_)
     if engine == 'reference':
-        return ReferenceEngine(model, h, **options)
-    from .reduced import DEFAULT_CUTOFF_HZ
-
-    return Engine(
-        model, h, reduced=engine == 'reduced', cutoff_hz=cutoff_hz or DEFAULT_CUTOFF_HZ, **options
-    )
+        return ReferenceEngine(model, h, o)
+    return Engine(model, h, o, reduced=engine == 'reduced')

@@ -12,8 +12,8 @@ from typing import Callable, Iterator
 import numpy as np
 
 from .engine import make_stepper
-from .newmark import InputFn, RotorState, SolverSettings
-from .stepper import Stepper
+from .newmark import InputFn, RotorState
+from .stepper import engine_options, EngineOptions, Stepper
 from ..batches import BearingBatch, DiskBatch
 from ..model.assembly import NODE_DOF, RotorModel
 from ..sampling import Decimator, internal_step
@@ -79,22 +79,24 @@ class Simulation:
         inputs: InputFn,
         output_rate_hz: float,
         requested_step_s: float,
-        maneuver_model: str = 'consistent',
-        origin_offset_m=(0.0, 0.0, 0.0),
-        settings: SolverSettings | None = None,
-        unbalance_scale: float = 1.0,
-        t0: float = 0.0,
+        options: EngineOptions | None = None,
         engine: str = 'reduced',
-        cutoff_hz: float | None = None,
+        t0: float = 0.0,
         faults=None,
-        fault_elements=(),
-        fault_cracks=(),
         sensors=None,
+        **fields_,
     ):
+        """Build the simulation of ``model`` driven by ``inputs``.
+
+        ``options``: :class:`~rotor_vib_node.solver.stepper.EngineOptions` of the engine (or its
+        fields as keywords; its ``output_index`` is this simulation's: the layout's channels and
+        the sensors'); ``faults``: a ``model.faults.FaultSet`` applied frame by frame;
+        ``sensors``: a ``sensors.SensorSet`` whose stream runs beside the others.
+        """
         self.model = model
         self.engine_kind = engine
         self.inputs = inputs
-        self.sensors = sensors  # a sensors.SensorSet (or None): its stream beside the others
+        self.sensors = sensors
         if sensors is None:
             self.h, self.factor = internal_step(output_rate_hz, requested_step_s)
         else:
@@ -110,17 +112,7 @@ class Simulation:
         s_disp, s_acc = np.asarray(s_disp, dtype=int), n_dof + np.asarray(s_acc, dtype=int)
         output_index = np.concatenate([self.layout.index, s_disp, s_acc]).astype(int)
         self.engine: Stepper = make_stepper(
-            engine,
-            model,
-            self.h,
-            maneuver_model=maneuver_model,
-            origin_offset_m=origin_offset_m,
-            settings=settings,
-            unbalance_scale=unbalance_scale,
-            output_index=output_index,
-            cutoff_hz=cutoff_hz,
-            fault_elements=fault_elements,
-            fault_cracks=fault_cracks,
+            engine, model, self.h, engine_options(options, **fields_), output_index=output_index
         )
         self.system = self.engine.system
         self.faults = faults  # a model.faults.FaultSet (or None), applied frame by frame

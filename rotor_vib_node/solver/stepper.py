@@ -23,7 +23,8 @@ by step, inputs evaluated at every step: the validated reference the others are 
 
 from __future__ import annotations
 
-from dataclasses import fields
+from dataclasses import dataclass, fields, replace
+from typing import Any
 
 import numpy as np
 
@@ -32,6 +33,38 @@ from .system import RotorSystem
 from ..model.assembly import RotorModel
 
 ENGINES = ('reduced', 'full', 'reference')
+
+
+@dataclass(frozen=True)
+class EngineOptions:
+    """How an engine is built from a model: the one list of the engines' options.
+
+    :class:`~rotor_vib_node.solver.engine.Engine`, :class:`ReferenceEngine`, :func:`make_stepper`
+    and :class:`~rotor_vib_node.solver.simulation.Simulation` take one of these (or its fields as
+    keywords, :func:`engine_options`).
+    """
+
+    maneuver_model: str = 'consistent'  # how the aircraft's motion enters (model.maneuver)
+    origin_offset_m: Any = (0.0, 0.0, 0.0)  # rotor origin from the aircraft's centre of gravity
+    settings: SolverSettings | None = None  # Newmark/Newton settings (None: the engine's own)
+    unbalance_scale: float = 1.0  # factor on every disk's unbalance
+    output_index: np.ndarray | None = None  # output channels in [q; a] (module doc; None: all q)
+    fault_elements: tuple = ()  # nonlinear elements the faults add (RotorSystem)
+    fault_cracks: tuple = ()  # breathing cracks the faults add (RotorSystem)
+    cutoff_hz: float | None = None  # the reduced model's cut-off (None: its default)
+
+    def system(self, model: RotorModel) -> RotorSystem:
+        """Return the :class:`RotorSystem` of ``model`` with these options' maneuver and faults."""
+        return RotorSystem(model, self.maneuver_model, self.origin_offset_m,
+                           self.fault_elements, self.fault_cracks)
+
+
+def engine_options(options: EngineOptions | None = None, **fields_) -> EngineOptions:
+    """Return ``options`` (default: the defaults) with the fields named in ``fields_`` replaced.
+
+    Raises TypeError naming an unknown field.
+    """
+    return replace(options or EngineOptions(), **fields_)
 
 
 def split_output_index(index: np.ndarray, n_dof: int) -> tuple[np.ndarray, np.ndarray]:
@@ -85,24 +118,15 @@ class ReferenceEngine(Stepper):
     """:class:`NewmarkSolver` behind the stepping interface.
 
     Full order, inputs evaluated at every step, Jacobians factorised when the speed moves (nothing
-    to prepare).
+    to prepare). ``options``: :class:`EngineOptions` (``cutoff_hz`` unused), or its fields.
     """
 
     def __init__(
-        self,
-        model: RotorModel,
-        h: float,
-        maneuver_model: str = 'consistent',
-        origin_offset_m=(0.0, 0.0, 0.0),
-        settings: SolverSettings | None = None,
-        unbalance_scale: float = 1.0,
-        output_index: np.ndarray | None = None,
-        fault_elements=(),
-        fault_cracks=(),
+        self, model: RotorModel, h: float, options: EngineOptions | None = None, **fields_
     ):
-        self.system = RotorSystem(
-            model, maneuver_model, origin_offset_m, fault_elements, fault_cracks
-        )
+        o = self.options = engine_options(options, **fields_)
+        unbalance_scale, settings, output_index = o.unbalance_scale, o.settings, o.output_index
+        self.system = o.system(model)
         self.system.unb_a = self.system.unb_a * unbalance_scale
         self.system.unb_b = self.system.unb_b * unbalance_scale
         self.solver = NewmarkSolver(self.system, settings)
