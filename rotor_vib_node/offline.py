@@ -85,12 +85,7 @@ def simulate_to_bag(
     ``on_start(total_steps)`` is called once the simulation is built (a progress display's total);
     ``progress(n)`` as steps are done.
     """
-    from geometry_msgs.msg import TwistStamped
-    from std_msgs.msg import Float64
-
-    from .formats import conversions as conv
     from .formats.bag import BagWriter
-    from .status import StatusPeriod
 
     duration = sc.duration_s if duration_s is None else duration_s
     if not duration > 0:
@@ -99,90 +94,12 @@ def simulate_to_bag(
     sim = build_simulation(sc, prof)
     if on_start is not None:
         on_start(sim.steps_for(duration))
-    custom = {
-        'rotor_vib_version': __version__,
-        'scenario_file': str(Path(sc.source).resolve()),
-        'scenario_yaml': Path(sc.source).read_text() if Path(sc.source).is_file() else '',
-        'rotor_file': sc.rotor_path,
-        'rotor_yaml': sim.model.definition.text,
-        'internal_step_s': repr(sim.h),
-        'output_sample_rate_hz': repr(sc.output_sample_rate_hz),
-    }
-    if sim.sensors is not None:
-        import yaml
-
-        custom['sensors_yaml'] = yaml.safe_dump(sim.sensors.config, sort_keys=False)
-        custom['sensor_rate_hz'] = repr(sim.sensors.rate_hz)
-        custom['casing_model'] = sim.model.definition.casing_model
-    faults = sim.faults
-    if faults:
-        import yaml
-
-        custom['faults_yaml'] = yaml.safe_dump(sc.faults, sort_keys=False)
-        custom['faults'] = ', '.join(
-            f'{f.name} ({f.kind.key}, {f.location})' for f in faults.faults
-        )
-    speed, omega, vel = prof.speed_rad_s, prof.angular_velocity_body, prof.velocity_body
     wall0 = time.monotonic()
-    next_input = 0.0
-    next_status = STATUS_PERIOD_S
-    period = StatusPeriod(sim, wall0)
     failure = None
-    n_out = 0
-
-    def write_faults(t: float) -> None:
-        # ground truth: at the start, at each onset, and at the status rate
-        w = float(speed(t)[0])
-        msg = conv.fault_state_msg(faults.truth(t, w, sim.system), w, t, frame_id)
-        bag.write('/rotor/fault_state', msg, int(round(t * 1e9)))
-
-    with BagWriter(out, custom_data=custom) as bag:
+    with BagWriter(out, custom_data=bag_custom_data(sc, sim)) as bag:
+        rec = _BagRecording(bag, sim, prof, frame_id, wall0)
         try:
-            if faults:
-                write_faults(0.0)
-            for bb, db in sim.run(duration, progress=progress):
-                t_end = bb.start_time_s + bb.n_samples * bb.sample_period_s
-                if faults:
-                    # a fault's onset inside this batch: its state at the onset itself
-                    for f in faults.faults:
-                        if bb.start_time_s < f.onset_s <= t_end:
-                            write_faults(f.onset_s)
-                while next_input <= min(t_end, duration) + 1e-12:
-                    ns = int(round(next_input * 1e9))
-                    tw = TwistStamped()
-                    tw.header.stamp = conv.time_msg(next_input)
-                    tw.header.frame_id = 'base_link'
-                    if omega is not None:
-                        w, v = omega(next_input), vel(next_input)
-                        tw.twist.angular.x, tw.twist.angular.y, tw.twist.angular.z = map(float, w)
-                        tw.twist.linear.x, tw.twist.linear.y, tw.twist.linear.z = map(float, v)
-                    bag.write('/aircraft/twist', tw, ns)
-                    bag.write(
-                        '/engine/spool_speed',
-                        Float64(data=float(speed(next_input)[0]) * RPM_PER_RAD_S),
-                        ns,
-                    )
-                    next_input += INPUT_PERIOD_S
-                ns = int(round(bb.start_time_s * 1e9))
-                bag.write('/rotor/bearing_displacement', conv.bearing_msg(bb, frame_id), ns)
-                bag.write('/rotor/disk_orbit', conv.disk_msg(db, frame_id), ns)
-                for sb in sim.take_sensor_batches():
-                    sns = int(round(sb.start_time_s * 1e9))
-                    bag.write('/rotor/sensors', conv.sensor_msg(sb, frame_id), sns)
-                n_out += bb.n_samples
-                period.add(bb)
-                if t_end >= next_status - 1e-12:
-                    status = conv.status_msg(period.close(sim, time.monotonic()), t_end, frame_id)
-                    bag.write('/rotor/status', status, int(round(t_end * 1e9)))
-                    if faults:
-                        write_faults(t_end)
-                    next_status += STATUS_PERIOD_S
-            for sb in sim.take_sensor_batches():  # the run's last ones (after the flush)
-                bag.write('/rotor/sensors', conv.sensor_msg(sb, frame_id),
-                          int(round(sb.start_time_s * 1e9)))
-            if period.batches:
-                status = conv.status_msg(period.close(sim, time.monotonic()), t_end, frame_id)
-                bag.write('/rotor/status', status, int(round(t_end * 1e9)))
+            rec.run(duration, progress)
         except SolverFailure as err:
             failure = str(err)
     wall = time.monotonic() - wall0
@@ -194,7 +111,7 @@ def simulate_to_bag(
         'real_time_factor': sim.state.t / wall if wall > 0 else math.inf,
         'internal_step_s': sim.h,
         'steps': sim.state.steps,
-        'output_samples': n_out,
+        'output_samples': rec.n_out,
         'messages': bag.counts,
         'newton_iterations': sim.iterations,
         'halvings': sim.halvings,
@@ -206,6 +123,131 @@ def simulate_to_bag(
             f'{failure}; the bag {out} holds everything up to t = {sim.state.t:.6f} s'
         )
     return summary
+
+
+def bag_custom_data(sc: Scenario, sim: Simulation) -> dict[str, str]:
+    """Return what a ``simulate`` bag's ``metadata.yaml`` says of its making (custom data)."""
+    import yaml
+
+    custom = {
+        'rotor_vib_version': __version__,
+        'scenario_file': str(Path(sc.source).resolve()),
+        'scenario_yaml': Path(sc.source).read_text() if Path(sc.source).is_file() else '',
+        'rotor_file': sc.rotor_path,
+        'rotor_yaml': sim.model.definition.text,
+        'internal_step_s': repr(sim.h),
+        'output_sample_rate_hz': repr(sc.output_sample_rate_hz),
+    }
+    if sim.sensors is not None:
+        custom['sensors_yaml'] = yaml.safe_dump(sim.sensors.config, sort_keys=False)
+        custom['sensor_rate_hz'] = repr(sim.sensors.rate_hz)
+        custom['casing_model'] = sim.model.definition.casing_model
+    if sim.faults:
+        custom['faults_yaml'] = yaml.safe_dump(sc.faults, sort_keys=False)
+        custom['faults'] = ', '.join(
+            f'{f.name} ({f.kind.key}, {f.location})' for f in sim.faults.faults
+        )
+    return custom
+
+
+class _BagRecording:
+    """What ``simulate`` writes into its bag as the simulation runs: topic by topic."""
+
+    def __init__(self, bag, sim: Simulation, prof: Profiles, frame_id: str, wall0: float):
+        from .status import StatusPeriod
+
+        self.bag, self.sim, self.prof, self.frame_id = bag, sim, prof, frame_id
+        self.faults = sim.faults
+        self.next_input = 0.0
+        self.next_status = STATUS_PERIOD_S
+        self.period = StatusPeriod(sim, wall0)
+        self.n_out = 0
+
+    def run(self, duration: float, progress) -> None:
+        """Run the simulation for ``duration`` s, writing every topic as its time comes."""
+        faults = self.faults
+        if faults:
+            self.write_faults(0.0)
+        t_end = 0.0
+        for bb, db in self.sim.run(duration, progress=progress):
+            t_end = bb.start_time_s + bb.n_samples * bb.sample_period_s
+            if faults:
+                # a fault's onset inside this batch: its state at the onset itself
+                for f in faults.faults:
+                    if bb.start_time_s < f.onset_s <= t_end:
+                        self.write_faults(f.onset_s)
+            self.write_inputs(min(t_end, duration))
+            self.write_batch(bb, db)
+            if t_end >= self.next_status - 1e-12:
+                self.write_status(t_end)
+                if faults:
+                    self.write_faults(t_end)
+                self.next_status += STATUS_PERIOD_S
+        self.write_sensors()  # the run's last ones (after the flush)
+        if self.period.batches:
+            self.write_status(t_end)
+
+    def write_faults(self, t: float) -> None:
+        """Write the ground truth at ``t`` (at the start, at each onset, at the status rate)."""
+        from .formats import conversions as conv
+
+        w = float(self.prof.speed_rad_s(t)[0])
+        msg = conv.fault_state_msg(self.faults.truth(t, w, self.sim.system), w, t, self.frame_id)
+        self.bag.write('/rotor/fault_state', msg, _ns(t))
+
+    def write_inputs(self, t_until: float) -> None:
+        """Write the flight's inputs (twist, spool speed) at INPUT_PERIOD_S up to ``t_until``."""
+        from geometry_msgs.msg import TwistStamped
+        from std_msgs.msg import Float64
+
+        from .formats import conversions as conv
+
+        omega, vel = self.prof.angular_velocity_body, self.prof.velocity_body
+        while self.next_input <= t_until + 1e-12:
+            t = self.next_input
+            tw = TwistStamped()
+            tw.header.stamp = conv.time_msg(t)
+            tw.header.frame_id = 'base_link'
+            if omega is not None:
+                w, v = omega(t), vel(t)
+                tw.twist.angular.x, tw.twist.angular.y, tw.twist.angular.z = map(float, w)
+                tw.twist.linear.x, tw.twist.linear.y, tw.twist.linear.z = map(float, v)
+            self.bag.write('/aircraft/twist', tw, _ns(t))
+            rpm = float(self.prof.speed_rad_s(t)[0]) * RPM_PER_RAD_S
+            self.bag.write('/engine/spool_speed', Float64(data=rpm), _ns(t))
+            self.next_input += INPUT_PERIOD_S
+
+    def write_batch(self, bb, db) -> None:
+        """Write one output batch (bearings, disks) and the sensor batches completed with it."""
+        from .formats import conversions as conv
+
+        ns = _ns(bb.start_time_s)
+        self.bag.write('/rotor/bearing_displacement', conv.bearing_msg(bb, self.frame_id), ns)
+        self.bag.write('/rotor/disk_orbit', conv.disk_msg(db, self.frame_id), ns)
+        self.write_sensors()
+        self.n_out += bb.n_samples
+        self.period.add(bb)
+
+    def write_sensors(self) -> None:
+        """Write the sensor batches completed so far."""
+        from .formats import conversions as conv
+
+        for sb in self.sim.take_sensor_batches():
+            self.bag.write('/rotor/sensors', conv.sensor_msg(sb, self.frame_id),
+                           _ns(sb.start_time_s))
+
+    def write_status(self, t_end: float) -> None:
+        """Write the status of the period that ends at ``t_end``."""
+        from .formats import conversions as conv
+
+        status = conv.status_msg(self.period.close(self.sim, time.monotonic()), t_end,
+                                 self.frame_id)
+        self.bag.write('/rotor/status', status, _ns(t_end))
+
+
+def _ns(t_s: float) -> int:
+    """Return a bag timestamp (ns) of a simulation time (s)."""
+    return int(round(t_s * 1e9))
 
 
 def summary_text(summary: dict) -> str:

@@ -1,9 +1,10 @@
 """One meaning in one place.
 
 The RotorStatus builder both the node and ``simulate`` use, one build per ``simulate``, one
-definition of the unit factors.
+definition of the unit factors, no long orchestration function.
 """
 
+import ast
 import re
 
 from conftest import REPO
@@ -98,3 +99,22 @@ def test_unit_factors_are_defined_once():
         if p.name != 'units.py' and pattern.search(p.read_text())
     ]
     assert hits == []
+
+
+MAX_FUNCTION_LINES = 80  # issue 30: orchestration split into named parts
+
+
+def _is_kernel(node) -> bool:
+    """Return whether a function is compiled by numba (its inner loop is kept whole)."""
+    return any('njit' in ast.unparse(d) for d in node.decorator_list)
+
+
+def test_no_function_outside_the_compiled_kernels_is_over_80_lines():
+    long = []
+    for p in sorted((REPO / 'rotor_vib_node').rglob('*.py')):
+        for node in ast.walk(ast.parse(p.read_text())):
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)) and not _is_kernel(node):
+                n_lines = node.end_lineno - node.lineno + 1
+                if n_lines > MAX_FUNCTION_LINES:
+                    long.append(f'{p.relative_to(REPO)}:{node.lineno} {node.name} {n_lines}')
+    assert long == []

@@ -76,50 +76,97 @@ def fault_section(s: Streams, t: np.ndarray, t0: float, seg: slice, save, plt) -
     xy = s.journal_xy_m[seg, b, :]
     ok = np.all(np.isfinite(xy), axis=1)
     xy, tt = xy[ok], t[ok]
-    x = xy[:, 0]
     psi = s.shaft_angle_rad[seg][ok]
     speed = s.speed_rad_s[seg][ok]
     spans = active_spans(s, t0)
-    # the stretch to diagnose: after the first onset of a bearing fault, else the second half
-    start, onset = len(x) // 2, None
+    start, onset = _diagnosed_stretch(tt, spans, bearing_faults)
+    # a window of at most WINDOW_S (the speed may change later in a flight), and the same length
+    # just before the onset for comparison
+    stop = min(len(tt), start + int(WINDOW_S * fs))
+    f_rot = float(np.median(speed[start:stop])) / (2 * math.pi)
+    lines = _defect_lines(s, bearing_faults, where, f_rot)
+    truth = ', '.join(f'{f["name"]} ({f["type"]})' for f in bearing_faults) or 'no bearing fault'
+    n_before, before_note = before_onset_samples(onset, stop - start, fs)
+    by_direction = _envelope_figures(
+        xy, fs, (start, stop, onset, n_before), lines, f_rot,
+        (where, truth, before_note, tt), save, plt,
+    )
+    direction = max(by_direction, key=lambda k: _rise(by_direction[k]))
+    head = by_direction[direction]
+    x = xy[:, 'xy'.index(direction)]
+    _condition_figure(tt, x, psi, fs, spans, f'journal {where} {direction}', save, plt)
+    return {
+        'bearing': where,
+        'signal': f'journal {direction} acceleration (displacement differentiated twice)',
+        'direction': direction,
+        'from_s': float(tt[start]),
+        'to_s': float(tt[stop - 1]),
+        'kurtogram_band_hz': head['band_hz'],
+        'kurtogram_level': head['level'],
+        'band_kurtosis': head['band_kurtosis'],
+        'defect_lines_hz': lines,
+        'envelope_amplitudes_at_lines': head['at_lines'],
+        'envelope_amplitudes_before_onset': head['before'],
+        'before_onset_note': before_note,
+        'by_direction': by_direction,
+        'shaft_rpm': f_rot * 2 * math.pi * RPM_PER_RAD_S,
+        'ground_truth': [
+            {**f, 'active_spans_s': spans.get(f['name'], [])} for f in faults.values()
+        ],
+    }
+
+
+def _diagnosed_stretch(tt: np.ndarray, spans: dict, bearing_faults: list) -> tuple[int, int | None]:
+    """Return where the diagnosed stretch starts and the onset's sample (None: no onset).
+
+    After the first onset of a bearing fault (past its transient), else the second half.
+    """
+    n = len(tt)
+    start, onset = n // 2, None
     if bearing_faults:
-        first = min(
-            (
-                sp[0][0]
-                for n, sp in spans.items()
-                if n in {f['name'] for f in bearing_faults} and sp
-            ),
-            default=None,
-        )
+        names = {f['name'] for f in bearing_faults}
+        first = min((sp[0][0] for k, sp in spans.items() if k in names and sp), default=None)
         if first is not None:
             onset = int(np.searchsorted(tt, first))
             start = int(np.searchsorted(tt, first + 0.02))  # past the onset's transient
-    if len(x) - start < 256:
-        start, onset = len(x) // 2, None
-    # a window of at most WINDOW_S (the speed may change later in a flight), and the same length
-    # just before the onset for comparison
-    stop = min(len(x), start + int(WINDOW_S * fs))
-    f_rot = float(np.median(speed[start:stop])) / (2 * math.pi)
-    lines = {}
+    if n - start < 256:
+        start, onset = n // 2, None
+    return start, onset
+
+
+def _defect_lines(s: Streams, bearing_faults: list, where: str, f_rot: float) -> dict:
+    """Return the defect frequencies (Hz) at shaft frequency ``f_rot`` by marker label.
+
+    From the recorded frequencies over the speed they were computed at (the bearing's ratios),
+    else from the rotor's bearing geometry.
+    """
     ratios = {}
     if bearing_faults:
-        # the recorded frequencies over the speed they were computed at: the bearing's ratios
         speed_at = next((w for _, w, fl in reversed(s.faults) if fl), 0.0)
         if speed_at > 0:
             shaft_hz = speed_at / (2 * math.pi)
             ratios = {k: bearing_faults[0][k] / shaft_hz for k, *_ in MARKERS}
     if not ratios:
         ratios = _ratios_from_rotor(s, where)
-    for key, label, _ in MARKERS:
-        if key in ratios:
-            base = ratios[key] * f_rot * (2.0 if key == 'bsf' else 1.0)
-            lines[label] = base
-    # in x and y: a spall at a clock position shakes the journal mostly along it
-    truth = ', '.join(f'{f["name"]} ({f["type"]})' for f in bearing_faults) or 'no bearing fault'
+    return {
+        label: ratios[key] * f_rot * (2.0 if key == 'bsf' else 1.0)
+        for key, label, _ in MARKERS
+        if key in ratios
+    }
+
+
+def _envelope_figures(xy, fs, stretch, lines, f_rot, labels, save, plt) -> dict:
+    """Draw the kurtograms and envelope spectra in x and y; return each direction's panel data.
+
+    ``stretch``: (start, stop, onset, n_before) samples; ``labels``: (bearing, ground truth,
+    before-onset note, time axis). In x and y: a spall at a clock position shakes the journal
+    mostly along it.
+    """
+    start, stop, onset, n_before = stretch
+    where, truth, before_note, tt = labels
     fig_k, axes_k = plt.subplots(2, 1, figsize=(10, 6), sharex=True)
     fig_e, axes_e = plt.subplots(2, 1, figsize=(10, 7), sharex=True)
     by_direction = {}
-    n_before, before_note = before_onset_samples(onset, stop - start, fs)
     for axis, direction in enumerate('xy'):
         acc = acceleration(xy[start:stop, axis], fs)
         kg = defect_band(acc, fs, lines, f_rot)
@@ -141,22 +188,24 @@ def fault_section(s: Streams, t: np.ndarray, t0: float, seg: slice, save, plt) -
     )
     axes_e[1].set_xlabel('frequency (Hz)')
     save(fig_e, 'envelope_spectrum.png')
+    return by_direction
 
-    # the summary's headline direction: where the defect lines rose most over the onset (else
-    # the more impulsive band)
-    def rise(d):
-        r = [
-            d['at_lines'].get(k, 0.0) / max(d['before'].get(k, 0.0), 1e-300)
-            for k in d['at_lines']
-            if d['before']
-        ]
-        return max(r, default=d['band_kurtosis'])
 
-    direction = max(by_direction, key=lambda k: rise(by_direction[k]))
-    head = by_direction[direction]
-    x = xy[:, 'xy'.index(direction)]
+def _rise(d: dict) -> float:
+    """Return how much a direction's defect lines rose over the onset (else its band kurtosis).
 
-    # condition indicators over time, the ground truth shaded
+    The summary's headline direction is the one where they rose most.
+    """
+    r = [
+        d['at_lines'].get(k, 0.0) / max(d['before'].get(k, 0.0), 1e-300)
+        for k in d['at_lines']
+        if d['before']
+    ]
+    return max(r, default=d['band_kurtosis'])
+
+
+def _condition_figure(tt, x, psi, fs, spans, label, save, plt) -> None:
+    """Draw the condition indicators of ``x`` over time with the ground truth shaded."""
     window = max(0.01, tt[-1] / 60)
     ci = condition_indicators(tt[1:-1], acceleration(x, fs), psi[1:-1], window_s=window)
     ci_disp = condition_indicators(tt, x, psi, window_s=window)
@@ -183,28 +232,8 @@ def fault_section(s: Streams, t: np.ndarray, t0: float, seg: slice, save, plt) -
                 ax.axvline(a, color=c, lw=1)
     for ax in axes:
         ax.legend(loc='upper left', fontsize=7)
-    axes[0].set_title(f'condition indicators, journal {where} {direction} (ground truth shaded)')
+    axes[0].set_title(f'condition indicators, {label} (ground truth shaded)')
     save(fig, 'condition_indicators.png')
-
-    return {
-        'bearing': where,
-        'signal': f'journal {direction} acceleration (displacement differentiated twice)',
-        'direction': direction,
-        'from_s': float(tt[start]),
-        'to_s': float(tt[stop - 1]),
-        'kurtogram_band_hz': head['band_hz'],
-        'kurtogram_level': head['level'],
-        'band_kurtosis': head['band_kurtosis'],
-        'defect_lines_hz': lines,
-        'envelope_amplitudes_at_lines': head['at_lines'],
-        'envelope_amplitudes_before_onset': head['before'],
-        'before_onset_note': before_note,
-        'by_direction': by_direction,
-        'shaft_rpm': f_rot * 2 * math.pi * RPM_PER_RAD_S,
-        'ground_truth': [
-            {**f, 'active_spans_s': spans.get(f['name'], [])} for f in faults.values()
-        ],
-    }
 
 
 def before_onset_samples(onset: int | None, window_n: int, fs: float) -> tuple[int, str]:

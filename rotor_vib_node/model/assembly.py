@@ -318,20 +318,64 @@ def assemble(defn: RotorDefinition) -> RotorModel:
     """
     z = node_grid(defn)
     n_nodes = len(z)
-    n_sup = len(defn.supports)
+    casing_index = _casing_index(defn)
+    n_cas = sum(c is not None for c in casing_index)
+    n = NODE_DOF * n_nodes + 2 * len(defn.supports) + 2 * n_cas
+    m = {key: np.zeros((n, n)) for key in (
+        'M', 'K', 'G', 'Kst', 'K_bearing', 'C_support', 'C_bearing', 'C_casing', 'M_casing',
+        'K_casing',
+    )}
+    _add_shaft(defn, z, m)
+    disk_nodes = _add_disks(defn, z, m)
+    support_nodes = _add_supports(defn, z, casing_index, m)
+    casing_base = NODE_DOF * n_nodes + 2 * len(defn.supports)
+    for link in defn.casing_links if n_cas else ():
+        a, b = (casing_base + 2 * casing_index[s] for s in link.supports)
+        for axis in (0, 1):
+            _add_spring(m['K_casing'], a + axis, b + axis, link.stiffness_N_m[axis])
+            _add_spring(m['C_casing'], a + axis, b + axis, link.damping_N_s_m[axis])
+    m['M'] += m['M_casing']
+    m['K'] += m['K_casing']
+    _add_linear_bearings(defn, z, m)
+    for loc in [u.at for u in defn.unbalance] + list(defn.response):
+        _on_shaft(defn, z, resolve_location(defn, z, loc), loc.field)
+
+    model = RotorModel(
+        defn,
+        z,
+        m['M'],
+        m['K'],
+        m['G'],
+        m['Kst'],
+        m['K_bearing'],
+        m['C_support'],
+        m['C_bearing'],
+        np.zeros((n, n)),
+        support_nodes=support_nodes,
+        disk_nodes=disk_nodes,
+        C_casing=m['C_casing'] if n_cas else None,
+        casing_index=casing_index,
+        M_casing=m['M_casing'] if n_cas else None,
+        K_casing=m['K_casing'] if n_cas else None,
+    )
+    if defn.rayleigh is not None:
+        _apply_rayleigh(model)
+    return model
+
+
+def _casing_index(defn: RotorDefinition) -> list[int | None]:
+    """Return each support's casing mass (index among the casing masses), None if it has none."""
     casing_index: list[int | None] = []
     for sup in defn.supports:
         if sup.casing is None or defn.casing_model != 'flexible':
             casing_index.append(None)
         else:
             casing_index.append(sum(c is not None for c in casing_index))
-    n_cas = sum(c is not None for c in casing_index)
-    n = NODE_DOF * n_nodes + 2 * n_sup + 2 * n_cas
-    M = np.zeros((n, n))
-    K = np.zeros((n, n))
-    G = np.zeros((n, n))
-    Kst = np.zeros((n, n))
+    return casing_index
 
+
+def _add_shaft(defn: RotorDefinition, z: np.ndarray, m: dict) -> None:
+    """Add the Timoshenko shaft elements of every section (elements.py) to M, K, G."""
     for sec in defn.sections:
         first, last = (
             int(np.argmin(np.abs(z - sec.z_start_m))),
@@ -351,10 +395,13 @@ def assemble(defn: RotorDefinition) -> RotorModel:
             )
             dofs = np.r_[NODE_DOF * a: NODE_DOF * a + 4, NODE_DOF * b: NODE_DOF * b + 4]
             ix = np.ix_(dofs, dofs)
-            M[ix] += Me
-            K[ix] += Ke
-            G[ix] += Ge
+            m['M'][ix] += Me
+            m['K'][ix] += Ke
+            m['G'][ix] += Ge
 
+
+def _add_disks(defn: RotorDefinition, z: np.ndarray, m: dict) -> list[int]:
+    """Add the rigid disks to M, G and Kst; return their nodes."""
     disk_nodes = []
     for disk in defn.disks:
         node = resolve_location(defn, z, disk.at)
@@ -364,19 +411,23 @@ def assemble(defn: RotorDefinition) -> RotorModel:
             range(NODE_DOF * node, NODE_DOF * node + 4),
             range(NODE_DOF * node, NODE_DOF * node + 4),
         )
-        M[ix] += Md
-        G[ix] += Gd
-        Kst[ix] += Kd
+        m['M'][ix] += Md
+        m['G'][ix] += Gd
+        m['Kst'][ix] += Kd
         disk_nodes.append(node)
+    return disk_nodes
 
-    K_bearing = np.zeros((n, n))
-    C_support = np.zeros((n, n))
-    C_bearing = np.zeros((n, n))
-    C_casing = np.zeros((n, n))
-    M_casing = np.zeros((n, n))
-    K_casing = np.zeros((n, n))
-    support_nodes = []
+
+def _add_supports(defn: RotorDefinition, z: np.ndarray, casing_index: list, m: dict) -> list[int]:
+    """Add the supports: rings, centring springs, dampers, casings, linear parts; their nodes.
+
+    Each element's linear stiffness goes between its two points (journal, ring, ground) into
+    K_bearing.
+    """
+    n_nodes = len(z)
+    n_sup = len(defn.supports)
     casing_base = NODE_DOF * n_nodes + 2 * n_sup
+    support_nodes = []
     for i, sup in enumerate(defn.supports):
         node = resolve_location(defn, z, sup.at)
         _on_shaft(defn, z, node, sup.at.field)
@@ -384,35 +435,33 @@ def assemble(defn: RotorDefinition) -> RotorModel:
         for axis in (0, 1):
             r = NODE_DOF * n_nodes + 2 * i + axis
             g = None if casing_index[i] is None else casing_base + 2 * casing_index[i] + axis
-            M[r, r] += sup.ring_mass_kg
+            m['M'][r, r] += sup.ring_mass_kg
             if not sup.mount_angle_rad:
-                _add_spring(K, r, g, sup.centering_stiffness_N_m[axis])
-            _add_spring(C_support, r, g, sup.damping_N_s_m[axis])
+                _add_spring(m['K'], r, g, sup.centering_stiffness_N_m[axis])
+            _add_spring(m['C_support'], r, g, sup.damping_N_s_m[axis])
             if g is not None:
-                M_casing[g, g] += sup.casing.mass_kg
-                _add_spring(K_casing, g, None, sup.casing.stiffness_N_m[axis])
-                _add_spring(C_casing, g, None, sup.casing.damping_N_s_m[axis])
+                m['M_casing'][g, g] += sup.casing.mass_kg
+                _add_spring(m['K_casing'], g, None, sup.casing.stiffness_N_m[axis])
+                _add_spring(m['C_casing'], g, None, sup.casing.damping_N_s_m[axis])
             points = {JOURNAL: NODE_DOF * node + axis, RING: r, GROUND: g}
             for el in sup.elements:
                 k = el.kind.linear_stiffness_N_m(el.params)
                 if k:
                     _add_spring(
-                        K_bearing, points[el.kind.between[0]], points[el.kind.between[1]], k
+                        m['K_bearing'], points[el.kind.between[0]], points[el.kind.between[1]], k
                     )
         if sup.mount_angle_rad:  # a housing's mount along its principal axes
             base_r = NODE_DOF * n_nodes + 2 * i
             base_g = None if casing_index[i] is None else casing_base + 2 * casing_index[i]
-            _add_spring_2d(K, base_r, base_g, sup.centering_stiffness_N_m, sup.mount_angle_rad)
+            _add_spring_2d(m['K'], base_r, base_g, sup.centering_stiffness_N_m, sup.mount_angle_rad)
     if len(set(support_nodes)) != len(support_nodes):
         raise ConfigError(defn.source, 'supports', 'two supports at the same node')
-    for link in defn.casing_links if n_cas else ():
-        a, b = (casing_base + 2 * casing_index[s] for s in link.supports)
-        for axis in (0, 1):
-            _add_spring(K_casing, a + axis, b + axis, link.stiffness_N_m[axis])
-            _add_spring(C_casing, a + axis, b + axis, link.damping_N_s_m[axis])
-    M += M_casing
-    K += K_casing
+    return support_nodes
 
+
+def _add_linear_bearings(defn: RotorDefinition, z: np.ndarray, m: dict) -> None:
+    """Add the linear bearings' stiffness (K) and damping (C_bearing) at their journals."""
+    K, C_bearing = m['K'], m['C_bearing']
     for brg in defn.linear_bearings:
         node = resolve_location(defn, z, brg.at)
         _on_shaft(defn, z, node, brg.at.field)
@@ -423,31 +472,6 @@ def assemble(defn: RotorDefinition) -> RotorModel:
         K[jy, jx] += brg.kyx_N_m
         C_bearing[jx, jx] += brg.cxx_N_s_m
         C_bearing[jy, jy] += brg.cyy_N_s_m
-
-    for loc in [u.at for u in defn.unbalance] + list(defn.response):
-        _on_shaft(defn, z, resolve_location(defn, z, loc), loc.field)
-
-    model = RotorModel(
-        defn,
-        z,
-        M,
-        K,
-        G,
-        Kst,
-        K_bearing,
-        C_support,
-        C_bearing,
-        np.zeros((n, n)),
-        support_nodes=support_nodes,
-        disk_nodes=disk_nodes,
-        C_casing=C_casing if n_cas else None,
-        casing_index=casing_index,
-        M_casing=M_casing if n_cas else None,
-        K_casing=K_casing if n_cas else None,
-    )
-    if defn.rayleigh is not None:
-        _apply_rayleigh(model)
-    return model
 
 
 def _add_spring(K: np.ndarray, a: int, b: int | None, k: float) -> None:

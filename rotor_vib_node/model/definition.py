@@ -295,7 +295,38 @@ def parse_rotor(data: Any, source: str = '<rotor>') -> RotorDefinition:
     """Validate a rotor description (already parsed YAML) and return it in SI units."""
     top = Fields(data, source)
     name = top.text('name')
+    materials = _read_materials(top)
+    stations = _read_stations(top)
+    sections = _read_sections(top, materials)
+    disks = [_read_disk(d, materials) for d in top.subs('disks', [])]
+    supports = [_support(s) for s in top.subs('supports', [])]
+    links = _casing_links(top, supports)
+    casing_model = top.text('casing_model', 'rigid', choices=('rigid', 'flexible'))
+    bearings = [_read_linear_bearing(b) for b in top.subs('linear_bearings', [])]
+    unbalance = [_read_unbalance(u) for u in top.subs('unbalance', [])]
+    rayleigh = _read_rayleigh(top)
+    static_loads = []
+    for ld in top.subs('static_loads', []):
+        static_loads.append(StaticLoad(_location(ld.raw('at'), source, ld.field('at')),
+                                       tuple(ld.numbers('force_N', length=2))))
+        ld.done()
+    gravity = tuple(top.numbers('gravity_m_s2', length=2)) if top.has('gravity_m_s2') else None
+    response = [_location(v, source, p) for p, v in top.items('response', [])]
+    shear, rotary, max_len, merge = _read_element_options(top)
+    for key in ('materials', 'stations', 'damping'):
+        top.raw(key, None)
+    top.done()
+    _check_names(source, disks, supports, bearings)
+    return RotorDefinition(
+        name, source, sections, stations, disks, supports, bearings, unbalance, rayleigh,
+        response, shear, rotary, max_len, merge,
+        casing_links=links, casing_model=casing_model, static_loads=static_loads,
+        gravity_m_s2=gravity,
+    )
 
+
+def _read_materials(top: Fields) -> dict[str, Material]:
+    """Return the rotor's materials by name: steel, and those of ``materials:``."""
     materials = {
         'steel': Material(
             'steel',
@@ -310,14 +341,23 @@ def parse_rotor(data: Any, source: str = '<rotor>') -> RotorDefinition:
         for key in list(mats.data):
             materials[str(key)] = _read_material(mats.sub(str(key)), str(key))
         mats.done()
+    return materials
 
+
+def _read_stations(top: Fields) -> dict[str, float]:
+    """Return the named axial stations (m) of ``stations:``."""
     stations: dict[str, float] = {}
     if top.has('stations'):
         st = top.sub('stations')
         for key in list(st.data):
             stations[str(key)] = st.number(str(key)) * MM
         st.done()
+    return stations
 
+
+def _read_sections(top: Fields, materials: dict[str, Material]) -> list[ShaftSection]:
+    """Return the shaft sections of every layer, each layer's sections end to end."""
+    source = top.source
     sections: list[ShaftSection] = []
     layer_names = set()
     for layer in top.subs('layers', allow_empty=False):
@@ -344,90 +384,89 @@ def parse_rotor(data: Any, source: str = '<rotor>') -> RotorDefinition:
             sections.append(ShaftSection(lname, z, z + length, di, do, mat))
             z += length
         layer.done()
+    return sections
 
-    disks = []
-    for d in top.subs('disks', []):
-        dname = d.text('name')
-        at = _location(d.raw('at'), source, d.field('at'))
-        if d.has('geometry'):
-            from .elements import disk_from_geometry
 
-            g = d.sub('geometry')
-            di = g.number('inner_diameter_mm', 0.0, nonnegative=True) * MM
-            do = g.number('outer_diameter_mm', positive=True) * MM
-            w = g.number('width_mm', positive=True) * MM
-            if di >= do:
-                raise ConfigError(
-                    source, g.field('inner_diameter_mm'), 'must be smaller than outer_diameter_mm'
-                )
-            mat = _material(g.raw('material', 'steel'), materials, source, g.field('material'))
-            g.done()
-            m, jd, jp = disk_from_geometry(di, do, w, mat.rho_kg_m3)
-        else:
-            m = d.number('mass_kg', positive=True)
-            jp = d.number('Jp_kg_m2', nonnegative=True)
-            jd = d.number('Jd_kg_m2', nonnegative=True)
-        d.done()
-        disks.append(Disk(dname, at, m, jd, jp))
+def _read_disk(d: Fields, materials: dict[str, Material]) -> Disk:
+    """Return one rigid disk: its mass and inertias given, or from its ``geometry``."""
+    source = d.source
+    dname = d.text('name')
+    at = _location(d.raw('at'), source, d.field('at'))
+    if d.has('geometry'):
+        from .elements import disk_from_geometry
 
-    supports = [_support(s) for s in top.subs('supports', [])]
-    links = _casing_links(top, supports)
-    casing_model = top.text('casing_model', 'rigid', choices=('rigid', 'flexible'))
-
-    bearings = []
-    for b in top.subs('linear_bearings', []):
-        bearings.append(
-            LinearBearing(
-                name=b.text('name'),
-                at=_location(b.raw('at'), source, b.field('at')),
-                kxx_N_m=b.number('kxx_N_m', nonnegative=True),
-                kyy_N_m=b.number('kyy_N_m', nonnegative=True),
-                kxy_N_m=b.number('kxy_N_m', 0.0),
-                kyx_N_m=b.number('kyx_N_m', 0.0),
-                cxx_N_s_m=b.number('cxx_N_s_m', 0.0, nonnegative=True),
-                cyy_N_s_m=b.number('cyy_N_s_m', 0.0, nonnegative=True),
+        g = d.sub('geometry')
+        di = g.number('inner_diameter_mm', 0.0, nonnegative=True) * MM
+        do = g.number('outer_diameter_mm', positive=True) * MM
+        w = g.number('width_mm', positive=True) * MM
+        if di >= do:
+            raise ConfigError(
+                source, g.field('inner_diameter_mm'), 'must be smaller than outer_diameter_mm'
             )
-        )
-        b.done()
+        mat = _material(g.raw('material', 'steel'), materials, source, g.field('material'))
+        g.done()
+        m, jd, jp = disk_from_geometry(di, do, w, mat.rho_kg_m3)
+    else:
+        m = d.number('mass_kg', positive=True)
+        jp = d.number('Jp_kg_m2', nonnegative=True)
+        jd = d.number('Jd_kg_m2', nonnegative=True)
+    d.done()
+    return Disk(dname, at, m, jd, jp)
 
-    unbalance = []
-    for u in top.subs('unbalance', []):
-        unbalance.append(
-            Unbalance(
-                at=_location(u.raw('at'), source, u.field('at')),
-                magnitude_kg_m=u.number('magnitude_kg_m', nonnegative=True),
-                phase_rad=math.radians(u.number('phase_deg', 0.0)),
-            )
-        )
-        u.done()
 
+def _read_linear_bearing(b: Fields) -> LinearBearing:
+    """Return one linear bearing (stiffness N/m and damping N s/m)."""
+    bearing = LinearBearing(
+        name=b.text('name'),
+        at=_location(b.raw('at'), b.source, b.field('at')),
+        kxx_N_m=b.number('kxx_N_m', nonnegative=True),
+        kyy_N_m=b.number('kyy_N_m', nonnegative=True),
+        kxy_N_m=b.number('kxy_N_m', 0.0),
+        kyx_N_m=b.number('kyx_N_m', 0.0),
+        cxx_N_s_m=b.number('cxx_N_s_m', 0.0, nonnegative=True),
+        cyy_N_s_m=b.number('cyy_N_s_m', 0.0, nonnegative=True),
+    )
+    b.done()
+    return bearing
+
+
+def _read_unbalance(u: Fields) -> Unbalance:
+    """Return one unbalance (kg m, phase in rad)."""
+    unbalance = Unbalance(
+        at=_location(u.raw('at'), u.source, u.field('at')),
+        magnitude_kg_m=u.number('magnitude_kg_m', nonnegative=True),
+        phase_rad=math.radians(u.number('phase_deg', 0.0)),
+    )
+    u.done()
+    return unbalance
+
+
+def _read_rayleigh(top: Fields) -> RayleighDamping | None:
+    """Return the Rayleigh damping of ``damping: rayleigh:`` (two modes, two ratios), or None."""
+    if not top.has('damping'):
+        return None
     rayleigh = None
-    if top.has('damping'):
-        dmp = top.sub('damping')
-        if dmp.has('rayleigh'):
-            r = dmp.sub('rayleigh')
-            modes = r.numbers('modes', length=2, integer=True, minimum=1)
-            ratios = r.numbers('ratios', length=2, nonnegative=True, maximum=1.0)
-            if modes[0] == modes[1]:
-                raise ConfigError(source, r.field('modes'), 'the two modes must differ')
-            r.done()
-            rayleigh = RayleighDamping((int(modes[0]), int(modes[1])), (ratios[0], ratios[1]))
-        dmp.raw('rayleigh', None)
-        dmp.done()
+    dmp = top.sub('damping')
+    if dmp.has('rayleigh'):
+        r = dmp.sub('rayleigh')
+        modes = r.numbers('modes', length=2, integer=True, minimum=1)
+        ratios = r.numbers('ratios', length=2, nonnegative=True, maximum=1.0)
+        if modes[0] == modes[1]:
+            raise ConfigError(top.source, r.field('modes'), 'the two modes must differ')
+        r.done()
+        rayleigh = RayleighDamping((int(modes[0]), int(modes[1])), (ratios[0], ratios[1]))
+    dmp.raw('rayleigh', None)
+    dmp.done()
+    return rayleigh
 
-    static_loads = []
-    for ld in top.subs('static_loads', []):
-        static_loads.append(StaticLoad(_location(ld.raw('at'), source, ld.field('at')),
-                                       tuple(ld.numbers('force_N', length=2))))
-        ld.done()
-    gravity = tuple(top.numbers('gravity_m_s2', length=2)) if top.has('gravity_m_s2') else None
 
-    response = [_location(v, source, p) for p, v in top.items('response', [])]
-    options = top.sub('element_options', {}) if top.has('element_options') else None
+def _read_element_options(top: Fields) -> tuple[bool, bool, float | None, float]:
+    """Return ``element_options``: shear, rotary inertia, max element length (m), merge (m)."""
     shear = rotary = True
     max_len = None
     merge = 0.0
-    if options is not None:
+    if top.has('element_options'):
+        options = top.sub('element_options', {})
         shear = options.boolean('shear', True)
         rotary = options.boolean('rotary_inertia', True)
         if options.has('max_element_length_mm'):
@@ -436,11 +475,11 @@ def parse_rotor(data: Any, source: str = '<rotor>') -> RotorDefinition:
         merge = options.number('grid_merge_tolerance_mm', 0.0, nonnegative=True, maximum=10.0) * MM
         options.done()
     top.raw('element_options', None)
-    top.raw('materials', None)
-    top.raw('stations', None)
-    top.raw('damping', None)
-    top.done()
+    return shear, rotary, max_len, merge
 
+
+def _check_names(source: str, disks, supports, bearings) -> None:
+    """Refuse a rotor without supports, or two disks/supports/bearings of one name."""
     if not supports and not bearings:
         raise ConfigError(
             source, 'supports', 'the rotor needs at least one support or linear bearing'
@@ -449,26 +488,6 @@ def parse_rotor(data: Any, source: str = '<rotor>') -> RotorDefinition:
     dup = sorted({n for n in names if names.count(n) > 1})
     if dup:
         raise ConfigError(source, 'disks/supports/linear_bearings', f'duplicate name {dup[0]!r}')
-    return RotorDefinition(
-        name,
-        source,
-        sections,
-        stations,
-        disks,
-        supports,
-        bearings,
-        unbalance,
-        rayleigh,
-        response,
-        shear,
-        rotary,
-        max_len,
-        merge,
-        casing_links=links,
-        casing_model=casing_model,
-        static_loads=static_loads,
-        gravity_m_s2=gravity,
-    )
 
 
 def _support(s: Fields) -> Support:
