@@ -85,11 +85,9 @@ REAL_TIME_FACTOR = 0.25  # the flight's pace (simulated s per wall s, on /clock)
 
 def main(argv: list[str] | None = None) -> int:
     """Run the demo (``make demo``); returns the exit code."""
-    from .analysis.report import analyze, maneuver_lines
+    from .analysis.report import analyze
     from .errors import RotorVibError
     from .flight.script import packaged_flight
-    from .packaged import config_path
-    from .ros.flight_session import record_flight
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument('--out', default='demo_output', help='output folder')
@@ -104,15 +102,7 @@ def main(argv: list[str] | None = None) -> int:
 
     print("[1/3] linear rotordynamics of the paper's rotor ...", flush=True)
     lin = linear_analyses(out)
-    print(
-        f'      {lin["nodes"]} nodes, {lin["dof"]} DOF, {lin["mass_kg"]:.2f} kg; forward critical '
-        'speeds in '
-        f'3000-45000 rpm: ' + ', '.join(f'{c:.0f} rpm' for c in lin['critical_speeds_rpm'])
-    )
-    print(
-        f'      figures: {out / "campbell.png"}, {out / "mode_shapes.png"}, '
-        f'{out / "unbalance_response.png"}'
-    )
+    _print_linear(lin, out)
     print(
         f'[2/3] flight {script}: JSBSim -> flight_sim_bridge -> rotor_vib_node -> '
         'rotor_vib_recorder, '
@@ -122,34 +112,71 @@ def main(argv: list[str] | None = None) -> int:
     bag = out / 'flight_bag'
     shutil.rmtree(bag, ignore_errors=True)
     try:
-        # on the flexible casings with the packaged sensor set at the health-monitoring rate
-        # (casing accelerometers, probes, keyphasor at 51.2 kHz: an internal step of 1 / 102400 s),
-        # the journals at 51.2 kHz: room above the defect frequencies for the envelope analysis of
-        # the spall the script injects (BPFO 4.3 kHz at 39600 rpm; at 25.6 kHz a casing
-        # accelerometer cannot show it, issue 27). At a quarter of real time on /clock: with the
-        # casings and these sensors the node needs more than this 2-core machine has beside
-        # JSBSim, the bridge and the recorder (at 25.6 kHz and 1.0x it fell behind and skipped;
-        # doc/sensors.md "Sensors", speed; issue 31 is the integrator that removes this slow-down)
-        flight = record_flight(
-            script,
-            bag,
-            real_time_factor=REAL_TIME_FACTOR,
-            progress=print,
-            node_args=(
-                '-p',
-                'output_sample_rate_hz:=51200.0',
-                '-p',
-                f'sensors_file:={config_path(SENSORS)}',
-                '-p',
-                'casing_model:=flexible',
-            ),
-        )
+        flight = fly(script, bag)
     except RotorVibError as err:
         print(f'demo: error: {err}', file=sys.stderr)
         return 1
     print(f'      {flight["recorder_log"]}')
     print(f'[3/3] analysis of the recorded bag -> {out / "report"} ...', flush=True)
     report = analyze(bag, out / 'report', progress=lambda m: print('      ' + m, flush=True))
+    _print_report(report)
+    summary = {'linear': lin, 'flight': flight, 'report': report}
+    (out / 'summary.json').write_text(json.dumps(summary, indent=2))
+    print(f'summary written to {out / "summary.json"}; open {out / "report" / "report.html"}')
+    problems = demo_problems(lin, report)
+    for text in problems:
+        print(f'demo: failed: {text}', file=sys.stderr)
+    return 1 if problems else 0
+
+
+def fly(script: str | Path, bag: Path) -> dict:
+    """Fly ``script`` through the node and the recorder into ``bag``; return the flight summary.
+
+    On the flexible casings with the packaged sensor set at the health-monitoring rate (casing
+    accelerometers, probes, keyphasor at 51.2 kHz: an internal step of 1 / 102400 s), the journals
+    at 51.2 kHz: room above the defect frequencies for the envelope analysis of the spall the
+    script injects (BPFO 4.3 kHz at 39600 rpm; at 25.6 kHz a casing accelerometer cannot show it,
+    issue 27). At REAL_TIME_FACTOR on /clock: with the casings and these sensors the node needs
+    more than this 2-core machine has beside JSBSim, the bridge and the recorder (at 25.6 kHz and
+    1.0x it fell behind and skipped; doc/sensors.md "Sensors", speed; issue 31 is the integrator
+    that removes this slow-down).
+    """
+    from .packaged import config_path
+    from .ros.flight_session import record_flight
+
+    return record_flight(
+        script,
+        bag,
+        real_time_factor=REAL_TIME_FACTOR,
+        progress=print,
+        node_args=(
+            '-p',
+            'output_sample_rate_hz:=51200.0',
+            '-p',
+            f'sensors_file:={config_path(SENSORS)}',
+            '-p',
+            'casing_model:=flexible',
+        ),
+    )
+
+
+def _print_linear(lin: dict, out: Path) -> None:
+    """Print the linear analyses' figures (step 1)."""
+    print(
+        f'      {lin["nodes"]} nodes, {lin["dof"]} DOF, {lin["mass_kg"]:.2f} kg; forward critical '
+        'speeds in '
+        f'3000-45000 rpm: ' + ', '.join(f'{c:.0f} rpm' for c in lin['critical_speeds_rpm'])
+    )
+    print(
+        f'      figures: {out / "campbell.png"}, {out / "mode_shapes.png"}, '
+        f'{out / "unbalance_response.png"}'
+    )
+
+
+def _print_report(report: dict) -> None:
+    """Print what the analysis found (step 3): maneuvers, sweeps, sensors, the injected fault."""
+    from .analysis.report import maneuver_lines
+
     for line in maneuver_lines(report):
         print('      ' + line)
     sweeps = (
@@ -163,9 +190,7 @@ def main(argv: list[str] | None = None) -> int:
         f'      {report["analysed_samples"]} samples at {report["sample_rate_hz"]:.0f} Hz, gaps: '
         f'{len(report["gaps"])}; 1x maxima of the speed sweeps (order tracking): {sweeps}'
     )
-    sensors = report.get('sensors') or {}
-    acc = {a['channel']: a for a in sensors.get('accelerometers', [])}
-    for name, a in acc.items():
+    for name, a in _accelerometers(report).items():
         at = a['envelope']['at_lines']
         print(
             f"      {name}: RMS {a['rms_g']:.3f} g, kurtosis {a['kurtosis']:.1f}; "
@@ -177,8 +202,7 @@ def main(argv: list[str] | None = None) -> int:
             )
         )
     diag = report['bearing_diagnostics']
-    injected = [f for f in diag['ground_truth'] if f['active_spans_s']]
-    for f in injected:
+    for f in _injected(report):
         print(
             f"      fault {f['name']} ({f['type']}, {f['location']}) active from "
             f"{f['active_spans_s'][0][0]:.2f} s (ground truth)"
@@ -192,21 +216,36 @@ def main(argv: list[str] | None = None) -> int:
             f"{before.get('1xBPFO', float('nan')):.3g} before the onset, {after['1xBPFO']:.3g} "
             'after'
         )
-    summary = {'linear': lin, 'flight': flight, 'report': report}
-    (out / 'summary.json').write_text(json.dumps(summary, indent=2))
-    print(f'summary written to {out / "summary.json"}; open {out / "report" / "report.html"}')
-    problems = [
+
+
+def _accelerometers(report: dict) -> dict:
+    """Return the report's accelerometer summaries by channel."""
+    sensors = report.get('sensors') or {}
+    return {a['channel']: a for a in sensors.get('accelerometers', [])}
+
+
+def _injected(report: dict) -> list[dict]:
+    """Return the ground truth's faults that were active."""
+    return [f for f in report['bearing_diagnostics']['ground_truth'] if f['active_spans_s']]
+
+
+def demo_problems(lin: dict, report: dict) -> list[str]:
+    """Return what makes the demo fail: each a sentence (none: it passed)."""
+    diag = report['bearing_diagnostics']
+    before = diag.get('envelope_amplitudes_before_onset', {})
+    after = diag.get('envelope_amplitudes_at_lines', {})
+    return [
         text
         for bad, text in (
             (len(lin['critical_speeds_rpm']) != 2, 'expected two forward critical speeds'),
             (report['analysed_samples'] == 0, 'no samples analysed'),
             (len(report['maneuvers']) <= 1, 'the report found no maneuvers'),
-            (not injected, 'the fault the script injects is not in the ground truth'),
+            (not _injected(report), 'the fault the script injects is not in the ground truth'),
             (
                 after.get('1xBPFO', 0.0) <= 2.0 * before.get('1xBPFO', math.inf),
                 'the spall does not show at BPFO in the envelope spectrum',
             ),
-            (not acc, 'no casing accelerometer recorded'),
+            (not _accelerometers(report), 'no casing accelerometer recorded'),
             (
                 bool(report['gaps']),
                 f'{len(report["gaps"])} gaps in the recorded streams: the node fell behind real '
@@ -215,9 +254,6 @@ def main(argv: list[str] | None = None) -> int:
         )
         if bad
     ]
-    for text in problems:
-        print(f'demo: failed: {text}', file=sys.stderr)
-    return 1 if problems else 0
 
 
 if __name__ == '__main__':
