@@ -150,10 +150,7 @@ def _condition(c: Fields, spec: dict) -> dict:
 def load_spec(path: str | Path) -> dict:
     """Validate a dataset spec (module docstring); returns a plain dict with its ``runs``."""
     from ..model.assembly import load_model
-    from ..model.faults import fault_cracks, fault_elements, parse_fault
     from ..scenario import load_scenario
-    from ..sensors import parse_sensors
-    from ..solver.system import RotorSystem
 
     path = str(path)
     f = Fields(load_yaml(path), path)
@@ -173,13 +170,7 @@ def load_spec(path: str | Path) -> dict:
         'batched': f.boolean('batched', True),
         'expected_accuracy': f.number('expected_accuracy', 0.0, minimum=0.0, maximum=1.0),
     }
-    sp = f.sub('splits', {'train': 0.6, 'validation': 0.2, 'test': 0.2})
-    splits = {k: sp.number(k, 0.0, minimum=0.0, maximum=1.0) for k in SPLITS}
-    sp.done()
-    if not math.isclose(sum(splits.values()), 1.0, abs_tol=1e-9):
-        raise ConfigError(path, 'splits', f'the fractions add up to {sum(splits.values()):g}, '
-                          'not 1')
-    spec['splits'] = splits
+    spec['splits'] = _read_splits(f)
     spec['split_by'] = parse_split_by(f, path)
     spec['speed_rpm'] = _choices(f, 'speed_rpm', base.speeds_rpm[-1:],
                                  {'minimum': 0.0, 'maximum': 2e5})
@@ -189,8 +180,32 @@ def load_spec(path: str | Path) -> dict:
     mf.done()
     if not spec['maneuvers']:
         raise ConfigError(path, 'maneuvers', 'must not be empty')
-    # the sensor sets: files with a sensors mapping (default: the base scenario's)
     model = load_model(base.rotor_path, base.casing_model)
+    spec['sensor_sets'] = _read_sensor_sets(f, base, model)
+    spec['classes'] = _read_classes(f)
+    spec['progressions'] = [_read_progression(p, spec) for p in f.subs('progressions', [])]
+    f.done()
+    _check_faults(spec, model)
+    spec['runs'] = make_runs(spec)
+    return spec
+
+
+def _read_splits(f: Fields) -> dict[str, float]:
+    """Return the split fractions (train, validation, test), which add up to 1."""
+    sp = f.sub('splits', {'train': 0.6, 'validation': 0.2, 'test': 0.2})
+    splits = {k: sp.number(k, 0.0, minimum=0.0, maximum=1.0) for k in SPLITS}
+    sp.done()
+    if not math.isclose(sum(splits.values()), 1.0, abs_tol=1e-9):
+        raise ConfigError(f.source, 'splits', f'the fractions add up to {sum(splits.values()):g}, '
+                          'not 1')
+    return splits
+
+
+def _read_sensor_sets(f: Fields, base, model) -> dict[str, Any]:
+    """Return the sensor sets by name: files with a sensors mapping (default: the base's)."""
+    from ..sensors import parse_sensors
+
+    path = f.source
     sets_f = f.sub('sensor_sets', {})
     sets = {}
     for key in list(sets_f.data):
@@ -205,8 +220,11 @@ def load_spec(path: str | Path) -> dict:
             raise ConfigError(path, 'sensor_sets', 'the base scenario has no sensors: name a '
                               'sensor set')
         sets = {'base': base.sensors}
-    spec['sensor_sets'] = sets
-    # the classes: a label, a fault (none: healthy) and its severities
+    return sets
+
+
+def _read_classes(f: Fields) -> list[dict]:
+    """Return the classes: a unique label, a fault (none: healthy) and its severities."""
     classes = []
     for c in f.subs('classes', allow_empty=False):
         fault = c.raw('fault', None)
@@ -216,25 +234,32 @@ def load_spec(path: str | Path) -> dict:
         classes.append(entry)
     labels = [c['label'] for c in classes]
     if len(set(labels)) != len(labels):
-        raise ConfigError(path, 'classes', 'labels must be unique')
-    spec['classes'] = classes
-    progressions = []
-    for p in f.subs('progressions', []):
-        entry = {
-            'label': p.text('label'),
-            'fault': p.raw('fault'),
-            'severity': p.number('severity', 1.0, positive=True),
-            'failure_severity': p.number('failure_severity', positive=True),
-            'snapshot_every_s': p.number('snapshot_every_s', positive=True),
-            'snapshots': p.integer('snapshots', minimum=1, maximum=10**4),
-            'runs': p.integer('runs', 1, minimum=1, maximum=10**4),
-            'conditions': [_condition(c, spec) for c in p.subs('conditions', [{}])],
-        }
-        p.done()
-        progressions.append(entry)
-    spec['progressions'] = progressions
-    f.done()
-    # every fault is checked against the model now (the error names the spec's field)
+        raise ConfigError(f.source, 'classes', 'labels must be unique')
+    return classes
+
+
+def _read_progression(p: Fields, spec: dict) -> dict:
+    """Return one progression: a growing fault, its snapshots, runs and operating conditions."""
+    entry = {
+        'label': p.text('label'),
+        'fault': p.raw('fault'),
+        'severity': p.number('severity', 1.0, positive=True),
+        'failure_severity': p.number('failure_severity', positive=True),
+        'snapshot_every_s': p.number('snapshot_every_s', positive=True),
+        'snapshots': p.integer('snapshots', minimum=1, maximum=10**4),
+        'runs': p.integer('runs', 1, minimum=1, maximum=10**4),
+        'conditions': [_condition(c, spec) for c in p.subs('conditions', [{}])],
+    }
+    p.done()
+    return entry
+
+
+def _check_faults(spec: dict, model) -> None:
+    """Check every class's and progression's fault against the model (errors name the field)."""
+    from ..model.faults import fault_cracks, fault_elements, parse_fault
+    from ..solver.system import RotorSystem
+
+    path, classes, progressions = spec['source'], spec['classes'], spec['progressions']
     system = None
     for where, items in [(f'classes[{i}].fault', c['fault']) for i, c in enumerate(classes)
                          if c['fault'] is not None] + [
@@ -258,8 +283,6 @@ def load_spec(path: str | Path) -> dict:
                               'grows its fault with operating time)')
         if p['failure_severity'] <= p['severity']:
             raise ConfigError(path, f'progressions[{i}].failure_severity', 'must exceed severity')
-    spec['runs'] = make_runs(spec)
-    return spec
 
 
 def _fault_dict(fault: Any, severity: float, growth: bool = False) -> dict:
@@ -290,6 +313,29 @@ def make_runs(spec: dict) -> list[dict]:
     maneuver, sensor set, noise scale, seed, split, and its snapshots (operating time, severity,
     remaining useful life; one for a class run).
     """
+    runs = [_class_run(*combo) for combo in _class_combinations(spec)]
+    runs += _progression_runs(spec)
+    rows: dict[str, int] = {}  # per sensor set: its array's rows so far
+    for i, r in enumerate(runs):
+        _name_run(r, i, spec)
+        r['first_row'] = rows.get(r['sensor_set'], 0)
+        rows[r['sensor_set']] = r['first_row'] + len(r['snapshots'])
+    splits, warnings = assign_splits(runs, spec.get('split_by', ()), spec['splits'],
+                                     spec['seed'], spec['source'])
+    for r in runs:
+        r['split'] = splits[r['id']]
+    spec['warnings'] = warnings + [
+        f'progression {r["name"]}: stops at its {len(r["snapshots"])} snapshots, '
+        f'{r["snapshots"][-1]["rul_s"]:.4g} s before failure (raise snapshots to reach RUL 0)'
+        for r in runs if r.get('progression') and r['snapshots'][-1]['rul_s'] > 0]
+    return runs
+
+
+def _class_combinations(spec: dict) -> list[tuple]:
+    """Return the class runs' (class, severity index, speed, maneuver, sensor set, noise, repeat).
+
+    The full grid, or ``n_runs`` drawn with the spec's seed (classes equally often).
+    """
     combos = []
     classes = spec['classes']
     class_levels = [(c, k) for c in classes for k in range(len(c['severities']))]
@@ -309,22 +355,31 @@ def make_runs(spec: dict) -> list[dict]:
             k = int(rng.integers(len(c['severities'])))
             combos.append((c, k, _pick(rng, axes[0]), _pick(rng, axes[1]), _pick(rng, axes[2]),
                            _pick(rng, axes[3]), rep))
+    return combos
+
+
+def _class_run(c: dict, k: int, speed, man: str, sset: str, noise, rep: int) -> dict:
+    """Return one class run: class ``c`` at its severity ``k``, one snapshot."""
+    sev = c['severities'][k] if c['fault'] is not None else 0.0
+    return {
+        'label': c['label'],
+        'fault': None if c['fault'] is None else _fault_dict(c['fault'], sev),
+        'severity': sev,
+        'severity_level': k + 1 if c['fault'] is not None else 0,
+        'speed_rpm': float(speed),
+        'maneuver': man,
+        'sensor_set': sset,
+        'noise_scale': float(noise),
+        'repeat': rep,
+        'snapshots': [{'operating_time_s': 0.0, 'severity': sev, 'rul_s': math.nan}],
+    }
+
+
+def _progression_runs(spec: dict) -> list[dict]:
+    """Return the progressions' runs: per condition and repeat, their snapshots over the life."""
     runs = []
-    for c, k, speed, man, sset, noise, rep in combos:
-        sev = c['severities'][k] if c['fault'] is not None else 0.0
-        runs.append({
-            'label': c['label'],
-            'fault': None if c['fault'] is None else _fault_dict(c['fault'], sev),
-            'severity': sev,
-            'severity_level': k + 1 if c['fault'] is not None else 0,
-            'speed_rpm': float(speed),
-            'maneuver': man,
-            'sensor_set': sset,
-            'noise_scale': float(noise),
-            'repeat': rep,
-            'snapshots': [{'operating_time_s': 0.0, 'severity': sev, 'rul_s': math.nan}],
-        })
-    levels = {c['label']: sorted(c['severities']) for c in classes if c['fault'] is not None}
+    levels = {c['label']: sorted(c['severities'])
+              for c in spec['classes'] if c['fault'] is not None}
     for p in spec['progressions']:
         for cond in p['conditions']:
             for rep in range(p['runs']):
@@ -345,33 +400,25 @@ def make_runs(spec: dict) -> list[dict]:
                     'snapshots': snaps,
                     'progression': True,
                 })
-    rows: dict[str, int] = {}  # per sensor set: its array's rows so far
-    for i, r in enumerate(runs):
-        r['id'] = i
-        r['seed'] = run_seed(spec['seed'], i)
-        fault_type = 'healthy' if r['fault'] is None else r['fault'].get('type', '?')
-        location = '' if r['fault'] is None else f'_{r["fault"].get("location", "")}'
-        level = r['severity_level'] if not r.get('progression') else 'P'
-        steady = spec['maneuvers'][r['maneuver']]['kind'] == 'steady'
-        speed = f'{r["speed_rpm"]:.0f}rpm' if steady else 'flown'  # a profile brings its speed
-        if steady and len({sn.get('speed_rpm') for sn in r['snapshots']}) > 1:
-            speed = f'{r["speed_rpm"]:.0f}rpm-varying'  # a progression's speed over its life
-        code = CODES.get(fault_type, 'F')
-        r['name'] = f'{code}{level}{location}_{speed}_{r["maneuver"]}_{i:05d}'
-        if not steady:
-            r['speed_rpm'] = math.nan
-        r['fault_type'] = fault_type
-        r['first_row'] = rows.get(r['sensor_set'], 0)
-        rows[r['sensor_set']] = r['first_row'] + len(r['snapshots'])
-    splits, warnings = assign_splits(runs, spec.get('split_by', ()), spec['splits'],
-                                     spec['seed'], spec['source'])
-    for r in runs:
-        r['split'] = splits[r['id']]
-    spec['warnings'] = warnings + [
-        f'progression {r["name"]}: stops at its {len(r["snapshots"])} snapshots, '
-        f'{r["snapshots"][-1]["rul_s"]:.4g} s before failure (raise snapshots to reach RUL 0)'
-        for r in runs if r.get('progression') and r['snapshots'][-1]['rul_s'] > 0]
     return runs
+
+
+def _name_run(r: dict, i: int, spec: dict) -> None:
+    """Give run ``r`` its id ``i``, seed, fault type and name (code, level, location, speed)."""
+    r['id'] = i
+    r['seed'] = run_seed(spec['seed'], i)
+    fault_type = 'healthy' if r['fault'] is None else r['fault'].get('type', '?')
+    location = '' if r['fault'] is None else f'_{r["fault"].get("location", "")}'
+    level = r['severity_level'] if not r.get('progression') else 'P'
+    steady = spec['maneuvers'][r['maneuver']]['kind'] == 'steady'
+    speed = f'{r["speed_rpm"]:.0f}rpm' if steady else 'flown'  # a profile brings its speed
+    if steady and len({sn.get('speed_rpm') for sn in r['snapshots']}) > 1:
+        speed = f'{r["speed_rpm"]:.0f}rpm-varying'  # a progression's speed over its life
+    code = CODES.get(fault_type, 'F')
+    r['name'] = f'{code}{level}{location}_{speed}_{r["maneuver"]}_{i:05d}'
+    if not steady:
+        r['speed_rpm'] = math.nan
+    r['fault_type'] = fault_type
 
 
 def severity_level(severities: list[float] | None, severity: float) -> int:

@@ -73,44 +73,101 @@ def play(
     ``real_time_factor``: None for real time (no /clock), else simulated seconds per wall second on
     a /clock published here (starting at 1 s).
     """
-    node = Node('test_flight', context=context)
-    ex = SingleThreadedExecutor(context=context)
-    ex.add_node(node)
-    rec = Recording()
-    qos = QoSProfile(depth=200, reliability=ReliabilityPolicy.RELIABLE)
-    node.create_subscription(
-        BearingDisplacement,
-        'rotor/bearing_displacement',
-        lambda m: rec.bearings.append((time.monotonic(), conv.bearing_batch(m))),
-        qos,
-    )
-    node.create_subscription(
-        DiskOrbit, 'rotor/disk_orbit', lambda m: rec.disks.append(conv.disk_batch(m)), qos
-    )
-    node.create_subscription(RotorStatus, 'rotor/status', rec.statuses.append, 10)
-    speed = node.create_publisher(Float64, 'engine/spool_speed', qos_profile_sensor_data)
-    twist = node.create_publisher(TwistStamped, 'aircraft/twist', qos_profile_sensor_data)
-    accel = node.create_publisher(AccelStamped, 'aircraft/accel', qos_profile_sensor_data)
-    clock = node.create_publisher(Clock, '/clock', 10) if real_time_factor else None
-    sim_t0 = 1.0
+    player = _Player(context, rate_hz, real_time_factor)
+    rec = player.rec
+    try:
+        player.wait_ready(node_name, subscribers, wait_s)
+        factor = real_time_factor or 1.0
+        for ph in phases:
+            rec.phase_marks.append((ph.name, _next_index(rec)))
+            t_end = player.now_s() + ph.duration_s
+            player.fly(ph, lambda: player.now_s() >= t_end,
+                       time.monotonic() + ph.duration_s / factor + wait_s)
+        # hold the last inputs until the node has published its output up to the end of the flight
+        end = player.now_s()
+        player.fly(
+            phases[-1],
+            lambda: bool(rec.bearings) and _end_time(rec.bearings[-1][1]) >= end,
+            time.monotonic() + wait_s,
+        )
+    finally:
+        player.ex.shutdown()
+        player.node.destroy_node()
+    return rec
 
-    def now_s() -> float:
+
+class _Player:
+    """The test flight's ROS side: the inputs it publishes, the outputs it records, its clock."""
+
+    SIM_T0_S = 1.0  # the /clock's first time
+
+    def __init__(self, context, rate_hz: float, real_time_factor: float | None):
+        node = self.node = Node('test_flight', context=context)
+        self.ex = SingleThreadedExecutor(context=context)
+        self.ex.add_node(node)
+        self.rate_hz, self.real_time_factor = rate_hz, real_time_factor
+        rec = self.rec = Recording()
+        qos = QoSProfile(depth=200, reliability=ReliabilityPolicy.RELIABLE)
+        node.create_subscription(
+            BearingDisplacement,
+            'rotor/bearing_displacement',
+            lambda m: rec.bearings.append((time.monotonic(), conv.bearing_batch(m))),
+            qos,
+        )
+        node.create_subscription(
+            DiskOrbit, 'rotor/disk_orbit', lambda m: rec.disks.append(conv.disk_batch(m)), qos
+        )
+        node.create_subscription(RotorStatus, 'rotor/status', rec.statuses.append, 10)
+        self.speed = node.create_publisher(Float64, 'engine/spool_speed', qos_profile_sensor_data)
+        self.twist = node.create_publisher(TwistStamped, 'aircraft/twist', qos_profile_sensor_data)
+        self.accel = node.create_publisher(AccelStamped, 'aircraft/accel', qos_profile_sensor_data)
+        self.clock = node.create_publisher(Clock, '/clock', 10) if real_time_factor else None
+        self.wall0 = time.monotonic()
+
+    def now_s(self) -> float:
         """Return the flight's time base: ROS wall time, or the simulated time on /clock."""
-        if clock is None:
-            return node.get_clock().now().nanoseconds * 1e-9
-        return sim_t0 + (time.monotonic() - wall0) * real_time_factor
+        if self.clock is None:
+            return self.node.get_clock().now().nanoseconds * 1e-9
+        return self.SIM_T0_S + (time.monotonic() - self.wall0) * self.real_time_factor
 
-    def publish(ph: Phase, t_s: float) -> None:
+    def wait_ready(self, node_name: str, subscribers: int, wait_s: float) -> None:
+        """Wait until the node has joined, published its status and subscribed to the twist.
+
+        Raises RuntimeError after ``wait_s``. The flight's clock starts when it returns.
+        """
+        deadline = time.monotonic() + wait_s
+
+        def ready():
+            return (
+                node_name in self.node.get_node_names()
+                and self.rec.statuses
+                and self.twist.get_subscription_count() >= subscribers
+            )
+
+        while time.monotonic() < deadline and not ready():
+            if self.clock is not None:
+                stamp = Time(nanoseconds=int(self.SIM_T0_S * 1e9)).to_msg()
+                self.clock.publish(Clock(clock=stamp))
+            self.ex.spin_once(timeout_sec=0.05)
+        if not ready():
+            raise RuntimeError(
+                f'{node_name} did not join the ROS graph and publish its status, or '
+                f'aircraft/twist has fewer than {subscribers} subscribers, within {wait_s:g} s'
+            )
+        self.wall0 = time.monotonic()
+
+    def publish(self, ph: Phase, t_s: float) -> None:
+        """Publish one sample of a phase's inputs (and the /clock) at flight time ``t_s``."""
         stamp = Time(nanoseconds=int(round(t_s * 1e9))).to_msg()
-        if clock is not None:
-            clock.publish(Clock(clock=stamp))
-        speed.publish(Float64(data=float(ph.rpm)))
+        if self.clock is not None:
+            self.clock.publish(Clock(clock=stamp))
+        self.speed.publish(Float64(data=float(ph.rpm)))
         msg = TwistStamped()
         msg.header.stamp = stamp
         msg.header.frame_id = 'base_link'
         msg.twist.angular.x, msg.twist.angular.y, msg.twist.angular.z = map(float, ph.rates_body)
         msg.twist.linear.x, msg.twist.linear.y, msg.twist.linear.z = map(float, ph.velocity_body)
-        twist.publish(msg)
+        self.twist.publish(msg)
         if ph.specific_force_body is not None:
             a = AccelStamped()
             a.header = msg.header
@@ -120,60 +177,19 @@ def play(
             a.accel.angular.x, a.accel.angular.y, a.accel.angular.z = map(
                 float, ph.angular_accel_body
             )
-            accel.publish(a)
+            self.accel.publish(a)
 
-    def fly(ph: Phase, until, deadline_wall: float) -> None:
+    def fly(self, ph: Phase, until, deadline_wall: float) -> None:
+        """Publish ``ph`` at the input rate until ``until()`` or the wall-clock deadline."""
         next_pub = -1.0
+        factor = self.real_time_factor or 1.0
         while not until() and time.monotonic() < deadline_wall:
-            t = now_s()
+            t = self.now_s()
             if t >= next_pub:
-                publish(ph, t)
-                next_pub = t + 1.0 / rate_hz
+                self.publish(ph, t)
+                next_pub = t + 1.0 / self.rate_hz
             # wait for messages until the next sample is due (no busy loop: the node needs the CPU)
-            ex.spin_once(
-                timeout_sec=min(max(next_pub - now_s(), 0.0) / (real_time_factor or 1.0), 0.01)
-            )
-
-    try:
-        deadline = time.monotonic() + wait_s
-        wall0 = time.monotonic()
-
-        def ready():
-            return (
-                node_name in node.get_node_names()
-                and rec.statuses
-                and twist.get_subscription_count() >= subscribers
-            )
-
-        while time.monotonic() < deadline and not ready():
-            if clock is not None:
-                clock.publish(Clock(clock=Time(nanoseconds=int(sim_t0 * 1e9)).to_msg()))
-            ex.spin_once(timeout_sec=0.05)
-        if not ready():
-            raise RuntimeError(
-                f'{node_name} did not join the ROS graph and publish its status, or '
-                f'aircraft/twist has fewer than {subscribers} subscribers, within {wait_s:g} s'
-            )
-        wall0 = time.monotonic()
-        for ph in phases:
-            rec.phase_marks.append((ph.name, _next_index(rec)))
-            t_end = now_s() + ph.duration_s
-            fly(
-                ph,
-                lambda: now_s() >= t_end,
-                time.monotonic() + ph.duration_s / (real_time_factor or 1.0) + wait_s,
-            )
-        # hold the last inputs until the node has published its output up to the end of the flight
-        end = now_s()
-        fly(
-            phases[-1],
-            lambda: bool(rec.bearings) and _end_time(rec.bearings[-1][1]) >= end,
-            time.monotonic() + wait_s,
-        )
-    finally:
-        ex.shutdown()
-        node.destroy_node()
-    return rec
+            self.ex.spin_once(timeout_sec=min(max(next_pub - self.now_s(), 0.0) / factor, 0.01))
 
 
 def _end_time(batch) -> float:
