@@ -391,20 +391,15 @@ def bifurcation(
     progress=print,
     batched: bool = False,
 ) -> dict:
-    """Figs.
+    """Figs. 9, 15, 21: Poincare samples of disk 1 x against speed for each maneuver rate.
 
-    9, 15, 21: Poincare samples of disk 1 x against speed for each maneuver rate; PNG + json.
-
-    ``batched``: all speeds of a rate stepped together in this process (:func:`poincare_batched`)
-    instead of one Dask task per speed.
+    Writes a PNG and a JSON. ``batched``: all speeds of a rate stepped together in this process
+    (:func:`poincare_batched`) instead of one Dask task per speed.
     """
     if maneuver not in ('roll', 'pitch', 'yaw'):
         raise RotorVibError(f'maneuver must be roll, pitch or yaw, got {maneuver!r}')
-    from .scenario import default_rotor_path
-
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    base = Path(default_rotor_path()).parent / 'scenarios' / 'steady_20000_roll_1.yaml'
     figure = {}
     for rate in rates:
         if batched:
@@ -423,37 +418,65 @@ def bifurcation(
                 f'{maneuver} {rate:g} rad/s: {len(speeds_rpm)} speeds batched in '
                 f'{time.time() - t0:.1f} s'
             )
-            continue
-        sweep = {
-            'name': f'bifurcation_{maneuver}_{rate:g}',
-            'source': 'bifurcation',
-            'base_scenario': str(base),
-            'duration_s': duration_s,
-            'transient_s': transient_s,
-            'outputs': 'summary',
-            'sampling': 'grid',
-            'seed': 0,
-            'axes': {},
-        }
-        sweep['cases'] = [
+        else:
+            sweep = _bifurcation_sweep(maneuver, rate, speeds_rpm, duration_s, transient_s,
+                                       velocity_m_s)
+            figure[rate] = _poincare_by_sweep(sweep, out, scheduler, n_workers, progress)
+    png = _bifurcation_figure(figure, maneuver, rates, velocity_m_s, out)
+    data = {
+        str(rate): [
+            {'speed_rpm': s, 'poincare_x_um': (xs * 1e6).tolist()} for s, xs in figure[rate]
+        ]
+        for rate in rates
+    }
+    (out / f'bifurcation_{maneuver}.json').write_text(json.dumps(data))
+    return {'figure': str(png), 'rates': list(rates), 'speeds': len(speeds_rpm)}
+
+
+def _bifurcation_sweep(maneuver: str, rate: float, speeds_rpm, duration_s: float,
+                       transient_s: float, velocity_m_s: float) -> dict:
+    """Return the sweep of one maneuver rate: a case per speed on the packaged steady scenario."""
+    from .scenario import default_rotor_path
+
+    base = Path(default_rotor_path()).parent / 'scenarios' / 'steady_20000_roll_1.yaml'
+    return {
+        'name': f'bifurcation_{maneuver}_{rate:g}',
+        'source': 'bifurcation',
+        'base_scenario': str(base),
+        'duration_s': duration_s,
+        'transient_s': transient_s,
+        'outputs': 'summary',
+        'sampling': 'grid',
+        'seed': 0,
+        'axes': {},
+        'cases': [
             {
                 'speed_rpm': float(s),
                 f'{maneuver}_rate_rad_s': float(rate),
                 'velocity_m_s': velocity_m_s,
             }
             for s in speeds_rpm
-        ]
-        case_dir = out / sweep['name']
-        summary = run_sweep(sweep, case_dir, scheduler, n_workers, progress)
-        if not summary['all_done']:
-            raise RotorVibError(
-                f'{sweep["name"]}: some cases failed, see {case_dir / "manifest.jsonl"}'
-            )
-        pts = []
-        for i, c in enumerate(sweep['cases']):
-            with np.load(case_dir / f'case_{i:04d}.npz') as d:
-                pts.append((c['speed_rpm'], d['poincare_x_m'].copy()))
-        figure[rate] = pts
+        ],
+    }
+
+
+def _poincare_by_sweep(sweep: dict, out: Path, scheduler, n_workers, progress) -> list:
+    """Run ``sweep`` (one Dask task per speed); return its (speed rpm, Poincare x m) points."""
+    case_dir = out / sweep['name']
+    summary = run_sweep(sweep, case_dir, scheduler, n_workers, progress)
+    if not summary['all_done']:
+        raise RotorVibError(
+            f'{sweep["name"]}: some cases failed, see {case_dir / "manifest.jsonl"}'
+        )
+    pts = []
+    for i, c in enumerate(sweep['cases']):
+        with np.load(case_dir / f'case_{i:04d}.npz') as d:
+            pts.append((c['speed_rpm'], d['poincare_x_m'].copy()))
+    return pts
+
+
+def _bifurcation_figure(figure: dict, maneuver: str, rates, velocity_m_s: float, out: Path) -> Path:
+    """Draw the bifurcation diagram of each rate; return the PNG's path."""
     import matplotlib
 
     matplotlib.use('Agg')
@@ -473,14 +496,7 @@ def bifurcation(
     png = out / f'bifurcation_{maneuver}.png'
     fig.savefig(png, dpi=120)
     plt.close(fig)
-    data = {
-        str(rate): [
-            {'speed_rpm': s, 'poincare_x_um': (xs * 1e6).tolist()} for s, xs in figure[rate]
-        ]
-        for rate in rates
-    }
-    (out / f'bifurcation_{maneuver}.json').write_text(json.dumps(data))
-    return {'figure': str(png), 'rates': list(rates), 'speeds': len(speeds_rpm)}
+    return png
 
 
 def poincare_batched(

@@ -27,24 +27,11 @@ def repair_bag(path: str | os.PathLike, progress=print) -> dict:
     if not path.is_dir():
         raise RotorVibError(f'{path}: no such bag folder')
     meta_path = path / 'metadata.yaml'
-    info = {}
-    if meta_path.is_file():
-        try:
-            info = (yaml.safe_load(meta_path.read_text()) or {}).get(
-                'rosbag2_bagfile_information'
-            ) or {}
-        except yaml.YAMLError:
-            info = {}  # unreadable metadata: rebuilt from the files
+    info = _old_metadata(meta_path)
     names = [n for n in bag_files(path, info) if (path / n).is_file()] or bag_files(path, {})
     if not names:
         raise RotorVibError(f'{path}: no MCAP files to repair')
-    types, reliable, listed = {}, {}, {}
-    for t in info.get('topics_with_message_count') or []:
-        tm = t['topic_metadata']
-        types[tm['name']] = tm['type']
-        listed[tm['name']] = int(t.get('message_count', 0))
-        qos = tm.get('offered_qos_profiles') or [{}]
-        reliable[tm['name']] = (qos[0] or {}).get('reliability', 'reliable') == 'reliable'
+    types, reliable, listed = _listed_topics(info)
     damage: list[str] = []
     messages = []
     for name in names:
@@ -54,6 +41,8 @@ def repair_bag(path: str | os.PathLike, progress=print) -> dict:
     counts = dict.fromkeys(types, 0)
     for topic, _, _ in messages:
         counts[topic] += 1
+    result = {'bag': str(path), 'repaired': False, 'damage': damage, 'messages': len(messages),
+              'counts': counts}
     if not damage and {t: n for t, n in counts.items() if n} == {
         t: n for t, n in listed.items() if n
     }:
@@ -61,13 +50,7 @@ def repair_bag(path: str | os.PathLike, progress=print) -> dict:
             f'{path}: whole ({len(messages)} messages in {len(names)} file(s)) and metadata.yaml '
             f'matches; nothing to repair'
         )
-        return {
-            'bag': str(path),
-            'repaired': False,
-            'damage': [],
-            'messages': len(messages),
-            'counts': counts,
-        }
+        return result
     for line in damage:
         progress(f'  damage: {line}')
     store = typestore()
@@ -76,6 +59,47 @@ def repair_bag(path: str | os.PathLike, progress=print) -> dict:
         raise RotorVibError(
             f'{path}: cannot rewrite topics of unknown message types: {", ".join(unknown)}'
         )
+    kept = _rewrite(path, names, messages, types, reliable, info.get('custom_data') or None)
+    progress(
+        f'{path}: rewritten with {len(messages)} readable messages '
+        f'({", ".join(f"{t} {n}" for t, n in counts.items() if n)}); metadata.yaml counts them; '
+        f'the damaged originals are in {kept}'
+    )
+    return {**result, 'repaired': True, 'originals': str(kept)}
+
+
+def _old_metadata(meta_path: Path) -> dict:
+    """Return the bag's ``rosbag2_bagfile_information`` ({} if missing or unreadable)."""
+    if not meta_path.is_file():
+        return {}
+    try:
+        return (yaml.safe_load(meta_path.read_text()) or {}).get(
+            'rosbag2_bagfile_information'
+        ) or {}
+    except yaml.YAMLError:
+        return {}  # unreadable metadata: rebuilt from the files
+
+
+def _listed_topics(info: dict) -> tuple[dict, dict, dict]:
+    """Return the metadata's topics: type, reliable QoS and message count, each by topic name."""
+    types, reliable, listed = {}, {}, {}
+    for t in info.get('topics_with_message_count') or []:
+        tm = t['topic_metadata']
+        types[tm['name']] = tm['type']
+        listed[tm['name']] = int(t.get('message_count', 0))
+        qos = tm.get('offered_qos_profiles') or [{}]
+        reliable[tm['name']] = (qos[0] or {}).get('reliability', 'reliable') == 'reliable'
+    return types, reliable, listed
+
+
+def _rewrite(path: Path, names: list[str], messages: list, types: dict, reliable: dict,
+             custom_data) -> Path:
+    """Write ``messages`` as a new bag in place of the old files; return where the old are kept.
+
+    Written beside the bag first (``.repair/``), then moved in: an interrupted repair leaves the
+    damaged bag as it was.
+    """
+    meta_path = path / 'metadata.yaml'
     work = path / '.repair'
     if work.exists():
         import shutil
@@ -85,7 +109,7 @@ def repair_bag(path: str | os.PathLike, progress=print) -> dict:
     with BagWriter(
         work / path.name,
         types,
-        info.get('custom_data') or None,
+        custom_data,
         metadata_period_s=3600.0,
         reliable=reliable,
     ) as out:
@@ -101,16 +125,4 @@ def repair_bag(path: str | os.PathLike, progress=print) -> dict:
         os.replace(item, path / item.name)
     (work / path.name).rmdir()
     work.rmdir()
-    progress(
-        f'{path}: rewritten with {len(messages)} readable messages '
-        f'({", ".join(f"{t} {n}" for t, n in counts.items() if n)}); metadata.yaml counts them; '
-        f'the damaged originals are in {kept}'
-    )
-    return {
-        'bag': str(path),
-        'repaired': True,
-        'damage': damage,
-        'messages': len(messages),
-        'counts': counts,
-        'originals': str(kept),
-    }
+    return kept

@@ -78,17 +78,10 @@ def record_flight(
     start or exits with an error, after stopping the others; whatever was recorded stays in the
     bag.
     """
-    from .bridge import BRIDGE_DEFAULTS
-    from ..flight import frames
-    from ..flight.jsbsim_flight import Flight
     from ..flight.script import load_flight_script
 
     flight = load_flight_script(script)  # a bad script is a clear error before anything starts
-    # the trim point's spool speed (JSBSim trims in milliseconds): the node starts spinning at it
-    # instead of spinning up from rest when the first message arrives
-    trim = Flight(flight)
-    trim.start()
-    trim_rpm = frames.spool_speed_rpm(trim.sample().n2_percent, BRIDGE_DEFAULTS['rated_speed_rpm'])
+    trim_rpm = trim_spool_speed_rpm(flight)
     bag = Path(bag)
     if bag.exists():
         raise RotorVibError(f'{bag} exists: choose a new bag folder')
@@ -108,56 +101,18 @@ def record_flight(
     recorder = _Process(
         [executable('rotor_vib_recorder'), '--ros-args', '-p', f'bag_path:={bag}', *sim_time]
     )
-
-    def relay(line: str) -> None:
-        if ': t = ' in line or 'error' in line or 'finished' in line:
-            progress('      bridge ' + line.split('] ', 2)[-1])
-
-    bridge = None
+    procs = {'rotor_vib_node': node, 'rotor_vib_recorder': recorder}
     try:
-        bridge = _Process(
-            [
-                executable('flight_sim_bridge'),
-                '--ros-args',
-                '-p',
-                f'script:={script}',
-                '-p',
-                f'real_time_factor:={real_time_factor}',
-                '-p',
-                'wait_for_subscribers:=2',
-                '-p',
-                f'wait_timeout_s:={start_timeout_s}',
-            ],
-            relay,
-        )
+        procs['flight_sim_bridge'] = _start_bridge(script, real_time_factor, start_timeout_s,
+                                                   progress)
         deadline = time.monotonic() + start_timeout_s + flight.duration_s / real_time_factor + 60.0
-        while bridge.proc.poll() is None and time.monotonic() < deadline:
-            for p, name in ((node, 'rotor_vib_node'), (recorder, 'rotor_vib_recorder')):
-                if p.proc.poll() is not None:
-                    raise RotorVibError(
-                        f'{name} exited with code {p.proc.returncode} during the flight: '
-                        f'{p.log_tail()}'
-                    )
-            time.sleep(0.1)
-        if bridge.proc.poll() is None:
-            raise RotorVibError(f'the flight did not finish in time: {bridge.log_tail()}')
+        _watch(procs, deadline)
     finally:
-        # the node first: on SIGINT it waits until the recorder has acknowledged its last batches;
-        # the recorder then writes everything that has arrived before it closes the bag
-        codes = {}
-        if bridge is not None:
-            codes['flight_sim_bridge'] = bridge.stop()
-        codes['rotor_vib_node'] = node.stop()
-        codes['rotor_vib_recorder'] = recorder.stop()
+        codes = _stop_all(procs)
     failed = {k: v for k, v in codes.items() if v != 0}
     if failed:
-        logs = {
-            'flight_sim_bridge': bridge,
-            'rotor_vib_recorder': recorder,
-            'rotor_vib_node': node,
-        }
         name = next(iter(failed))
-        raise RotorVibError(f'{name} exited with code {failed[name]}: {logs[name].log_tail()}')
+        raise RotorVibError(f'{name} exited with code {failed[name]}: {procs[name].log_tail()}')
     return {
         'bag': str(bag),
         'script': str(script),
@@ -169,3 +124,71 @@ def record_flight(
         'recorder_log': recorder.log_tail(1),
         'node_log': node.log_tail(2),
     }
+
+
+def trim_spool_speed_rpm(flight) -> float:
+    """Return the spool speed at the flight's trim point (rpm).
+
+    JSBSim trims in milliseconds: the node starts spinning at it instead of spinning up from rest
+    when the first message arrives.
+    """
+    from .bridge import BRIDGE_DEFAULTS
+    from ..flight import frames
+    from ..flight.jsbsim_flight import Flight
+
+    trim = Flight(flight)
+    trim.start()
+    return frames.spool_speed_rpm(trim.sample().n2_percent, BRIDGE_DEFAULTS['rated_speed_rpm'])
+
+
+def _start_bridge(script, real_time_factor: float, start_timeout_s: float, progress) -> _Process:
+    """Start the flight bridge, relaying its progress lines to ``progress``."""
+
+    def relay(line: str) -> None:
+        if ': t = ' in line or 'error' in line or 'finished' in line:
+            progress('      bridge ' + line.split('] ', 2)[-1])
+
+    return _Process(
+        [
+            executable('flight_sim_bridge'),
+            '--ros-args',
+            '-p',
+            f'script:={script}',
+            '-p',
+            f'real_time_factor:={real_time_factor}',
+            '-p',
+            'wait_for_subscribers:=2',
+            '-p',
+            f'wait_timeout_s:={start_timeout_s}',
+        ],
+        relay,
+    )
+
+
+def _watch(procs: dict, deadline: float) -> None:
+    """Wait for the bridge to finish; raise if the node or recorder exits first, or at the deadline."""
+    bridge = procs['flight_sim_bridge']
+    while bridge.proc.poll() is None and time.monotonic() < deadline:
+        for name in ('rotor_vib_node', 'rotor_vib_recorder'):
+            p = procs[name]
+            if p.proc.poll() is not None:
+                raise RotorVibError(
+                    f'{name} exited with code {p.proc.returncode} during the flight: '
+                    f'{p.log_tail()}'
+                )
+        time.sleep(0.1)
+    if bridge.proc.poll() is None:
+        raise RotorVibError(f'the flight did not finish in time: {bridge.log_tail()}')
+
+
+def _stop_all(procs: dict) -> dict:
+    """Stop the processes; return their exit codes (the failure reported first comes first).
+
+    The bridge, then the node: on SIGINT it waits until the recorder has acknowledged its last
+    batches; the recorder then writes everything that has arrived before it closes the bag.
+    """
+    codes = {}
+    for name in ('flight_sim_bridge', 'rotor_vib_node', 'rotor_vib_recorder'):
+        if name in procs:
+            codes[name] = procs[name].stop()
+    return codes
