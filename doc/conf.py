@@ -5,11 +5,15 @@ The pages are MyST Markdown beside this file; the Python API comes from the pack
 """
 
 from pathlib import Path
+import shutil
 import sys
 import xml.etree.ElementTree as ET
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
+# autosummary's stubs are written afresh each build: a stub of a module since renamed would
+# otherwise stay and be built as an orphan page (a warning, an error with -W)
+shutil.rmtree(Path(__file__).resolve().parent / 'generated', ignore_errors=True)
 
 _package = ET.parse(ROOT / 'package.xml').getroot()
 project = _package.findtext('name')

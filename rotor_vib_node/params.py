@@ -147,12 +147,16 @@ def validate_node_params(raw: Mapping[str, Any]) -> NodeParams:
             'casing_model', p['casing_model'], empty_ok=True, choices=('', 'rigid', 'flexible')
         ),
     )
-    if out.sensors_file and not os.path.isfile(out.sensors_file):
-        raise ConfigError(SOURCE, 'sensors_file', f'no such file: {out.sensors_file}')
-    if out.faults_file and not os.path.isfile(out.faults_file):
-        raise ConfigError(SOURCE, 'faults_file', f'no such file: {out.faults_file}')
-    if out.rotor_config and not os.path.isfile(out.rotor_config):
-        raise ConfigError(SOURCE, 'rotor_config', f'no such file: {out.rotor_config}')
+    _check_together(out)
+    return out
+
+
+def _check_together(out: NodeParams) -> None:
+    """Refuse parameters that are valid alone but not together: missing files, empty batches."""
+    for name in ('sensors_file', 'faults_file', 'rotor_config'):
+        file = getattr(out, name)
+        if file and not os.path.isfile(file):
+            raise ConfigError(SOURCE, name, f'no such file: {file}')
     samples_per_batch = out.output_sample_rate_hz * out.publish_period_s
     if samples_per_batch < 1.0:
         raise ConfigError(
@@ -161,4 +165,3 @@ def validate_node_params(raw: Mapping[str, Any]) -> NodeParams:
             f'a batch must hold at least one sample (output_sample_rate_hz * publish_period_s '
             f'= {samples_per_batch:g})',
         )
-    return out

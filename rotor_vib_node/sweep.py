@@ -475,7 +475,8 @@ def _poincare_by_sweep(sweep: dict, out: Path, scheduler, n_workers, progress) -
     return pts
 
 
-def _bifurcation_figure(figure: dict, maneuver: str, rates, velocity_m_s: float, out: Path) -> Path:
+def _bifurcation_figure(figure: dict, maneuver: str, rates, velocity_m_s: float,
+                        out: Path) -> Path:
     """Draw the bifurcation diagram of each rate; return the PNG's path."""
     import matplotlib
 

@@ -206,37 +206,67 @@ def _bag_folder(bag: str | Path) -> Path:
 
 
 def _streams(bag: Path, raw: list, damage: list[str]) -> Streams:
+    """Return the streams of a bag's decoded records (``raw``), ``damage`` what was unreadable."""
+    by_topic = _decode(raw)
+    if not by_topic[BEARING_TOPIC]:
+        raise RotorVibError(f'{bag}: no {BEARING_TOPIC} messages')
+    bearings, gaps = in_order(by_topic[BEARING_TOPIC])
+    index, t, speed, psi, journal, ring = _bearing_arrays(bearings)
+    disks = sorted(by_topic[DISK_TOPIC], key=lambda m: m.first_sample_index)
+    disk_names = list(disks[0].disk_names) if disks else []
+    meta = yaml.safe_load((bag / 'metadata.yaml').read_text())
+    custom = (meta.get('rosbag2_bagfile_information', {}) or {}).get('custom_data') or {}
+    sensor_config = by_topic[SENSOR_CONFIG_TOPIC]
+    return Streams(
+        index,
+        t,
+        float(bearings[0].sample_period),
+        speed,
+        psi,
+        list(bearings[0].bearing_names),
+        journal,
+        ring,
+        disk_names,
+        _disk_array(disks, index, len(disk_names)),
+        gaps,
+        custom,
+        bool(damage),
+        list(damage),
+        sorted(by_topic[FAULT_TOPIC], key=lambda r: r[0]),
+        _sensor_streams(by_topic[SENSOR_TOPIC], custom,
+                        sensor_config[-1] if sensor_config else ''),
+    )
+
+
+FAULT_FIELDS = ('name', 'type', 'location', 'severity', 'size', 'size_unit', 'onset_time',
+                'active', 'bpfo', 'bpfi', 'bsf', 'ftf')
+
+
+def _decode(raw: list) -> dict[str, list]:
+    """Return the decoded messages of the stream topics (and those beside them) by topic.
+
+    The sensor configuration as its text, the ground truth as (time, speed, faults' fields).
+    """
     from ..formats.bag import typestore
 
     store = typestore()
-    bearings, disks, faults, sensors, sensor_config = [], [], [], [], []
-    fault_fields = ('name', 'type', 'location', 'severity', 'size', 'size_unit', 'onset_time',
-                    'active', 'bpfo', 'bpfi', 'bsf', 'ftf')
+    by_topic: dict[str, list] = {k: [] for k in (
+        BEARING_TOPIC, DISK_TOPIC, FAULT_TOPIC, SENSOR_TOPIC, SENSOR_CONFIG_TOPIC)}
     for topic, schema, data, _ in raw:
         msg = store.deserialize_cdr(data, schema)
-        if topic == SENSOR_TOPIC:
-            sensors.append(msg)
-            continue
         if topic == SENSOR_CONFIG_TOPIC:
-            sensor_config.append(msg.data)
-            continue
-        if topic == FAULT_TOPIC:
-            faults.append(
-                (
-                    _stamp(msg.header),
-                    float(msg.spool_speed),
-                    [{k: getattr(f, k) for k in fault_fields} for f in msg.faults],
-                )
-            )
-            continue
-        (bearings if topic == BEARING_TOPIC else disks).append(msg)
-    if not bearings:
-        raise RotorVibError(f'{bag}: no {BEARING_TOPIC} messages')
-    bearings, gaps = in_order(bearings)
-    disks.sort(key=lambda m: m.first_sample_index)
+            msg = msg.data
+        elif topic == FAULT_TOPIC:
+            msg = (_stamp(msg.header), float(msg.spool_speed),
+                   [{k: getattr(f, k) for k in FAULT_FIELDS} for f in msg.faults])
+        by_topic[topic].append(msg)
+    return by_topic
+
+
+def _bearing_arrays(bearings: list) -> tuple:
+    """Return the bearing stream's sample index, time, speed, angle, journals and rings."""
     nb = len(bearings[0].bearing_names)
     idx, t, speed, psi, journal, ring = [], [], [], [], [], []
-    period = float(bearings[0].sample_period)
     for m in bearings:
         n = int(m.n_samples)
         t0 = _stamp(m.header)
@@ -255,9 +285,11 @@ def _streams(bag: Path, raw: list, damage: list[str]) -> Streams:
                 [np.asarray(m.ring_x).reshape(n, nb), np.asarray(m.ring_y).reshape(n, nb)], -1
             )
         )
-    index = np.concatenate(idx)
-    disk_names = list(disks[0].disk_names) if disks else []
-    nd = len(disk_names)
+    return tuple(np.concatenate(a) for a in (idx, t, speed, psi, journal, ring))
+
+
+def _disk_array(disks: list, index: np.ndarray, nd: int) -> np.ndarray:
+    """Return the disks' (x, y) on the bearing stream's samples (NaN where none was recorded)."""
     disk_xy = np.full((len(index), nd, 2), np.nan)
     pos = {int(i): k for k, i in enumerate(index)}
     for m in disks:
@@ -267,26 +299,7 @@ def _streams(bag: Path, raw: list, damage: list[str]) -> Streams:
         for k, r in enumerate(rows):
             if r is not None:
                 disk_xy[r] = xy[k]
-    meta = yaml.safe_load((bag / 'metadata.yaml').read_text())
-    custom = (meta.get('rosbag2_bagfile_information', {}) or {}).get('custom_data') or {}
-    return Streams(
-        index,
-        np.concatenate(t),
-        period,
-        np.concatenate(speed),
-        np.concatenate(psi),
-        list(bearings[0].bearing_names),
-        np.concatenate(journal),
-        np.concatenate(ring),
-        disk_names,
-        disk_xy,
-        gaps,
-        custom,
-        bool(damage),
-        list(damage),
-        sorted(faults, key=lambda r: r[0]),
-        _sensor_streams(sensors, custom, sensor_config[-1] if sensor_config else ''),
-    )
+    return disk_xy
 
 
 @dataclass

@@ -116,7 +116,7 @@ def fault_section(s: Streams, t: np.ndarray, t0: float, seg: slice, save, plt) -
     }
 
 
-def _diagnosed_stretch(tt: np.ndarray, spans: dict, bearing_faults: list) -> tuple[int, int | None]:
+def _diagnosed_stretch(tt: np.ndarray, spans: dict, bearing_faults: list) -> tuple:
     """Return where the diagnosed stretch starts and the onset's sample (None: no onset).
 
     After the first onset of a bearing fault (past its transient), else the second half.

@@ -521,31 +521,36 @@ def flight_figure(flight: FlightInputs, t0: float, t, xy, speed, label: str, gap
             va='bottom',
         )
     axes[-1].set_xlim(0, float(t[-1]))
-    table = []
-    for text, start, end in segments:
-        sel = (tt >= start) & (tt < end)
-        rsel = (t >= start) & (t < end)
-        ssel = (flight.speed_t - t0 >= start) & (flight.speed_t - t0 < end)
-        lsel = (flight.load_t - t0 >= start) & (flight.load_t - t0 < end)
-        row = {'maneuver': text, 'start_s': round(start, 3), 'end_s': round(end, 3)}
-        if sel.any():
-            rates = flight.rates_rad_s[sel]
-            row['body_rate_peak_rad_s'] = [
-                float(v) for v in rates[np.argmax(np.abs(rates), axis=0), [0, 1, 2]]
-            ]
-        if lsel.any():
-            row['load_factor_max_g'] = float(flight.load_factor_g[lsel, 2].max())
-        if ssel.any():
-            row['spool_speed_rpm'] = [
-                float(flight.speed_rpm[ssel].min()),
-                float(flight.speed_rpm[ssel].max()),
-            ]
-        if rsel.any():
-            row['radial_peak_um'] = float(radial[rsel].max())
-            row['radial_mean_um'] = float(radial[rsel].mean())
-            row['centre_um'] = [float(v) for v in (xy[rsel].mean(axis=0) * um)]
-        table.append(row)
+    table = [_maneuver_row(flight, t0, t, xy, radial, seg) for seg in segments]
     return fig, table
+
+
+def _maneuver_row(flight: FlightInputs, t0: float, t, xy, radial_um, segment) -> dict:
+    """Return one maneuver segment's row: peak body rates, load factor, spool speed, response."""
+    text, start, end = segment
+    tt = flight.twist_t - t0
+    sel = (tt >= start) & (tt < end)
+    rsel = (t >= start) & (t < end)
+    ssel = (flight.speed_t - t0 >= start) & (flight.speed_t - t0 < end)
+    lsel = (flight.load_t - t0 >= start) & (flight.load_t - t0 < end)
+    row = {'maneuver': text, 'start_s': round(start, 3), 'end_s': round(end, 3)}
+    if sel.any():
+        rates = flight.rates_rad_s[sel]
+        row['body_rate_peak_rad_s'] = [
+            float(v) for v in rates[np.argmax(np.abs(rates), axis=0), [0, 1, 2]]
+        ]
+    if lsel.any():
+        row['load_factor_max_g'] = float(flight.load_factor_g[lsel, 2].max())
+    if ssel.any():
+        row['spool_speed_rpm'] = [
+            float(flight.speed_rpm[ssel].min()),
+            float(flight.speed_rpm[ssel].max()),
+        ]
+    if rsel.any():
+        row['radial_peak_um'] = float(radial_um[rsel].max())
+        row['radial_mean_um'] = float(radial_um[rsel].mean())
+        row['centre_um'] = [float(v) for v in (xy[rsel].mean(axis=0) * 1e6)]
+    return row
 
 
 def maneuver_lines(summary: dict) -> list[str]:

@@ -169,7 +169,8 @@ def _accelerometer_figure(s: Streams, rec: _SensorRecord, accs: list[str], stret
         return []
     fig, axes = plt.subplots(len(accs), 2, figsize=(12, 3.4 * len(accs)), squeeze=False)
     results = [
-        _accelerometer_row(s, rec, name, stretch, f_rot, axes[row]) for row, name in enumerate(accs)
+        _accelerometer_row(s, rec, name, stretch, f_rot, axes[row])
+        for row, name in enumerate(accs)
     ]
     save(fig, 'sensor_accelerometers.png')
     return results

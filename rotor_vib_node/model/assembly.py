@@ -453,7 +453,9 @@ def _add_supports(defn: RotorDefinition, z: np.ndarray, casing_index: list, m: d
         if sup.mount_angle_rad:  # a housing's mount along its principal axes
             base_r = NODE_DOF * n_nodes + 2 * i
             base_g = None if casing_index[i] is None else casing_base + 2 * casing_index[i]
-            _add_spring_2d(m['K'], base_r, base_g, sup.centering_stiffness_N_m, sup.mount_angle_rad)
+            _add_spring_2d(
+                m['K'], base_r, base_g, sup.centering_stiffness_N_m, sup.mount_angle_rad
+            )
     if len(set(support_nodes)) != len(support_nodes):
         raise ConfigError(defn.source, 'supports', 'two supports at the same node')
     return support_nodes

@@ -166,7 +166,7 @@ def _start_bridge(script, real_time_factor: float, start_timeout_s: float, progr
 
 
 def _watch(procs: dict, deadline: float) -> None:
-    """Wait for the bridge to finish; raise if the node or recorder exits first, or at the deadline."""
+    """Wait for the bridge to finish; raise if another process exits first, or at the deadline."""
     bridge = procs['flight_sim_bridge']
     while bridge.proc.poll() is None and time.monotonic() < deadline:
         for name in ('rotor_vib_node', 'rotor_vib_recorder'):

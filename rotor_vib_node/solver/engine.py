@@ -62,21 +62,7 @@ class Engine(Stepper):
         sys_ = self.system = o.system(model)
         unb_a, unb_b = sys_.unb_a * unbalance_scale, sys_.unb_b * unbalance_scale
         self.reduced = reduced
-        if reduced:
-            # the boundary: the nonlinear DOFs (first, in their order) and the kept ones
-            boundary = np.concatenate([sys_.nl_dofs, sys_.kept_dofs])
-            rm = craig_bampton(model, boundary, sys_.C, unb_a, unb_b, cutoff_hz)
-            self.rom = rm
-            T = rm.T
-            self.M, self.K, self.C, self.G, self.Kst = rm.M, rm.K, rm.C, rm.G, rm.Kst
-            self.unb_a, self.unb_b = rm.unb_a, rm.unb_b
-            nl_pos = rm.n_modes + np.arange(len(sys_.nl_dofs))
-        else:
-            self.rom = None
-            T = np.eye(model.n_dof)
-            self.M, self.K, self.C, self.G, self.Kst = sys_.M, sys_.K, sys_.C, sys_.G, sys_.Kst
-            self.unb_a, self.unb_b = unb_a, unb_b
-            nl_pos = sys_.nl_dofs.copy()
+        T, nl_pos = self._set_operators(model, unb_a, unb_b, cutoff_hz)
         self.T = T
         self.n = T.shape[1]
         self._healthy = (self.unb_a.copy(), self.unb_b.copy())
@@ -116,6 +102,26 @@ class Engine(Stepper):
         self.halvings = 0
         if max_speed_rad_s:
             self.prepare(max_speed_rad_s)
+
+    def _set_operators(self, model: RotorModel, unb_a, unb_b, cutoff_hz: float):
+        """Set M, K, C, G, Kst and the unbalance in the stepped coordinates; return (T, nl_pos).
+
+        Reduced: the Craig-Bampton model with the nonlinear DOFs (first, in their order) and the
+        kept ones as its boundary; else the full order (T = I). ``nl_pos``: where the nonlinear
+        DOFs are among the stepped ones.
+        """
+        sys_ = self.system
+        if self.reduced:
+            boundary = np.concatenate([sys_.nl_dofs, sys_.kept_dofs])
+            rm = craig_bampton(model, boundary, sys_.C, unb_a, unb_b, cutoff_hz)
+            self.rom = rm
+            self.M, self.K, self.C, self.G, self.Kst = rm.M, rm.K, rm.C, rm.G, rm.Kst
+            self.unb_a, self.unb_b = rm.unb_a, rm.unb_b
+            return rm.T, rm.n_modes + np.arange(len(sys_.nl_dofs))
+        self.rom = None
+        self.M, self.K, self.C, self.G, self.Kst = sys_.M, sys_.K, sys_.C, sys_.G, sys_.Kst
+        self.unb_a, self.unb_b = unb_a, unb_b
+        return np.eye(model.n_dof), sys_.nl_dofs.copy()
 
     # ---------------------------------------------------------------- Jacobians on a speed grid
     def grid_index(self, speed_rad_s: float) -> int:

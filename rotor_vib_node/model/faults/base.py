@@ -17,9 +17,11 @@ onset): ``constant`` 1; ``linear`` ``1 + rate tau``; ``exponential`` ``exp(rate 
 severity is ``severity g(tau)``.
 
 A type (:class:`FaultType`) owns its ``parse`` (the type's fields, validated against the rotor),
-and ``apply(fault, severity, frame)``: what the fault does at a severity, written into a
+and ``apply(fault, severity, t_s, system, frame)``: what the fault does at a severity and time
+``t_s`` on the ``system`` (:class:`~rotor_vib_node.solver.system.RotorSystem`), written into a
 :class:`FaultFrame` (changed element parameters, extra stiffness, extra unbalance, cage-speed
-factors) that the engines apply frame by frame (:mod:`rotor_vib_node.solver.faults`).
+factors) that :class:`~rotor_vib_node.model.faults.fault_set.FaultSet` builds for each frame and
+the engines apply (``Stepper.apply_faults``, :mod:`rotor_vib_node.solver.stepper`).
 """
 
 from __future__ import annotations
