@@ -12,6 +12,10 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/Fault.msg"
   "msg/FaultState.msg"
   "msg/SensorBatch.msg"
+  "msg/SensorChannel.msg"
+  "msg/Spectrum.msg"
+  "msg/Orbit.msg"
+  "msg/ManeuverLabel.msg"
   "srv/SetFaults.srv"
   DEPENDENCIES std_msgs
 )

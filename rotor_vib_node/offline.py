@@ -85,7 +85,8 @@ def simulate_to_bag(
     ``on_start(total_steps)`` is called once the simulation is built (a progress display's total);
     ``progress(n)`` as steps are done.
     """
-    from .formats.bag import BagWriter
+    from .formats.bag import BagWriter, metadata_records, TOPICS
+    from .formats.views import view_topics
 
     duration = sc.duration_s if duration_s is None else duration_s
     if not duration > 0:
@@ -96,7 +97,10 @@ def simulate_to_bag(
         on_start(sim.steps_for(duration))
     wall0 = time.monotonic()
     failure = None
-    with BagWriter(out, custom_data=bag_custom_data(sc, sim)) as bag:
+    custom = bag_custom_data(sc, sim)
+    channels = [] if sim.sensors is None else [(c.name, c.kind) for c in sim.sensors.channels]
+    topics = {**TOPICS, **view_topics(channels, sim.layout.disk_names)}
+    with BagWriter(out, topics, custom, metadata_records=metadata_records(custom)) as bag:
         rec = _BagRecording(bag, sim, prof, frame_id, wall0)
         try:
             rec.run(duration, progress)
@@ -154,10 +158,12 @@ class _BagRecording:
     """What ``simulate`` writes into its bag as the simulation runs: topic by topic."""
 
     def __init__(self, bag, sim: Simulation, prof: Profiles, frame_id: str, wall0: float):
+        from .formats.views import SpectrumView
         from .status import StatusPeriod
 
         self.bag, self.sim, self.prof, self.frame_id = bag, sim, prof, frame_id
         self.faults = sim.faults
+        self.spectra = SpectrumView(frame_id)
         self.next_input = 0.0
         self.next_status = STATUS_PERIOD_S
         self.period = StatusPeriod(sim, wall0)
@@ -166,8 +172,13 @@ class _BagRecording:
     def run(self, duration: float, progress) -> None:
         """Run the simulation for ``duration`` s, writing every topic as its time comes."""
         faults = self.faults
-        if faults:
-            self.write_faults(0.0)
+        self.write_faults(0.0)  # latched by the node: "no fault" is ground truth too
+        if self.sim.sensors is not None:  # what the channels are, as the node latches it
+            import yaml
+            from std_msgs.msg import String
+
+            config = yaml.safe_dump(self.sim.sensors.config, sort_keys=False)
+            self.bag.write('/rotor/sensor_config', String(data=config), 0)
         t_end = 0.0
         for bb, db in self.sim.run(duration, progress=progress):
             t_end = bb.start_time_s + bb.n_samples * bb.sample_period_s
@@ -192,7 +203,8 @@ class _BagRecording:
         from .formats import conversions as conv
 
         w = float(self.prof.speed_rad_s(t)[0])
-        msg = conv.fault_state_msg(self.faults.truth(t, w, self.sim.system), w, t, self.frame_id)
+        truth = self.faults.truth(t, w, self.sim.system) if self.faults else []
+        msg = conv.fault_state_msg(truth, w, t, self.frame_id)
         self.bag.write('/rotor/fault_state', msg, _ns(t))
 
     def write_inputs(self, t_until: float) -> None:
@@ -221,9 +233,13 @@ class _BagRecording:
         """Write one output batch (bearings, disks) and the sensor batches completed with it."""
         from .formats import conversions as conv
 
+        from .formats.views import orbit_msgs
+
         ns = _ns(bb.start_time_s)
         self.bag.write('/rotor/bearing_displacement', conv.bearing_msg(bb, self.frame_id), ns)
         self.bag.write('/rotor/disk_orbit', conv.disk_msg(db, self.frame_id), ns)
+        for topic, msg in orbit_msgs(db, self.frame_id):
+            self.bag.write(topic, msg, ns)
         self.write_sensors()
         self.n_out += bb.n_samples
         self.period.add(bb)
@@ -232,9 +248,15 @@ class _BagRecording:
         """Write the sensor batches completed so far."""
         from .formats import conversions as conv
 
+        from .formats.views import sensor_channel_msgs
+
         for sb in self.sim.take_sensor_batches():
-            self.bag.write('/rotor/sensors', conv.sensor_msg(sb, self.frame_id),
-                           _ns(sb.start_time_s))
+            ns = _ns(sb.start_time_s)
+            self.bag.write('/rotor/sensors', conv.sensor_msg(sb, self.frame_id), ns)
+            for topic, msg in sensor_channel_msgs(sb, self.frame_id):
+                self.bag.write(topic, msg, ns)
+            for topic, msg in self.spectra.push(sb):
+                self.bag.write(topic, msg, _ns(conv.time_from_msg(msg.header.stamp)))
 
     def write_status(self, t_end: float) -> None:
         """Write the status of the period that ends at ``t_end``."""

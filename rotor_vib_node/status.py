@@ -11,10 +11,25 @@ factor and Newton iterations over the period, counters since the start.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+import math
 
 import numpy as np
 
 from .batches import BearingBatch
+
+
+def late_step_count(backlog_s: float, n_steps: int, h_s: float, period_s: float) -> int:
+    """Return how many of a tick's ``n_steps`` are late (RotorStatus.late_steps).
+
+    The tick computes the oldest ``n_steps`` of a backlog of ``backlog_s`` (wall or ROS time
+    ahead of the simulation): step i (1 .. n) has simulated time ``backlog_s - i h`` before now.
+    A step is due at the tick after its time (at most one publish period later); it is late when
+    it is computed more than one further period after that, i.e. more than ``2 period_s`` after
+    its time. Ordinary timer jitter (a tick up to a period late) counts nothing; a backlog
+    computed over several ticks is counted once, by the tick that computes each step.
+    """
+    first_on_time = math.ceil((backlog_s - 2.0 * period_s) / h_s - 1e-9)  # i < this: late
+    return max(0, min(int(n_steps), first_on_time - 1))
 
 
 def bearing_summary(batches: list[BearingBatch]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -59,10 +59,9 @@ def flight_bag(steady_bag, path, dropped):
     """
     from geometry_msgs.msg import TwistStamped, Vector3Stamped
     from rclpy.serialization import deserialize_message
-    from rotor_vib_msgs.msg import BearingDisplacement
+    from rotor_vib_msgs.msg import BearingDisplacement, ManeuverLabel
     from rotor_vib_node.analysis.bagread import raw_messages, STREAM_TOPICS
     from rotor_vib_node.formats.bag import BagWriter
-    from std_msgs.msg import String
 
     raw, _ = raw_messages(steady_bag, STREAM_TOPICS)
     per_topic = {}
@@ -79,7 +78,10 @@ def flight_bag(steady_bag, path, dropped):
                 if k not in dropped:
                     bag.write_raw(topic, data, log_ns)
         for t_s, text in [(0.0, 'level'), (0.01, 'pull'), (0.05, 'level again')]:
-            bag.write('/aircraft/maneuver', String(data=text), int((t0 + t_s) * 1e9))
+            label = ManeuverLabel(label=text)
+            stamp_ns = int((t0 + t_s) * 1e9)
+            label.header.stamp.sec, label.header.stamp.nanosec = divmod(stamp_ns, 10**9)
+            bag.write('/aircraft/maneuver', label, stamp_ns)
         for k in range(int(0.2 / 0.002)):
             t_s = k * 0.002
             stamp_ns = int((t0 + t_s) * 1e9)

@@ -18,8 +18,8 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 from rosutil import package_executable, spin_until, start_process, stop_process
-from rotor_vib_msgs.msg import RotorStatus
-from std_msgs.msg import Float64, String
+from rotor_vib_msgs.msg import ManeuverLabel, RotorStatus
+from std_msgs.msg import Float64
 import yaml
 
 pytestmark = pytest.mark.dds
@@ -89,7 +89,7 @@ class Listener:
             durability=DurabilityPolicy.TRANSIENT_LOCAL,
         )
         self.node.create_subscription(
-            String, 'aircraft/maneuver', lambda m: self.maneuver.append(m.data), latched
+            ManeuverLabel, 'aircraft/maneuver', lambda m: self.maneuver.append(m.label), latched
         )
         self.node.create_subscription(Clock, '/clock', self.clock.append, 10)
         self.diagnostics = []

@@ -12,7 +12,7 @@ uint64 steps_total                # internal integration steps since start
 uint32 newton_iterations_max      # most Newton-Raphson iterations of any step in the last status period
 float64 newton_iterations_mean    # mean Newton-Raphson iterations per step in the last status period
 uint64 solver_failures            # steps that did not converge even after step halving, since start
-uint64 late_steps                 # steps computed after their real-time deadline, since start
+uint64 late_steps                 # steps computed more than one publish period after their due tick, since start (a step of simulated time t is due at the tick after t; ordinary timer jitter, under a period, is not counted)
 uint64 dropped_steps              # steps skipped to catch up with the clock, since start (a gap in first_sample_index)
 uint32 state_resets               # times the state was reset (clock jumped back, solver diverged), since start
 

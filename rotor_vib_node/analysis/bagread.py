@@ -306,9 +306,10 @@ def _disk_array(disks: list, index: np.ndarray, nd: int) -> np.ndarray:
 class FlightInputs:
     """What a flight simulator published during the recording.
 
-    Empty arrays where a topic is absent. Times in s: header stamps for twist and load factor, the
-    recorder's receive time for the spool speed (std_msgs/Float64 has no header) and the maneuver
-    labels; the same clock as :attr:`Streams.t`.
+    Empty arrays where a topic is absent. Times in s: header stamps for twist, load factor and the
+    maneuver labels (the receive time for labels of older bags, std_msgs/String), the recorder's
+    receive time for the spool speed (std_msgs/Float64 has no header); the same clock as
+    :attr:`Streams.t`.
     """
 
     twist_t: np.ndarray
@@ -329,8 +330,8 @@ class FlightInputs:
     def start_s(self) -> float:
         """Time of the first stamped input or spool speed.
 
-        The labels' receive times are left out: a recorder on /clock stamps a latched label it got
-        before its first clock message with 0.
+        The labels are left out: in older bags they carry receive times, and a recorder on /clock
+        stamps a latched label it got before its first clock message with 0.
         """
         firsts = [float(a[0]) for a in (self.twist_t, self.speed_t, self.load_t) if len(a)]
         return min(firsts) if firsts else math.inf
@@ -350,7 +351,9 @@ def _flight_inputs(raw: list) -> FlightInputs:
             sp.append((log_ns * 1e-9, msg.data))
         elif topic == LOAD_TOPIC:
             lf.append((_stamp(msg.header), msg.vector.x, msg.vector.y, msg.vector.z))
-        else:
+        elif hasattr(msg, 'header'):  # rotor_vib_msgs/ManeuverLabel: stamped when it began
+            mv.append((_stamp(msg.header), msg.label))
+        else:  # std_msgs/String of bags before it: the recorder's receive time
             mv.append((log_ns * 1e-9, msg.data))
     tw = np.array(sorted(tw)).reshape(-1, 7)
     sp = np.array(sorted(sp)).reshape(-1, 2)

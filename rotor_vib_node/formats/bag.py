@@ -42,7 +42,7 @@ TOPICS = {
     '/aircraft/load_factor': 'geometry_msgs/msg/Vector3Stamped',
     '/aircraft/accel': 'geometry_msgs/msg/AccelStamped',
     '/aircraft/attitude': 'geometry_msgs/msg/QuaternionStamped',
-    '/aircraft/maneuver': 'std_msgs/msg/String',
+    '/aircraft/maneuver': 'rotor_vib_msgs/msg/ManeuverLabel',
 }
 SENSOR_INPUTS = {
     '/aircraft/twist',
@@ -53,6 +53,32 @@ SENSOR_INPUTS = {
 }
 # reliable + transient local: a late subscriber gets the current value
 LATCHED = {'/aircraft/maneuver', '/rotor/fault_state', '/rotor/sensor_config'}
+
+
+# custom_data keys -> the MCAP metadata record (and its key) they are shown in
+RECORD_KEYS = {
+    'rotor_file': ('rotor', 'file'),
+    'rotor_yaml': ('rotor', 'yaml'),
+    'casing_model': ('rotor', 'casing_model'),
+    'sensors_yaml': ('sensors', 'yaml'),
+    'sensor_rate_hz': ('sensors', 'rate_hz'),
+    'faults_yaml': ('faults', 'yaml'),
+    'faults': ('faults', 'faults'),
+}
+
+
+def metadata_records(custom_data: dict[str, str]) -> dict[str, dict[str, str]]:
+    """Return the MCAP metadata records of a bag's custom data.
+
+    ``rotor`` (its file, YAML, casing model), ``sensors`` (the sensor set's YAML and rate),
+    ``faults`` (their YAML and a one-line list) and ``rotor_vib`` (the rest: version, scenario,
+    steps, rates), each present when the custom data has something for it.
+    """
+    records: dict[str, dict[str, str]] = {}
+    for key, value in custom_data.items():
+        name, field = RECORD_KEYS.get(key, ('rotor_vib', key))
+        records.setdefault(name, {})[field] = str(value)
+    return records
 
 
 def qos_profile(reliable: bool, transient_local: bool = False) -> dict:
@@ -117,6 +143,7 @@ class BagWriter:
         split_duration_s: float = 0.0,
         metadata_period_s: float = 1.0,
         reliable: dict[str, bool] | None = None,
+        metadata_records: dict[str, dict[str, str]] | None = None,
     ):
         self.path = Path(path)
         if self.path.exists():
@@ -131,6 +158,12 @@ class BagWriter:
         self.topics = dict(topics or TOPICS)
         self.reliable = {t: (reliable or {}).get(t, t not in SENSOR_INPUTS) for t in self.topics}
         self.custom = {k: str(v) for k, v in (custom_data or {}).items()}
+        # MCAP metadata records (name -> key/value strings), in every file: what a viewer that
+        # reads the MCAP and not metadata.yaml (Foxglove) shows of the bag's making
+        self.records = {
+            str(n): {str(k): str(v) for k, v in r.items()}
+            for n, r in (metadata_records or {}).items()
+        }
         self.store = typestore()
         self.split_size = int(split_size_bytes)
         self.split_duration_ns = int(split_duration_s * 1e9)
@@ -152,6 +185,8 @@ class BagWriter:
             raise RotorVibError(f'{self.path / name}: cannot create ({err.strerror})') from None
         self._writer = Writer(self._file, compression=CompressionType.ZSTD)
         self._writer.start(profile='ros2', library='rotor_vib')
+        for record, data in self.records.items():
+            self._writer.add_metadata(record, data)
         self._channels = {}
         for topic, msgtype in self.topics.items():
             text, _ = self.store.generate_msgdef(msgtype, ros_version=2)

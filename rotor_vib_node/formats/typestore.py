@@ -19,6 +19,10 @@ OUR_TYPES = (
     'Fault',
     'FaultState',
     'SensorBatch',
+    'SensorChannel',
+    'Spectrum',
+    'Orbit',
+    'ManeuverLabel',
 )
 
 

@@ -18,8 +18,8 @@ A JSBSim aircraft flying a maneuver script, published over DDS.
   specific force in m/s^2 (what an accelerometer at the CG reads: JSBSim's load factors times
   9.80665), ``angular`` the body angular acceleration in rad/s^2; the node takes its maneuver loads
   from it (gravity, thrust, drag, the load factor pulled, the Euler terms of a roll onset);
-* ``aircraft/maneuver`` (std_msgs/String, reliable, transient local): the label of the current
-  script command, on change;
+* ``aircraft/maneuver`` (rotor_vib_msgs/ManeuverLabel, reliable, transient local): the label of
+  the current script command, on change, stamped as the samples it starts with;
 * ``/clock`` (rosgraph_msgs/Clock) when ``real_time_factor`` is not 1 (or ``publish_clock: true``):
   the flight's simulated time, which the node and recorder follow with ``use_sim_time:=true``. The
   stamps of everything above are then simulated time; otherwise they are the wall-clock ROS time.
@@ -49,7 +49,8 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, qos_profile_sensor_data, QoSProfile, ReliabilityPolicy
 from rclpy.time import Time
 from rosgraph_msgs.msg import Clock as ClockMsg
-from std_msgs.msg import Float64, String
+from rotor_vib_msgs.msg import ManeuverLabel
+from std_msgs.msg import Float64
 
 from .diagnostics import bridge_health, DiagnosticsPublisher
 from ..flight import frames
@@ -154,7 +155,7 @@ class FlightSimBridge(Node):
         self.attitude_pub = self.create_publisher(
             QuaternionStamped, 'aircraft/attitude', qos_profile_sensor_data
         )
-        self.maneuver_pub = self.create_publisher(String, 'aircraft/maneuver', MANEUVER_QOS)
+        self.maneuver_pub = self.create_publisher(ManeuverLabel, 'aircraft/maneuver', MANEUVER_QOS)
         self.clock_pub = (
             self.create_publisher(ClockMsg, '/clock', 10) if p['publish_clock'] else None
         )
@@ -279,7 +280,9 @@ class FlightSimBridge(Node):
         self.attitude_pub.publish(att)
         if s.label != self._label:
             self._label = s.label
-            self.maneuver_pub.publish(String(data=s.label))
+            label = ManeuverLabel(label=s.label)
+            label.header.stamp, label.header.frame_id = stamp, p['body_frame_id']
+            self.maneuver_pub.publish(label)
             self.get_logger().info(f't = {s.t_s:.2f} s: {s.label}')
         while self._faults and self._faults[0].t_s <= s.t_s + 1e-9:
             self._inject(self._faults.pop(0), s.t_s)

@@ -11,12 +11,13 @@ Pacing. A timer every ``publish_period_s`` (ROS clock: wall time, or ``/clock`` 
 integrates exactly the simulated time that has elapsed since the last tick, in fixed internal
 steps, and publishes the completed output samples as one BearingDisplacement and one DiskOrbit
 batch. If the computation falls behind, the backlog is caught up over the next ticks, at most three
-periods' worth per tick (those steps are late: computed after their deadline, counted in
-RotorStatus.late_steps); a backlog beyond ``MAX_CATCHUP_S`` (0.5 s) is skipped: the state is
-carried over, the output stream restarts with a jump in ``first_sample_index``, and the skipped
-steps are counted in RotorStatus.dropped_steps. The executor is never blocked for long. A clock
-that jumps backwards (a simulator restarted or rewound) resets the state, says so, and counts it in
-RotorStatus.state_resets and starts the inputs afresh.
+periods' worth per tick (steps computed more than a period after their due tick are late, counted
+in RotorStatus.late_steps: ``status.late_step_count``; timer jitter is not); a backlog beyond
+``MAX_CATCHUP_S`` (0.5 s) is skipped: the state is carried over, the output stream restarts with
+a jump in ``first_sample_index``, and the skipped steps are counted in RotorStatus.dropped_steps.
+The executor is never blocked for long. A clock that jumps backwards (a simulator restarted or
+rewound) resets the state, says so, and counts it in RotorStatus.state_resets and starts the
+inputs afresh.
 
 Start-up. The node joins the graph, answers its parameter services and publishes its status at
 once; its simulation is prepared in a thread meanwhile (:mod:`rotor_vib_node.solver.preparation`:
@@ -73,7 +74,7 @@ from ..live_inputs import LiveInputs
 from ..node_setup import node_setup, node_simulation
 from ..params import DEFAULTS, NodeParams, validate_node_params
 from ..solver.preparation import Preparation
-from ..status import StatusPeriod
+from ..status import late_step_count, StatusPeriod
 from ..units import RAD_S_PER_RPM
 
 NODE_NAME = 'rotor_vib_node'
@@ -308,11 +309,13 @@ class RotorVibNode(Node):
             n = int(((now - self._origin) - sim.state.t) / sim.h + 1e-9)
         if n <= 0:
             return
-        if n > period_n:
-            self.counters['late_steps'] += n - period_n
-            # catch up over several ticks: at most three periods' worth per tick, so that the
-            # executor (inputs, parameters, status) is never held for long
-            n = min(n, 3 * period_n)
+        # catch up over several ticks: at most three periods' worth per tick, so that the
+        # executor (inputs, parameters, status) is never held for long
+        n = min(n, 3 * period_n)
+        backlog = (now - self._origin) - sim.state.t
+        self.counters['late_steps'] += late_step_count(
+            backlog, n, sim.h, self.params.publish_period_s
+        )
         try:
             bb, db = sim.run_steps(n)
         except RotorVibError as err:

@@ -24,7 +24,7 @@ from .diagnostics import DiagnosticsPublisher, recorder_health
 from .runner import hold_start_up_interrupts, run
 from .. import __version__
 from ..errors import ConfigError, RotorVibError
-from ..formats.bag import BagWriter, LATCHED, SENSOR_INPUTS, TOPICS
+from ..formats.bag import BagWriter, LATCHED, metadata_records, SENSOR_INPUTS, TOPICS
 
 NODE_NAME = 'rotor_vib_recorder'
 SENSOR_QOS = QoSProfile(
@@ -89,6 +89,7 @@ class Recorder(Node):
             split_size_bytes=int(split_mb * 2**20),
             split_duration_s=split_s,
             metadata_period_s=float(self.get_parameter('metadata_period_s').value),
+            metadata_records=metadata_records(custom),
         )
         self.bag.__enter__()
         self.received = dict.fromkeys(topics, 0)
