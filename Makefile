@@ -12,6 +12,9 @@ BUILD  := build/msg_defs
 STAMP_DEPS := $(VENV)/.stamp-deps
 STAMP_MSGS := $(VENV)/.stamp-msgs
 STAMP_PKG  := $(VENV)/.stamp-pkg
+# Foxglove's own client libraries (Node.js) the tests check the live view and the bags with
+FOXGLOVE_CLIENT := tools/foxglove_client
+STAMP_NPM  := $(FOXGLOVE_CLIENT)/node_modules/.stamp
 MSG_SOURCES := msg_defs/CMakeLists.txt msg_defs/package.xml $(wildcard msg_defs/msg/*.msg) $(wildcard msg_defs/srv/*.srv)
 
 .PHONY: help setup demo test test-offline test-stress lint docs clean distclean
@@ -26,7 +29,12 @@ help:
 	@echo "make setup  create .venv with ROS 2 Jazzy wheels, build rotor_vib_msgs, install rotor_vib_node"
 	@echo "make clean  remove build products (keeps .venv)"
 
-setup: $(STAMP_PKG)
+setup: $(STAMP_PKG) $(STAMP_NPM)
+
+$(STAMP_NPM): $(FOXGLOVE_CLIENT)/package.json $(FOXGLOVE_CLIENT)/package-lock.json
+	@command -v npm >/dev/null || { echo "make setup: npm not found; the Foxglove checks need Node.js (apt-get install nodejs npm)" >&2; exit 1; }
+	cd $(FOXGLOVE_CLIENT) && npm ci --no-audit --no-fund --loglevel=error
+	touch $@
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -65,6 +73,7 @@ $(STAMP_PKG): $(STAMP_MSGS) setup.py setup.cfg package.xml resource/rotor_vib_no
 	ln -sfn ../../bin/rotor_vib_node $(VENV)/lib/rotor_vib_node/rotor_vib_node
 	ln -sfn ../../bin/rotor_vib_recorder $(VENV)/lib/rotor_vib_node/rotor_vib_recorder
 	ln -sfn ../../bin/flight_sim_bridge $(VENV)/lib/rotor_vib_node/flight_sim_bridge
+	ln -sfn ../../bin/rotor_vib_foxglove $(VENV)/lib/rotor_vib_node/rotor_vib_foxglove
 	$(PY) tools/venv_ament_prefix.py
 	$(PY) -c "import rclpy, jsbsim, rotor_vib_msgs.msg, rotor_vib_node"
 	touch $@

@@ -50,6 +50,7 @@ setup(
             'rotor_vib_node = rotor_vib_node.ros.entry:rotor_vib_node',
             'rotor_vib_recorder = rotor_vib_node.ros.entry:rotor_vib_recorder',
             'flight_sim_bridge = rotor_vib_node.ros.entry:flight_sim_bridge',
+            'rotor_vib_foxglove = rotor_vib_node.ros.entry:rotor_vib_foxglove',
             'rotor-vib = rotor_vib_node.cli:main',
         ],
     },

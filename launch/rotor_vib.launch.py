@@ -66,6 +66,24 @@ def generate_launch_description():
                 default_value='1.0',
                 description='simulated seconds per wall second of the bridge',
             ),
+            DeclareLaunchArgument(
+                'foxglove',
+                default_value='false',
+                description='also serve the topics live to Foxglove (rotor_vib_foxglove)',
+            ),
+            DeclareLaunchArgument(
+                'foxglove_host',
+                default_value='127.0.0.1',
+                description='address the Foxglove WebSocket binds to (others: reachable from afar)',
+            ),
+            DeclareLaunchArgument(
+                'foxglove_port', default_value='8765', description='Foxglove WebSocket port'
+            ),
+            DeclareLaunchArgument(
+                'foxglove_allow_writes',
+                default_value='false',
+                description='let Foxglove clients call set_faults and set parameters',
+            ),
             Node(
                 package=PACKAGE,
                 executable='rotor_vib_node',
@@ -100,6 +118,25 @@ def generate_launch_description():
                     }
                 ],
                 condition=IfCondition(LaunchConfiguration('flight')),
+            ),
+            Node(
+                package=PACKAGE,
+                executable='rotor_vib_foxglove',
+                name='rotor_vib_foxglove',
+                output='screen',
+                parameters=[
+                    {
+                        'host': LaunchConfiguration('foxglove_host'),
+                        'port': PythonExpression(['int(', LaunchConfiguration('foxglove_port'),
+                                                  ')']),
+                        'allow_writes': PythonExpression(
+                            ["'", LaunchConfiguration('foxglove_allow_writes'),
+                             "'.lower() == 'true'"]
+                        ),
+                        'use_sim_time': use_sim_time,
+                    }
+                ],
+                condition=IfCondition(LaunchConfiguration('foxglove')),
             ),
         ]
     )

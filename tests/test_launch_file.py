@@ -74,6 +74,7 @@ def test_launch_file_starts_the_packaged_node(description):
         'rotor_vib_node',
         'rotor_vib_recorder',
         'flight_sim_bridge',
+        'rotor_vib_foxglove',
     ]
     for n in nodes:
         assert n.kwargs['package'] == 'rotor_vib_node'

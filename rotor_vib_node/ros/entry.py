@@ -52,3 +52,8 @@ def rotor_vib_recorder() -> None:
 def flight_sim_bridge() -> None:
     """``ros2 run rotor_vib_node flight_sim_bridge`` (:mod:`rotor_vib_node.ros.bridge`)."""
     _run('rotor_vib_node.ros.bridge')
+
+
+def rotor_vib_foxglove() -> None:
+    """``ros2 run rotor_vib_node rotor_vib_foxglove`` (:mod:`rotor_vib_node.ros.foxglove_live`)."""
+    _run('rotor_vib_node.ros.foxglove_live')
