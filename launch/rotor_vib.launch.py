@@ -74,7 +74,7 @@ def generate_launch_description():
             DeclareLaunchArgument(
                 'foxglove_host',
                 default_value='127.0.0.1',
-                description='address the Foxglove WebSocket binds to (others: reachable from afar)',
+                description='address the Foxglove WebSocket binds to (127.0.0.1: this machine)',
             ),
             DeclareLaunchArgument(
                 'foxglove_port', default_value='8765', description='Foxglove WebSocket port'
