@@ -36,6 +36,7 @@ setup(
         ('share/' + PACKAGE, ['package.xml']),
     ]
     + share_tree('config', '*.yaml')
+    + share_tree('config', '*.json')
     + share_tree('launch', '*.launch.py'),
     install_requires=['setuptools'],
     zip_safe=True,

@@ -149,3 +149,42 @@ def test_a_simulate_bag_holds_its_configuration_and_the_viewer_topics(sensor_bag
     disks = per_topic['/rotor/disk_orbit']
     nd = len(disks[0].disk_names)
     np.testing.assert_array_equal(orbit[3].x, np.asarray(disks[3].x)[0::nd])
+
+
+def _mosaic_panels(node) -> list[str]:
+    """Return the panel ids of a Foxglove layout's mosaic tree."""
+    if isinstance(node, str):
+        return [node]
+    return _mosaic_panels(node['first']) + _mosaic_panels(node['second'])
+
+
+def test_the_shipped_foxglove_layout_opens_a_simulate_bag_with_every_panel_filled(sensor_bag):
+    """Read as Foxglove reads it: @mcap/core, @mcap/support, rosmsg2-serialization (Node.js)."""
+    import json
+    import shutil
+    import subprocess
+
+    from conftest import REPO
+
+    client = REPO / 'tools' / 'foxglove_client'
+    layout_file = REPO / 'config' / 'foxglove' / 'rotor_vib.json'
+    layout = json.loads(layout_file.read_text())
+    assert sorted(_mosaic_panels(layout['layout'])) == sorted(layout['configById'])
+    node = shutil.which('node')
+    assert node, 'Node.js is needed (make setup says how)'
+    r = subprocess.run([node, str(client / 'check_bag.js'), str(layout_file),
+                        *map(str, sorted(sensor_bag.glob('*.mcap')))],
+                       capture_output=True, text=True, timeout=300, cwd=client)
+    assert r.returncode == 0, r.stderr[-3000:]
+    seen = json.loads(r.stdout)
+    assert {'rotor', 'sensors', 'rotor_vib'} <= set(seen['metadata'])
+    assert 'layers' in seen['metadata']['rotor']['yaml']
+    assert seen['schemas']['/rotor/view/orbit/disk1'] == 'rotor_vib_msgs/msg/Orbit'
+    for panel, paths in seen['panels'].items():
+        assert paths, panel
+        for p in paths:
+            assert p['messages'] > 0 and p['values'] > 0, (panel, p)
+            if panel.startswith('Plot!'):
+                assert p['numeric'], (panel, p)
+        if layout['configById'][panel].get('xAxisVal') == 'custom':  # y against x: same length
+            assert paths[0]['values'] == paths[-1]['values'], (panel, paths)
