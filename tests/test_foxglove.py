@@ -89,6 +89,7 @@ def stop(proc, log) -> str:
     code, _, _ = stop_process(proc)
     text = log.read_text()
     assert code == 0 and 'Traceback' not in text, text[-3000:]
+    assert 'Callback failed' not in text, text[-3000:]  # the SDK's report of a listener error
     return text
 
 
@@ -96,8 +97,10 @@ def check_every_channel(seen: dict) -> None:
     channels = seen['channels']
     missing = [t for t in EXPECTED if t not in channels]
     assert not missing, (missing, sorted(channels))
+    assert seen['closed'] is None, seen['closed']  # the server did not drop the client
+    silent = {t: ch for t, ch in channels.items() if ch['error'] is not None or ch['count'] == 0}
+    assert not silent, (silent, {t: ch['count'] for t, ch in channels.items()}, seen['errors'])
     for topic, ch in channels.items():
-        assert ch['error'] is None and ch['count'] > 0, (topic, ch)
         assert (ch['encoding'], ch['schemaEncoding']) == ('cdr', 'ros2msg'), (topic, ch)
     assert channels['/rotor/view/spectrum/acc_left_y']['fields'] == [
         'header', 'name', 'unit', 'window_s', 'frequency', 'amplitude']

@@ -80,11 +80,9 @@ def test_launch_file_starts_the_packaged_node(description):
         assert n.kwargs['package'] == 'rotor_vib_node'
         assert n.kwargs['executable'] in set(console_scripts())
     assert 'condition' not in nodes[0].kwargs
-    assert [type(n.kwargs['condition']).__name__ for n in nodes[1:]] == [
-        'IfCondition',
-        'IfCondition',
-    ]
-    assert [n.kwargs['condition'].args[0].args[0] for n in nodes[1:]] == ['record', 'flight']
+    assert [type(n.kwargs['condition']).__name__ for n in nodes[1:]] == ['IfCondition'] * 3
+    assert [n.kwargs['condition'].args[0].args[0] for n in nodes[1:]] == [
+        'record', 'flight', 'foxglove']
     arguments = {
         e.args[0]: e.kwargs for e in entities if type(e).__name__ == 'DeclareLaunchArgument'
     }
@@ -93,6 +91,12 @@ def test_launch_file_starts_the_packaged_node(description):
     assert arguments['use_sim_time']['default_value'] in ('true', 'false')
     assert arguments['record']['default_value'] == 'false'
     assert arguments['flight']['default_value'] == 'false'
+    # the live view is off, local and read-only unless asked for
+    assert arguments['foxglove']['default_value'] == 'false'
+    assert arguments['foxglove_host']['default_value'] == '127.0.0.1'
+    assert arguments['foxglove_allow_writes']['default_value'] == 'false'
+    fox = nodes[3].kwargs['parameters'][0]
+    assert set(fox) == {'host', 'port', 'allow_writes', 'use_sim_time'}
     script = arguments['flight_script']['default_value']
     assert os.path.isfile(script) and script.endswith('config/flights/default.yaml')
     from rotor_vib_node.flight.script import load_flight_script

@@ -140,7 +140,18 @@ def ros_parameter(name: str, value):
     return Parameter(name, value=value).to_parameter_msg()
 
 
-class _Listener:
+def _listener_base():
+    """Return ``foxglove.ServerListener``: its methods are the callbacks the server calls.
+
+    The server calls every one of them (a listener without ``on_unsubscribe`` fails each
+    unsubscription), so the listener inherits the SDK's do-nothing defaults.
+    """
+    import foxglove
+
+    return foxglove.ServerListener
+
+
+class _Listener(_listener_base()):
     """The server's callbacks: latched topics replayed, parameters through the node's services.
 
     A client that subscribes to a latched topic (the ground truth, the sensor set) gets its last

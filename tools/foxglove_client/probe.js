@@ -20,6 +20,7 @@ const [url, seconds, actionsText] = process.argv.slice(2);
 const actions = actionsText ? JSON.parse(actionsText) : {};
 const out = {
   subprotocol: null, serverInfo: null, channels: {}, services: [], status: [], errors: [],
+  closed: null, started_ms: Date.now(),
   call: null, parameters: {}, setParameters: null,
 };
 const readers = new Map();
@@ -45,6 +46,9 @@ function maybeDone() {
 setTimeout(finish, Number(seconds) * 1000);
 
 client.on('error', (e) => out.errors.push(String(e && e.message ? e.message : e)));
+client.on('close', (e) => {
+  out.closed = { code: e.code, reason: String(e.reason || ''), after_ms: Date.now() - out.started_ms };
+});
 client.on('serverInfo', (info) => {
   out.serverInfo = { name: info.name, capabilities: info.capabilities,
                      supportedEncodings: info.supportedEncodings || [] };
@@ -87,6 +91,7 @@ client.on('message', ({ subscriptionId, data }) => {
     const msg = r.reader.readMessage(new Uint8Array(data.buffer, data.byteOffset,
                                                     data.byteLength));
     entry.count += 1;
+    if (entry.count === 1) entry.first_ms = Date.now() - out.started_ms;
     if (entry.fields === null) entry.fields = Object.keys(msg);
     if (r.topic === '/rotor/status' && entry.count === 1) entry.spool_speed_rpm = msg.spool_speed_rpm;
   } catch (e) {
