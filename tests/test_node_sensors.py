@@ -71,6 +71,17 @@ def test_the_node_publishes_the_sensor_set_of_its_parameters(ros_context, tmp_pa
     assert counts['/rotor/sensor_config'] == (1, 1), counts
     assert counts['/rotor/sensors'][0] == counts['/rotor/sensors'][1] > 0, counts
     recorded = read_streams(bag).sensors
+    # what Foxglove shows of the bag: MCAP metadata records of the rotor and the sensor set
+    from mcap.reader import make_reader
+    import yaml
+
+    records = {}
+    for path in sorted(bag.glob('*.mcap')):
+        with open(path, 'rb') as handle:
+            records.update({m.name: dict(m.metadata) for m in make_reader(handle).iter_metadata()})
+    assert {'rotor', 'rotor_vib', 'sensors', 'faults'} <= set(records), sorted(records)
+    assert yaml.safe_load(records['sensors']['yaml'])['channels'][0]['name'] == 'acc_left_y'
+    assert records['faults']['faults'] == 'none'
     assert recorded.names == list(got[0].channel_names)
     assert recorded.channel_config('prox_left_y')['angle_deg'] == 135
     names = list(got[0].channel_names)

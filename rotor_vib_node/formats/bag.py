@@ -222,6 +222,15 @@ class BagWriter:
         return self
 
     # ------------------------------------------------------------------ writing
+    def add_metadata(self, name: str, data: dict[str, str]) -> None:
+        """Write an MCAP metadata record now (and into every later split file)."""
+        record = {str(k): str(v) for k, v in data.items()}
+        self.records[str(name)] = record
+        try:
+            self._writer.add_metadata(str(name), record)
+        except OSError as err:
+            raise RotorVibError(f'{self.path}: writing failed ({err.strerror})') from None
+
     def write(self, topic: str, msg, stamp_ns: int) -> None:
         """Write a message object.
 

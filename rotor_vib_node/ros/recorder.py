@@ -4,7 +4,8 @@
 chosen topics (default: the node's outputs and inputs) and writes the raw serialized messages from
 the subscriptions, without decoding, to a bag (:class:`rotor_vib_node.formats.bag.BagWriter`:
 crash-safe, split by size or duration on request). The rotor YAML and the software version go into
-the bag's ``custom_data``. SIGINT and SIGTERM close the bag losing nothing; the log reports
+the bag's ``custom_data`` and MCAP metadata records (``rotor``, ``rotor_vib``), the sensor set and
+the faults as they arrive into records ``sensors`` and ``faults``. SIGINT and SIGTERM close the bag losing nothing; the log reports
 messages received and written per topic. An unwritable or full destination is an error with exit
 code 2, not a silent stop.
 """
@@ -27,6 +28,8 @@ from ..errors import ConfigError, RotorVibError
 from ..formats.bag import BagWriter, LATCHED, metadata_records, SENSOR_INPUTS, TOPICS
 
 NODE_NAME = 'rotor_vib_recorder'
+# latched topics whose content also goes into MCAP metadata records
+RECORDED_CONFIGURATION = ('/rotor/sensor_config', '/rotor/fault_state')
 SENSOR_QOS = QoSProfile(
     depth=1000, reliability=ReliabilityPolicy.BEST_EFFORT, durability=DurabilityPolicy.VOLATILE
 )
@@ -93,6 +96,7 @@ class Recorder(Node):
         )
         self.bag.__enter__()
         self.received = dict.fromkeys(topics, 0)
+        self._faults_recorded = None  # the faults of the last 'faults' metadata record
         self.failed: str | None = None
         for topic in topics:
             # sensor inputs are best effort (what their publishers offer) with a deep queue, so
@@ -139,11 +143,33 @@ class Recorder(Node):
                 return
             try:
                 self.bag.write_raw(topic, data, self.get_clock().now().nanoseconds)
+                if topic in RECORDED_CONFIGURATION:
+                    self._record_configuration(topic, data)
             except RotorVibError as err:
                 self.failed = str(err)
                 raise
 
         return on_message
+
+    def _record_configuration(self, topic: str, data: bytes) -> None:
+        """Put a latched configuration into an MCAP metadata record (what Foxglove shows).
+
+        The sensor set's YAML (``sensors``), and the faults set whenever they change
+        (``faults``: names, types, locations, and the simulated time of the change).
+        """
+        from rclpy.serialization import deserialize_message
+        from rotor_vib_msgs.msg import FaultState
+        from std_msgs.msg import String
+
+        if topic == '/rotor/sensor_config':
+            self.bag.add_metadata('sensors', {'yaml': deserialize_message(data, String).data})
+            return
+        msg = deserialize_message(data, FaultState)
+        faults = ', '.join(f'{f.name} ({f.type}, {f.location})' for f in msg.faults) or 'none'
+        if faults != self._faults_recorded:
+            self._faults_recorded = faults
+            stamp = msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
+            self.bag.add_metadata('faults', {'faults': faults, 'since_s': f'{stamp:.6f}'})
 
     def finish(self) -> str:
         """Close the bag; return the line that reports received and written counts."""
