@@ -5,9 +5,9 @@ chosen topics (default: the node's outputs and inputs) and writes the raw serial
 the subscriptions, without decoding, to a bag (:class:`rotor_vib_node.formats.bag.BagWriter`:
 crash-safe, split by size or duration on request). The rotor YAML and the software version go into
 the bag's ``custom_data`` and MCAP metadata records (``rotor``, ``rotor_vib``), the sensor set and
-the faults as they arrive into records ``sensors`` and ``faults``. SIGINT and SIGTERM close the bag losing nothing; the log reports
-messages received and written per topic. An unwritable or full destination is an error with exit
-code 2, not a silent stop.
+the faults as they arrive into records ``sensors`` and ``faults``. SIGINT and SIGTERM close the bag
+losing nothing; the log reports messages received and written per topic. An unwritable or full
+destination is an error with exit code 2, not a silent stop.
 """
 
 from __future__ import annotations
