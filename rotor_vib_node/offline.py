@@ -86,7 +86,7 @@ def simulate_to_bag(
     ``progress(n)`` as steps are done.
     """
     from .formats.bag import BagWriter, metadata_records, TOPICS
-    from .formats.views import view_topics
+    from .analysis.views import view_topics
 
     duration = sc.duration_s if duration_s is None else duration_s
     if not duration > 0:
@@ -158,7 +158,7 @@ class _BagRecording:
     """What ``simulate`` writes into its bag as the simulation runs: topic by topic."""
 
     def __init__(self, bag, sim: Simulation, prof: Profiles, frame_id: str, wall0: float):
-        from .formats.views import SpectrumView
+        from .analysis.views import SpectrumView
         from .status import StatusPeriod
 
         self.bag, self.sim, self.prof, self.frame_id = bag, sim, prof, frame_id
@@ -233,7 +233,7 @@ class _BagRecording:
         """Write one output batch (bearings, disks) and the sensor batches completed with it."""
         from .formats import conversions as conv
 
-        from .formats.views import orbit_msgs
+        from .analysis.views import orbit_msgs
 
         ns = _ns(bb.start_time_s)
         self.bag.write('/rotor/bearing_displacement', conv.bearing_msg(bb, self.frame_id), ns)
@@ -248,7 +248,7 @@ class _BagRecording:
         """Write the sensor batches completed so far."""
         from .formats import conversions as conv
 
-        from .formats.views import sensor_channel_msgs
+        from .analysis.views import sensor_channel_msgs
 
         for sb in self.sim.take_sensor_batches():
             ns = _ns(sb.start_time_s)

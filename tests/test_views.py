@@ -1,16 +1,16 @@
-"""The viewer topics (formats/views.py), the late-step count, and what a simulate bag carries.
+"""The viewer topics (analysis/views.py), the late-step count, and what a simulate bag carries.
 
-A channel's waveform and a disk's orbit repeat the batch's values; a spectrum reads a sine's
-amplitude at its line; the spectra come every period from the latest window; late steps count
-only what is more than a period past its tick; a ``simulate`` bag has its configuration latched
+A channel's waveform and a disk's orbit repeat the batch's values; the spectra come every period
+from the latest window; late steps count only what is more than a period past its tick; a ``simulate`` bag has its configuration latched
 and in MCAP metadata records, and the viewer topics beside the batches.
 """
 
 from bags import simulate_bag
 import numpy as np
 import pytest
+from rotor_vib_node.analysis import views
+from rotor_vib_node.analysis.signals import amplitude_spectrum
 from rotor_vib_node.batches import DiskBatch, SensorBatch
-from rotor_vib_node.formats import views
 from rotor_vib_node.status import late_step_count
 
 FS = 25600.0
@@ -42,17 +42,6 @@ def test_channel_and_orbit_messages_repeat_the_batch():
         np.testing.assert_array_equal(np.asarray(msg.y), xy[:, d, 1])
 
 
-def test_amplitude_spectrum_reads_a_sines_amplitude_at_its_line():
-    n, fs = 4096, FS
-    f = 40 * fs / n  # on a bin
-    x = 2.5 * np.sin(2 * np.pi * f * np.arange(n) / fs) + 1.0  # and an offset, removed
-    freq, amp = views.amplitude_spectrum(x, 1.0 / fs)
-    k = int(np.argmax(amp))
-    assert freq[k] == pytest.approx(f)
-    assert amp[k] == pytest.approx(2.5, rel=1e-6)  # numpy's Hann is the symmetric one
-    assert amp[0] < 1e-6  # the offset of 1.0 gone (only the sine's leakage)
-
-
 def test_spectra_come_every_period_from_the_latest_window():
     view = views.SpectrumView('rotor')
     n_win = views.spectrum_window(1.0 / FS)
@@ -73,7 +62,7 @@ def test_spectra_come_every_period_from_the_latest_window():
     for msg, d in zip(acc, due):
         stamp = msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
         assert stamp == pytest.approx((d - 1) / FS, abs=1e-9)
-        _, expected = views.amplitude_spectrum(signal[d - n_win: d, 0], 1.0 / FS)
+        _, expected = amplitude_spectrum(signal[d - n_win: d, 0], FS)
         np.testing.assert_allclose(np.asarray(msg.amplitude), expected, rtol=1e-12, atol=1e-15)
     # a gap starts the window afresh: the next spectrum a whole window after it
     after_gap = 10 * len(signal)

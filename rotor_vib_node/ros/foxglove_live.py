@@ -5,7 +5,7 @@ rotor_vib.launch.py foxglove:=true``) serves the Foxglove WebSocket protocol wit
 (``foxglove-sdk``) on ``ws://127.0.0.1:8765``: every topic of the node, its inputs and
 ``/diagnostics`` as it arrives (the serialized ROS 2 message, encoding ``cdr``, schema
 ``ros2msg``: what Foxglove decodes natively), and the viewer topics of
-:mod:`rotor_vib_node.formats.views` derived here from the batches (a channel's waveform, a disk's
+:mod:`rotor_vib_node.analysis.views` derived here from the batches (a channel's waveform, a disk's
 orbit, the spectra), so that the shipped layout (``config/foxglove/rotor_vib.json``) plots the
 orbit, the sensors, the speed and the diagnostics live.
 
@@ -271,10 +271,10 @@ class FoxgloveLive:
 
 
 class _ViewDeriver:
-    """The viewer topics of the batches that arrive (formats/views.py), serialized."""
+    """The viewer topics of the batches that arrive (analysis/views.py), serialized."""
 
     def __init__(self, frame_id: str):
-        from ..formats.views import SpectrumView
+        from ..analysis.views import SpectrumView
 
         self.frame_id = frame_id
         self.spectra = SpectrumView(frame_id)
@@ -285,7 +285,7 @@ class _ViewDeriver:
         from rotor_vib_msgs.msg import DiskOrbit, SensorBatch
 
         from ..formats import conversions as conv
-        from ..formats import views
+        from ..analysis import views
 
         if topic == '/rotor/sensors':
             batch = conv.sensor_batch(deserialize_message(bytes(data), SensorBatch))

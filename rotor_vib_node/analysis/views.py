@@ -11,7 +11,8 @@ accelerometer and probe over its latest samples:
 * ``/rotor/view/orbit/<disk>`` (rotor_vib_msgs/Orbit): the disk's x and y over a batch;
 * ``/rotor/view/spectrum/<channel>`` (rotor_vib_msgs/Spectrum): every ``SPECTRUM_PERIOD_S`` of
   sensor time, the Hann-windowed amplitude spectrum of the channel's latest ``window`` samples
-  (a power of two near ``SPECTRUM_WINDOW_S``).
+  (a power of two near ``SPECTRUM_WINDOW_S``;
+  :func:`~rotor_vib_node.analysis.signals.amplitude_spectrum`).
 
 Written by ``rotor-vib simulate`` into its bags and served live by ``rotor_vib_foxglove``, both
 from these functions; the values are the batches' own (tested).
@@ -24,8 +25,9 @@ import math
 import numpy as np
 from rotor_vib_msgs.msg import Orbit, SensorChannel, Spectrum
 
-from .conversions import float64_array, time_msg
+from .signals import amplitude_spectrum
 from ..batches import DiskBatch, SensorBatch
+from ..formats.conversions import float64_array, time_msg
 
 VIEW_PREFIX = '/rotor/view'
 SPECTRUM_KINDS = ('accelerometer', 'probe')  # the channels whose spectrum is published
@@ -88,17 +90,6 @@ def orbit_msgs(batch: DiskBatch, frame_id: str) -> list[tuple[str, Orbit]]:
     return out
 
 
-def amplitude_spectrum(x: np.ndarray, sample_period_s: float) -> tuple[np.ndarray, np.ndarray]:
-    """Return (frequency Hz, peak amplitude) of ``x`` with a Hann window, the mean removed.
-
-    Scaled so that a sine of amplitude A at a bin's frequency reads A: ``2 |X_k| / sum(w)``.
-    """
-    x = np.asarray(x, dtype=float)
-    w = np.hanning(len(x))
-    spec = np.abs(np.fft.rfft((x - x.mean()) * w)) * 2.0 / w.sum()
-    return np.fft.rfftfreq(len(x), sample_period_s), spec
-
-
 def spectrum_window(sample_period_s: float) -> int:
     """Return the spectrum window in samples: the power of two nearest SPECTRUM_WINDOW_S."""
     n = SPECTRUM_WINDOW_S / sample_period_s
@@ -146,7 +137,7 @@ class SpectrumView:
                  t_last_s: float) -> list[tuple[str, Spectrum]]:
         out = []
         for j, c in enumerate(cols):
-            freq, amp = amplitude_spectrum(window[:, j], batch.sample_period_s)
+            freq, amp = amplitude_spectrum(window[:, j], 1.0 / batch.sample_period_s)
             msg = Spectrum()
             msg.header.stamp = time_msg(t_last_s)
             msg.header.frame_id = self.frame_id
