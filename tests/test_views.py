@@ -1,8 +1,9 @@
 """The viewer topics (analysis/views.py), the late-step count, and what a simulate bag carries.
 
 A channel's waveform and a disk's orbit repeat the batch's values; the spectra come every period
-from the latest window; late steps count only what is more than a period past its tick; a ``simulate`` bag has its configuration latched
-and in MCAP metadata records, and the viewer topics beside the batches.
+from the latest window; late steps count only what is more than a period past its tick; a
+``simulate`` bag has its configuration latched and in MCAP metadata records, and the viewer
+topics beside the batches.
 """
 
 from bags import simulate_bag
