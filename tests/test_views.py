@@ -178,3 +178,18 @@ def test_the_shipped_foxglove_layout_opens_a_simulate_bag_with_every_panel_fille
                 assert p['numeric'], (panel, p)
         if layout['configById'][panel].get('xAxisVal') == 'custom':  # y against x: same length
             assert paths[0]['values'] == paths[-1]['values'], (panel, paths)
+
+
+def test_metadata_records_group_the_custom_data():
+    from rotor_vib_node.formats.bag import metadata_records
+
+    custom = {'rotor_vib_version': '0.1.0', 'rotor_file': 'r.yaml', 'rotor_yaml': 'name: r',
+              'sensors_yaml': 'rate_hz: 25600', 'sensor_rate_hz': '25600.0',
+              'faults_yaml': '- {type: rub}', 'faults': 'rub@disk1 (rub, disk1)',
+              'internal_step_s': '2e-05'}
+    assert metadata_records(custom) == {
+        'rotor_vib': {'rotor_vib_version': '0.1.0', 'internal_step_s': '2e-05'},
+        'rotor': {'file': 'r.yaml', 'yaml': 'name: r'},
+        'sensors': {'yaml': 'rate_hz: 25600', 'rate_hz': '25600.0'},
+        'faults': {'yaml': '- {type: rub}', 'faults': 'rub@disk1 (rub, disk1)'},
+    }
