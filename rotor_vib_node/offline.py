@@ -56,6 +56,7 @@ def build_simulation(sc: Scenario, profiles: Profiles | None = None, model=None)
                 origin_offset_m=body_to_rotor(sc.origin_offset_body_m),
                 settings=sc.solver,
                 unbalance_scale=sc.unbalance_scale,
+                cutoff_hz=sc.cutoff_hz,
                 fault_elements=fault_elements(sc.faults, sc.source, model),
                 fault_cracks=fault_cracks(sc.faults, sc.source, model),
             ),

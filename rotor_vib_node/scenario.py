@@ -15,6 +15,7 @@ Schema (times in s, speeds in rpm at this edge; body-frame vectors in REP-103 ax
       gravity: false                      # true: gravity along -z of the body (level attitude)
       origin_offset_m: [0, 0, 0]          # rotor origin from the centre of rotation, body frame
     solver: {gamma: 0.5, beta: 0.25, max_iterations: 12, max_halvings: 4, engine: reduced}
+                                          # and cutoff_hz: the reduced model's (default 10 kHz)
     unbalance_scale: 1.0                  # multiplies the rotor's unbalance (0: a balanced rotor)
     faults:                               # optional: model/faults (types, fields, growth laws)
       - {type: outer_race_spall, location: left, width_mm: 1.0, depth_mm: 0.02, onset_s: 0.5}
@@ -89,6 +90,7 @@ class Scenario:
     solver: SolverSettings = field(default_factory=SolverSettings)
     unbalance_scale: float = 1.0
     engine: str = 'reduced'  # reduced | full | reference (solver/simulation.py)
+    cutoff_hz: float | None = None  # the reduced model's cut-off (None: solver/reduced.py's)
     faults: Any = None  # the scenario's ``faults`` list as parsed YAML (model.faults.parse_faults)
     sensors: Any = None  # its ``sensors`` mapping as parsed YAML (rotor_vib_node.sensors)
     casing_model: str | None = None  # overrides the rotor's (rigid | flexible)
@@ -232,6 +234,8 @@ def parse_scenario(data: Any, source: str = '<scenario>') -> Scenario:
             max_halvings=s.integer('max_halvings', 4, minimum=0, maximum=10),
         )
         sc.engine = s.text('engine', 'reduced', choices=('reduced', 'full', 'reference'))
+        if s.has('cutoff_hz'):
+            sc.cutoff_hz = s.number('cutoff_hz', positive=True, maximum=1e6)
         s.done()
         try:
             sc.solver.validate()

@@ -160,14 +160,17 @@ class _Listener(_listener_base()):
     and refuses parameter requests otherwise); ``forwarder`` None refuses them here too.
     """
 
-    def __init__(self, latched: dict, forwarder: _Forwarder | None):
+    def __init__(self, latched: dict, lock: threading.Lock, forwarder: _Forwarder | None):
         self.latched = latched  # topic -> (channel, last message)
+        self.lock = lock
         self.forwarder = forwarder
 
     def on_subscribe(self, client, channel) -> None:
-        last = self.latched.get(channel.topic)
-        if last is not None:
-            last[0].log(last[1])
+        # the SDK has registered the client's subscription when it calls this
+        with self.lock:
+            last = self.latched.get(channel.topic)
+            if last is not None:
+                last[0].log(last[1])
 
     def on_get_parameters(self, client, param_names, request_id=None):
         import foxglove
@@ -223,8 +226,9 @@ class FoxgloveLive:
             node.get_logger().warning(warning)
         self.channels: dict[str, object] = {}
         self.latched: dict[str, tuple] = {}
+        self.latched_lock = threading.Lock()
         forwarder = _Forwarder(node, node_name) if allow_writes else None
-        options = {'server_listener': _Listener(self.latched, forwarder)}
+        options = {'server_listener': _Listener(self.latched, self.latched_lock, forwarder)}
         if allow_writes:
             options.update(
                 capabilities=[foxglove.Capability.Services, foxglove.Capability.Parameters],
@@ -257,9 +261,15 @@ class FoxgloveLive:
         def on_message(data: bytes) -> None:
             now_ns = self.node.get_clock().now().nanoseconds
             channel = self._channel(topic, SERVED[topic])
-            channel.log(bytes(data), log_time=now_ns)
             if topic in LATCHED:
-                self.latched[topic] = (channel, bytes(data))
+                # kept before it is logged, under the lock the replay takes: a client whose
+                # subscription came before this log gets it from the log, one whose came after
+                # from the replay (never from neither; at worst twice)
+                with self.latched_lock:
+                    self.latched[topic] = (channel, bytes(data))
+                    channel.log(bytes(data), log_time=now_ns)
+            else:
+                channel.log(bytes(data), log_time=now_ns)
             for view_topic, msgtype, payload in self._views.derive(topic, data):
                 self._channel(view_topic, msgtype).log(payload, log_time=now_ns)
 

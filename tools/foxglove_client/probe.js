@@ -24,6 +24,7 @@ const out = {
   call: null, parameters: {}, setParameters: null,
 };
 const readers = new Map();
+const topicOfChannel = new Map();
 const expect = actions.expect || [];
 const pending = new Set(Object.keys(actions).filter((k) => k !== 'expect'));
 
@@ -45,6 +46,7 @@ function maybeDone() {
 
 setTimeout(finish, Number(seconds) * 1000);
 
+client.on('unadvertise', (ids) => { out.unadvertised = (out.unadvertised || []).concat(ids); });
 client.on('error', (e) => out.errors.push(String(e && e.message ? e.message : e)));
 client.on('close', (e) => {
   out.closed = { code: e.code, reason: String(e.reason || ''), after_ms: Date.now() - out.started_ms };
@@ -67,7 +69,10 @@ client.on('status', (s) => {
 client.on('advertise', (channels) => {
   for (const ch of channels) {
     const entry = { schemaName: ch.schemaName, encoding: ch.encoding,
-                    schemaEncoding: ch.schemaEncoding, count: 0, fields: null, error: null };
+                    schemaEncoding: ch.schemaEncoding, count: 0, received: 0, fields: null,
+                    error: null, channelId: ch.id, advertised: (out.channels[ch.topic] || {}).advertised || 0 };
+    entry.advertised += 1;
+    topicOfChannel.set(ch.id, ch.topic);
     out.channels[ch.topic] = entry;
     try {
       if (ch.encoding === 'cdr' && ch.schemaEncoding === 'ros2msg') {
@@ -84,7 +89,10 @@ client.on('advertise', (channels) => {
 });
 client.on('message', ({ subscriptionId, data }) => {
   // subscription ids are given in the order of the subscribe calls; find the channel by id
-  const r = readers.get(subscriptionIdToChannel.get(subscriptionId));
+  const channelId = subscriptionIdToChannel.get(subscriptionId);
+  const topic = topicOfChannel.get(channelId);
+  if (topic !== undefined) out.channels[topic].received += 1;
+  const r = readers.get(channelId);
   if (!r) return;
   const entry = out.channels[r.topic];
   try {
