@@ -99,9 +99,9 @@ def check_every_channel(seen: dict) -> None:
     assert not missing, (missing, sorted(channels))
     assert seen['closed'] is None, seen['closed']  # the server did not drop the client
     silent = {t: ch for t, ch in channels.items() if ch['error'] is not None or ch['count'] == 0}
-    assert not silent, ({t: {k: ch[k] for k in ('count', 'received', 'error', 'advertised',
-                                                 'channelId')} for t, ch in silent.items()},
-                        seen.get('unadvertised'), seen['errors'], seen['status'])
+    report = {t: {k: ch[k] for k in ('count', 'received', 'error', 'advertised', 'channelId')}
+              for t, ch in silent.items()}
+    assert not silent, (report, seen.get('unadvertised'), seen['errors'], seen['status'])
     for topic, ch in channels.items():
         assert (ch['encoding'], ch['schemaEncoding']) == ('cdr', 'ros2msg'), (topic, ch)
     assert channels['/rotor/view/spectrum/acc_left_y']['fields'] == [

@@ -20,11 +20,12 @@ const [url, seconds, actionsText] = process.argv.slice(2);
 const actions = actionsText ? JSON.parse(actionsText) : {};
 const out = {
   subprotocol: null, serverInfo: null, channels: {}, services: [], status: [], errors: [],
-  closed: null, started_ms: Date.now(),
+  closed: null, started_ms: Date.now(), resubscribed: [],
   call: null, parameters: {}, setParameters: null,
 };
 const readers = new Map();
 const topicOfChannel = new Map();
+const resubscribed = new Set();
 const expect = actions.expect || [];
 const pending = new Set(Object.keys(actions).filter((k) => k !== 'expect'));
 
@@ -59,6 +60,18 @@ client.on('serverInfo', (info) => {
 });
 client.on('status', (s) => {
   out.status.push(s.message);
+  // The SDK's server (foxglove-sdk 0.30) sends a channel's advertisement before it registers the
+  // channel for the client (rust/foxglove/src/websocket/connected_client.rs, advertise_channels):
+  // a client that subscribes at once can be told the channel is unknown. Subscribe again, once.
+  const unknown = /Unknown channel ID: (\d+)/.exec(s.message);
+  if (unknown) {
+    const id = Number(unknown[1]);
+    if (topicOfChannel.has(id) && !resubscribed.has(id)) {
+      resubscribed.add(id);
+      out.resubscribed.push(topicOfChannel.get(id));
+      client.subscribe(id);
+    }
+  }
   // a server without the parameters capability answers parameter requests with a status
   if (/parameter/i.test(s.message)) {
     pending.delete('get_parameters');
