@@ -286,11 +286,13 @@ def test_bench_command_prints_the_documented_json():
     for r in rows:
         assert r['rtf_best'] >= r['rtf'] > 0 and r['channels'] == 8
         assert r['internal_step_s'] == pytest.approx(0.5 / r['sensor_rate_hz'])
-    # the health-monitoring configuration built up ingredient by ingredient (casings and the
-    # crack add DOFs), the increments over the named rows; costs are figures, not asserted
+    # the health-monitoring configuration built up ingredient by ingredient (the casings add
+    # DOFs, and the sensors the modes up to their Nyquist; the crack's boundary DOFs take the
+    # place of interior modes below it), the increments over the named rows; costs are figures
     ing = data['ingredients']
     assert [r['base'] for r in ing[:5]] == [None, 0, 1, 2, 3]
-    assert ing[2]['dof'] > ing[1]['dof'] and ing[4]['dof'] > ing[3]['dof']
+    assert ing[2]['dof'] > ing[1]['dof'] and ing[3]['dof'] > ing[2]['dof']
+    assert ing[4]['dof'] >= ing[3]['dof']
     assert len(ing) == 5 + len(data['faults']) - 2  # and each fault type alone
     for r in ing[1:]:
         assert r['increment_us'] == pytest.approx(r['us_per_step'] - ing[r['base']]['us_per_step'])

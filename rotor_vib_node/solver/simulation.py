@@ -13,6 +13,7 @@ import numpy as np
 
 from .engine import make_stepper
 from .newmark import InputFn, RotorState
+from .reduced import sensor_band_cutoff_hz
 from .stepper import engine_options, EngineOptions, Stepper
 from ..batches import BearingBatch, DiskBatch
 from ..model.assembly import NODE_DOF, RotorModel
@@ -90,8 +91,9 @@ class Simulation:
 
         ``options``: :class:`~rotor_vib_node.solver.stepper.EngineOptions` of the engine (or its
         fields as keywords; its ``output_index`` is this simulation's: the layout's channels and
-        the sensors'); ``faults``: a ``model.faults.FaultSet`` applied frame by frame;
-        ``sensors``: a ``sensors.SensorSet`` whose stream runs beside the others.
+        the sensors'; with sensors and no ``cutoff_hz``, the reduced model keeps their band:
+        ``reduced.sensor_band_cutoff_hz``); ``faults``: a ``model.faults.FaultSet`` applied frame
+        by frame; ``sensors``: a ``sensors.SensorSet`` whose stream runs beside the others.
         """
         self.model = model
         self.engine_kind = engine
@@ -111,9 +113,11 @@ class Simulation:
         self._n_sensor = (len(s_disp), len(s_acc))
         s_disp, s_acc = np.asarray(s_disp, dtype=int), n_dof + np.asarray(s_acc, dtype=int)
         output_index = np.concatenate([self.layout.index, s_disp, s_acc]).astype(int)
-        self.engine: Stepper = make_stepper(
-            engine, model, self.h, engine_options(options, **fields_), output_index=output_index
-        )
+        options = engine_options(options, **fields_)
+        if options.cutoff_hz is None and sensors is not None:  # the reduction keeps their band
+            options = engine_options(options, cutoff_hz=sensor_band_cutoff_hz(sensors.rate_hz))
+        self.engine: Stepper = make_stepper(engine, model, self.h, options,
+                                            output_index=output_index)
         self.system = self.engine.system
         self.faults = faults  # a model.faults.FaultSet (or None), applied frame by frame
         self._faulted = False  # the engine holds a fault frame (to undo when the faults go)
