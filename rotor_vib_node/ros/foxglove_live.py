@@ -25,6 +25,8 @@ import json
 import sys
 import threading
 
+from foxglove import ServerListener
+
 from .runner import run
 from ..formats.bag import LATCHED, SENSOR_INPUTS, TOPICS
 
@@ -140,19 +142,11 @@ def ros_parameter(name: str, value):
     return Parameter(name, value=value).to_parameter_msg()
 
 
-def _listener_base():
-    """Return ``foxglove.ServerListener``: its methods are the callbacks the server calls.
-
-    The server calls every one of them (a listener without ``on_unsubscribe`` fails each
-    unsubscription), so the listener inherits the SDK's do-nothing defaults.
-    """
-    import foxglove
-
-    return foxglove.ServerListener
-
-
-class _Listener(_listener_base()):
+class _Listener(ServerListener):
     """The server's callbacks: latched topics replayed, parameters through the node's services.
+
+    The server calls every callback of ``foxglove.ServerListener`` (a listener without
+    ``on_unsubscribe`` fails each unsubscription), so this one inherits the SDK's defaults.
 
     A client that subscribes to a latched topic (the ground truth, the sensor set) gets its last
     message at once, as a ROS subscriber with transient-local durability would. The parameter
