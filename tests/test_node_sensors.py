@@ -82,6 +82,21 @@ def test_the_node_publishes_the_sensor_set_of_its_parameters(ros_context, tmp_pa
     assert {'rotor', 'rotor_vib', 'sensors', 'faults'} <= set(records), sorted(records)
     assert yaml.safe_load(records['sensors']['yaml'])['channels'][0]['name'] == 'acc_left_y'
     assert records['faults']['faults'] == 'none'
+    # and the viewer topics beside the batches: each channel's column of each batch
+    import numpy as np
+    from rotor_vib_node.formats.typestore import typestore
+
+    store, per_topic = typestore(), {}
+    for path in sorted(bag.glob('*.mcap')):
+        with open(path, 'rb') as handle:
+            for schema, channel, message in make_reader(handle).iter_messages():
+                if channel.topic in ('/rotor/sensors', '/rotor/view/sensor/prox_left_y'):
+                    per_topic.setdefault(channel.topic, []).append(
+                        store.deserialize_cdr(message.data, schema.name))
+    batches, waves = per_topic['/rotor/sensors'], per_topic['/rotor/view/sensor/prox_left_y']
+    assert len(waves) == len(batches) > 0
+    n = len(batches[0].channel_names)
+    np.testing.assert_array_equal(waves[-1].samples, np.asarray(batches[-1].samples)[3::n])
     assert recorded.names == list(got[0].channel_names)
     assert recorded.channel_config('prox_left_y')['angle_deg'] == 135
     names = list(got[0].channel_names)

@@ -188,23 +188,44 @@ class BagWriter:
         for record, data in self.records.items():
             self._writer.add_metadata(record, data)
         self._channels = {}
-        for topic, msgtype in self.topics.items():
-            text, _ = self.store.generate_msgdef(msgtype, ros_version=2)
-            schema = self._writer.register_schema(
-                name=msgtype, encoding='ros2msg', data=text.encode()
-            )
-            qos = yaml.safe_dump(
-                [qos_profile(self.reliable[topic], topic in LATCHED)], sort_keys=True
-            )
-            self._channels[topic] = self._writer.register_channel(
-                topic=topic,
-                message_encoding='cdr',
-                schema_id=schema,
-                metadata={'offered_qos_profiles': qos},
-            )
+        self._schemas = {}
+        for topic in self.topics:
+            self._register(topic)
         self.files.append(
             {'path': name, 'start_ns': None, 'end_ns': None, 'message_count': 0, 'bytes': 0}
         )
+
+    def _register(self, topic: str) -> None:
+        """Register ``topic``'s channel (and its type's schema, once a file) in this file."""
+        msgtype = self.topics[topic]
+        schema = self._schemas.get(msgtype)
+        if schema is None:
+            text, _ = self.store.generate_msgdef(msgtype, ros_version=2)
+            schema = self._schemas[msgtype] = self._writer.register_schema(
+                name=msgtype, encoding='ros2msg', data=text.encode()
+            )
+        qos = yaml.safe_dump(
+            [qos_profile(self.reliable[topic], topic in LATCHED)], sort_keys=True
+        )
+        self._channels[topic] = self._writer.register_channel(
+            topic=topic,
+            message_encoding='cdr',
+            schema_id=schema,
+            metadata={'offered_qos_profiles': qos},
+        )
+
+    def add_topics(self, topics: dict[str, str]) -> None:
+        """Add topics (name -> type) while writing: from now on in this file and the later ones.
+
+        For topics whose names come with the data (a viewer topic per sensor channel).
+        """
+        for topic, msgtype in topics.items():
+            if topic in self.topics:
+                continue
+            self.topics[topic] = msgtype
+            self.reliable[topic] = topic not in SENSOR_INPUTS
+            self.counts[topic] = 0
+            self._register(topic)
 
     def _close_file(self) -> None:
         if self._writer is not None:

@@ -28,6 +28,7 @@ import threading
 from foxglove import ServerListener
 
 from .runner import run
+from .view_topics import ViewDeriver
 from ..formats.bag import LATCHED, SENSOR_INPUTS, TOPICS
 
 NODE_NAME = 'rotor_vib_foxglove'
@@ -233,7 +234,7 @@ class FoxgloveLive:
         for topic, msgtype in SERVED.items():  # a channel is advertised with its first message
             node.create_subscription(_message_class(msgtype), topic, self._relay(topic),
                                      _qos(topic), raw=True)
-        self._views = _ViewDeriver(self.frame_id)
+        self._views = ViewDeriver(self.frame_id)
         access = 'read and write (set_faults, parameters)' if allow_writes else 'read-only'
         node.get_logger().info(
             f'Foxglove WebSocket on ws://{host}:{self.server.port} ({access}); '
@@ -272,40 +273,6 @@ class FoxgloveLive:
     def finish(self) -> None:
         """Stop the server."""
         self.server.stop()
-
-
-class _ViewDeriver:
-    """The viewer topics of the batches that arrive (analysis/views.py), serialized."""
-
-    def __init__(self, frame_id: str):
-        from ..analysis.views import SpectrumView
-
-        self.frame_id = frame_id
-        self.spectra = SpectrumView(frame_id)
-
-    def derive(self, topic: str, data: bytes) -> list[tuple[str, str, bytes]]:
-        """Return (topic, type, CDR) of the viewer messages of one raw message on ``topic``."""
-        from rclpy.serialization import deserialize_message, serialize_message
-        from rotor_vib_msgs.msg import DiskOrbit, SensorBatch
-
-        from ..formats import conversions as conv
-        from ..analysis import views
-
-        if topic == '/rotor/sensors':
-            batch = conv.sensor_batch(deserialize_message(bytes(data), SensorBatch))
-            out = views.sensor_channel_msgs(batch, self.frame_id) + self.spectra.push(batch)
-        elif topic == '/rotor/disk_orbit':
-            out = views.orbit_msgs(conv.disk_batch(deserialize_message(bytes(data), DiskOrbit)),
-                                   self.frame_id)
-        else:
-            return []
-        return [(t, _type_name(m), serialize_message(m)) for t, m in out]
-
-
-def _type_name(msg) -> str:
-    """Return ``pkg/msg/Type`` of a message object."""
-    module = type(msg).__module__.split('.')[0]
-    return f'{module}/msg/{type(msg).__name__}'
 
 
 def _set_faults_service(forwarder: _Forwarder, node_name: str):

@@ -5,9 +5,10 @@ chosen topics (default: the node's outputs and inputs) and writes the raw serial
 the subscriptions, without decoding, to a bag (:class:`rotor_vib_node.formats.bag.BagWriter`:
 crash-safe, split by size or duration on request). The rotor YAML and the software version go into
 the bag's ``custom_data`` and MCAP metadata records (``rotor``, ``rotor_vib``), the sensor set and
-the faults as they arrive into records ``sensors`` and ``faults``. SIGINT and SIGTERM close the bag
-losing nothing; the log reports messages received and written per topic. An unwritable or full
-destination is an error with exit code 2, not a silent stop.
+the faults as they arrive into records ``sensors`` and ``faults``; the viewer topics of the batches
+(:mod:`rotor_vib_node.analysis.views`) are written beside them unless ``viewer_topics`` is false.
+SIGINT and SIGTERM close the bag losing nothing; the log reports messages received and written per
+topic. An unwritable or full destination is an error with exit code 2, not a silent stop.
 """
 
 from __future__ import annotations
@@ -23,6 +24,7 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 from .diagnostics import DiagnosticsPublisher, recorder_health
 from .runner import hold_start_up_interrupts, run
+from .view_topics import VIEW_SOURCES, ViewDeriver
 from .. import __version__
 from ..errors import ConfigError, RotorVibError
 from ..formats.bag import BagWriter, LATCHED, metadata_records, SENSOR_INPUTS, TOPICS
@@ -55,6 +57,8 @@ class Recorder(Node):
         self.declare_parameter('split_duration_s', 0.0)
         self.declare_parameter('metadata_period_s', 1.0)
         self.declare_parameter('rotor_config', '')
+        # the viewer topics (a channel's waveform, a disk's orbit, spectra) beside the batches
+        self.declare_parameter('viewer_topics', True)
         topics = [self._resolve(t) for t in self.get_parameter('topics').value]
         unknown = [t for t in topics if t not in TOPICS]
         if unknown:
@@ -97,6 +101,7 @@ class Recorder(Node):
         self.bag.__enter__()
         self.received = dict.fromkeys(topics, 0)
         self._faults_recorded = None  # the faults of the last 'faults' metadata record
+        self.views = ViewDeriver('rotor') if self.get_parameter('viewer_topics').value else None
         self.failed: str | None = None
         for topic in topics:
             # sensor inputs are best effort (what their publishers offer) with a deep queue, so
@@ -142,9 +147,14 @@ class Recorder(Node):
             if self.failed:
                 return
             try:
-                self.bag.write_raw(topic, data, self.get_clock().now().nanoseconds)
+                stamp_ns = self.get_clock().now().nanoseconds
+                self.bag.write_raw(topic, data, stamp_ns)
                 if topic in RECORDED_CONFIGURATION:
                     self._record_configuration(topic, data)
+                if self.views is not None and topic in VIEW_SOURCES:
+                    for view_topic, msgtype, payload in self.views.derive(topic, data):
+                        self.bag.add_topics({view_topic: msgtype})
+                        self.bag.write_raw(view_topic, payload, stamp_ns)
             except RotorVibError as err:
                 self.failed = str(err)
                 raise
