@@ -1,7 +1,8 @@
 // Open a bag's MCAP files as Foxglove does (@mcap/core's indexed reader, @mcap/support's
 // decompression, @foxglove/rosmsg2-serialization from the file's own schemas) and say what a
-// layout's panels would show: for every message path of every panel, the messages on its topic
-// and the values the path gives in the topic's last message. Prints one JSON line.
+// layout's panels would show: for every message path of every panel, the messages on its topic,
+// how many values the path gives in the topic's last message, and whether some message gives it
+// finite numbers (a plotted path: NaN is a gap in Foxglove's Plot). Prints one JSON line.
 //
 //   node check_bag.js LAYOUT.json FILE.mcap [FILE.mcap ...]
 'use strict';
@@ -51,6 +52,10 @@ function evaluate(msg, rest) {
   return values;
 }
 
+function isNumeric(values) {
+  return values.length > 0 && values.every((v) => typeof v === 'number' && Number.isFinite(v));
+}
+
 function panelPaths(config) {
   const paths = [];
   for (const p of config.paths || []) paths.push(p.value);
@@ -63,6 +68,15 @@ async function main() {
   const [layoutFile, ...files] = process.argv.slice(2);
   const layout = JSON.parse(fs.readFileSync(layoutFile, 'utf8'));
   const decompressHandlers = await loadDecompressHandlers();
+  const pathsByTopic = new Map(); // topic -> [{path, rest}] of every panel
+  for (const config of Object.values(layout.configById)) {
+    for (const path of panelPaths(config)) {
+      const { topic, rest } = splitPath(path);
+      if (!pathsByTopic.has(topic)) pathsByTopic.set(topic, []);
+      pathsByTopic.get(topic).push({ path, rest });
+    }
+  }
+  const numericSeen = new Set(); // paths some message gave finite numbers
   const last = new Map(); // topic -> last decoded message
   const counts = {};
   const metadata = {};
@@ -81,7 +95,11 @@ async function main() {
     for await (const m of reader.readMessages()) {
       const d = decoders.get(m.channelId);
       counts[d.topic] = (counts[d.topic] || 0) + 1;
-      last.set(d.topic, d.reader.readMessage(m.data));
+      const msg = d.reader.readMessage(m.data);
+      last.set(d.topic, msg);
+      for (const { path, rest } of pathsByTopic.get(d.topic) || []) {
+        if (rest && !numericSeen.has(path) && isNumeric(evaluate(msg, rest))) numericSeen.add(path);
+      }
     }
   }
   const panels = {};
@@ -91,9 +109,8 @@ async function main() {
       const msg = last.get(topic);
       if (!msg) return { path, messages: counts[topic] || 0, values: 0, numeric: false };
       const values = rest ? evaluate(msg, rest) : [msg];
-      const numeric = values.length > 0 && values.every((v) => typeof v === 'number'
-                                                         && Number.isFinite(v));
-      return { path, messages: counts[topic], values: values.length, numeric };
+      return { path, messages: counts[topic], values: values.length,
+               numeric: numericSeen.has(path) };
     });
   }
   process.stdout.write(JSON.stringify({ metadata, counts, schemas, panels }) + '\n');
