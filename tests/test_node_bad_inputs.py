@@ -74,8 +74,13 @@ class Probe:
         self.twist.publish(msg)
 
     def fly(self, n, rpm, rates):
-        """``n`` rounds of spool speed and twist at 50 Hz, after the node's first statuses."""
-        assert spin_until(self.ex, lambda: len(self.statuses) > 2, 30.0)
+        """``n`` rounds of spool speed and twist at 50 Hz, once the node is stepping.
+
+        Its input subscriptions start with its stepping, after the preparation (which publishes
+        statuses meanwhile, and on a slow machine takes seconds): inputs sent before are lost, and
+        a bad one sent then is never reported. So wait for its first output batch.
+        """
+        assert spin_until(self.ex, lambda: len(self.statuses) > 2 and bool(self.batches), 90.0)
         for _ in range(n):
             self.speed.publish(Float64(data=rpm))
             self.send_twist(rates)
