@@ -60,14 +60,21 @@ def view_topics(channels: list[tuple[str, str]], disks: list[str]) -> dict[str, 
     return topics
 
 
+def _viewer_msg(cls, name: str, t_s: float, frame_id: str):
+    """Return a viewer message of type ``cls`` named ``name``, stamped ``t_s`` in ``frame_id``."""
+    msg = cls()
+    msg.header.stamp = time_msg(t_s)
+    msg.header.frame_id = frame_id
+    msg.name = name
+    return msg
+
+
 def sensor_channel_msgs(batch: SensorBatch, frame_id: str) -> list[tuple[str, SensorChannel]]:
     """Return (topic, message) of each channel of a sensor batch."""
     out = []
     for c, name in enumerate(batch.channel_names):
-        msg = SensorChannel()
-        msg.header.stamp = time_msg(batch.start_time_s)
-        msg.header.frame_id = frame_id
-        msg.name, msg.unit, msg.kind = name, batch.units[c], batch.kinds[c]
+        msg = _viewer_msg(SensorChannel, name, batch.start_time_s, frame_id)
+        msg.unit, msg.kind = batch.units[c], batch.kinds[c]
         msg.sample_period = float(batch.sample_period_s)
         msg.first_sample_index = int(batch.first_sample_index)
         msg.samples = float64_array(batch.samples[:, c])
@@ -79,10 +86,7 @@ def orbit_msgs(batch: DiskBatch, frame_id: str) -> list[tuple[str, Orbit]]:
     """Return (topic, message) of each disk of a disk batch."""
     out = []
     for d, name in enumerate(batch.disk_names):
-        msg = Orbit()
-        msg.header.stamp = time_msg(batch.start_time_s)
-        msg.header.frame_id = frame_id
-        msg.name = name
+        msg = _viewer_msg(Orbit, name, batch.start_time_s, frame_id)
         msg.sample_period = float(batch.sample_period_s)
         msg.x = float64_array(batch.xy_m[:, d, 0])
         msg.y = float64_array(batch.xy_m[:, d, 1])
@@ -138,10 +142,8 @@ class SpectrumView:
         out = []
         for j, c in enumerate(cols):
             freq, amp = amplitude_spectrum(window[:, j], 1.0 / batch.sample_period_s)
-            msg = Spectrum()
-            msg.header.stamp = time_msg(t_last_s)
-            msg.header.frame_id = self.frame_id
-            msg.name, msg.unit = batch.channel_names[c], batch.units[c]
+            msg = _viewer_msg(Spectrum, batch.channel_names[c], t_last_s, self.frame_id)
+            msg.unit = batch.units[c]
             msg.window_s = len(window) * float(batch.sample_period_s)
             msg.frequency = float64_array(freq)
             msg.amplitude = float64_array(amp)
