@@ -33,6 +33,7 @@ COMPILED_SOURCES = (
     'solver/kernel.py',
     'solver/fastkernel.py',
     'solver/kernel_profile.py',
+    'solver/modalkernel.py',
     'model/supports/*.py',
     'model/faults/crack.py',
 )

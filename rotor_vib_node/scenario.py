@@ -39,6 +39,7 @@ import numpy as np
 from .errors import ConfigError
 from .model.maneuver import GRAVITY_M_S2, ManeuverState
 from .solver.newmark import Inputs, SolverSettings
+from .solver.stepper import ENGINES
 from .units import RAD_S_PER_RPM
 from .validation import check_number, Fields, load_yaml
 
@@ -233,7 +234,7 @@ def parse_scenario(data: Any, source: str = '<scenario>') -> Scenario:
             max_iterations=s.integer('max_iterations', 12, minimum=2, maximum=100),
             max_halvings=s.integer('max_halvings', 4, minimum=0, maximum=10),
         )
-        sc.engine = s.text('engine', 'reduced', choices=('reduced', 'full', 'reference'))
+        sc.engine = s.text('engine', 'reduced', choices=ENGINES)
         if s.has('cutoff_hz'):
             sc.cutoff_hz = s.number('cutoff_hz', positive=True, maximum=1e6)
         s.done()

@@ -363,6 +363,7 @@ class Engine(Stepper):
                 st.cage_angles_rad.copy(),
                 st.t,
                 st.speed_rad_s,
+                None if st.history is None else st.history.copy(),
             )
             code = self._kernel(st, n_steps - done, self.h, 0, s0, s1, out[done:], stats)
             if code == 0:
@@ -380,7 +381,7 @@ class Engine(Stepper):
                     self._kernel(trial, 2**level, self.h / 2**level, level, s_a, s_b, sub, stats)
                     == 0
                 ):
-                    st.q, st.v, st.a = trial.q, trial.v, trial.a
+                    st.q, st.v, st.a, st.history = trial.q, trial.v, trial.a, trial.history
                     st.spin_angle_rad, st.cage_angles_rad, st.t, st.speed_rad_s = (
                         trial.spin_angle_rad,
                         trial.cage_angles_rad,
@@ -393,9 +394,8 @@ class Engine(Stepper):
                     ok = True
                     break
             if not ok:
-                st.q, st.v, st.a, st.spin_angle_rad, st.cage_angles_rad, st.t, st.speed_rad_s = (
-                    backup
-                )
+                (st.q, st.v, st.a, st.spin_angle_rad, st.cage_angles_rad, st.t, st.speed_rad_s,
+                 st.history) = backup
                 st.failures += 1
                 raise SolverFailure(
                     f'the compiled step did not converge at t = {st.t:.6f} s even with the step '
@@ -493,4 +493,8 @@ def make_stepper(
     o = engine_options(options, **fields_)
     if engine == 'reference':
         return ReferenceEngine(model, h, o)
+    if engine == 'modal':
+        from .modal import ModalEngine
+
+        return ModalEngine(model, h, o)
     return Engine(model, h, o, reduced=engine == 'reduced')

@@ -95,6 +95,9 @@ class RotorState:
     steps: int = 0
     failures: int = 0
     iterations_last: int = 0  # most Newton iterations of a step in the last step or advance call
+    # an engine's own step history (the modal engine: the last two steps' contact forces and
+    # their spacing, for its third-order load interpolation); None: none yet (not saved)
+    history: np.ndarray | None = None
 
     def copy(self) -> 'RotorState':
         """Return a deep copy."""

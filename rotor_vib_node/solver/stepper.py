@@ -32,7 +32,7 @@ from .newmark import InputFn, Inputs, NewmarkSolver, RotorState, SolverSettings
 from .system import RotorSystem
 from ..model.assembly import RotorModel
 
-ENGINES = ('reduced', 'full', 'reference')
+ENGINES = ('reduced', 'full', 'reference', 'modal')
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,207 @@
+r"""The exponential engine: the reduced model's linear structure integrated exactly, Newton on contacts.
+
+Why (issue 31): Newmark's average-acceleration rule is the trapezoidal rule, whose discrete
+frequency obeys ``tan(Omega_d h / 2) = omega h / 2``: at the 9.77 us step of the 51.2 kHz sensors a
+10 kHz mode runs 3 % slow and a 20 kHz one 10 %, inside the band the sensors and the envelope
+analyses look at. Here the linear part is not discretised at all.
+
+**The split.** The reduced equations (:mod:`rotor_vib_node.solver.engine`)
+
+.. math::  M \ddot q + D \dot q + K q = F(t) - P f(P^T q, P^T \dot q, t)
+
+(``D = C + Omega_ref G``, ``f``: the support elements' internal force on the compact DOFs) are
+written with a linear reference spring ``k_s`` per element (its ``linear_stiffness_N_m``, the ball
+bearings' linearised stiffness; zero for a damper or a rub) moved from ``f`` into ``K``:
+``K' = K + sum_e k_s Q_e Q_e^T``, ``f' = f - sum_e k_s Q_e Q_e^T u``. The split is exact (the same
+equation); it makes ``K'`` non-singular (the shaft's rigid-body modes are carried by the nonlinear
+bearings alone, so ``K`` is singular and the state matrix below would have Jordan blocks) and
+leaves in ``f'`` only what is nonlinear.
+
+**The modes.** With ``x = [q; v]``: ``x' = A x + B (F - P f')``, ``A = [[0, I], [-M^-1 K',
+-M^-1 D]]``, ``B = [0; M^-1]``. ``A = V Lambda V^-1`` (a gyroscopic, damped system: complex,
+in conjugate pairs; a real state keeps the pairs conjugate, so one of each pair is stepped and
+counted twice, ``x = Re(sum_k w_k V_k z_k)``, ``w = 2`` for a pair and 1 for a real eigenvalue).
+Each modal coordinate obeys ``z' = lambda z + b^T (F - P f')``.
+
+**The step** (first-order hold of the loads, "ramp invariant"): over ``[t_n, t_n + h]`` with the
+load linear between its end values ``p_n`` and ``p_(n+1)`` the exact solution is
+
+.. math::  z_{n+1} = e^{\lambda h} z_n + \int_0^h e^{\lambda (h - s)}
+           \left(p_n + (p_{n+1} - p_n) \tfrac{s}{h}\right) ds
+           = e^{\lambda h} z_n + h(\varphi_1 - \varphi_2) p_n + h \varphi_2 p_{n+1}
+
+with ``phi_1(x) = (e^x - 1) / x``, ``phi_2(x) = (e^x - 1 - x) / x^2`` at ``x = lambda h``
+(derivation: the integral of ``e^(lambda u) (h - u) / h`` is ``h phi_1 - h phi_2``, that of
+``e^(lambda u) u / h`` is ``h phi_2``). The structure's response is exact at any step: no frequency
+warping, no numerical damping; the only approximation is the load's linear hold between the
+step's ends, second order in ``h`` and applied to the contact forces, which vary at the ball
+passes and the defects' impacts, not at the structure's resonances.
+
+**The contacts.** ``p_(n+1)`` holds ``-P f'_(n+1)``, unknown. The contact DOFs' displacement and
+velocity at the step's end are affine in it: ``u = u_hat - Hu f``, ``v = v_hat - Hv f`` with
+``Hu = Re(sum w V_u c1 b_P^T)`` (``c1 = h phi_2``), so Newton runs on the ``m`` contact forces
+only (:mod:`rotor_vib_node.solver.modalkernel`), with the elements' position and velocity
+tangents; the modes then take the converged forces. Per step: the modal update (``r`` complex
+multiplications), two ``m x r`` projections, one ``r x m``, the outputs' rows.
+
+**On the speed grid.** The modes depend on the spin speed (``Omega G``): they are prepared on the
+Newmark engine's geometric grid (0.5 % steps; at a steady speed at exactly it), and what the
+prepared modes lack (the speed's offset from the grid point times ``G``, ``Omega' Kst``, the
+maneuver's damping and stiffness, a fault stiffness that moved) enters as a load evaluated at the
+step's start and held over it: terms below 0.25 % of the gyroscopic one, tested against the
+Newmark reference.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import scipy.linalg
+
+from .engine import Engine, kernel_settings
+from .modalkernel import ModalHeld, ModalRotor, Modes, run_modal_steps
+from .newmark import RotorState
+
+PHI_SERIES = 0.5  # |lambda h| below which the phi functions are summed as series
+MAX_CONDITION = 1e10  # of the eigenvector matrix: above, the modes are refused
+
+
+def phi_functions(x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Return ``phi_1, phi_2, phi_3`` at complex x: ``phi_k(x) = sum_i x^i / (i + k)!``.
+
+    ``phi_1 = (e^x - 1) / x``, ``phi_2 = (e^x - 1 - x) / x^2``, ``phi_3 = (e^x - 1 - x - x^2 / 2)
+    / x^3``; summed as series below ``|x| = PHI_SERIES`` (the closed forms cancel there: phi_3
+    loses ``eps / |x|^3`` of itself), 24 terms (below 1e-24 of the sum at ``|x| < 1``).
+    """
+    x = np.asarray(x, dtype=complex)
+    small = np.abs(x) < PHI_SERIES
+    xs = np.where(small, 1.0, x)
+    e = np.exp(xs)
+    closed = ((e - 1) / xs, (e - 1 - xs) / xs**2, (e - 1 - xs - xs**2 / 2) / xs**3)
+    out = []
+    for k, c in zip((1, 2, 3), closed):
+        series = sum(x**i / math.factorial(i + k) for i in range(24))
+        out.append(np.where(small, series, c))
+    return tuple(out)
+
+
+def load_weights(lam: np.ndarray, h: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Return the weights (cm, c0, c1) of the loads at t_(n-1), t_n, t_(n+1) in a step (s).
+
+    The load's quadratic through its three values (module docstring): ``h (phi_3 - phi_2 / 2)``,
+    ``h (phi_1 - 2 phi_3)``, ``h (phi_2 / 2 + phi_3)``; at ``lambda h -> 0`` Adams-Moulton's
+    third-order weights ``h (-1, 8, 5) / 12``.
+    """
+    p1, p2, p3 = phi_functions(lam * h)
+    return h * (p3 - p2 / 2), h * (p1 - 2 * p3), h * (p2 / 2 + p3)
+
+
+def split_stiffness(n: int, nl: np.ndarray, ed: np.ndarray, ks: np.ndarray) -> np.ndarray:
+    """Return ``sum_e ks_e Q_e Q_e^T`` on ``n`` stepped DOFs (compact positions ``nl``)."""
+    Ks = np.zeros((n, n))
+    for e in range(len(ks)):
+        a = [nl[ed[e, 0]], nl[ed[e, 1]]]
+        b = [nl[ed[e, 2]], nl[ed[e, 3]]] if ed[e, 2] >= 0 else None
+        for i in range(2):
+            Ks[a[i], a[i]] += ks[e]
+            if b is not None:
+                Ks[b[i], b[i]] += ks[e]
+                Ks[a[i], b[i]] -= ks[e]
+                Ks[b[i], a[i]] -= ks[e]
+    return Ks
+
+
+def prepare_modes(M, D, K, h, nl, out_rows, acc_rows, ks) -> Modes:
+    """Return the :class:`~.modalkernel.Modes` of ``M q'' + D q' + K q`` at step ``h``.
+
+    ``K`` includes the split springs (module docstring). Raises ValueError if the eigenvectors
+    are too ill-conditioned to carry the state (a near-defective system).
+    """
+    n = M.shape[0]
+    Minv = scipy.linalg.inv(M)
+    A = np.zeros((2 * n, 2 * n))
+    A[:n, n:] = np.eye(n)
+    A[n:, :n] = -Minv @ K
+    A[n:, n:] = -Minv @ D
+    lam, V = scipy.linalg.eig(A)
+    cond = np.linalg.cond(V)
+    if not np.isfinite(cond) or cond > MAX_CONDITION:
+        raise ValueError(f'the modes are ill-conditioned (cond(V) = {cond:.3g}): '
+                         'use the Newmark engine')
+    W = scipy.linalg.inv(V)
+    keep = np.flatnonzero(lam.imag >= 0.0)
+    w = np.where(lam[keep].imag > 0.0, 2.0, 1.0)
+    if int(round(w.sum())) != 2 * n:
+        raise ValueError('the modes do not come in conjugate pairs')
+    lam = lam[keep]
+    cm, c0, c1 = load_weights(lam, h)
+    Bm = W[keep, n:] @ Minv
+    Vq = V[:n, keep] * w  # (n, r): q = Re(Vq z)
+    Vv = V[n:, keep] * w
+    BmP = Bm[:, nl]
+    Hu = np.real(Vq[nl] @ (c1[:, None] * BmP))
+    Hv = np.real(Vv[nl] @ (c1[:, None] * BmP))
+    Vb = np.vstack([Vq[nl], Vv[nl]])
+
+    def c(x):
+        return np.ascontiguousarray(x)
+
+    def split(X):  # (rows, r) -> its transpose's real and imaginary parts
+        return c(X.T.real), c(X.T.imag)
+
+    e = np.exp(lam * h)
+    return Modes(c(lam.real), c(lam.imag), c(e.real), c(e.imag), c(cm.real), c(cm.imag),
+                 c(c0.real), c(c0.imag),
+                 c(c1.real), c(c1.imag), c(W[keep, :n]), c(W[keep, n:]), c(Bm),
+                 *split(BmP), *split(Vb), c(Hu.T), c(Hv.T), *split(Vq), *split(Vv),
+                 *split(out_rows @ Vq), *split(acc_rows @ Vv), c(np.asarray(ks, dtype=float)))
+
+
+class ModalEngine(Engine):
+    """The exponential engine on the Craig-Bampton model (module docstring).
+
+    The :class:`~rotor_vib_node.solver.engine.Engine`'s model, speed grid, faults, maneuver
+    terms and frame logic; its prepared "factors" are :class:`~.modalkernel.Modes`, its kernel
+    :func:`~.modalkernel.run_modal_steps`.
+    """
+
+    def __init__(self, model, h, options=None, max_speed_rad_s=None, **fields_):
+        """Build the engine (``Engine``'s arguments; always reduced)."""
+        super().__init__(model, h, options, reduced=True, **fields_)
+        ed = self.kargs.ed
+        self.ks = np.array([el.kind.linear_stiffness_N_m(el.params)
+                            for el in self.system.elements], dtype=float)
+        self.K_split = split_stiffness(self.n, self.nl, ed, self.ks)
+        if max_speed_rad_s:
+            self.prepare(max_speed_rad_s)
+
+    def factors_at(self, speed_rad_s: float, level: int = 0):
+        """The :class:`~.modalkernel.Modes` at exactly ``speed_rad_s``, step h / 2^level."""
+        return tuple(prepare_modes(self.M, self.C + speed_rad_s * self.G,
+                                   self._K_jac + self.K_split, self.h / 2**level, self.nl,
+                                   self.out_rows, self.acc_rows, self.ks))
+
+    def _kernel(self, st: RotorState, n_steps, h, level, speed0, speed1, out, stats) -> int:
+        modes, speed_ref = self._reference(speed0, speed1, level)
+        ang = np.concatenate([[st.spin_angle_rad], st.cage_angles_rad])
+        K_E = self._KB if self._dKF is None else self._KB + self._dKF
+        if st.history is None or len(st.history) != 2 * len(self.nl) + 1:
+            st.history = np.zeros(2 * len(self.nl) + 1)
+        code = run_modal_steps(
+            n_steps,
+            tuple(ModalRotor(st.q, st.v, st.a, ang, speed0, speed1, self.unb_a, self.unb_b,
+                             speed_ref, st.history, out, stats)),
+            modes,
+            tuple(ModalHeld(self._DB, K_E, self.G, self.Kst, self._F0, self._F1,
+                            self.cage_ratios, self.nl)),
+            tuple(self.kargs),
+            tuple(kernel_settings(self.settings, h)),
+        )
+        done = n_steps if code == 0 else code - 1
+        st.spin_angle_rad = float(ang[0])
+        st.cage_angles_rad = ang[1:].copy()
+        st.t += done * h
+        st.speed_rad_s = speed0 + (speed1 - speed0) * done / n_steps
+        return code
+

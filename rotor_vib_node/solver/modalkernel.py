@@ -1,0 +1,506 @@
+"""The compiled exponential (modal) stepping kernel: the linear structure exact, Newton on contacts.
+
+:func:`run_modal_steps` advances the model of :mod:`rotor_vib_node.solver.modal` (its derivation
+is there) by ``n_steps`` steps of ``h``. The state is carried in the modal coordinates ``z`` of the
+linear system prepared at ``speed_ref`` (complex, one of each conjugate pair, ``r`` of them); the
+physical ``q, v, a`` go in and come out at the call's ends. A step:
+
+1. the modal load at the step's end (unbalance, maneuver and static loads, ``Bm F``), and the
+   small linear terms the prepared modes lack (``E``: the maneuver's damping and stiffness,
+   ``Omega' Kst``, the speed's offset from ``speed_ref`` times ``G``, a fault stiffness not in
+   the prepared operators), held over the step at their value at its start;
+2. the free response ``z_hat = e^(lambda h) z + c0 (l_n - B_P f_n) + c1 l_(n+1)`` and the
+   contact DOFs' displacement and velocity it gives, ``u_hat, v_hat``;
+3. Newton on the contact forces ``f`` at the step's end: ``u = u_hat - Hu f``, ``v = v_hat - Hv
+   f``, ``R(f) = f - g(u, v)`` (``g``: the elements' internal force, less the reference springs
+   the modes hold, and the cracks'), its Jacobian ``I + g_u Hu + g_v Hv`` built from the
+   elements' 2 x 2 tangents, factored at a step's first iteration and kept (chord iterations,
+   refactored after ``CHORD_ITERATIONS``); converged when the displacement increment
+   ``Hu df`` is below ``qtol`` (relative) as in the Newmark kernel;
+4. ``z = z_hat - c1 B_P f``; the outputs.
+
+It returns 0, or the 1-based number of the step that did not converge (the state arrays then hold
+the last converged step, as :func:`rotor_vib_node.solver.fastkernel.run_steps`). Run without numba
+it is the same Python code.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+
+from .fastkernel import _lu_factor, _lu_solve, CHORD_ITERATIONS, TWO_PI
+from .kernel import crack_factor, element_force, element_trig, phase_table, trig_table
+from ..jit import njit
+
+
+class Modes(NamedTuple):
+    """The prepared propagator of one speed and step (:func:`~.modal.prepare_modes`).
+
+    ``r`` kept modes (one of each conjugate pair), ``n`` DOF, ``m`` compact nonlinear DOFs,
+    ``n_out`` / ``n_acc`` output rows. Complex quantities are split into real and imaginary parts
+    (suffixes r, i) and the projections are stored transposed, mode by mode (``(r, rows)``), so
+    every product is a sum of contiguous rows scaled by one mode's coordinate: independent
+    updates the compiler vectorises, instead of complex dot products whose sums wait on each
+    term.
+    """
+
+    lr: np.ndarray  # (r,) eigenvalues, real part, 1/s
+    li: np.ndarray  # (r,) and imaginary part
+    er: np.ndarray  # (r,) exp(lambda h)
+    ei: np.ndarray
+    cmr: np.ndarray  # (r,) weight of the load a step before the step's start, s
+    cmi: np.ndarray
+    c0r: np.ndarray  # (r,) of the load at the step's start, s
+    c0i: np.ndarray
+    c1r: np.ndarray  # (r,) and at its end, s (modal.load_weights)
+    c1i: np.ndarray
+    Wq: np.ndarray  # (r, n) complex: z = Wq q + Wv v
+    Wv: np.ndarray  # (r, n) complex
+    Bm: np.ndarray  # (r, n) complex: modal load per unit force, 1/kg
+    BPr: np.ndarray  # (m, r) Bm's columns of the compact DOFs, transposed
+    BPi: np.ndarray
+    Vbr: np.ndarray  # (r, 2 m) the compact DOFs' displacement, then velocity: Re(z Vb)
+    Vbi: np.ndarray
+    HuT: np.ndarray  # (m, m) compact displacement at the step's end per unit end force, m/N (T)
+    HvT: np.ndarray  # (m, m) and velocity, m/(N s)
+    Vqr: np.ndarray  # (r, n) q = Re(z Vq) (the pair's weight 2 folded in)
+    Vqi: np.ndarray
+    Vvr: np.ndarray  # (r, n) v = Re(z Vv)
+    Vvi: np.ndarray
+    Vor: np.ndarray  # (r, n_out) displacement outputs
+    Voi: np.ndarray
+    Var: np.ndarray  # (r, n_acc) acceleration outputs: Re(z' Va)
+    Vai: np.ndarray
+    ks: np.ndarray  # (ne,) reference spring of each element the modes hold, N/m
+
+
+class ModalRotor(NamedTuple):
+    """One rotor for :func:`run_modal_steps` (the physical state, updated in place)."""
+
+    q: np.ndarray  # (n,) m
+    v: np.ndarray  # (n,) m/s
+    a: np.ndarray  # (n,) m/s^2
+    ang: np.ndarray  # (1 + nb,) spin angle, then the cage angles, rad
+    speed0: float  # rad/s at the call's start
+    speed1: float  # and at its end
+    unb_a: np.ndarray  # (n,) unbalance force per unit speed^2 along cos(psi), N s^2
+    unb_b: np.ndarray  # (n,) and along sin(psi)
+    speed_ref: float  # the speed the modes were prepared at, rad/s
+    hist: np.ndarray  # (2 m + 1,) contact forces a step before the state's and at it, N; their
+    #                   spacing, s (0: no history: the call starts from the state's own forces)
+    out: np.ndarray  # (n_steps, n_out + n_acc + 2) outputs, speed, angle after each step
+    stats: np.ndarray  # (2,) Newton iterations in total, most in one step
+
+
+class ModalHeld(NamedTuple):
+    """The linear terms the modes lack, and the held loads, over a call."""
+
+    D_E: np.ndarray  # (n, n) damping not in the modes (maneuver), N s/m
+    K_E: np.ndarray  # (n, n) stiffness not in the modes (maneuver, fault's moved part), N/m
+    G: np.ndarray  # (n, n) gyroscopic matrix per unit speed (times the offset from speed_ref)
+    Kst: np.ndarray  # (n, n) per unit spin acceleration
+    F0: np.ndarray  # (n,) held force, N
+    F1: np.ndarray  # (n,) its part per unit spin speed, N s/rad
+    cage_ratios: np.ndarray  # (nb,) rotating angles' speeds per shaft speed
+    nl: np.ndarray  # (m,) compact DOFs' indices
+
+
+@njit
+def contact_forces(qn, vn, trig, eph, ek, ed, ep, ks, cd, Bc, cracked, f, tk, tc):
+    """Set f (m) to the compact internal force less the reference springs; tk, tc: tangents.
+
+    Element e's force on its point a (``kernel.element_force``) plus ``ks[e] d`` (the spring the
+    modes hold, taken out again); ``tk[e] = dF/dd + ks I``, ``tc[e] = dF/dd'``. The cracks'
+    ``-B B^T q`` on their compact positions where ``cracked``.
+    """
+    for i in range(f.shape[0]):
+        f[i] = 0.0
+    for e in range(ek.shape[0]):
+        a0, a1, b0, b1 = ed[e, 0], ed[e, 1], ed[e, 2], ed[e, 3]
+        dx, dy, vx, vy = qn[a0], qn[a1], vn[a0], vn[a1]
+        if b0 >= 0:
+            dx -= qn[b0]
+            dy -= qn[b1]
+            vx -= vn[b0]
+            vy -= vn[b1]
+        fx, fy, kxx, kxy, kyx, kyy, cxx, cxy, cyx, cyy = element_force(
+            ek[e], ep, trig, eph, e, dx, dy, vx, vy
+        )
+        fx += ks[e] * dx
+        fy += ks[e] * dy
+        tk[e, 0, 0] = kxx + ks[e]
+        tk[e, 0, 1] = kxy
+        tk[e, 1, 0] = kyx
+        tk[e, 1, 1] = kyy + ks[e]
+        tc[e, 0, 0] = cxx
+        tc[e, 0, 1] = cxy
+        tc[e, 1, 0] = cyx
+        tc[e, 1, 1] = cyy
+        f[a0] -= fx
+        f[a1] -= fy
+        if b0 >= 0:
+            f[b0] += fx
+            f[b1] += fy
+    if cracked:
+        for c in range(cd.shape[0]):
+            b_0 = 0.0
+            b_1 = 0.0
+            for j in range(8):
+                b_0 += Bc[c, j, 0] * qn[cd[c, j]]
+                b_1 += Bc[c, j, 1] * qn[cd[c, j]]
+            for i in range(8):
+                f[cd[c, i]] -= Bc[c, i, 0] * b_0 + Bc[c, i, 1] * b_1
+
+
+@njit
+def _jacobian(ed, tk, tc, HuT, HvT, cd, Bc, cracked, J, rows):
+    """Set J = I + g_u Hu + g_v Hv (``g_u = -sum_e Q_e tk_e Q_e^T - B B^T``, module doc).
+
+    ``HuT``, ``HvT``: Hu and Hv transposed.
+    """
+    m = J.shape[0]
+    for r in range(m):
+        for c in range(m):
+            J[r, c] = 1.0 if r == c else 0.0
+    for e in range(ed.shape[0]):
+        a0, a1, b0, b1 = ed[e, 0], ed[e, 1], ed[e, 2], ed[e, 3]
+        for c in range(m):  # rows[k] = Q_e^T Hu (k = 0, 1) and Q_e^T Hv (k = 2, 3)
+            rows[0, c] = HuT[c, a0] - (HuT[c, b0] if b0 >= 0 else 0.0)
+            rows[1, c] = HuT[c, a1] - (HuT[c, b1] if b1 >= 0 else 0.0)
+            rows[2, c] = HvT[c, a0] - (HvT[c, b0] if b0 >= 0 else 0.0)
+            rows[3, c] = HvT[c, a1] - (HvT[c, b1] if b1 >= 0 else 0.0)
+        for i in range(2):
+            ai = ed[e, i]
+            bi = ed[e, 2 + i]
+            for c in range(m):
+                t = (tk[e, i, 0] * rows[0, c] + tk[e, i, 1] * rows[1, c]
+                     + tc[e, i, 0] * rows[2, c] + tc[e, i, 1] * rows[3, c])
+                J[ai, c] -= t
+                if bi >= 0:
+                    J[bi, c] += t
+    if cracked:
+        for cr in range(cd.shape[0]):
+            for k in range(2):
+                for c in range(m):
+                    acc = 0.0
+                    for j in range(8):
+                        acc += Bc[cr, j, k] * HuT[c, cd[cr, j]]
+                    for i in range(8):
+                        J[cd[cr, i], c] -= Bc[cr, i, k] * acc
+
+
+@njit
+def _project(Tr, Ti, zr, zi, out):
+    """Set out = Re(z T) = zr Tr - zi Ti (T: (r, rows), by rows of T: the loop vectorises)."""
+    for c in range(out.shape[0]):
+        out[c] = 0.0
+    for k in range(Tr.shape[0]):
+        a = zr[k]
+        b = zi[k]
+        for c in range(out.shape[0]):
+            out[c] += Tr[k, c] * a - Ti[k, c] * b
+
+
+@njit
+def _spread(Pr, Pi, f, sr, si, sign):
+    """Add ``sign Bm_P f`` to (sr, si) (P: (m, r), Bm_P's transpose)."""
+    for j in range(Pr.shape[0]):
+        fj = sign * f[j]
+        if fj == 0.0:
+            continue
+        for k in range(sr.shape[0]):
+            sr[k] += Pr[j, k] * fj
+            si[k] += Pi[j, k] * fj
+
+
+@njit
+def _modal_load(B, x, out_r, out_i):
+    """Set out = B x (B complex (r, n), x real (n,)): once a call, or a step where E acts."""
+    for k in range(B.shape[0]):
+        acc = 0j
+        for j in range(B.shape[1]):
+            acc += B[k, j] * x[j]
+        out_r[k] = acc.real
+        out_i[k] = acc.imag
+
+
+@njit
+def _external(speed, psi, accel, L, dst_r, dst_i):
+    """Set dst to the modal external load at ``speed``, ``psi`` (``system.external_force``).
+
+    ``Omega^2 (a cos psi + b sin psi) + Omega' (a sin psi - b cos psi) + F0 + Omega F1``; ``L``
+    (8, r): the modal loads of a, b, F0, F1, real parts then imaginary.
+    """
+    c, s = math.cos(psi), math.sin(psi)
+    ka = speed * speed * c + accel * s
+    kb = speed * speed * s - accel * c
+    for k in range(dst_r.shape[0]):
+        dst_r[k] = ka * L[0, k] + kb * L[1, k] + L[2, k] + speed * L[3, k]
+        dst_i[k] = ka * L[4, k] + kb * L[5, k] + L[6, k] + speed * L[7, k]
+
+
+@njit
+def _derivative(zr, zi, lr, li, pr, pi, BPr, BPi, f, dr, di):
+    """Set d = z' = lambda z + p - Bm_P f (p: the modal load without the contacts)."""
+    for k in range(zr.shape[0]):
+        dr[k] = lr[k] * zr[k] - li[k] * zi[k] + pr[k]
+        di[k] = lr[k] * zi[k] + li[k] * zr[k] + pi[k]
+    _spread(BPr, BPi, f, dr, di, -1.0)
+
+
+@njit
+def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
+    """Advance ``rotor`` by ``n_steps`` exponential steps (module docstring); 0 or the failed step.
+
+    Inputs: :class:`ModalRotor`, :class:`Modes`, :class:`ModalHeld`,
+    :class:`~rotor_vib_node.solver.kernel.SupportTables`,
+    :class:`~rotor_vib_node.solver.fastkernel.Settings` (``gamma``, ``beta``, ``rtol`` unused).
+    """
+    q, v, a, ang, speed0, speed1, unb_a, unb_b, speed_ref, hist, out, stats = rotor
+    (lr, li, er, ei, cmr, cmi, c0r, c0i, c1r, c1i, Wq, Wv, Bm, BPr, BPi, Vbr, Vbi, HuT, HvT, Vqr, Vqi,
+     Vvr, Vvi, Vor, Voi, Var, Vai, ks) = modes
+    D_E, K_E, G, Kst, F0, F1, cage_ratios, nl = held
+    ek, ed, ep, ea, en, cd, cs, cp = tables
+    h, _gamma, _beta, _rtol, qtol, qref, max_iter = cfg
+    # phase: call set-up
+    n = q.shape[0]
+    m = nl.shape[0]
+    r = lr.shape[0]
+    nb = cage_ratios.shape[0]
+    ne = ek.shape[0]
+    nc = cd.shape[0]
+    n_out = Vor.shape[1]
+    n_acc = Var.shape[1]
+    accel = (speed1 - speed0) / (n_steps * h)
+    # the linear terms the modes lack: any nonzero?
+    e_on = accel != 0.0 or speed0 != speed_ref or speed1 != speed_ref
+    for i in range(n):
+        for j in range(n):
+            if D_E[i, j] != 0.0 or K_E[i, j] != 0.0:
+                e_on = True
+    # modal loads of the call: unbalance along cos and sin, the held force and its speed part
+    L = np.empty((8, r))
+    _modal_load(Bm, unb_a, L[0], L[4])
+    _modal_load(Bm, unb_b, L[1], L[5])
+    _modal_load(Bm, F0, L[2], L[6])
+    _modal_load(Bm, F1, L[3], L[7])
+    zr = np.empty(r)
+    zi = np.empty(r)
+    for k in range(r):
+        acc = 0j
+        for j in range(n):
+            acc += Wq[k, j] * q[j] + Wv[k, j] * v[j]
+        zr[k] = acc.real
+        zi[k] = acc.imag
+    hr = np.empty(r)  # z_hat, then scratch
+    hi = np.empty(r)
+    dr_ = np.empty(r)
+    di_ = np.empty(r)
+    pmr = np.empty(r)  # external load a step before the step's start
+    pmi = np.empty(r)
+    p0r = np.empty(r)  # at the step's start (external; the contacts apart)
+    p0i = np.empty(r)
+    p1r = np.empty(r)  # and at its end
+    p1i = np.empty(r)
+    pEr = np.zeros(r)  # the held E load of the step
+    pEi = np.zeros(r)
+    fE = np.zeros(n)
+    qp = np.empty(n)
+    vp = np.empty(n)
+    f = np.empty(m)  # the step's end forces (Newton's iterate)
+    f0 = np.empty(m)  # at its start
+    fm = np.empty(m)  # a step before
+    g = np.empty(m)
+    R = np.empty(m)
+    df = np.empty(m)
+    ub = np.empty(2 * m)
+    un = np.empty(m)
+    vn = np.empty(m)
+    tk = np.zeros((ne, 2, 2))
+    tc = np.zeros((ne, 2, 2))
+    J = np.empty((m, m))
+    piv = np.empty(m, dtype=np.int64)
+    rows = np.empty((4, m))
+    Bc = np.zeros((max(nc, 1), 8, 2))
+    Wc = np.zeros((max(nc, 1), 2))
+    cages = np.empty(nb)
+    trig = trig_table(en)
+    eph = phase_table(en)
+    # the contact force at the call's start (the state's own: the last step's end)
+    psi = ang[0]
+    dpsi = speed0 * h
+    for k in range(nb):
+        cages[k] = ang[1 + k]
+    element_trig(psi, dpsi, cages, cage_ratios, ea, en, trig, eph)
+    cracked = nc > 0 and crack_factor(psi, cs, cp, Bc, Wc) > 0
+    h_hist = hist[2 * m]
+    if h_hist > 0.0:  # the last call's forces; f_(n-1) interpolated to this call's step
+        for j in range(m):
+            f0[j] = hist[m + j]
+            fm[j] = f0[j] - (f0[j] - hist[j]) * h / h_hist
+    else:
+        for j in range(m):
+            un[j] = q[nl[j]]
+            vn[j] = v[nl[j]]
+        contact_forces(un, vn, trig, eph, ek, ed, ep, ks, cd, Bc, cracked, f0, tk, tc)
+        for j in range(m):
+            fm[j] = f0[j]
+    _external(speed0, psi, accel, L, p0r, p0i)
+    _external(speed0, psi - speed0 * h, accel, L, pmr, pmi)
+    speed_prev = speed0
+    for step in range(n_steps):
+        # phase: predictor
+        speed = speed0 + (speed1 - speed0) * (step + 1) / n_steps
+        dpsi = 0.5 * (speed_prev + speed) * h
+        psi = ang[0] + dpsi
+        for k in range(nb):
+            cages[k] = ang[1 + k] + cage_ratios[k] * dpsi
+        element_trig(psi, dpsi, cages, cage_ratios, ea, en, trig, eph)
+        cracked = nc > 0 and crack_factor(psi, cs, cp, Bc, Wc) > 0
+        _external(speed, psi, accel, L, p1r, p1i)
+        # phase: predictor residual
+        if e_on:
+            # f_E = -(D_E + (speed - speed_ref) G) v - (K_E + accel Kst) q at the step's start,
+            # held over the step
+            _project(Vqr, Vqi, zr, zi, qp)
+            _project(Vvr, Vvi, zr, zi, vp)
+            ds = speed_prev - speed_ref
+            for i in range(n):
+                acc = 0.0
+                for j in range(n):
+                    acc -= ((D_E[i, j] + ds * G[i, j]) * vp[j]
+                            + (K_E[i, j] + accel * Kst[i, j]) * qp[j])
+                fE[i] = acc
+            _modal_load(Bm, fE, pEr, pEi)
+        # z_hat = e z + cm (pm + pE - Bm_P f_(n-1)) + c0 (p0 + pE - Bm_P f_n) + c1 (p1 + pE):
+        # the step without its end forces
+        for k in range(r):
+            hr[k] = p0r[k] + pEr[k]
+            hi[k] = p0i[k] + pEi[k]
+            dr_[k] = pmr[k] + pEr[k]
+            di_[k] = pmi[k] + pEi[k]
+        _spread(BPr, BPi, f0, hr, hi, -1.0)
+        _spread(BPr, BPi, fm, dr_, di_, -1.0)
+        for k in range(r):
+            sr, si = hr[k], hi[k]
+            ur, ui = dr_[k], di_[k]
+            tr, ti = p1r[k] + pEr[k], p1i[k] + pEi[k]
+            hr[k] = (er[k] * zr[k] - ei[k] * zi[k] + c0r[k] * sr - c0i[k] * si
+                     + cmr[k] * ur - cmi[k] * ui + c1r[k] * tr - c1i[k] * ti)
+            hi[k] = (er[k] * zi[k] + ei[k] * zr[k] + c0r[k] * si + c0i[k] * sr
+                     + cmr[k] * ui + cmi[k] * ur + c1r[k] * ti + c1i[k] * tr)
+        _project(Vbr, Vbi, hr, hi, ub)
+        # phase: forces
+        # first guess: the forces extrapolated quadratically from the last three steps' (two
+        # known here: linearly)
+        for j in range(m):
+            f[j] = 2.0 * f0[j] - fm[j]
+        converged = False
+        it = 0
+        it_factored = 0
+        while it < max_iter:
+            it += 1
+            for j in range(m):
+                un[j] = ub[j]
+                vn[j] = ub[m + j]
+            for c in range(m):
+                fc = f[c]
+                for j in range(m):
+                    un[j] -= HuT[c, j] * fc
+                    vn[j] -= HvT[c, j] * fc
+            contact_forces(un, vn, trig, eph, ek, ed, ep, ks, cd, Bc, cracked, g, tk, tc)
+            # phase: condensed solve
+            for j in range(m):
+                R[j] = g[j] - f[j]
+            if it == 1 or it - it_factored >= CHORD_ITERATIONS:
+                it_factored = it
+                _jacobian(ed, tk, tc, HuT, HvT, cd, Bc, cracked, J, rows)
+                _lu_factor(J, piv)
+            _lu_solve(J, piv, R, df)
+            for j in range(m):
+                f[j] += df[j]
+                g[j] = 0.0  # the displacement increment Hu df
+            for c in range(m):
+                dc = df[c]
+                for j in range(m):
+                    g[j] += HuT[c, j] * dc
+            dumax = 0.0
+            umax = 0.0
+            for j in range(m):
+                dumax = max(dumax, abs(g[j]))
+                umax = max(umax, abs(un[j] - g[j]))
+            if not (dumax == dumax):
+                break
+            if dumax <= qtol * max(umax, qref):
+                converged = True
+                break
+        # phase: update
+        if not converged:  # the state of the last converged step
+            for k in range(r):
+                p0r[k] += pEr[k]
+                p0i[k] += pEi[k]
+            _derivative(zr, zi, lr, li, p0r, p0i, BPr, BPi, f0, hr, hi)
+            _physical(Vqr, Vqi, Vvr, Vvi, zr, zi, hr, hi, q, v, a)
+            _keep_history(fm, f0, h, hist)
+            return step + 1
+        for j in range(BPr.shape[0]):
+            fj = f[j]
+            for k in range(r):
+                hr[k] -= (c1r[k] * BPr[j, k] - c1i[k] * BPi[j, k]) * fj
+                hi[k] -= (c1r[k] * BPi[j, k] + c1i[k] * BPr[j, k]) * fj
+        for k in range(r):
+            zr[k] = hr[k]
+            zi[k] = hi[k]
+            pmr[k] = p0r[k]
+            pmi[k] = p0i[k]
+            p0r[k] = p1r[k] + pEr[k]
+            p0i[k] = p1i[k] + pEi[k]
+        for j in range(m):
+            fm[j] = f0[j]
+            f0[j] = f[j]
+        ang[0] = psi % TWO_PI
+        for k in range(nb):
+            ang[1 + k] = cages[k] % TWO_PI
+        speed_prev = speed
+        stats[0] += it
+        if it > stats[1]:
+            stats[1] = it
+        # phase: outputs
+        _project(Vor, Voi, zr, zi, out[step, :n_out])
+        if n_acc > 0:
+            _derivative(zr, zi, lr, li, p0r, p0i, BPr, BPi, f, hr, hi)
+            _project(Var, Vai, hr, hi, out[step, n_out: n_out + n_acc])
+        out[step, n_out + n_acc] = speed
+        out[step, n_out + n_acc + 1] = ang[0]
+        for k in range(r):  # p0 holds the external load only (pE is added where it is held)
+            p0r[k] = p1r[k]
+            p0i[k] = p1i[k]
+    # phase: outputs
+    for k in range(r):
+        p0r[k] += pEr[k]
+        p0i[k] += pEi[k]
+    _derivative(zr, zi, lr, li, p0r, p0i, BPr, BPi, f0, hr, hi)
+    _physical(Vqr, Vqi, Vvr, Vvi, zr, zi, hr, hi, q, v, a)
+    _keep_history(fm, f0, h, hist)
+    return 0
+
+
+@njit
+def _keep_history(fm, f0, h, hist):
+    """Store the last two steps' contact forces and their spacing in ``hist``."""
+    m = f0.shape[0]
+    for j in range(m):
+        hist[j] = fm[j]
+        hist[m + j] = f0[j]
+    hist[2 * m] = h
+
+
+@njit
+def _physical(Vqr, Vqi, Vvr, Vvi, zr, zi, dr, di, q, v, a):
+    """Set the physical q, v, a of the modal state z and its derivative d (``a = Re(d Vv)``)."""
+    _project(Vqr, Vqi, zr, zi, q)
+    _project(Vvr, Vvi, zr, zi, v)
+    _project(Vvr, Vvi, dr, di, a)
