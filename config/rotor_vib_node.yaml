@@ -6,6 +6,7 @@ rotor_vib_node:
     output_sample_rate_hz: 25000.0    # published sample rate (anti-aliased), Hz
     internal_step_s: 2.0e-5           # Newmark step (at most; divides the output period); 5e-6 for
                                       # bearing-defect envelopes to 5 % (doc/faults.md "Faults"), ~4x the cost
+    engine: auto                      # auto: modal (exponential) with sensors, reduced Newmark without
     publish_period_s: 0.02            # one batch message per output topic every 20 ms
     status_rate_hz: 2.0               # rotor/status rate, Hz
     twist_topic: aircraft/twist       # geometry_msgs/TwistStamped, REP-103 body frame

@@ -75,7 +75,7 @@ def node_simulation(setup: NodeSetup, p: NodeParams, inputs):
                 fault_elements=setup.fault_elements,
                 fault_cracks=setup.fault_cracks,
             ),
-            engine='reduced',
+            engine=p.engine,
             sensors=setup.sensors,
         )
     except ValueError as err:  # the output rate does not fit the sensors' internal step

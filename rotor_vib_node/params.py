@@ -19,6 +19,7 @@ from .validation import check_number, check_text
 SPOOL_SPEED_UNITS = ('rpm', 'rad_s', 'percent')
 SPOOL_SPEED_SOURCES = ('float64', 'joint_state')
 MANEUVER_MODELS = ('consistent', 'paper')
+ENGINE_CHOICES = ('auto', 'reduced', 'modal', 'full')  # solver/engines.py (not the reference)
 
 
 @dataclass(frozen=True)
@@ -31,6 +32,9 @@ class NodeParams:
     # the time-step convergence test; bearing-defect envelope amplitudes to 5 % need 2.5-5 us
     # (doc/faults.md "Faults": what the 20 us step resolves), at a few times the cost
     internal_step_s: float = 2e-5
+    # the stepping engine (solver/engines.py): auto = the exponential engine with sensors (at most
+    # 13.1 us: their band within 3-5 %, doc/realtime.md), the reduced Newmark one without
+    engine: str = 'auto'
     publish_period_s: float = 0.02  # one batch message per topic per period
     status_rate_hz: float = 2.0  # RotorStatus rate
     twist_topic: str = 'aircraft/twist'
@@ -112,6 +116,7 @@ def validate_node_params(raw: Mapping[str, Any]) -> NodeParams:
             'output_sample_rate_hz', p['output_sample_rate_hz'], minimum=100.0, maximum=1.0e6
         ),
         internal_step_s=_num('internal_step_s', p['internal_step_s'], minimum=1e-7, maximum=1e-3),
+        engine=_txt('engine', p['engine'], choices=ENGINE_CHOICES),
         publish_period_s=_num(
             'publish_period_s', p['publish_period_s'], minimum=1e-3, maximum=1.0
         ),

@@ -90,7 +90,7 @@ class Scenario:
     origin_offset_body_m: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])
     solver: SolverSettings = field(default_factory=SolverSettings)
     unbalance_scale: float = 1.0
-    engine: str = 'reduced'  # reduced | full | reference (solver/simulation.py)
+    engine: str = 'reduced'  # reduced | full | reference | modal | auto (solver/engines.py)
     cutoff_hz: float | None = None  # the reduced model's cut-off (None: solver/reduced.py's)
     faults: Any = None  # the scenario's ``faults`` list as parsed YAML (model.faults.parse_faults)
     sensors: Any = None  # its ``sensors`` mapping as parsed YAML (rotor_vib_node.sensors)
@@ -234,7 +234,7 @@ def parse_scenario(data: Any, source: str = '<scenario>') -> Scenario:
             max_iterations=s.integer('max_iterations', 12, minimum=2, maximum=100),
             max_halvings=s.integer('max_halvings', 4, minimum=0, maximum=10),
         )
-        sc.engine = s.text('engine', 'reduced', choices=ENGINES)
+        sc.engine = s.text('engine', 'reduced', choices=ENGINES + ('auto',))
         if s.has('cutoff_hz'):
             sc.cutoff_hz = s.number('cutoff_hz', positive=True, maximum=1e6)
         s.done()

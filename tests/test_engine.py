@@ -329,7 +329,7 @@ def test_engines_output_their_own_accelerations():
     from rotor_vib_node.model.assembly import assemble
     from rotor_vib_node.model.definition import parse_rotor
     from rotor_vib_node.solver.newmark import SolverSettings
-    from rotor_vib_node.solver.engine import make_stepper
+    from rotor_vib_node.solver.engines import make_stepper
 
     model = assemble(parse_rotor(small_nonlinear(), 'small'))
     w, h, n = 15000 * RPM, 1e-5, model.n_dof

@@ -39,7 +39,7 @@ LAYERS = (
     ('scenario', 'live_inputs'),
     ('analysis',),
     ('offline', 'node_setup'),
-    ('sweep', 'rigs', 'bench'),
+    ('sweep', 'rigs', 'bench', 'accuracy'),
     ('dataset',),
     ('ros',),
     ('demo', 'cli'),
@@ -111,7 +111,7 @@ def cycles(graph):
 def test_the_import_graph_has_no_cycle():
     """Counting relative and function-level imports: a cycle broken by a late import is one."""
     graph = module_graph()
-    assert 'rotor_vib_node.solver.engine' in graph['rotor_vib_node.solver.simulation']  # relative
+    assert 'rotor_vib_node.solver.engines' in graph['rotor_vib_node.solver.simulation']  # relative
     assert cycles(graph) == []
     assert cycles({'a': {'b'}, 'b': {'a'}, 'c': {'a'}}) == [['a', 'b']]  # the check itself
 

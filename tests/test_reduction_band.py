@@ -8,15 +8,8 @@ step, so the reduced engine converges to the reference as the full-order one doe
 reference).
 """
 
-import math
-
-from conftest import REPO
-import numpy as np
 import pytest
-from rotor_vib_node.analysis.envelope import envelope_spectrum
-from rotor_vib_node.analysis.signals import line_amplitude
-from rotor_vib_node.offline import build_simulation
-from rotor_vib_node.scenario import parse_scenario
+from rotor_vib_node.accuracy import envelope_study, spall_scenario
 from rotor_vib_node.solver.reduced import DEFAULT_CUTOFF_HZ, sensor_band_cutoff_hz
 
 RATE_HZ = 51200.0
@@ -30,38 +23,10 @@ def test_the_cut_off_follows_the_sensor_rate():
     assert sensor_band_cutoff_hz(51200.0) == 25600.0
 
 
-def _scenario(engine, cutoff_hz=None):
-    sc = {
-        'name': 'reduction_band',
-        'rotor': str(REPO / 'config' / 'gas_generator.yaml'),
-        'casing_model': 'flexible',
-        'time_step_s': 1.0 / (2 * RATE_HZ),
-        'output_sample_rate_hz': RATE_HZ,
-        'duration_s': DURATION_S,
-        'speed_profile_rpm': [[0.0, SPEED_RPM]],
-        'solver': {'engine': engine},
-        'faults': [{'type': 'outer_race_spall', 'location': 'left', 'width_mm': 1.0,
-                    'depth_mm': 0.02, 'clock_deg': 270, 'edge': 'smooth', 'slip_percent': 0.0,
-                    'onset_s': 0.0, 'seed': 1}],
-        'sensors': {'rate_hz': RATE_HZ, 'noise_scale': 0.0,
-                    'channels': [{'type': 'accelerometer', 'name': 'acc_left_y',
-                                  'support': 'left', 'angle_deg': 90, 'resonance_hz': 20000}]},
-    }
-    if cutoff_hz is not None:
-        sc['solver']['cutoff_hz'] = cutoff_hz
-    return parse_scenario(sc, 'reduction band test')
-
-
 def _journal_lines(engine, cutoff_hz=None):
-    """Return the cut-off used and the squared-envelope lines at 1-3 x BPFO of the journal."""
-    sim = build_simulation(_scenario(engine, cutoff_hz))
-    y = np.concatenate([bb.journal_xy_m[:, 0, 1] for bb, _ in sim.run(DURATION_S)])
-    acc = (y[2:] - 2 * y[1:-1] + y[:-2]) * RATE_HZ ** 2
-    acc = acc[int(0.05 * RATE_HZ):]  # past the start from rest
-    bpfo = sim.faults.truth(1.0, SPEED_RPM * math.pi / 30, sim.system)[0].frequencies_hz['bpfo']
-    freqs, amp = envelope_spectrum(acc, RATE_HZ, 5500.0, 9000.0)
-    rom = getattr(sim.engine, 'rom', None)
-    return rom, [line_amplitude(freqs, amp, k * bpfo, slip=0.005) for k in (1, 2, 3)]
+    """Return the reduced model (None: full order) and the journal's lines at 1-3 x BPFO."""
+    r = envelope_study(spall_scenario(RATE_HZ, 2, SPEED_RPM, DURATION_S, engine, cutoff_hz))
+    return getattr(r['engine'], 'rom', None), r['journal']
 
 
 @pytest.fixture(scope='module')

@@ -17,7 +17,7 @@ from rotor_vib_node.model.assembly import assemble
 from rotor_vib_node.model.definition import parse_rotor
 from rotor_vib_node.sensors import parse_sensors
 from rotor_vib_node.sensors.accelerometer import housing_dofs
-from rotor_vib_node.solver.engine import make_stepper
+from rotor_vib_node.solver.engines import make_stepper
 from rotor_vib_node.solver.newmark import Inputs, SolverSettings
 
 sys.path.insert(0, str(REPO / 'tests'))

@@ -20,7 +20,7 @@ from .fastkernel import Held, Operators, Rotor, run_steps, Settings
 from .newmark import InputFn, Inputs, RotorState, SolverFailure, SolverSettings
 from .reduced import craig_bampton, DEFAULT_CUTOFF_HZ
 from .stepper import (
-    engine_options, EngineOptions, ENGINES, ReferenceEngine, split_output_index, Stepper,
+    engine_options, EngineOptions, split_output_index, Stepper,
 )
 from ..model.assembly import RotorModel
 from ..units import RPM_PER_RAD_S
@@ -478,23 +478,3 @@ def kernel_settings(s: SolverSettings, h: float) -> Settings:
     """Return the kernel's :class:`~rotor_vib_node.solver.fastkernel.Settings` for step ``h``."""
     return Settings(float(h), float(s.gamma), float(s.beta), float(s.rtol), float(s.qtol),
                     float(s.q_ref_m), int(s.max_iterations))
-
-
-def make_stepper(
-    engine: str, model: RotorModel, h: float, options: EngineOptions | None = None, **fields_
-) -> Stepper:
-    """Return the engine named ``engine`` (one of ENGINES; module docstring).
-
-    ``options``: :class:`~rotor_vib_node.solver.stepper.EngineOptions`, or its fields as keywords
-    (``cutoff_hz`` is the reduced model's; the full-order engines have none).
-    """
-    if engine not in ENGINES:
-        raise ValueError(f'engine must be one of {", ".join(ENGINES)}, got {engine!r}')
-    o = engine_options(options, **fields_)
-    if engine == 'reference':
-        return ReferenceEngine(model, h, o)
-    if engine == 'modal':
-        from .modal import ModalEngine
-
-        return ModalEngine(model, h, o)
-    return Engine(model, h, o, reduced=engine == 'reduced')

@@ -1,4 +1,4 @@
-r"""The exponential engine: the reduced model's linear structure integrated exactly, Newton on contacts.
+r"""The exponential engine: the reduced model's linear part integrated exactly, Newton on contacts.
 
 Why (issue 31): Newmark's average-acceleration rule is the trapezoidal rule, whose discrete
 frequency obeys ``tan(Omega_d h / 2) = omega h / 2``: at the 9.77 us step of the 51.2 kHz sensors a
@@ -63,6 +63,11 @@ from .engine import Engine, kernel_settings
 from .modalkernel import ModalHeld, ModalRotor, Modes, run_modal_steps
 from .newmark import RotorState
 
+# the longest internal step with sensors: measured (rotor_vib_node.accuracy, tests/test_modal.py),
+# envelope lines at 1-3 x BPFO within 1.1 % of the converged reference at 9.77 us (51.2 kHz) and
+# 2.6 % at 13.0 us (25.6 kHz, three steps a sample; at two, 19.5 us, the casing's 3 x BPFO is 5.4 %
+# low)
+MODAL_SENSOR_STEP_S = 13.1e-6
 PHI_SERIES = 0.5  # |lambda h| below which the phi functions are summed as series
 MAX_CONDITION = 1e10  # of the eigenvector matrix: above, the modes are refused
 
@@ -177,7 +182,7 @@ class ModalEngine(Engine):
             self.prepare(max_speed_rad_s)
 
     def factors_at(self, speed_rad_s: float, level: int = 0):
-        """The :class:`~.modalkernel.Modes` at exactly ``speed_rad_s``, step h / 2^level."""
+        """Return the :class:`~.modalkernel.Modes` at exactly ``speed_rad_s``, step h / 2^level."""
         return tuple(prepare_modes(self.M, self.C + speed_rad_s * self.G,
                                    self._K_jac + self.K_split, self.h / 2**level, self.nl,
                                    self.out_rows, self.acc_rows, self.ks))
@@ -204,4 +209,3 @@ class ModalEngine(Engine):
         st.t += done * h
         st.speed_rad_s = speed0 + (speed1 - speed0) * done / n_steps
         return code
-

@@ -1,4 +1,4 @@
-"""The compiled exponential (modal) stepping kernel: the linear structure exact, Newton on contacts.
+"""The compiled exponential (modal) stepping kernel: the linear part exact, Newton on contacts.
 
 :func:`run_modal_steps` advances the model of :mod:`rotor_vib_node.solver.modal` (its derivation
 is there) by ``n_steps`` steps of ``h``. The state is carried in the modal coordinates ``z`` of the
@@ -260,8 +260,8 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
     :class:`~rotor_vib_node.solver.fastkernel.Settings` (``gamma``, ``beta``, ``rtol`` unused).
     """
     q, v, a, ang, speed0, speed1, unb_a, unb_b, speed_ref, hist, out, stats = rotor
-    (lr, li, er, ei, cmr, cmi, c0r, c0i, c1r, c1i, Wq, Wv, Bm, BPr, BPi, Vbr, Vbi, HuT, HvT, Vqr, Vqi,
-     Vvr, Vvi, Vor, Voi, Var, Vai, ks) = modes
+    (lr, li, er, ei, cmr, cmi, c0r, c0i, c1r, c1i, Wq, Wv, Bm, BPr, BPi, Vbr, Vbi, HuT, HvT,
+     Vqr, Vqi, Vvr, Vvi, Vor, Voi, Var, Vai, ks) = modes
     D_E, K_E, G, Kst, F0, F1, cage_ratios, nl = held
     ek, ed, ep, ea, en, cd, cs, cp = tables
     h, _gamma, _beta, _rtol, qtol, qref, max_iter = cfg

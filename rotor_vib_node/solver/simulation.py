@@ -11,7 +11,8 @@ from typing import Callable, Iterator
 
 import numpy as np
 
-from .engine import make_stepper
+from .engines import make_stepper, resolve_engine
+from .modal import MODAL_SENSOR_STEP_S
 from .newmark import InputFn, RotorState
 from .reduced import sensor_band_cutoff_hz
 from .stepper import engine_options, EngineOptions, Stepper
@@ -96,6 +97,9 @@ class Simulation:
         by frame; ``sensors``: a ``sensors.SensorSet`` whose stream runs beside the others.
         """
         self.model = model
+        engine = resolve_engine(engine, sensors)
+        if engine == 'modal' and sensors is not None:  # its accuracy at the sensors' band
+            requested_step_s = min(requested_step_s, MODAL_SENSOR_STEP_S)
         self.engine_kind = engine
         self.inputs = inputs
         self.sensors = sensors

@@ -1,0 +1,163 @@
+"""The exponential (modal) engine, issue 31: its derivation checked piece by piece, then whole.
+
+The phi functions against quadrature, the load weights' Adams-Moulton limit, the propagator
+against the analytic response of a damped oscillator (free and under a ramp load), the split of
+the bearings' stiffness (exact: another split gives the same response), the engine against the
+Newmark engines on the paper's operating points (orbit metrics within 1 %), and the accuracy
+where the sensors look: envelope lines at 1-3 x BPFO against a converged full-order reference.
+"""
+
+import math
+
+from conftest import REPO
+import numpy as np
+import pytest
+from rotor_vib_node.accuracy import envelope_study, relative_errors, spall_scenario
+from rotor_vib_node.model.assembly import load_model
+from rotor_vib_node.solver.modal import (
+    load_weights, MODAL_SENSOR_STEP_S, ModalEngine, phi_functions, prepare_modes,
+)
+from rotor_vib_node.solver.newmark import Inputs
+from rotor_vib_node.solver.simulation import Simulation
+import scipy.integrate
+from test_engine import CASES, histories, spectrum_peak
+
+RPM = 2 * math.pi / 60
+
+
+@pytest.fixture(scope='module')
+def paper():
+    return load_model(REPO / 'config' / 'gas_generator.yaml')
+
+
+@pytest.mark.parametrize('x', [1e-7, 0.2, 0.45 + 0.2j, 0.6j, 3.0j, -2.0 + 5.0j, -40.0])
+def test_phi_functions_are_the_integrals_they_stand_for(x):
+    """``int_0^1 e^(x (1 - t)) t^j dt = j! phi_(j+1)(x)``, by quadrature."""
+    got = phi_functions(np.array([x]))
+    for j, phi in enumerate(got):
+        def part(t, f):
+            return f(np.exp(x * (1 - t)) * t ** j)
+        re_, im_ = (scipy.integrate.quad(part, 0, 1, args=(f,), epsabs=1e-300, epsrel=1e-13,
+                                         limit=200)[0] for f in (np.real, np.imag))
+        ref = complex(re_, im_)
+        assert abs(phi[0] * math.factorial(j) - ref) <= 1e-12 * abs(ref), (j, x)
+
+
+def test_load_weights_tend_to_adams_moulton():
+    cm, c0, c1 = load_weights(np.array([1e-9 + 1e-9j]), 1.0)
+    np.testing.assert_allclose([cm[0], c0[0], c1[0]], [-1 / 12, 8 / 12, 5 / 12], atol=1e-8)
+
+
+def _oscillator(omega, zeta, h):
+    M, K, D = np.eye(1), np.array([[omega ** 2]]), np.array([[2 * zeta * omega]])
+    return M, K, D, prepare_modes(M, D, K, h, np.array([0]), np.eye(1), np.eye(1), np.zeros(0))
+
+
+def _modal(modes, q0, v0):
+    W_q, W_v = modes.Wq, modes.Wv
+    return W_q @ q0 + W_v @ v0
+
+
+def test_the_propagator_is_exact_for_a_free_damped_oscillator():
+    """One step of omega h = 3 (Newmark's period error there: 30 %) lands on the solution."""
+    omega, zeta, h = 2 * math.pi * 1000, 0.02, 3.0 / (2 * math.pi * 1000)
+    _, _, _, m = _oscillator(omega, zeta, h)
+    z = _modal(m, np.array([1e-3]), np.array([0.0]))
+    e = m.er + 1j * m.ei
+    q = np.real((z * e) @ (m.Vqr + 1j * m.Vqi))
+    wd = omega * math.sqrt(1 - zeta ** 2)
+    ref = 1e-3 * math.exp(-zeta * omega * h) * (
+        math.cos(wd * h) + zeta * omega / wd * math.sin(wd * h))
+    assert q[0] == pytest.approx(ref, rel=1e-12)
+
+
+def test_the_end_force_influence_is_the_response_to_a_ramp():
+    """From rest, a load rising as s / h: Hu (the end force's weight) and cm's against an ODE.
+
+    The quadratic through the load at -h, 0 and h is the ramp itself, so the step is exact.
+    """
+    omega, zeta, h = 2 * math.pi * 3000, 0.05, 40e-6
+    M, K, D, m = _oscillator(omega, zeta, h)
+    bm = m.BPr[0] + 1j * m.BPi[0]
+    cm = m.cmr + 1j * m.cmi
+    # applied force -f: f = -1 at t_(n+1), +1 at t_(n-1) (the ramp through 0 at t_n)
+    z = -(m.c1r + 1j * m.c1i) * bm * (-1.0) - cm * bm * (+1.0)
+    q = np.real(z @ (m.Vqr + 1j * m.Vqi))[0]
+    sol = scipy.integrate.solve_ivp(
+        lambda t, x: [x[1], t / h - K[0, 0] * x[0] - D[0, 0] * x[1]], (0, h), [0.0, 0.0],
+        rtol=1e-12, atol=1e-20, method='DOP853')
+    assert q == pytest.approx(sol.y[0, -1], rel=1e-9)
+    assert -m.HuT[0, 0] * (-1.0) == pytest.approx(
+        np.real(-(m.c1r + 1j * m.c1i) * bm * (-1.0) @ (m.Vqr + 1j * m.Vqi))[0], rel=1e-12)
+
+
+def test_the_bearing_stiffness_split_is_exact(paper):
+    """Half the split stiffness in the modes: the same response (it is moved, not added).
+
+    Up to the step's error on what moved between the modes (exact) and the held loads (third
+    order): 1e-5 of the peak here; a spring added rather than moved would shift the orbit by
+    tens of percent.
+    """
+    inputs = lambda t: Inputs(27000 * RPM, 0.0)  # noqa: E731
+    a, _ = histories(paper, inputs, 0.01, 'modal', dt=2e-5)
+    sim = Simulation(paper, inputs, 25000.0, 2e-5, engine='modal')
+    e = sim.engine
+    assert isinstance(e, ModalEngine) and np.all(e.ks[:2] > 0)
+    e.ks = e.ks * 0.5
+    from rotor_vib_node.solver.modal import split_stiffness
+    e.K_split = split_stiffness(e.n, e.nl, e.kargs.ed, e.ks)
+    e._clear_factors()
+    sim.reset(0.0)
+    parts = [(b.journal_xy_m, d.xy_m[:, 0, :]) for b, d in sim.run(0.01)]
+    b = np.column_stack([np.concatenate([p[1] for p in parts]),
+                         np.concatenate([p[0] for p in parts]).reshape(-1, 4)])
+    np.testing.assert_allclose(b, a, rtol=0, atol=1e-4 * np.abs(a).max())
+
+
+@pytest.mark.parametrize('case', list(CASES))
+def test_the_modal_engine_matches_the_newmark_reference(paper, case):
+    """Orbit metrics within 1 % of the converged Newmark solution (full order at 5 us).
+
+    Peak-to-peak and RMS at the response node and both bearings over the second half, and the
+    dominant spectral peak in the same bin; the modal engine at the 20 us real-time step.
+    """
+    inputs, duration = CASES[case]
+    ref, _ = histories(paper, inputs, duration, 'full', dt=5e-6)
+    got, sim = histories(paper, inputs, duration, 'modal', dt=2e-5)
+    assert sim.iterations / sim.state.steps < 4.0
+    half = len(ref) // 2
+    for k in range(ref.shape[1]):
+        f, r = ref[half:, k], got[half:, k]
+        assert np.ptp(r) == pytest.approx(np.ptp(f), rel=0.01), k
+        assert np.std(r) == pytest.approx(np.std(f), rel=0.01), k
+        assert spectrum_peak(r, 25000.0) == pytest.approx(
+            spectrum_peak(f, 25000.0), abs=25000.0 / (len(f) - half))
+
+
+DURATION_S = 0.2
+
+
+@pytest.fixture(scope='module')
+def references():
+    """Converged full-order lines at 51.2 kHz (0.5 us) and 25.6 kHz (0.61 us)."""
+    return {rate: envelope_study(spall_scenario(rate, steps, 20000.0, DURATION_S, 'full'))
+            for rate, steps in ((51200.0, 39), (25600.0, 64))}
+
+
+@pytest.mark.parametrize('rate, tol', [(51200.0, 0.03), (25600.0, 0.05)])
+def test_envelope_lines_at_the_real_time_step(references, rate, tol):
+    """Casing accelerometer and journal: 1-3 x BPFO within 3 % (51.2 kHz) and 5 % (25.6 kHz).
+
+    The modal engine at its sensor step (9.77 us and 13.0 us), the Newmark engine at the same
+    step failing the same check (it warps the band: -4 to -8 % at 51.2 kHz).
+    """
+    ref = references[rate]
+    steps = math.ceil(1.0 / (rate * MODAL_SENSOR_STEP_S) - 1e-9)
+    got = envelope_study(spall_scenario(rate, steps, 20000.0, DURATION_S, 'modal'))
+    assert got['h_s'] <= MODAL_SENSOR_STEP_S
+    for name in ('acc', 'journal'):
+        err = relative_errors(got[name], ref[name])
+        assert max(abs(e) for e in err) < tol, (name, err)
+    if rate == 51200.0:
+        newmark = envelope_study(spall_scenario(rate, steps, 20000.0, DURATION_S, 'reduced'))
+        assert max(abs(e) for e in relative_errors(newmark['acc'], ref['acc'])) > tol
