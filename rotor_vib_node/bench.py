@@ -28,6 +28,7 @@ import numpy as np
 from .model.assembly import assemble
 from .model.definition import load_rotor, RotorDefinition
 from .solver.engine import Engine
+from .solver.engines import make_stepper
 from .solver.newmark import Inputs, NewmarkSolver
 from .solver.system import RotorSystem
 from .units import RAD_S_PER_RPM as RPM
@@ -198,13 +199,15 @@ def sensor_simulation(
     faults: list,
     casing_model: str = 'flexible',
     step_s: float = 2e-5,
+    engine: str = 'reduced',
 ):
     """Return a simulation of the packaged full sensor set on the flexible casings.
 
     :data:`SENSOR_SCENARIO`'s channels at ``rate_hz``, ``faults`` active, a steady speed, the
     other streams at 5120 Hz, the internal step the sensor rate needs (at most ``step_s``).
     ``rate_hz=None``: no sensors (the step is then ``step_s``, rounded to divide the streams'
-    period); ``casing_model``: the rotor's (``rigid``: the paper's).
+    period); ``casing_model``: the rotor's (``rigid``: the paper's); ``engine``: by name
+    (``solver.engines``).
     """
     from dataclasses import replace
 
@@ -226,6 +229,7 @@ def sensor_simulation(
         5120.0,
         step_s,
         sensors=sensors,
+        engine=engine,
         fault_elements=fault_elements(faults, 'bench', model),
         fault_cracks=fault_cracks(faults, 'bench', model),
     )
@@ -260,28 +264,41 @@ def timed_simulation(sim, seconds: float = 0.05, blocks: int = 5) -> dict:
     }
 
 
-SENSOR_CASES = ((25600.0, []), (51200.0, []), (25600.0, BENCH_FAULTS), (51200.0, BENCH_FAULTS))
+SENSOR_CASES = ((25600.0, []), (51200.0, []), (25600.0, BENCH_FAULTS), (51200.0, BENCH_FAULTS),
+                (51200.0, BENCH_FAULTS[:1]))
+SENSOR_ENGINES = ('reduced', 'modal')  # Newmark, and the exponential engine (auto with sensors)
 
 
 def sensor_rows(defn: RotorDefinition, speed_rad_s: float, seconds: float = 0.05) -> list[dict]:
     """Return the real-time factor of a whole simulation with the casings and the sensors.
 
-    :func:`sensor_simulation` at 25.6 and 51.2 kHz, healthy and with every fault of
-    :data:`BENCH_FAULTS` (the health-monitoring configuration); 1 ms frames; timed in five blocks
-    of ``seconds`` after 0.1 s from rest (:func:`timed_simulation`; median, best).
+    :func:`sensor_simulation` at 25.6 and 51.2 kHz, healthy, with every fault of
+    :data:`BENCH_FAULTS` (the health-monitoring configuration) and with its first alone, by each
+    engine of :data:`SENSOR_ENGINES` at its own step with these sensors (the modal engine's at
+    most ``MODAL_SENSOR_STEP_S``: 13.0 us at 25.6 kHz); 1 ms frames; timed in five blocks of
+    ``seconds`` after 0.1 s from rest (:func:`timed_simulation`; median, best).
     """
     rows = []
-    for rate, faults in SENSOR_CASES:
-        sim = sensor_simulation(defn, speed_rad_s, rate, faults)
-        rows.append(
-            {
-                'sensor_rate_hz': rate,
-                'faults': 'every type' if faults else 'none',
-                'channels': len(sim.sensors.channels),
-                **timed_simulation(sim, seconds),
-            }
-        )
+    for engine in SENSOR_ENGINES:
+        for rate, faults in SENSOR_CASES:
+            sim = sensor_simulation(defn, speed_rad_s, rate, faults, engine=engine)
+            rows.append(
+                {
+                    'engine': engine,
+                    'sensor_rate_hz': rate,
+                    'faults': _fault_label(faults),
+                    'channels': len(sim.sensors.channels),
+                    **timed_simulation(sim, seconds),
+                }
+            )
     return rows
+
+
+def _fault_label(faults: list) -> str:
+    """Return 'none', 'every type' or the one fault's type."""
+    if not faults:
+        return 'none'
+    return faults[0]['type'] if len(faults) == 1 else 'every type'
 
 
 HM_RATE_HZ = 51200.0  # the health-monitoring configuration's sensor rate (issue 19)
@@ -567,8 +584,8 @@ def run_bench(
     variants.append(
         {'name': 'naive', 'steps_per_s': naive_steps_n / wall, 'peak_rss_mb': peak_rss_mb()}
     )
-    for name, red in (('full', False), ('reduced', True)):
-        e = Engine(model, h, reduced=red, output_index=np.arange(8))
+    for name in ('full', 'reduced', 'modal'):
+        e = make_stepper(name, model, h, output_index=np.arange(8))
         wall = engine_steps(e, speed, n_steps)
         variants.append(
             {'name': name, 'steps_per_s': n_steps / wall, 'peak_rss_mb': peak_rss_mb(), 'dof': e.n}
@@ -624,7 +641,8 @@ def table(result: dict) -> str:
         )
     for r in result.get('sensors') or []:
         lines.append(
-            f'reduced+casings+sensors ({r["channels"]} channels at {r["sensor_rate_hz"]:.0f} Hz, '
+            f'{r.get("engine", "reduced")}+casings+sensors ({r["channels"]} channels at '
+            f'{r["sensor_rate_hz"]:.0f} Hz, '
             f'step {r["internal_step_s"] * 1e6:.2f} us, {r["dof"]} DOF, faults: {r["faults"]}): '
             f'{r["rtf"]:.2f} ({r["rtf_best"]:.2f}) x real time, {r["us_per_step"]:.2f} us a step'
         )
@@ -688,12 +706,18 @@ def ingredient_table(rows: list[dict]) -> str:
     return '\n'.join(lines)
 
 
-TARGETS = (  # issue 19: (what, key, target, at least?)
+TARGETS = (  # issues 19 and 31: (what, key, target, at least?)
     ('healthy reduced engine, 20 us step: RTF', 'reduced_rtf', 5.0, True),
     ('p99 frame cost in the 45000->3000 rpm ramp, ms (1 ms deadline)', 'p99_ms', 0.4, False),
     ('late frames in that ramp', 'late_frames', 0, False),
-    ('health-monitoring configuration (51.2 kHz, casings, sensors, every fault): RTF',
+    ('health-monitoring configuration (51.2 kHz, casings, sensors, every fault), Newmark: RTF',
      'hm_rtf', 2.0, True),
+    ('issue 31: the same, real-time engine (auto: modal, 9.77 us): RTF', 'hm_rtf_auto', 2.5,
+     True),
+    ('issue 31: the same with one fault (outer_race_spall), real-time engine: RTF',
+     'hm_one_fault_rtf', 3.5, True),
+    ('issue 31: healthy engine at its real-time step (20 us; best of reduced, modal): RTF',
+     'healthy_rtf', 10.0, True),
 )
 
 
@@ -703,18 +727,25 @@ def target_figures(result: dict) -> dict:
     for v in result['variants']:
         if v['name'] == 'reduced':
             out['reduced_rtf'] = v['rtf']
+        if v['name'] in ('reduced', 'modal'):
+            out['healthy_rtf'] = max(out.get('healthy_rtf', 0.0), v['rtf'])
     out['p99_ms'] = result['frames']['p99_ms']
     out['late_frames'] = result['frames']['late_frames']
     for r in result.get('sensors') or []:
-        if r['sensor_rate_hz'] == HM_RATE_HZ and r['faults'] != 'none':
-            out['hm_rtf'] = r['rtf']
+        if r['sensor_rate_hz'] != HM_RATE_HZ or r['faults'] == 'none':
+            continue
+        engine = r.get('engine', 'reduced')
+        if r['faults'] == 'every type':
+            out['hm_rtf' if engine == 'reduced' else 'hm_rtf_auto'] = r['rtf']
+        elif engine == 'modal':
+            out['hm_one_fault_rtf'] = r['rtf']
     return out
 
 
 def targets_table(result: dict) -> str:
     """Return the issue's targets against this run's figures, each met or not."""
     figures = target_figures(result)
-    lines = ['targets (issue 19), this run:']
+    lines = ['targets (issues 19 and 31), this run:']
     for what, key, target, at_least in TARGETS:
         if key not in figures:
             continue

@@ -80,7 +80,7 @@ def linear_analyses(out: Path) -> dict:
 
 
 SENSORS = 'scenarios/sensors/casing_51k2.yaml'  # its sensors: mapping (config/)
-REAL_TIME_FACTOR = 0.25  # the flight's pace (simulated s per wall s, on /clock)
+REAL_TIME_FACTOR = 1.0  # the flight's pace (simulated s per wall s; 1: on the wall clock)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -34,6 +34,8 @@ SPEED_GRID_STEP_REL = (
 class Engine(Stepper):
     """The compiled engine (module docstring), behind the stepping interface of :mod:`.stepper`."""
 
+    grid_step_rel = SPEED_GRID_STEP_REL  # the prepared speed grid's relative step
+
     def __init__(
         self,
         model: RotorModel,
@@ -100,6 +102,7 @@ class Engine(Stepper):
         self._F1 = np.zeros(self.n)
         self.iterations = 0
         self.halvings = 0
+        self.factorings = 0  # the modal kernel's iteration matrices (the Newmark one: not counted)
         if max_speed_rad_s:
             self.prepare(max_speed_rad_s)
 
@@ -125,14 +128,14 @@ class Engine(Stepper):
 
     # ---------------------------------------------------------------- Jacobians on a speed grid
     def grid_index(self, speed_rad_s: float) -> int:
-        """Grid point of a speed: 0 below 10 rad/s, then geometric steps of SPEED_GRID_STEP_REL."""
+        """Grid point of a speed: 0 below 10 rad/s, then geometric steps of ``grid_step_rel``."""
         if speed_rad_s < 10.0:
             return 0
-        return 1 + int(round(math.log(speed_rad_s / 10.0) / math.log1p(SPEED_GRID_STEP_REL)))
+        return 1 + int(round(math.log(speed_rad_s / 10.0) / math.log1p(self.grid_step_rel)))
 
     def grid_speed(self, index: int) -> float:
         """Return the speed (rad/s) of grid point ``index``."""
-        return 0.0 if index == 0 else 10.0 * (1.0 + SPEED_GRID_STEP_REL) ** (index - 1)
+        return 0.0 if index == 0 else 10.0 * (1.0 + self.grid_step_rel) ** (index - 1)
 
     def factors(self, speed_rad_s: float, level: int = 0):
         """(A^-1, Z, ZP) of the Jacobian for the grid speed nearest ``speed_rad_s``.
@@ -349,7 +352,7 @@ class Engine(Stepper):
         end = inputs(t_end)
         self._maneuver(end)
         out = np.empty((n_steps, self.n_outputs + 2))
-        stats = np.zeros(2, dtype=np.int64)
+        stats = np.zeros(3, dtype=np.int64)  # iterations, most in a step, factorings
         speed_start = st.speed_rad_s
         done = 0
         while done < n_steps:
@@ -404,6 +407,7 @@ class Engine(Stepper):
         st.steps += n_steps
         st.iterations_last = int(stats[1])
         self.iterations += int(stats[0])
+        self.factorings += int(stats[2])
         return out
 
 

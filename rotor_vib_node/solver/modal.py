@@ -54,10 +54,16 @@ Newmark reference.
 
 from __future__ import annotations
 
+import contextlib
 import math
 
 import numpy as np
 import scipy.linalg
+
+try:  # scikit-learn's dependency; where it is missing the modes are prepared on BLAS's threads
+    from threadpoolctl import threadpool_limits
+except ImportError:  # pragma: no cover
+    threadpool_limits = None
 
 from .engine import Engine, kernel_settings
 from .modalkernel import ModalHeld, ModalRotor, Modes, run_modal_steps
@@ -68,6 +74,7 @@ from .newmark import RotorState
 # 2.6 % at 13.0 us (25.6 kHz, three steps a sample; at two, 19.5 us, the casing's 3 x BPFO is 5.4 %
 # low)
 MODAL_SENSOR_STEP_S = 13.1e-6
+E_CUTOFF_HZ = 8000.0  # the missing linear terms act on the modes up to here (missing_terms)
 PHI_SERIES = 0.5  # |lambda h| below which the phi functions are summed as series
 MAX_CONDITION = 1e10  # of the eigenvector matrix: above, the modes are refused
 
@@ -129,13 +136,14 @@ def prepare_modes(M, D, K, h, nl, out_rows, acc_rows, ks) -> Modes:
     A[:n, n:] = np.eye(n)
     A[n:, :n] = -Minv @ K
     A[n:, n:] = -Minv @ D
-    lam, V = scipy.linalg.eig(A)
-    cond = np.linalg.cond(V)
+    lam, V = scipy.linalg.eig(A, check_finite=False)
+    W = scipy.linalg.inv(V, check_finite=False)
+    cond = np.linalg.norm(V, 1) * np.linalg.norm(W, 1)  # (the SVD's would cost as much as eig)
     if not np.isfinite(cond) or cond > MAX_CONDITION:
-        raise ValueError(f'the modes are ill-conditioned (cond(V) = {cond:.3g}): '
+        raise ValueError(f'the modes are ill-conditioned (cond_1(V) = {cond:.3g}): '
                          'use the Newmark engine')
-    W = scipy.linalg.inv(V)
     keep = np.flatnonzero(lam.imag >= 0.0)
+    keep = keep[np.argsort(lam[keep].imag, kind='stable')]  # slowest first (missing_terms)
     w = np.where(lam[keep].imag > 0.0, 2.0, 1.0)
     if int(round(w.sum())) != 2 * n:
         raise ValueError('the modes do not come in conjugate pairs')
@@ -163,6 +171,40 @@ def prepare_modes(M, D, K, h, nl, out_rows, acc_rows, ks) -> Modes:
                  *split(out_rows @ Vq), *split(acc_rows @ Vv), c(np.asarray(ks, dtype=float)))
 
 
+def missing_terms(modes: Modes, D_E: np.ndarray, K_E: np.ndarray, r_E: int) -> np.ndarray:
+    """Return the kernel's ``E4`` (4, r_E, r_E): the terms the modes lack, on the slowest r_E.
+
+    ``f_E = -D_E v - K_E q`` (``D_E``: the maneuver's damping and the speed's offset from the
+    prepared one times G; ``K_E``: the maneuver's stiffness, ``Omega' Kst``, a fault's stiffness
+    not in the modes) is a load on the modes: ``p_E = Bm f_E``, with ``q = Re(Vq z)``,
+    ``v = Re(Vv z)``; so ``p_E = A zr + B zi`` with ``X = -(D_E Vv + K_E Vq)``, ``A = Bm Re X``,
+    ``B = -Bm Im X``. On the modes below ``E_CUTOFF_HZ`` only: these terms act through the
+    shaft's motion (the disks' tilt for G; the maneuver's are ten orders of magnitude below
+    the mass term), which the casing's and the high modes hardly carry; tested against the
+    Newmark reference through a maneuver and a run-down.
+    """
+    s = slice(0, r_E)
+    Vq = (modes.Vqr[s] + 1j * modes.Vqi[s]).T
+    Vv = (modes.Vvr[s] + 1j * modes.Vvi[s]).T
+    X = -(D_E @ Vv + K_E @ Vq)
+    Bm = modes.Bm[s]
+    A = Bm @ X.real
+    B = -(Bm @ X.imag)
+    return np.ascontiguousarray(np.stack([A.real.T, A.imag.T, B.real.T, B.imag.T]))
+
+
+NO_TERMS = np.zeros((4, 0, 0))
+
+
+def _one_thread():
+    """Return a context that keeps BLAS on one thread.
+
+    The eigensolver at these sizes: 4.7 ms a speed on one, 22 ms on this machine's two, which
+    contend.
+    """
+    return threadpool_limits(1) if threadpool_limits is not None else contextlib.nullcontext()
+
+
 class ModalEngine(Engine):
     """The exponential engine on the Craig-Bampton model (module docstring).
 
@@ -170,6 +212,9 @@ class ModalEngine(Engine):
     terms and frame logic; its prepared "factors" are :class:`~.modalkernel.Modes`, its kernel
     :func:`~.modalkernel.run_modal_steps`.
     """
+
+    grid_step_rel = 0.01  # the modes' speed grid: the offset (0.5 % at most) is a missing term
+    e_cutoff_hz = E_CUTOFF_HZ  # the modes the missing terms act on (missing_terms)
 
     def __init__(self, model, h, options=None, max_speed_rad_s=None, **fields_):
         """Build the engine (``Engine``'s arguments; always reduced)."""
@@ -183,14 +228,20 @@ class ModalEngine(Engine):
 
     def factors_at(self, speed_rad_s: float, level: int = 0):
         """Return the :class:`~.modalkernel.Modes` at exactly ``speed_rad_s``, step h / 2^level."""
-        return tuple(prepare_modes(self.M, self.C + speed_rad_s * self.G,
-                                   self._K_jac + self.K_split, self.h / 2**level, self.nl,
-                                   self.out_rows, self.acc_rows, self.ks))
+        with _one_thread():
+            return tuple(prepare_modes(self.M, self.C + speed_rad_s * self.G,
+                                       self._K_jac + self.K_split, self.h / 2**level, self.nl,
+                                       self.out_rows, self.acc_rows, self.ks))
+
+    def prepare(self, max_speed_rad_s: float) -> int:
+        """Prepare the modes of the speed grid up to ``max_speed_rad_s`` (``Engine.prepare``)."""
+        with _one_thread():
+            return super().prepare(max_speed_rad_s)
 
     def _kernel(self, st: RotorState, n_steps, h, level, speed0, speed1, out, stats) -> int:
         modes, speed_ref = self._reference(speed0, speed1, level)
         ang = np.concatenate([[st.spin_angle_rad], st.cage_angles_rad])
-        K_E = self._KB if self._dKF is None else self._KB + self._dKF
+        E4 = self._missing(Modes(*modes), speed0, speed1, speed_ref, n_steps * h)
         if st.history is None or len(st.history) != 2 * len(self.nl) + 1:
             st.history = np.zeros(2 * len(self.nl) + 1)
         code = run_modal_steps(
@@ -198,8 +249,7 @@ class ModalEngine(Engine):
             tuple(ModalRotor(st.q, st.v, st.a, ang, speed0, speed1, self.unb_a, self.unb_b,
                              speed_ref, st.history, out, stats)),
             modes,
-            tuple(ModalHeld(self._DB, K_E, self.G, self.Kst, self._F0, self._F1,
-                            self.cage_ratios, self.nl)),
+            tuple(ModalHeld(E4, self._F0, self._F1, self.cage_ratios, self.nl)),
             tuple(self.kargs),
             tuple(kernel_settings(self.settings, h)),
         )
@@ -209,3 +259,16 @@ class ModalEngine(Engine):
         st.t += done * h
         st.speed_rad_s = speed0 + (speed1 - speed0) * done / n_steps
         return code
+
+    def _missing(self, modes: Modes, speed0, speed1, speed_ref, duration_s) -> np.ndarray:
+        """Return the call's ``E4`` (:func:`missing_terms`; NO_TERMS where they are all zero).
+
+        The speed's offset at the call's middle (a frame's speed change is a small part of it).
+        """
+        accel = (speed1 - speed0) / duration_s
+        ds = 0.5 * (speed0 + speed1) - speed_ref
+        K_E = self._KB if self._dKF is None else self._KB + self._dKF
+        if ds == 0.0 and accel == 0.0 and not self._DB.any() and not K_E.any():
+            return NO_TERMS
+        r_E = int(np.sum(np.abs(modes.li) <= 2 * np.pi * self.e_cutoff_hz))
+        return missing_terms(modes, self._DB + ds * self.G, K_E + accel * self.Kst, r_E)

@@ -92,16 +92,16 @@ class ModalRotor(NamedTuple):
     hist: np.ndarray  # (2 m + 1,) contact forces a step before the state's and at it, N; their
     #                   spacing, s (0: no history: the call starts from the state's own forces)
     out: np.ndarray  # (n_steps, n_out + n_acc + 2) outputs, speed, angle after each step
-    stats: np.ndarray  # (2,) Newton iterations in total, most in one step
+    stats: np.ndarray  # (2,) or (3,) Newton iterations in total, most in one step[, factorings]
 
 
 class ModalHeld(NamedTuple):
     """The linear terms the modes lack, and the held loads, over a call."""
 
-    D_E: np.ndarray  # (n, n) damping not in the modes (maneuver), N s/m
-    K_E: np.ndarray  # (n, n) stiffness not in the modes (maneuver, fault's moved part), N/m
-    G: np.ndarray  # (n, n) gyroscopic matrix per unit speed (times the offset from speed_ref)
-    Kst: np.ndarray  # (n, n) per unit spin acceleration
+    # (4, rE, rE) the modal load of the terms the modes lack (:func:`~.modal.missing_terms`) on
+    # the first rE modes, by rows of their real and imaginary parts: pE = Er^T zr + Ei^T zi
+    # with [Er_r, Er_i, Ei_r, Ei_i] (rE = 0: none)
+    E4: np.ndarray
     F0: np.ndarray  # (n,) held force, N
     F1: np.ndarray  # (n,) its part per unit spin speed, N s/rad
     cage_ratios: np.ndarray  # (nb,) rotating angles' speeds per shaft speed
@@ -262,7 +262,7 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
     q, v, a, ang, speed0, speed1, unb_a, unb_b, speed_ref, hist, out, stats = rotor
     (lr, li, er, ei, cmr, cmi, c0r, c0i, c1r, c1i, Wq, Wv, Bm, BPr, BPi, Vbr, Vbi, HuT, HvT,
      Vqr, Vqi, Vvr, Vvi, Vor, Voi, Var, Vai, ks) = modes
-    D_E, K_E, G, Kst, F0, F1, cage_ratios, nl = held
+    E4, F0, F1, cage_ratios, nl = held
     ek, ed, ep, ea, en, cd, cs, cp = tables
     h, _gamma, _beta, _rtol, qtol, qref, max_iter = cfg
     # phase: call set-up
@@ -275,12 +275,7 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
     n_out = Vor.shape[1]
     n_acc = Var.shape[1]
     accel = (speed1 - speed0) / (n_steps * h)
-    # the linear terms the modes lack: any nonzero?
-    e_on = accel != 0.0 or speed0 != speed_ref or speed1 != speed_ref
-    for i in range(n):
-        for j in range(n):
-            if D_E[i, j] != 0.0 or K_E[i, j] != 0.0:
-                e_on = True
+    rE = E4.shape[1]  # the modes the terms the modes lack act on (0: none)
     # modal loads of the call: unbalance along cos and sin, the held force and its speed part
     L = np.empty((8, r))
     _modal_load(Bm, unb_a, L[0], L[4])
@@ -307,9 +302,6 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
     p1i = np.empty(r)
     pEr = np.zeros(r)  # the held E load of the step
     pEi = np.zeros(r)
-    fE = np.zeros(n)
-    qp = np.empty(n)
-    vp = np.empty(n)
     f = np.empty(m)  # the step's end forces (Newton's iterate)
     f0 = np.empty(m)  # at its start
     fm = np.empty(m)  # a step before
@@ -350,6 +342,8 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
             fm[j] = f0[j]
     _external(speed0, psi, accel, L, p0r, p0i)
     _external(speed0, psi - speed0 * h, accel, L, pmr, pmi)
+    fresh = True  # the iteration matrix is to be factored at the next step's first iteration
+    refactored = 0
     speed_prev = speed0
     for step in range(n_steps):
         # phase: predictor
@@ -362,19 +356,16 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
         cracked = nc > 0 and crack_factor(psi, cs, cp, Bc, Wc) > 0
         _external(speed, psi, accel, L, p1r, p1i)
         # phase: predictor residual
-        if e_on:
-            # f_E = -(D_E + (speed - speed_ref) G) v - (K_E + accel Kst) q at the step's start,
-            # held over the step
-            _project(Vqr, Vqi, zr, zi, qp)
-            _project(Vvr, Vvi, zr, zi, vp)
-            ds = speed_prev - speed_ref
-            for i in range(n):
-                acc = 0.0
-                for j in range(n):
-                    acc -= ((D_E[i, j] + ds * G[i, j]) * vp[j]
-                            + (K_E[i, j] + accel * Kst[i, j]) * qp[j])
-                fE[i] = acc
-            _modal_load(Bm, fE, pEr, pEi)
+        if rE > 0:
+            # the modal load of the terms the modes lack, at the step's start, held over it
+            for k in range(rE):
+                pEr[k] = 0.0
+                pEi[k] = 0.0
+            for j in range(rE):
+                a_, b_ = zr[j], zi[j]
+                for k in range(rE):
+                    pEr[k] += E4[0, j, k] * a_ + E4[2, j, k] * b_
+                    pEi[k] += E4[1, j, k] * a_ + E4[3, j, k] * b_
         # z_hat = e z + cm (pm + pE - Bm_P f_(n-1)) + c0 (p0 + pE - Bm_P f_n) + c1 (p1 + pE):
         # the step without its end forces
         for k in range(r):
@@ -400,7 +391,7 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
             f[j] = 2.0 * f0[j] - fm[j]
         converged = False
         it = 0
-        it_factored = 0
+        it_factored = -1 if fresh else 0  # the last step's factors unless they went stale
         while it < max_iter:
             it += 1
             for j in range(m):
@@ -415,10 +406,11 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
             # phase: condensed solve
             for j in range(m):
                 R[j] = g[j] - f[j]
-            if it == 1 or it - it_factored >= CHORD_ITERATIONS:
+            if it_factored < 0 or it - it_factored >= CHORD_ITERATIONS:
                 it_factored = it
                 _jacobian(ed, tk, tc, HuT, HvT, cd, Bc, cracked, J, rows)
                 _lu_factor(J, piv)
+                refactored += 1
             _lu_solve(J, piv, R, df)
             for j in range(m):
                 f[j] += df[j]
@@ -438,6 +430,10 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
                 converged = True
                 break
         # phase: update
+        # keep the factors for the next step while they converge in two iterations (a
+        # contraction of |I - J_old^-1 J| per iteration); a slower step, a crack's change or a
+        # refactoring inside the step asks for new ones
+        fresh = it > 2 or it_factored > 1
         if not converged:  # the state of the last converged step
             for k in range(r):
                 p0r[k] += pEr[k]
@@ -468,6 +464,8 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
         stats[0] += it
         if it > stats[1]:
             stats[1] = it
+        stats[2] += refactored
+        refactored = 0
         # phase: outputs
         _project(Vor, Voi, zr, zi, out[step, :n_out])
         if n_acc > 0:
