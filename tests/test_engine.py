@@ -263,7 +263,7 @@ def test_bench_command_prints_the_documented_json():
     assert r.returncode == 0, r.stderr
     data = json.loads(r.stdout)
     assert data['dt_s'] == 2e-5
-    assert [v['name'] for v in data['variants']] == ['naive', 'full', 'reduced']
+    assert [v['name'] for v in data['variants']] == ['naive', 'full', 'reduced', 'modal']
     for v in data['variants']:
         assert set(v) >= {'name', 'steps_per_s', 'rtf', 'ratio_to_baseline', 'peak_rss_mb'}
         assert v['steps_per_s'] > 0 and v['rtf'] == pytest.approx(v['steps_per_s'] * 2e-5)
@@ -278,14 +278,17 @@ def test_bench_command_prints_the_documented_json():
     assert [r['faults'] for r in data['faults'][:2]] == ['none (1 ms frames)', 'all at once']
     for r in data['faults']:
         assert r['rtf_best'] >= r['rtf'] > 0 and r['iterations_per_step'] >= 1
-    # the casings with the full sensor set, healthy and with every fault, at 25.6 and 51.2 kHz
+    # the casings with the full sensor set, healthy, with every fault and with one, at 25.6 and
+    # 51.2 kHz, by the Newmark engine and the exponential one (its step at most 13.1 us)
     rows = data['sensors']
-    assert [(r['sensor_rate_hz'], r['faults']) for r in rows] == [
-        (25600.0, 'none'), (51200.0, 'none'), (25600.0, 'every type'), (51200.0, 'every type')
-    ]
+    cases = [(25600.0, 'none'), (51200.0, 'none'), (25600.0, 'every type'),
+             (51200.0, 'every type'), (51200.0, 'outer_race_spall')]
+    assert [(r['engine'], r['sensor_rate_hz'], r['faults']) for r in rows] == [
+        (e, *c) for e in ('reduced', 'modal') for c in cases]
     for r in rows:
         assert r['rtf_best'] >= r['rtf'] > 0 and r['channels'] == 8
-        assert r['internal_step_s'] == pytest.approx(0.5 / r['sensor_rate_hz'])
+        steps = 2 if r['engine'] == 'reduced' or r['sensor_rate_hz'] == 51200.0 else 3
+        assert r['internal_step_s'] == pytest.approx(1 / steps / r['sensor_rate_hz'])
     # the health-monitoring configuration built up ingredient by ingredient (the casings add
     # DOFs, and the sensors the modes up to their Nyquist; the crack's boundary DOFs take the
     # place of interior modes below it), the increments over the named rows; costs are figures
@@ -305,6 +308,8 @@ def test_bench_command_prints_the_documented_json():
 
     figures = target_figures(data)
     assert figures['hm_rtf'] == rows[3]['rtf'] and figures['p99_ms'] == data['frames']['p99_ms']
+    assert figures['hm_rtf_auto'] == rows[8]['rtf'] and figures['hm_one_fault_rtf'] == rows[9]['rtf']
+    assert figures['healthy_rtf'] == max(v['rtf'] for v in data['variants'][2:])
     # the kernel's phases in three configurations, Python between frames last
     from rotor_vib_node.solver import kernel_profile
 

@@ -243,12 +243,11 @@ def _external(speed, psi, accel, L, dst_r, dst_i):
 
 
 @njit
-def _derivative(zr, zi, lr, li, pr, pi, BPr, BPi, f, dr, di):
-    """Set d = z' = lambda z + p - Bm_P f (p: the modal load without the contacts)."""
+def _derivative(zr, zi, lr, li, pr, pi, sr, si, dr, di):
+    """Set d = z' = lambda z + p - s (p: the modal load without the contacts, s: theirs)."""
     for k in range(zr.shape[0]):
-        dr[k] = lr[k] * zr[k] - li[k] * zi[k] + pr[k]
-        di[k] = lr[k] * zi[k] + li[k] * zr[k] + pi[k]
-    _spread(BPr, BPi, f, dr, di, -1.0)
+        dr[k] = lr[k] * zr[k] - li[k] * zi[k] + pr[k] - sr[k]
+        di[k] = lr[k] * zi[k] + li[k] * zr[k] + pi[k] - si[k]
 
 
 @njit
@@ -292,8 +291,14 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
         zi[k] = acc.imag
     hr = np.empty(r)  # z_hat, then scratch
     hi = np.empty(r)
-    dr_ = np.empty(r)
-    di_ = np.empty(r)
+    # the contacts' modal loads Bm_P f at the step's end, start and a step before (each step
+    # projects its end forces once; the next two steps reuse them)
+    sfr = np.zeros(r)
+    sfi = np.zeros(r)
+    s0r = np.zeros(r)
+    s0i = np.zeros(r)
+    smr = np.zeros(r)
+    smi = np.zeros(r)
     pmr = np.empty(r)  # external load a step before the step's start
     pmi = np.empty(r)
     p0r = np.empty(r)  # at the step's start (external; the contacts apart)
@@ -342,6 +347,8 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
             fm[j] = f0[j]
     _external(speed0, psi, accel, L, p0r, p0i)
     _external(speed0, psi - speed0 * h, accel, L, pmr, pmi)
+    _spread(BPr, BPi, f0, s0r, s0i, 1.0)
+    _spread(BPr, BPi, fm, smr, smi, 1.0)
     fresh = True  # the iteration matrix is to be factored at the next step's first iteration
     refactored = 0
     speed_prev = speed0
@@ -369,15 +376,8 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
         # z_hat = e z + cm (pm + pE - Bm_P f_(n-1)) + c0 (p0 + pE - Bm_P f_n) + c1 (p1 + pE):
         # the step without its end forces
         for k in range(r):
-            hr[k] = p0r[k] + pEr[k]
-            hi[k] = p0i[k] + pEi[k]
-            dr_[k] = pmr[k] + pEr[k]
-            di_[k] = pmi[k] + pEi[k]
-        _spread(BPr, BPi, f0, hr, hi, -1.0)
-        _spread(BPr, BPi, fm, dr_, di_, -1.0)
-        for k in range(r):
-            sr, si = hr[k], hi[k]
-            ur, ui = dr_[k], di_[k]
+            sr, si = p0r[k] + pEr[k] - s0r[k], p0i[k] + pEi[k] - s0i[k]
+            ur, ui = pmr[k] + pEr[k] - smr[k], pmi[k] + pEi[k] - smi[k]
             tr, ti = p1r[k] + pEr[k], p1i[k] + pEi[k]
             hr[k] = (er[k] * zr[k] - ei[k] * zi[k] + c0r[k] * sr - c0i[k] * si
                      + cmr[k] * ur - cmi[k] * ui + c1r[k] * tr - c1i[k] * ti)
@@ -438,22 +438,25 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
             for k in range(r):
                 p0r[k] += pEr[k]
                 p0i[k] += pEi[k]
-            _derivative(zr, zi, lr, li, p0r, p0i, BPr, BPi, f0, hr, hi)
+            _derivative(zr, zi, lr, li, p0r, p0i, s0r, s0i, hr, hi)
             _physical(Vqr, Vqi, Vvr, Vvi, zr, zi, hr, hi, q, v, a)
             _keep_history(fm, f0, h, hist)
             return step + 1
-        for j in range(BPr.shape[0]):
-            fj = f[j]
-            for k in range(r):
-                hr[k] -= (c1r[k] * BPr[j, k] - c1i[k] * BPi[j, k]) * fj
-                hi[k] -= (c1r[k] * BPi[j, k] + c1i[k] * BPr[j, k]) * fj
         for k in range(r):
-            zr[k] = hr[k]
-            zi[k] = hi[k]
+            sfr[k] = 0.0
+            sfi[k] = 0.0
+        _spread(BPr, BPi, f, sfr, sfi, 1.0)
+        for k in range(r):
+            zr[k] = hr[k] - (c1r[k] * sfr[k] - c1i[k] * sfi[k])
+            zi[k] = hi[k] - (c1r[k] * sfi[k] + c1i[k] * sfr[k])
             pmr[k] = p0r[k]
             pmi[k] = p0i[k]
             p0r[k] = p1r[k] + pEr[k]
             p0i[k] = p1i[k] + pEi[k]
+            smr[k] = s0r[k]
+            smi[k] = s0i[k]
+            s0r[k] = sfr[k]
+            s0i[k] = sfi[k]
         for j in range(m):
             fm[j] = f0[j]
             f0[j] = f[j]
@@ -469,7 +472,7 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
         # phase: outputs
         _project(Vor, Voi, zr, zi, out[step, :n_out])
         if n_acc > 0:
-            _derivative(zr, zi, lr, li, p0r, p0i, BPr, BPi, f, hr, hi)
+            _derivative(zr, zi, lr, li, p0r, p0i, s0r, s0i, hr, hi)
             _project(Var, Vai, hr, hi, out[step, n_out: n_out + n_acc])
         out[step, n_out + n_acc] = speed
         out[step, n_out + n_acc + 1] = ang[0]
@@ -480,7 +483,7 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
     for k in range(r):
         p0r[k] += pEr[k]
         p0i[k] += pEi[k]
-    _derivative(zr, zi, lr, li, p0r, p0i, BPr, BPi, f0, hr, hi)
+    _derivative(zr, zi, lr, li, p0r, p0i, s0r, s0i, hr, hi)
     _physical(Vqr, Vqi, Vvr, Vvi, zr, zi, hr, hi, q, v, a)
     _keep_history(fm, f0, h, hist)
     return 0
