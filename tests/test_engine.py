@@ -308,7 +308,8 @@ def test_bench_command_prints_the_documented_json():
 
     figures = target_figures(data)
     assert figures['hm_rtf'] == rows[3]['rtf'] and figures['p99_ms'] == data['frames']['p99_ms']
-    assert figures['hm_rtf_auto'] == rows[8]['rtf'] and figures['hm_one_fault_rtf'] == rows[9]['rtf']
+    assert figures['hm_rtf_auto'] == rows[8]['rtf']
+    assert figures['hm_one_fault_rtf'] == rows[9]['rtf']
     assert figures['healthy_rtf'] == max(v['rtf'] for v in data['variants'][2:])
     # the kernel's phases in three configurations, Python between frames last
     from rotor_vib_node.solver import kernel_profile
