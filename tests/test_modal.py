@@ -161,3 +161,53 @@ def test_envelope_lines_at_the_real_time_step(references, rate, tol):
     if rate == 51200.0:
         newmark = envelope_study(spall_scenario(rate, steps, 20000.0, DURATION_S, 'reduced'))
         assert max(abs(e) for e in relative_errors(newmark['acc'], ref['acc'])) > tol
+
+
+FAULT_CASES = {
+    'crack': [{'type': 'crack', 'location': 'disk2', 'depth_ratio': 0.5}],
+    'rub': [{'type': 'rub', 'location': 'disk1', 'radial_clearance_mm': 0.06,
+             'contact_stiffness_N_m': 2e7, 'friction': 0.1}],
+}
+
+
+def _fault_history(defn, faults, engine, step_s):
+    from rotor_vib_node.bench import sensor_simulation
+
+    sim = sensor_simulation(defn, 27000 * RPM, None, faults, casing_model='rigid',
+                            step_s=step_s, engine=engine)
+    parts = [(b.journal_xy_m, d.xy_m[:, 0, :]) for b, d in sim.run(0.04)]
+    return np.column_stack([np.concatenate([p[1] for p in parts]),
+                            np.concatenate([p[0] for p in parts]).reshape(-1, 4)]), sim
+
+
+@pytest.fixture(scope='module')
+def healthy_27k():
+    from rotor_vib_node.model.definition import load_rotor
+
+    defn = load_rotor(REPO / 'config' / 'gas_generator.yaml')
+    return defn, {e: _fault_history(defn, [], e, dt)[0] for e, dt in (('full', 5e-6),
+                                                                      ('modal', 2e-5))}
+
+
+@pytest.mark.parametrize('case', list(FAULT_CASES))
+def test_the_modal_engine_steps_the_faults_as_the_newmark_reference(healthy_27k, case):
+    """A breathing crack (condensed exactly into the contacts' Newton) and a rub at 27000 rpm.
+
+    Orbit metrics within 1 % of the full-order Newmark engine at 5 us (the modal engine at 20
+    us), and the fault's own effect (the faulted minus the healthy response: 2-4 % of it for
+    the crack, 20 % for the rub) within 10 % of the reference's.
+    """
+    defn, healthy = healthy_27k
+    ref, _ = _fault_history(defn, FAULT_CASES[case], 'full', 5e-6)
+    got, sim = _fault_history(defn, FAULT_CASES[case], 'modal', 2e-5)
+    assert isinstance(sim.engine, ModalEngine)
+    if case == 'crack':
+        assert sim.engine.kargs.cd.shape[0] == 1  # the crack is in the model, condensed
+    half = len(ref) // 2
+    for k in range(ref.shape[1]):
+        f, r = ref[half:, k], got[half:, k]
+        assert np.ptp(r) == pytest.approx(np.ptp(f), rel=0.01), k
+        assert np.std(r) == pytest.approx(np.std(f), rel=0.01), k
+        effect_ref = f - healthy['full'][half:, k]
+        effect = r - healthy['modal'][half:, k]
+        assert np.std(effect) == pytest.approx(np.std(effect_ref), rel=0.1), k

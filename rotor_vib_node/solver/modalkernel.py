@@ -193,6 +193,127 @@ def _jacobian(ed, tk, tc, HuT, HvT, cd, Bc, cracked, J, rows):
 
 
 @njit
+def _crack_projections(HuT, HvT, cd, cs, mN):
+    """Project the cracks' factors U_x, U_y (``cs``) through Hu and Hv once a call.
+
+    Column j = 2 c + k of crack c's factor ``B = W_x U_x + W_y U_y`` (``kernel.crack_weights``):
+    ``UH[a, j] = U_a[:, k]^T Hu[cd[c], :mN]``, ``HU[a, :, j] = Hu[:mN, cd[c]] U_a[:, k]`` (HV: Hv's),
+    ``UU[a, b, j, j2] = U_a[:, k]^T Hu[cd[c], cd[c2]] U_b[:, k2]``: a step's condensation
+    (:func:`_crack_condense`) combines them by the cracks' weights. ``HuT[c, j] = Hu[j, c]``.
+    """
+    p = 2 * cd.shape[0]
+    UH = np.zeros((2, p, mN))
+    HU = np.zeros((2, mN, p))
+    HV = np.zeros((2, mN, p))
+    UU = np.zeros((2, 2, p, p))
+    for j in range(p):
+        c, k = j // 2, j % 2
+        for a in range(2):
+            for i in range(8):
+                u = cs[c, a, i, k]
+                d = cd[c, i]
+                for col in range(mN):
+                    UH[a, j, col] += u * HuT[col, d]
+                    HU[a, col, j] += HuT[d, col] * u
+                    HV[a, col, j] += HvT[d, col] * u
+                for j2 in range(p):
+                    c2, k2 = j2 // 2, j2 % 2
+                    for b in range(2):
+                        acc = 0.0
+                        for i2 in range(8):
+                            acc += HuT[cd[c2, i2], d] * cs[c2, b, i2, k2]
+                        UU[a, b, j, j2] += u * acc
+    return UH, HU, HV, UU
+
+
+@njit
+def _crack_condense(Wc, Bc, UH, HU, HV, UU, cd, ub, m, mN, S, spiv, Sinv, BtH, Xu, Xv, btu,
+                    HuN, HvN, HuC, HvC, uN, vN):
+    """Fold the open cracks into the elements' Newton (exact: their force is linear).
+
+    A crack's force on its compact positions is ``f_C = -B y``, ``y = B^T u_C`` (``B``: the
+    cracks' factors at the step's end, p = 2 a crack), and ``u = u_hat - Hu f``. So
+    ``S y = B^T (u_hat_C - Hu_CN f_N)``, ``S = I - B^T Hu_CC B``, and on the elements' DOFs
+    ``u_N = u_hat_N + X B^T u_hat_C - (Hu_NN + X B^T Hu_CN) f_N`` with ``X = Hu_NC B S^-1``
+    (and v with Hv for Hu in X). Sets the condensed HuC, HvC (transposed, as HuN), the free uN,
+    vN (in: the elements' rows of u_hat, v_hat), ``S^-1``, ``B^T Hu_CN`` (BtH) and ``B^T
+    u_hat_C`` (btu) for :func:`_crack_forces`; from the call's :func:`_crack_projections`.
+    """
+    p = 2 * cd.shape[0]
+    for j in range(p):
+        c, k = j // 2, j % 2
+        wx, wy = Wc[c, 0], Wc[c, 1]
+        acc = 0.0
+        for i in range(8):
+            acc += Bc[c, i, k] * ub[cd[c, i]]
+        btu[j] = acc
+        for col in range(mN):
+            BtH[j, col] = wx * UH[0, j, col] + wy * UH[1, j, col]
+        for j2 in range(p):
+            c2 = j2 // 2
+            acc = 0.0
+            for a in range(2):
+                for b in range(2):
+                    acc += Wc[c, a] * Wc[c2, b] * UU[a, b, j, j2]
+            S[j, j2] = (1.0 if j == j2 else 0.0) - acc
+    _lu_factor(S, spiv)
+    unit = np.zeros(p)
+    col_ = np.zeros(p)
+    for j2 in range(p):  # S^-1 column by column (p = 2 a crack)
+        for j in range(p):
+            unit[j] = 1.0 if j == j2 else 0.0
+        _lu_solve(S, spiv, unit, col_)
+        for j in range(p):
+            Sinv[j, j2] = col_[j]
+    for r in range(mN):  # X = (Hu_NC B) S^-1, with Hu_NC B = W_x HU_x + W_y HU_y
+        for j in range(p):
+            au = 0.0
+            av = 0.0
+            for j2 in range(p):
+                c2 = j2 // 2
+                hu = Wc[c2, 0] * HU[0, r, j2] + Wc[c2, 1] * HU[1, r, j2]
+                hv = Wc[c2, 0] * HV[0, r, j2] + Wc[c2, 1] * HV[1, r, j2]
+                au += hu * Sinv[j2, j]
+                av += hv * Sinv[j2, j]
+            Xu[r, j] = au
+            Xv[r, j] = av
+    for c in range(mN):
+        for r in range(mN):
+            HuC[c, r] = HuN[c, r]
+            HvC[c, r] = HvN[c, r]
+    for a in range(p):
+        for c in range(mN):
+            bh = BtH[a, c]
+            for r in range(mN):
+                HuC[c, r] += Xu[r, a] * bh
+                HvC[c, r] += Xv[r, a] * bh
+    for r in range(mN):
+        au = 0.0
+        av = 0.0
+        for a in range(p):
+            au += Xu[r, a] * btu[a]
+            av += Xv[r, a] * btu[a]
+        uN[r] += au
+        vN[r] += av
+
+
+@njit
+def _crack_forces(mN, cd, Bc, Sinv, BtH, btu, f):
+    """Add the open cracks' forces ``-B y`` to f, ``y = S^-1 (B^T u_hat_C - B^T Hu_CN f_N)``."""
+    p = 2 * cd.shape[0]
+    for a in range(p):
+        y = 0.0
+        for b in range(p):
+            acc = btu[b]
+            for c in range(mN):
+                acc -= BtH[b, c] * f[c]
+            y += Sinv[a, b] * acc
+        ca, ka = a // 2, a % 2
+        for i in range(8):
+            f[cd[ca, i]] -= Bc[ca, i, ka] * y
+
+
+@njit
 def _project(Tr, Ti, zr, zi, out):
     """Set out = Re(z T) = zr Tr - zi Ti (T: (r, rows), by rows of T: the loop vectorises)."""
     for c in range(out.shape[0]):
@@ -307,20 +428,45 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
     p1i = np.empty(r)
     pEr = np.zeros(r)  # the held E load of the step
     pEi = np.zeros(r)
+    # the elements' compact positions come first (RotorSystem.nl_dofs): Newton runs on those mN;
+    # the cracks' (after them) follow from them exactly (_crack_condense)
+    mN = 0
+    for e in range(ne):
+        for k in range(4):
+            mN = max(mN, ed[e, k] + 1)
+    p = 2 * nc
+    HuN = np.empty((mN, mN))  # Hu and Hv on the elements' DOFs (transposed), crack-free
+    HvN = np.empty((mN, mN))
+    for c in range(mN):
+        for j in range(mN):
+            HuN[c, j] = HuT[c, j]
+            HvN[c, j] = HvT[c, j]
+    HuC = np.empty((mN, mN))  # and with the open cracks condensed in
+    HvC = np.empty((mN, mN))
+    Sc = np.empty((p, p))  # the cracks' condensation (_crack_condense)
+    spiv = np.empty(p, dtype=np.int64)
+    Sinv = np.empty((p, p))
+    BtH = np.empty((p, mN))
+    Xu = np.empty((mN, p))
+    Xv = np.empty((mN, p))
+    btu = np.empty(p)
+    UH, HU, HV, UU = _crack_projections(HuT, HvT, cd, cs, mN)
     f = np.empty(m)  # the step's end forces (Newton's iterate)
     f0 = np.empty(m)  # at its start
     fm = np.empty(m)  # a step before
     g = np.empty(m)
-    R = np.empty(m)
-    df = np.empty(m)
+    R = np.empty(mN)
+    df = np.empty(mN)
     ub = np.empty(2 * m)
     un = np.empty(m)
     vn = np.empty(m)
+    uN = np.empty(mN)  # the free end displacement and velocity of the elements' DOFs
+    vN = np.empty(mN)
     tk = np.zeros((ne, 2, 2))
     tc = np.zeros((ne, 2, 2))
-    J = np.empty((m, m))
-    piv = np.empty(m, dtype=np.int64)
-    rows = np.empty((4, m))
+    J = np.empty((mN, mN))
+    piv = np.empty(mN, dtype=np.int64)
+    rows = np.empty((4, mN))
     Bc = np.zeros((max(nc, 1), 8, 2))
     Wc = np.zeros((max(nc, 1), 2))
     cages = np.empty(nb)
@@ -387,41 +533,52 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
         # phase: forces
         # first guess: the forces extrapolated quadratically from the last three steps' (two
         # known here: linearly)
-        for j in range(m):
+        for j in range(mN):
             f[j] = 2.0 * f0[j] - fm[j]
+            uN[j] = ub[j]
+            vN[j] = ub[m + j]
+        if cracked:
+            _crack_condense(Wc, Bc, UH, HU, HV, UU, cd, ub, m, mN, Sc, spiv, Sinv, BtH, Xu, Xv,
+                            btu, HuN, HvN, HuC, HvC, uN, vN)
+            Hu_ = HuC
+            Hv_ = HvC
+        else:
+            Hu_ = HuN
+            Hv_ = HvN
         converged = False
         it = 0
-        it_factored = -1 if fresh else 0  # the last step's factors unless they went stale
+        it_factored = -1 if fresh else 0  # the last step's factors while they converge
         while it < max_iter:
             it += 1
-            for j in range(m):
-                un[j] = ub[j]
-                vn[j] = ub[m + j]
-            for c in range(m):
+            for j in range(mN):
+                un[j] = uN[j]
+                vn[j] = vN[j]
+            for c in range(mN):
                 fc = f[c]
-                for j in range(m):
-                    un[j] -= HuT[c, j] * fc
-                    vn[j] -= HvT[c, j] * fc
-            contact_forces(un, vn, trig, eph, ek, ed, ep, ks, cd, Bc, cracked, g, tk, tc)
+                for j in range(mN):
+                    un[j] -= Hu_[c, j] * fc
+                    vn[j] -= Hv_[c, j] * fc
+            contact_forces(un[:mN], vn[:mN], trig, eph, ek, ed, ep, ks, cd, Bc, False, g[:mN],
+                           tk, tc)
             # phase: condensed solve
-            for j in range(m):
+            for j in range(mN):
                 R[j] = g[j] - f[j]
             if it_factored < 0 or it - it_factored >= CHORD_ITERATIONS:
                 it_factored = it
-                _jacobian(ed, tk, tc, HuT, HvT, cd, Bc, cracked, J, rows)
+                _jacobian(ed, tk, tc, Hu_, Hv_, cd, Bc, False, J, rows)
                 _lu_factor(J, piv)
                 refactored += 1
             _lu_solve(J, piv, R, df)
-            for j in range(m):
+            for j in range(mN):
                 f[j] += df[j]
                 g[j] = 0.0  # the displacement increment Hu df
-            for c in range(m):
+            for c in range(mN):
                 dc = df[c]
-                for j in range(m):
-                    g[j] += HuT[c, j] * dc
+                for j in range(mN):
+                    g[j] += Hu_[c, j] * dc
             dumax = 0.0
             umax = 0.0
-            for j in range(m):
+            for j in range(mN):
                 dumax = max(dumax, abs(g[j]))
                 umax = max(umax, abs(un[j] - g[j]))
             if not (dumax == dumax):
@@ -434,6 +591,11 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
         # contraction of |I - J_old^-1 J| per iteration); a slower step, a crack's change or a
         # refactoring inside the step asks for new ones
         fresh = it > 2 or it_factored > 1
+        # the cracks' forces from the elements' (_crack_condense), zero where they are closed
+        for j in range(mN, m):
+            f[j] = 0.0
+        if cracked:
+            _crack_forces(mN, cd, Bc, Sinv, BtH, btu, f)
         if not converged:  # the state of the last converged step
             for k in range(r):
                 p0r[k] += pEr[k]
