@@ -197,7 +197,8 @@ def _crack_projections(HuT, HvT, cd, cs, mN):
     """Project the cracks' factors U_x, U_y (``cs``) through Hu and Hv once a call.
 
     Column j = 2 c + k of crack c's factor ``B = W_x U_x + W_y U_y`` (``kernel.crack_weights``):
-    ``UH[a, j] = U_a[:, k]^T Hu[cd[c], :mN]``, ``HU[a, :, j] = Hu[:mN, cd[c]] U_a[:, k]`` (HV: Hv's),
+    ``UH[a, j] = U_a[:, k]^T Hu[cd[c], :mN]``, ``HU[a, :, j] = Hu[:mN, cd[c]] U_a[:, k]`` (HV:
+    Hv's),
     ``UU[a, b, j, j2] = U_a[:, k]^T Hu[cd[c], cd[c2]] U_b[:, k2]``: a step's condensation
     (:func:`_crack_condense`) combines them by the cracks' weights. ``HuT[c, j] = Hu[j, c]``.
     """
