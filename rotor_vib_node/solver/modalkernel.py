@@ -497,6 +497,8 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
     _spread(BPr, BPi, f0, s0r, s0i, 1.0)
     _spread(BPr, BPi, fm, smr, smi, 1.0)
     fresh = True  # the iteration matrix is to be factored at the next step's first iteration
+    crate = 1.0  # the Newton iteration's contraction rate on the current matrix
+    du_prev = 1.0
     refactored = 0
     speed_prev = speed0
     for step in range(n_steps):
@@ -584,7 +586,15 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
                 umax = max(umax, abs(un[j] - g[j]))
             if not (dumax == dumax):
                 break
-            if dumax <= qtol * max(umax, qref):
+            # the error left after this update, estimated as in CVODE's Newton test: the
+            # increment times the iteration's contraction rate (measured on this matrix's
+            # iterations, kept across steps; 1 while unknown: a fresh matrix)
+            if it_factored == it:
+                crate = 1.0
+            elif it > 1:
+                crate = max(0.3 * crate, dumax / du_prev)
+            du_prev = dumax
+            if dumax * min(1.0, crate) <= qtol * max(umax, qref):
                 converged = True
                 break
         # phase: update
