@@ -348,7 +348,8 @@ def profile_rows(defn: RotorDefinition, speed_rad_s: float, h: float) -> list[di
 
     The healthy reduced engine on the paper's rigid casings at ``h``, the flexible casings with
     the full sensor set at 25.6 kHz, and the health-monitoring configuration (every fault,
-    51.2 kHz).
+    51.2 kHz); then the modal engine on the casings with the sensors at 51.2 kHz, healthy and with
+    every fault (its own phases).
     """
     from dataclasses import replace
 
@@ -362,9 +363,9 @@ def profile_rows(defn: RotorDefinition, speed_rad_s: float, h: float) -> list[di
         sim.run_steps(int(round(0.05 / sim.h)))
         return sim
 
-    def sensors(rate, faults):
+    def sensors(rate, faults, engine='reduced'):
         def make():
-            sim = sensor_simulation(defn, speed_rad_s, rate, faults)
+            sim = sensor_simulation(defn, speed_rad_s, rate, faults, engine=engine)
             sim.run_steps(int(round(0.05 / sim.h)))  # and profile_simulation warms up as much
             return sim
 
@@ -374,6 +375,8 @@ def profile_rows(defn: RotorDefinition, speed_rad_s: float, h: float) -> list[di
         ('healthy, rigid casings', healthy),
         ('casings, sensors 25.6k', sensors(25600.0, [])),
         ('every fault, 51.2k', sensors(51200.0, BENCH_FAULTS)),
+        ('modal: casings, sensors 51.2k', sensors(51200.0, [], 'modal')),
+        ('modal: every fault, 51.2k', sensors(51200.0, BENCH_FAULTS, 'modal')),
     ]
     rows = []
     for name, make in cases:
@@ -763,11 +766,22 @@ def targets_table(result: dict) -> str:
 
 
 def profile_table(rows: list[dict]) -> str:
-    """Return the per-phase profile (:func:`profile_rows`) as a text table, us a step."""
+    """Return the per-phase profile (:func:`profile_rows`) as text tables, us a step.
+
+    One table a kernel (their phases differ).
+    """
+    kinds = list(dict.fromkeys(r.get('kernel', 'newmark') for r in rows))
+    return '\n'.join(_profile_table([r for r in rows if r.get('kernel', 'newmark') == k], k)
+                     for k in kinds)
+
+
+def _profile_table(rows: list[dict], kind: str) -> str:
+    """Return the profile of one kernel's rows as a text table."""
     names = list(rows[0]['phases_us'])
     width = max(len(n) for n in names) + 2
     head = ''.join(f'{r["case"][:26]:>28}' for r in rows)
-    lines = ['kernel profile, us a step (instrumented run; phases from the cycle counter)',
+    lines = [f'{kind} kernel profile, us a step (instrumented run; phases from the cycle '
+             'counter)',
              f'{"phase":<{width}}{head}']
     for name in names:
         lines.append(f'{name:<{width}}' + ''.join(f'{r["phases_us"][name]:>28.2f}' for r in rows))

@@ -1,5 +1,8 @@
 """Where the stepping kernel's time goes, phase by phase (``rotor-vib bench --profile``).
 
+Both compiled kernels: the Newmark one (``newmark``) and the exponential one (``modal``,
+:mod:`rotor_vib_node.solver.modalkernel`), each by the same means.
+
 The kernel's source (:mod:`rotor_vib_node.solver.fastkernel`) marks its phases with comment lines
 ``# phase: NAME``. This module compiles an instrumented copy of it: each marker becomes a read of
 the CPU's cycle counter (``llvm.readcyclecounter``, ~20 cycles) that charges the cycles since the
@@ -26,6 +29,8 @@ import numpy as np
 
 from . import engine as engine_module
 from . import fastkernel
+from . import modal as modal_module
+from . import modalkernel
 from .. import jit
 from ..errors import RotorVibError
 
@@ -62,32 +67,40 @@ if jit.HAVE_NUMBA:
 
 MARKER = re.compile(r'^(?P<indent>\s*)# phase: (?P<name>.+?)\s*$')
 OUTSIDE = 'outside the kernel (Python)'
+# kind -> (the kernel's module, its stepping function, the module that calls it by that name)
+KERNELS = {
+    'newmark': (fastkernel, 'run_steps', engine_module),
+    'modal': (modalkernel, 'run_modal_steps', modal_module),
+}
 
 
-def phases() -> list[str]:
-    """Return the kernel's phase names in the order of their markers (each once)."""
+def phases(kind: str = 'newmark') -> list[str]:
+    """Return a kernel's phase names in the order of their markers (each once)."""
     names: list[str] = []
-    for line in inspect.getsource(fastkernel).splitlines():
+    for line in inspect.getsource(KERNELS[kind][0]).splitlines():
         m = MARKER.match(line)
         if m and m['name'] not in names:
             names.append(m['name'])
     return names
 
 
-def instrumented_source() -> tuple[str, list[str]]:
+def instrumented_source(kind: str = 'newmark') -> tuple[str, list[str]]:
     """Return the source of the instrumented kernel module and its phase names.
 
-    Every marker becomes ``_mark(prof, k)``; ``run_steps`` gains a last argument ``prof``
-    (after ``cfg``; a float array: per phase the cycles, then the running phase and the last
-    counter reading) and closes the running phase before it returns.
+    Every marker becomes ``_mark(prof, k)``; the stepping function gains a last argument
+    ``prof`` (after ``cfg``; a float array: per phase the cycles, then the running phase and the
+    last counter reading) and closes the running phase before it returns.
     """
-    names = phases()
+    module, func, _ = KERNELS[kind]
+    names = phases(kind)
     out = []
     in_run = started = False
-    for line in inspect.getsource(fastkernel).splitlines():
+    for line in inspect.getsource(module).splitlines():
         m = MARKER.match(line)
-        if line.startswith('def run_steps('):
+        if line.startswith(f'def {func}('):
             in_run = True
+            if line.endswith('cfg):'):  # the signature on one line
+                line = line[:-len('cfg):')] + 'cfg, prof):'
         elif line.startswith('def ') or line.startswith('@'):
             in_run = False
         if m:
@@ -111,24 +124,25 @@ def instrumented_source() -> tuple[str, list[str]]:
     return text[:first] + '\n' + header + text[first:], names
 
 
-def load_instrumented():
-    """Compile the instrumented kernel; return (module, phase names).
+def load_instrumented(kind: str = 'newmark'):
+    """Compile the instrumented kernel of ``kind``; return (module, phase names).
 
     Its source goes beside the numba cache (:func:`rotor_vib_node.jit.cache_dir`, named by the
     sources' hash), rewritten only when it changes, so the compiled copy is cached too.
     """
     if not jit.HAVE_NUMBA:
         raise RotorVibError('the kernel profile needs numba (its cycle counter is LLVM code)')
-    source, names = instrumented_source()
+    source, names = instrumented_source(kind)
     try:
         folder = jit.cache_dir() / 'profile'
         folder.mkdir(exist_ok=True)
     except OSError:
         folder = Path(tempfile.mkdtemp(prefix='rotor_vib_profile_'))
-    path = folder / 'fastkernel_profiled.py'
+    base = KERNELS[kind][0].__name__.rsplit('.', 1)[-1]
+    path = folder / f'{base}_profiled.py'
     if not path.exists() or path.read_text() != source:
         path.write_text(source)
-    name = 'rotor_vib_node.solver._fastkernel_profiled'
+    name = f'rotor_vib_node.solver._{base}_profiled'
     spec = importlib.util.spec_from_file_location(name, path)
     module = importlib.util.module_from_spec(spec)
     module.__package__ = 'rotor_vib_node.solver'
@@ -144,8 +158,9 @@ class Instrumented:
     the wall time spent in the kernel meanwhile.
     """
 
-    def __init__(self):
-        self.module, self.names = load_instrumented()
+    def __init__(self, kind: str = 'newmark'):
+        self.kind = kind
+        self.module, self.names = load_instrumented(kind)
         self.prof = np.zeros(len(self.names) + 3)
         self.kernel_wall_s = 0.0
 
@@ -162,16 +177,18 @@ class Instrumented:
     def _run_steps(self, *args):
         t0 = time.perf_counter()
         try:
-            return self.module.run_steps(*args, self.prof)
+            return getattr(self.module, KERNELS[self.kind][1])(*args, self.prof)
         finally:
             self.kernel_wall_s += time.perf_counter() - t0
 
     def __enter__(self):
-        engine_module.run_steps = self._run_steps
+        module, func, caller = KERNELS[self.kind]
+        setattr(caller, func, self._run_steps)
         return self
 
     def __exit__(self, *exc):
-        engine_module.run_steps = fastkernel.run_steps
+        module, func, caller = KERNELS[self.kind]
+        setattr(caller, func, getattr(module, func))
         return False
 
 
@@ -180,10 +197,11 @@ def profile_simulation(make_sim, seconds: float = 0.05) -> dict:
 
     ``make_sim()`` returns a fresh :class:`~rotor_vib_node.solver.simulation.Simulation`; it is
     run for ``seconds`` to warm up, then timed plain (three times, the median) and instrumented for
-    ``seconds`` each.
+    ``seconds`` each; its engine says which kernel (``kind``).
     """
-    probe = Instrumented()
     sim = make_sim()
+    probe = Instrumented('modal' if isinstance(sim.engine, modal_module.ModalEngine)
+                         else 'newmark')
     n = int(round(seconds / sim.h))
     sim.run_steps(n)  # warm-up: compile, caches
     sim.take_sensor_batches()
@@ -208,6 +226,7 @@ def profile_simulation(make_sim, seconds: float = 0.05) -> dict:
     us = {name: cycles[k] * per_cycle / n * 1e6 for k, name in enumerate(probe.names)}
     us[OUTSIDE] = max(0.0, wall - probe.kernel_wall_s) / n * 1e6
     return {
+        'kernel': probe.kind,
         'steps': n,
         'internal_step_s': sim.h,
         'dof': sim.engine.n,

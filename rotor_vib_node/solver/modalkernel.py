@@ -229,16 +229,18 @@ def _crack_projections(HuT, HvT, cd, cs, mN):
 
 @njit
 def _crack_condense(Wc, Bc, UH, HU, HV, UU, cd, ub, m, mN, S, spiv, Sinv, BtH, Xu, Xv, btu,
-                    HuN, HvN, HuC, HvC, uN, vN):
+                    uN, vN, unit, col_):
     """Fold the open cracks into the elements' Newton (exact: their force is linear).
 
     A crack's force on its compact positions is ``f_C = -B y``, ``y = B^T u_C`` (``B``: the
     cracks' factors at the step's end, p = 2 a crack), and ``u = u_hat - Hu f``. So
     ``S y = B^T (u_hat_C - Hu_CN f_N)``, ``S = I - B^T Hu_CC B``, and on the elements' DOFs
     ``u_N = u_hat_N + X B^T u_hat_C - (Hu_NN + X B^T Hu_CN) f_N`` with ``X = Hu_NC B S^-1``
-    (and v with Hv for Hu in X). Sets the condensed HuC, HvC (transposed, as HuN), the free uN,
-    vN (in: the elements' rows of u_hat, v_hat), ``S^-1``, ``B^T Hu_CN`` (BtH) and ``B^T
-    u_hat_C`` (btu) for :func:`_crack_forces`; from the call's :func:`_crack_projections`.
+    (and v with Hv for Hu in X). Sets the free uN, vN (in: the elements' rows of u_hat, v_hat),
+    X (Xu, Xv), ``S^-1``, ``B^T Hu_CN`` (BtH) and ``B^T u_hat_C`` (btu): the Newton applies the
+    condensed ``Hu_NN + X B^T Hu_CN`` as its two terms (:func:`_influence`), and forms it only to
+    factor its matrix (:func:`_condensed`); :func:`_crack_forces` follows. From the call's
+    :func:`_crack_projections` (``unit``, ``col_``: scratch of p).
     """
     p = 2 * cd.shape[0]
     for j in range(p):
@@ -258,8 +260,6 @@ def _crack_condense(Wc, Bc, UH, HU, HV, UU, cd, ub, m, mN, S, spiv, Sinv, BtH, X
                     acc += Wc[c, a] * Wc[c2, b] * UU[a, b, j, j2]
             S[j, j2] = (1.0 if j == j2 else 0.0) - acc
     _lu_factor(S, spiv)
-    unit = np.zeros(p)
-    col_ = np.zeros(p)
     for j2 in range(p):  # S^-1 column by column (p = 2 a crack)
         for j in range(p):
             unit[j] = 1.0 if j == j2 else 0.0
@@ -278,6 +278,20 @@ def _crack_condense(Wc, Bc, UH, HU, HV, UU, cd, ub, m, mN, S, spiv, Sinv, BtH, X
                 av += hv * Sinv[j2, j]
             Xu[r, j] = au
             Xv[r, j] = av
+    for r in range(mN):
+        au = 0.0
+        av = 0.0
+        for a in range(p):
+            au += Xu[r, a] * btu[a]
+            av += Xv[r, a] * btu[a]
+        uN[r] += au
+        vN[r] += av
+
+
+@njit
+def _condensed(HuN, HvN, Xu, Xv, BtH, p, HuC, HvC):
+    """Set HuC, HvC (transposed) to ``Hu_NN + X B^T Hu_CN`` and Hv's (:func:`_crack_condense`)."""
+    mN = HuN.shape[0]
     for c in range(mN):
         for r in range(mN):
             HuC[c, r] = HuN[c, r]
@@ -288,14 +302,23 @@ def _crack_condense(Wc, Bc, UH, HU, HV, UU, cd, ub, m, mN, S, spiv, Sinv, BtH, X
             for r in range(mN):
                 HuC[c, r] += Xu[r, a] * bh
                 HvC[c, r] += Xv[r, a] * bh
-    for r in range(mN):
-        au = 0.0
-        av = 0.0
-        for a in range(p):
-            au += Xu[r, a] * btu[a]
-            av += Xv[r, a] * btu[a]
-        uN[r] += au
-        vN[r] += av
+
+
+@njit
+def _influence(HT, X, BtH, p, f, out, sign):
+    """Add ``sign H' f`` to out: ``H' = H + X B^T Hu_CN`` (p = 0: H; HT: H transposed)."""
+    n = out.shape[0]
+    for c in range(n):
+        fc = sign * f[c]
+        for j in range(n):
+            out[j] += HT[c, j] * fc
+    for a in range(p):
+        t = 0.0
+        for c in range(n):
+            t += BtH[a, c] * f[c]
+        t *= sign
+        for j in range(n):
+            out[j] += X[j, a] * t
 
 
 @njit
@@ -442,6 +465,8 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
         for j in range(mN):
             HuN[c, j] = HuT[c, j]
             HvN[c, j] = HvT[c, j]
+    ob = np.empty(n_out)  # a step's outputs (contiguous: the projection vectorises)
+    oa = np.empty(n_acc)
     HuC = np.empty((mN, mN))  # and with the open cracks condensed in
     HvC = np.empty((mN, mN))
     Sc = np.empty((p, p))  # the cracks' condensation (_crack_condense)
@@ -451,6 +476,8 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
     Xu = np.empty((mN, p))
     Xv = np.empty((mN, p))
     btu = np.empty(p)
+    unit_p = np.empty(p)
+    col_p = np.empty(p)
     UH, HU, HV, UU = _crack_projections(HuT, HvT, cd, cs, mN)
     f = np.empty(m)  # the step's end forces (Newton's iterate)
     f0 = np.empty(m)  # at its start
@@ -511,7 +538,7 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
         element_trig(psi, dpsi, cages, cage_ratios, ea, en, trig, eph)
         cracked = nc > 0 and crack_factor(psi, cs, cp, Bc, Wc) > 0
         _external(speed, psi, accel, L, p1r, p1i)
-        # phase: predictor residual
+        # phase: missing terms
         if rE > 0:
             # the modal load of the terms the modes lack, at the step's start, held over it
             for k in range(rE):
@@ -522,6 +549,7 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
                 for k in range(rE):
                     pEr[k] += E4[0, j, k] * a_ + E4[2, j, k] * b_
                     pEi[k] += E4[1, j, k] * a_ + E4[3, j, k] * b_
+        # phase: free response
         # z_hat = e z + cm (pm + pE - Bm_P f_(n-1)) + c0 (p0 + pE - Bm_P f_n) + c1 (p1 + pE):
         # the step without its end forces
         for k in range(r):
@@ -533,34 +561,30 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
             hi[k] = (er[k] * zi[k] + ei[k] * zr[k] + c0r[k] * si + c0i[k] * sr
                      + cmr[k] * ui + cmi[k] * ur + c1r[k] * ti + c1i[k] * tr)
         _project(Vbr, Vbi, hr, hi, ub)
-        # phase: forces
+        # phase: cracks
         # first guess: the forces extrapolated quadratically from the last three steps' (two
         # known here: linearly)
         for j in range(mN):
             f[j] = 2.0 * f0[j] - fm[j]
             uN[j] = ub[j]
             vN[j] = ub[m + j]
+        pc = 0  # the condensed cracks' rank this step (0: none open)
         if cracked:
             _crack_condense(Wc, Bc, UH, HU, HV, UU, cd, ub, m, mN, Sc, spiv, Sinv, BtH, Xu, Xv,
-                            btu, HuN, HvN, HuC, HvC, uN, vN)
-            Hu_ = HuC
-            Hv_ = HvC
-        else:
-            Hu_ = HuN
-            Hv_ = HvN
+                            btu, uN, vN, unit_p, col_p)
+            pc = p
         converged = False
         it = 0
         it_factored = -1 if fresh else 0  # the last step's factors while they converge
         while it < max_iter:
             it += 1
+            # phase: condensed solve
             for j in range(mN):
                 un[j] = uN[j]
                 vn[j] = vN[j]
-            for c in range(mN):
-                fc = f[c]
-                for j in range(mN):
-                    un[j] -= Hu_[c, j] * fc
-                    vn[j] -= Hv_[c, j] * fc
+            _influence(HuN, Xu, BtH, pc, f, un[:mN], -1.0)
+            _influence(HvN, Xv, BtH, pc, f, vn[:mN], -1.0)
+            # phase: forces
             contact_forces(un[:mN], vn[:mN], trig, eph, ek, ed, ep, ks, cd, Bc, False, g[:mN],
                            tk, tc)
             # phase: condensed solve
@@ -568,17 +592,18 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
                 R[j] = g[j] - f[j]
             if it_factored < 0 or it - it_factored >= CHORD_ITERATIONS:
                 it_factored = it
-                _jacobian(ed, tk, tc, Hu_, Hv_, cd, Bc, False, J, rows)
+                if pc > 0:
+                    _condensed(HuN, HvN, Xu, Xv, BtH, pc, HuC, HvC)
+                    _jacobian(ed, tk, tc, HuC, HvC, cd, Bc, False, J, rows)
+                else:
+                    _jacobian(ed, tk, tc, HuN, HvN, cd, Bc, False, J, rows)
                 _lu_factor(J, piv)
                 refactored += 1
             _lu_solve(J, piv, R, df)
             for j in range(mN):
                 f[j] += df[j]
                 g[j] = 0.0  # the displacement increment Hu df
-            for c in range(mN):
-                dc = df[c]
-                for j in range(mN):
-                    g[j] += Hu_[c, j] * dc
+            _influence(HuN, Xu, BtH, pc, df, g[:mN], 1.0)
             dumax = 0.0
             umax = 0.0
             for j in range(mN):
@@ -643,10 +668,14 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
         stats[2] += refactored
         refactored = 0
         # phase: outputs
-        _project(Vor, Voi, zr, zi, out[step, :n_out])
+        _project(Vor, Voi, zr, zi, ob)
+        for c in range(n_out):
+            out[step, c] = ob[c]
         if n_acc > 0:
             _derivative(zr, zi, lr, li, p0r, p0i, s0r, s0i, hr, hi)
-            _project(Var, Vai, hr, hi, out[step, n_out: n_out + n_acc])
+            _project(Var, Vai, hr, hi, oa)
+            for c in range(n_acc):
+                out[step, n_out + c] = oa[c]
         out[step, n_out + n_acc] = speed
         out[step, n_out + n_acc + 1] = ang[0]
         for k in range(r):  # p0 holds the external load only (pE is added where it is held)
