@@ -315,8 +315,10 @@ def test_bench_command_prints_the_documented_json():
     from rotor_vib_node.solver import kernel_profile
 
     assert [r['case'] for r in data['profile']][0] == 'healthy, rigid casings'
+    assert [r['kernel'] for r in data['profile']] == ['newmark'] * 3 + ['modal'] * 2
     for r in data['profile']:
-        assert list(r['phases_us']) == kernel_profile.phases() + [kernel_profile.OUTSIDE]
+        assert list(r['phases_us']) == kernel_profile.phases(r['kernel']) + [
+            kernel_profile.OUTSIDE]
         assert min(r['phases_us'].values()) >= 0 and r['phases_us']['forces'] > 0
         assert r['us_per_step_plain'] > 0 and r['us_per_step_instrumented'] > 0
 

@@ -33,10 +33,10 @@ def test_the_phases_are_the_kernels_markers_in_order():
     assert '# phase:' not in source and source.count('_mark(prof, ') >= len(names)
 
 
-def _simulation(faults=()):
+def _simulation(faults=(), engine='reduced'):
     model = assemble(load_rotor(PAPER))
     w = 30000 * RAD_S_PER_RPM
-    sim = Simulation(model, lambda t: Inputs(w), 5000.0, 2e-5,
+    sim = Simulation(model, lambda t: Inputs(w), 5000.0, 2e-5, engine=engine,
                      fault_cracks=fault_cracks(list(faults), 'test', model))
     sim.faults = parse_faults(list(faults), 'test', sim.system)
     return sim
@@ -83,3 +83,20 @@ def test_the_cycles_go_to_the_phase_that_spends_them():
     # measured: about 0.009 healthy, 0.08 cracked (the update made once a call where it can be)
     assert low < 0.025 and high > 0.04 and high > 4 * low
     assert forces > 0.08  # the support forces: a large part of every step
+
+
+def test_the_modal_kernel_is_profiled_by_its_own_markers():
+    names = profile.phases('modal')
+    assert len(names) == len(set(names)) >= 8
+    for name in ('free response', 'cracks', 'forces', 'condensed solve', 'outputs'):
+        assert name in names
+    source, _ = profile.instrumented_source('modal')
+    assert '# phase:' not in source and 'cfg, prof):' in source
+    plain, timed = _simulation(CRACK, 'modal'), _simulation(CRACK, 'modal')
+    plain.run_steps(1200)
+    with profile.Instrumented('modal') as probe:
+        timed.run_steps(600)
+        cracks = _share(probe, timed, 'cracks', blocks=4, steps=150)
+        assert probe.cycles.sum() > 0
+    np.testing.assert_array_equal(timed.state.q, plain.state.q)
+    assert cracks > 0.02  # the breathing crack's condensation, half of each turn
