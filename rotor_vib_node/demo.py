@@ -8,7 +8,7 @@ A JSBSim flight through the node and the recorder, and its analysis.
 2. The default maneuver script (``config/flights/default.yaml``: an F-16 in JSBSim, trimmed at 3048
    m and 180 m/s, a full aileron roll, a 4 g pull-up, a throttle chop to idle through the rotor's
    second critical speed and back to full throttle) flown by ``flight_sim_bridge`` into
-   ``rotor_vib_node`` over DDS at half real time (on ``/clock``), everything recorded by
+   ``rotor_vib_node`` over DDS in real time (the wall clock), everything recorded by
    ``rotor_vib_recorder`` to an MCAP bag: the three executables as ``ros2 run`` starts them
    (:mod:`rotor_vib_node.ros.flight_session`).
    After the pull-up the script injects an outer-race spall into the left bearing through the
@@ -106,7 +106,8 @@ def main(argv: list[str] | None = None) -> int:
     print(
         f'[2/3] flight {script}: JSBSim -> flight_sim_bridge -> rotor_vib_node -> '
         'rotor_vib_recorder, '
-        f'at {REAL_TIME_FACTOR:g}x real time on /clock ...',
+        ('in real time ...' if REAL_TIME_FACTOR == 1.0
+         else f'at {REAL_TIME_FACTOR:g}x real time on /clock ...'),
         flush=True,
     )
     bag = out / 'flight_bag'
@@ -136,10 +137,10 @@ def fly(script: str | Path, bag: Path) -> dict:
     accelerometers, probes, keyphasor at 51.2 kHz: an internal step of 1 / 102400 s), the journals
     at 51.2 kHz: room above the defect frequencies for the envelope analysis of the spall the
     script injects (BPFO 4.3 kHz at 39600 rpm; at 25.6 kHz a casing accelerometer cannot show it,
-    issue 27). At REAL_TIME_FACTOR on /clock: with the casings and these sensors the node needs
-    more than this 2-core machine has beside JSBSim, the bridge and the recorder (at 25.6 kHz and
-    1.0x it fell behind and skipped; doc/sensors.md "Sensors", speed; issue 31 is the integrator
-    that removes this slow-down).
+    issue 27). In real time on the wall clock (REAL_TIME_FACTOR 1): the node's engine is the
+    exponential one (``engine: auto`` with sensors: doc/realtime.md), which keeps up here beside
+    JSBSim, the bridge and the recorder; a node that falls behind skips, the bag has gaps and the
+    demo says so and exits 1.
     """
     from .packaged import config_path
     from .ros.flight_session import record_flight

@@ -23,33 +23,40 @@ in conjugate pairs; a real state keeps the pairs conjugate, so one of each pair 
 counted twice, ``x = Re(sum_k w_k V_k z_k)``, ``w = 2`` for a pair and 1 for a real eigenvalue).
 Each modal coordinate obeys ``z' = lambda z + b^T (F - P f')``.
 
-**The step** (first-order hold of the loads, "ramp invariant"): over ``[t_n, t_n + h]`` with the
-load linear between its end values ``p_n`` and ``p_(n+1)`` the exact solution is
+**The step.** Over ``[t_n, t_n + h]`` a load known at the step's two ends and linear between
+them would give exactly
 
 .. math::  z_{n+1} = e^{\lambda h} z_n + \int_0^h e^{\lambda (h - s)}
            \left(p_n + (p_{n+1} - p_n) \tfrac{s}{h}\right) ds
            = e^{\lambda h} z_n + h(\varphi_1 - \varphi_2) p_n + h \varphi_2 p_{n+1}
 
-with ``phi_1(x) = (e^x - 1) / x``, ``phi_2(x) = (e^x - 1 - x) / x^2`` at ``x = lambda h``
-(derivation: the integral of ``e^(lambda u) (h - u) / h`` is ``h phi_1 - h phi_2``, that of
-``e^(lambda u) u / h`` is ``h phi_2``). The structure's response is exact at any step: no frequency
-warping, no numerical damping; the only approximation is the load's linear hold between the
-step's ends, second order in ``h`` and applied to the contact forces, which vary at the ball
-passes and the defects' impacts, not at the structure's resonances.
+(``phi_k(x) = sum_i x^i / (i + k)!`` at ``x = lambda h``; ``int_0^1 e^(x (1 - t)) t^j dt = j!
+phi_(j+1)(x)``). The loads are held one order higher, as the quadratic through their values at
+``t_(n-1), t_n, t_(n+1)``: ``p(s) = p_n + (s / h)(p_(n+1) - p_(n-1)) / 2 + (s / h)^2 (p_(n+1) -
+2 p_n + p_(n-1)) / 2``, whose integral against the mode gives the weights of
+:func:`load_weights`, ``h (phi_3 - phi_2 / 2)``, ``h (phi_1 - 2 phi_3)``, ``h (phi_2 / 2 +
+phi_3)`` (an exponential Adams-Moulton rule; at ``lambda h -> 0`` the classical ``h (-1, 8, 5) /
+12``). The structure's response is exact at any step: no frequency warping, no numerical damping;
+the only approximation is the loads' hold, third order in ``h``, on the contact forces, which
+vary at the ball passes and the defects' impacts, not at the structure's resonances. (The linear
+hold, first tried, left the envelope lines of a spall 1.5-3.5 % low at 9.77 us: a linear
+interpolation of samples attenuates their content as ``sinc^2``; the quadratic, 0.5-1.1 %.)
 
-**The contacts.** ``p_(n+1)`` holds ``-P f'_(n+1)``, unknown. The contact DOFs' displacement and
-velocity at the step's end are affine in it: ``u = u_hat - Hu f``, ``v = v_hat - Hv f`` with
-``Hu = Re(sum w V_u c1 b_P^T)`` (``c1 = h phi_2``), so Newton runs on the ``m`` contact forces
-only (:mod:`rotor_vib_node.solver.modalkernel`), with the elements' position and velocity
-tangents; the modes then take the converged forces. Per step: the modal update (``r`` complex
-multiplications), two ``m x r`` projections, one ``r x m``, the outputs' rows.
+**The contacts.** ``p_(n+1)`` holds ``-P f'_(n+1)``, unknown (weight ``c1 = h (phi_2 / 2 +
+phi_3)``). The contact DOFs' displacement and velocity at the step's end are affine in it:
+``u = u_hat - Hu f``, ``v = v_hat - Hv f`` with ``Hu = Re(sum w V_u c1 b_P^T)``, so Newton runs
+on the support elements' forces only (:mod:`rotor_vib_node.solver.modalkernel`), with the
+elements' position and velocity tangents; a breathing crack, linear in the displacement, is
+condensed into it exactly; the modes then take the converged forces. Per step: the modal update
+(``r`` complex multiplications), one ``2m x r`` projection, one ``r x m``, the outputs' rows.
 
-**On the speed grid.** The modes depend on the spin speed (``Omega G``): they are prepared on the
-Newmark engine's geometric grid (0.5 % steps; at a steady speed at exactly it), and what the
-prepared modes lack (the speed's offset from the grid point times ``G``, ``Omega' Kst``, the
-maneuver's damping and stiffness, a fault stiffness that moved) enters as a load evaluated at the
-step's start and held over it: terms below 0.25 % of the gyroscopic one, tested against the
-Newmark reference.
+**On the speed grid.** The modes depend on the spin speed (``Omega G``): they are prepared on a
+geometric grid of 1 % steps (``ModalEngine.grid_step_rel``; at a steady speed at exactly it), and
+what the prepared modes lack (the speed's offset from the grid point times ``G``, at most 0.5 % of
+the gyroscopic term, ``Omega' Kst``, the maneuver's damping and stiffness, a fault stiffness that
+moved) enters as a load on the modes below ``E_CUTOFF_HZ`` (:func:`missing_terms`), evaluated at
+the step's start and held over it; tested against the converged Newmark solution through a pitch
+maneuver and a run-down.
 """
 
 from __future__ import annotations

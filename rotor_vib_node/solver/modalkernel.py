@@ -6,18 +6,22 @@ linear system prepared at ``speed_ref`` (complex, one of each conjugate pair, ``
 physical ``q, v, a`` go in and come out at the call's ends. A step:
 
 1. the modal load at the step's end (unbalance, maneuver and static loads, ``Bm F``), and the
-   small linear terms the prepared modes lack (``E``: the maneuver's damping and stiffness,
-   ``Omega' Kst``, the speed's offset from ``speed_ref`` times ``G``, a fault stiffness not in
-   the prepared operators), held over the step at their value at its start;
-2. the free response ``z_hat = e^(lambda h) z + c0 (l_n - B_P f_n) + c1 l_(n+1)`` and the
-   contact DOFs' displacement and velocity it gives, ``u_hat, v_hat``;
-3. Newton on the contact forces ``f`` at the step's end: ``u = u_hat - Hu f``, ``v = v_hat - Hv
-   f``, ``R(f) = f - g(u, v)`` (``g``: the elements' internal force, less the reference springs
-   the modes hold, and the cracks'), its Jacobian ``I + g_u Hu + g_v Hv`` built from the
-   elements' 2 x 2 tangents, factored at a step's first iteration and kept (chord iterations,
-   refactored after ``CHORD_ITERATIONS``); converged when the displacement increment
-   ``Hu df`` is below ``qtol`` (relative) as in the Newmark kernel;
-4. ``z = z_hat - c1 B_P f``; the outputs.
+   small linear terms the prepared modes lack (``E4``: :func:`~.modal.missing_terms`), held over
+   the step at their value at its start;
+2. the free response ``z_hat = e^(lambda h) z + cm p_(n-1) + c0 p_n + c1 p_(n+1)`` (the loads'
+   quadratic through the three steps, :func:`~.modal.load_weights`; the contacts' part of
+   ``p_(n+1)`` left out) and the contact DOFs' displacement and velocity it gives, ``u_hat,
+   v_hat``;
+3. Newton on the support elements' end forces ``f``: ``u = u_hat - Hu f``, ``v = v_hat - Hv f``,
+   ``R(f) = g(u, v) - f`` (``g``: the elements' internal force, less the reference springs the
+   modes hold), its matrix ``I + g_u Hu + g_v Hv`` from the elements' 2 x 2 tangents, factored
+   when stale and kept across steps while it converges (chord iterations); a breathing crack,
+   linear in the displacement, condensed into ``Hu`` and ``u_hat`` exactly
+   (:func:`_crack_condense`). It stops when the displacement increment ``Hu df`` times the
+   iteration's contraction rate (measured on the current matrix, kept across steps, 1 on a fresh
+   one: CVODE's Newton test) is below ``qtol`` (relative);
+4. ``z = z_hat - c1 B_P f`` (the contacts' modal load ``B_P f``, kept for the next two steps);
+   the outputs.
 
 It returns 0, or the 1-based number of the step that did not converge (the state arrays then hold
 the last converged step, as :func:`rotor_vib_node.solver.fastkernel.run_steps`). Run without numba
@@ -351,7 +355,12 @@ def _project(Tr, Ti, zr, zi, out):
 
 @njit
 def _spread(Pr, Pi, f, sr, si, sign):
-    """Add ``sign Bm_P f`` to (sr, si) (P: (m, r), Bm_P's transpose)."""
+    """Add ``sign Bm_P f`` to (sr, si) (P: (m, r), Bm_P's transpose); ``sign`` 0: set it."""
+    if sign == 0.0:
+        for k in range(sr.shape[0]):
+            sr[k] = 0.0
+            si[k] = 0.0
+        sign = 1.0
     for j in range(Pr.shape[0]):
         fj = sign * f[j]
         if fj == 0.0:
@@ -388,11 +397,14 @@ def _external(speed, psi, accel, L, dst_r, dst_i):
 
 
 @njit
-def _derivative(zr, zi, lr, li, pr, pi, sr, si, dr, di):
-    """Set d = z' = lambda z + p - s (p: the modal load without the contacts, s: theirs)."""
+def _derivative(zr, zi, lr, li, pr, pi, er, ei, sr, si, dr, di):
+    """Set d = z' = lambda z + p + e - s.
+
+    p: the external modal load, e: the held missing terms', s: the contacts'.
+    """
     for k in range(zr.shape[0]):
-        dr[k] = lr[k] * zr[k] - li[k] * zi[k] + pr[k] - sr[k]
-        di[k] = lr[k] * zi[k] + li[k] * zr[k] + pi[k] - si[k]
+        dr[k] = lr[k] * zr[k] - li[k] * zi[k] + pr[k] + er[k] - sr[k]
+        di[k] = lr[k] * zi[k] + li[k] * zr[k] + pi[k] + ei[k] - si[k]
 
 
 @njit
@@ -633,24 +645,18 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
         if cracked:
             _crack_forces(mN, cd, Bc, Sinv, BtH, btu, f)
         if not converged:  # the state of the last converged step
-            for k in range(r):
-                p0r[k] += pEr[k]
-                p0i[k] += pEi[k]
-            _derivative(zr, zi, lr, li, p0r, p0i, s0r, s0i, hr, hi)
+            _derivative(zr, zi, lr, li, p0r, p0i, pEr, pEi, s0r, s0i, hr, hi)
             _physical(Vqr, Vqi, Vvr, Vvi, zr, zi, hr, hi, q, v, a)
             _keep_history(fm, f0, h, hist)
             return step + 1
-        for k in range(r):
-            sfr[k] = 0.0
-            sfi[k] = 0.0
-        _spread(BPr, BPi, f, sfr, sfi, 1.0)
+        _spread(BPr, BPi, f, sfr, sfi, 0.0)
         for k in range(r):
             zr[k] = hr[k] - (c1r[k] * sfr[k] - c1i[k] * sfi[k])
             zi[k] = hi[k] - (c1r[k] * sfi[k] + c1i[k] * sfr[k])
             pmr[k] = p0r[k]
             pmi[k] = p0i[k]
-            p0r[k] = p1r[k] + pEr[k]
-            p0i[k] = p1i[k] + pEi[k]
+            p0r[k] = p1r[k]
+            p0i[k] = p1i[k]
             smr[k] = s0r[k]
             smi[k] = s0i[k]
             s0r[k] = sfr[k]
@@ -672,20 +678,14 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
         for c in range(n_out):
             out[step, c] = ob[c]
         if n_acc > 0:
-            _derivative(zr, zi, lr, li, p0r, p0i, s0r, s0i, hr, hi)
+            _derivative(zr, zi, lr, li, p0r, p0i, pEr, pEi, s0r, s0i, hr, hi)
             _project(Var, Vai, hr, hi, oa)
             for c in range(n_acc):
                 out[step, n_out + c] = oa[c]
         out[step, n_out + n_acc] = speed
         out[step, n_out + n_acc + 1] = ang[0]
-        for k in range(r):  # p0 holds the external load only (pE is added where it is held)
-            p0r[k] = p1r[k]
-            p0i[k] = p1i[k]
     # phase: outputs
-    for k in range(r):
-        p0r[k] += pEr[k]
-        p0i[k] += pEi[k]
-    _derivative(zr, zi, lr, li, p0r, p0i, s0r, s0i, hr, hi)
+    _derivative(zr, zi, lr, li, p0r, p0i, pEr, pEi, s0r, s0i, hr, hi)
     _physical(Vqr, Vqi, Vvr, Vvi, zr, zi, hr, hi, q, v, a)
     _keep_history(fm, f0, h, hist)
     return 0
