@@ -730,7 +730,7 @@ def _add_bench(p):
 
 @command(
     'bench',
-    'steps per second and real-time factor of the naive, full and reduced engines',
+    'steps per second and real-time factor of the naive, full, reduced and modal engines',
     _add_bench,
 )
 def _bench(args) -> int:
