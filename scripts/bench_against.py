@@ -53,8 +53,9 @@ def figures(result: dict) -> dict[str, tuple[float, bool]]:
     for r in result.get('faults') or []:
         out[f'reduced+faults {r["faults"]}, RTF'] = (r['rtf'], True)
     for r in result.get('sensors') or []:
-        out[f'casings+sensors {r["sensor_rate_hz"] / 1e3:g} kHz faults {r["faults"]}, RTF'] = (
-            r['rtf'], True)
+        engine = r.get('engine', 'reduced')  # (benches before issue 31: the Newmark engine's)
+        out[f'{engine}+casings+sensors {r["sensor_rate_hz"] / 1e3:g} kHz faults {r["faults"]}, '
+            'RTF'] = (r['rtf'], True)
     return out
 
 
