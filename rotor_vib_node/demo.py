@@ -103,11 +103,11 @@ def main(argv: list[str] | None = None) -> int:
     print("[1/3] linear rotordynamics of the paper's rotor ...", flush=True)
     lin = linear_analyses(out)
     _print_linear(lin, out)
+    pace = ('in real time' if REAL_TIME_FACTOR == 1.0
+            else f'at {REAL_TIME_FACTOR:g}x real time on /clock')
     print(
         f'[2/3] flight {script}: JSBSim -> flight_sim_bridge -> rotor_vib_node -> '
-        'rotor_vib_recorder, '
-        ('in real time ...' if REAL_TIME_FACTOR == 1.0
-         else f'at {REAL_TIME_FACTOR:g}x real time on /clock ...'),
+        f'rotor_vib_recorder, {pace} ...',
         flush=True,
     )
     bag = out / 'flight_bag'
