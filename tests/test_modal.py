@@ -211,3 +211,28 @@ def test_the_modal_engine_steps_the_faults_as_the_newmark_reference(healthy_27k,
         effect_ref = f - healthy['full'][half:, k]
         effect = r - healthy['modal'][half:, k]
         assert np.std(effect) == pytest.approx(np.std(effect_ref), rel=0.1), k
+
+
+def test_the_modal_step_fits_the_output_rate():
+    """25.6 kHz sensors: 13.0 us (three a sample) with 25.6 kHz outputs; 9.77 us with 51.2 kHz.
+
+    Both at most MODAL_SENSOR_STEP_S; with the Newmark engine 51.2 kHz outputs fit its 19.5 us.
+    """
+    from dataclasses import replace
+
+    from rotor_vib_node.model.assembly import assemble
+    from rotor_vib_node.model.definition import load_rotor
+    from rotor_vib_node.sensors import parse_sensors
+
+    paper = assemble(replace(load_rotor(REPO / 'config' / 'gas_generator.yaml'),
+                             casing_model='flexible'))
+    channels = [{'type': 'accelerometer', 'name': 'a', 'support': 'left', 'angle_deg': 90}]
+    for out_hz, steps in ((25600.0, 3), (51200.0, 4)):
+        sensors = parse_sensors({'rate_hz': 25600.0, 'channels': channels}, 'test', paper)
+        sim = Simulation(paper, lambda t: Inputs(0.0), out_hz, 2e-5, sensors=sensors,
+                         engine='auto')
+        assert sim.engine_kind == 'modal' and sim.sensor_factor == steps
+        assert sim.h == pytest.approx(1 / (25600.0 * steps)) and sim.h <= MODAL_SENSOR_STEP_S
+    sensors = parse_sensors({'rate_hz': 25600.0, 'channels': channels}, 'test', paper)
+    sim = Simulation(paper, lambda t: Inputs(0.0), 51200.0, 2e-5, sensors=sensors)
+    assert sim.engine_kind == 'reduced' and sim.h == pytest.approx(1 / 51200.0)

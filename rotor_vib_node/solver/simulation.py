@@ -98,16 +98,14 @@ class Simulation:
         """
         self.model = model
         engine = resolve_engine(engine, sensors)
-        if engine == 'modal' and sensors is not None:  # its accuracy at the sensors' band
-            requested_step_s = min(requested_step_s, MODAL_SENSOR_STEP_S)
         self.engine_kind = engine
         self.inputs = inputs
         self.sensors = sensors
         if sensors is None:
             self.h, self.factor = internal_step(output_rate_hz, requested_step_s)
         else:
-            self.h, self.sensor_factor = sensors.internal_step(requested_step_s)
-            self.factor = whole_steps(output_rate_hz, self.h, sensors.rate_hz)
+            self.h, self.sensor_factor, self.factor = sensor_steps(
+                sensors, output_rate_hz, requested_step_s, engine)
             sensors.check_step(self.h, 'sensors')
         self.output_rate_hz = output_rate_hz
         self.layout = OutputLayout.of(model)
@@ -341,6 +339,28 @@ class Simulation:
                     b, d = _head(b, keep), _head_d(d, keep)
                 if b.n_samples:
                     yield b, d
+
+
+def sensor_steps(sensors, output_rate_hz: float, requested_step_s: float,
+                 engine: str) -> tuple[float, int, int]:
+    """Return the internal step (s), the steps a sensor sample and the steps an output sample.
+
+    The step divides the sensors' period (``sensors.internal_step``), at most the requested one
+    and, for the modal engine, at most ``MODAL_SENSOR_STEP_S`` (its accuracy in the sensors'
+    band). There, if the output rate is not a whole number of those steps (51.2 kHz outputs with
+    25.6 kHz sensors: three steps a sample, 13.0 us), the next shorter steps that fit are taken
+    (four: 9.77 us), up to twice as many; else the output rate is refused (``whole_steps``).
+    """
+    cap = min(requested_step_s, MODAL_SENSOR_STEP_S) if engine == 'modal' else requested_step_s
+    h, k = sensors.internal_step(cap)
+    if engine == 'modal':
+        for more in range(k, 2 * k + 1):
+            step = 1.0 / (sensors.rate_hz * more)
+            try:
+                return step, more, whole_steps(output_rate_hz, step, sensors.rate_hz)
+            except ValueError:
+                continue
+    return h, k, whole_steps(output_rate_hz, h, sensors.rate_hz)
 
 
 def whole_steps(output_rate_hz: float, h: float, sensor_rate_hz: float) -> int:
