@@ -32,14 +32,16 @@ def paper():
 
 @pytest.mark.parametrize('x', [1e-7, 0.2, 0.45 + 0.2j, 0.6j, 3.0j, -2.0 + 5.0j, -40.0])
 def test_phi_functions_are_the_integrals_they_stand_for(x):
-    """``int_0^1 e^(x (1 - t)) t^j dt = j! phi_(j+1)(x)``, by quadrature."""
+    """``int_0^1 e^(x (1 - t)) t^j dt = j! phi_(j+1)(x)``, by 80-point Gauss-Legendre quadrature.
+
+    (Exact to rounding for these smooth integrands: a polynomial of degree 159 matches
+    ``e^(x (1 - t))`` on [0, 1] far below 1e-16 for ``|x| <= 40``.)
+    """
+    nodes, weights = np.polynomial.legendre.leggauss(80)
+    t, w = 0.5 * (nodes + 1), 0.5 * weights
     got = phi_functions(np.array([x]))
     for j, phi in enumerate(got):
-        def part(t, f):
-            return f(np.exp(x * (1 - t)) * t ** j)
-        re_, im_ = (scipy.integrate.quad(part, 0, 1, args=(f,), epsabs=1e-300, epsrel=1e-13,
-                                         limit=200)[0] for f in (np.real, np.imag))
-        ref = complex(re_, im_)
+        ref = np.sum(w * np.exp(x * (1 - t)) * t ** j)
         assert abs(phi[0] * math.factorial(j) - ref) <= 1e-12 * abs(ref), (j, x)
 
 
