@@ -131,10 +131,12 @@ def split_stiffness(n: int, nl: np.ndarray, ed: np.ndarray, ks: np.ndarray) -> n
     return Ks
 
 
-def prepare_modes(M, D, K, h, nl, out_rows, acc_rows, ks) -> Modes:
+def prepare_modes(M, D, K, h, nl, out_rows, acc_rows, ks, m_newton=0) -> Modes:
     """Return the :class:`~.modalkernel.Modes` of ``M q'' + D q' + K q`` at step ``h``.
 
-    ``K`` includes the split springs (module docstring). Raises ValueError if the eigenvectors
+    ``K`` includes the split springs (module docstring); a displacement output that reads one of
+    the first ``m_newton`` compact DOFs (``nl``: the Newton's) is taken from the Newton, the others
+    are projected from the modes. Raises ValueError if the eigenvectors
     are too ill-conditioned to carry the state (a near-defective system).
     """
     n = M.shape[0]
@@ -171,11 +173,19 @@ def prepare_modes(M, D, K, h, nl, out_rows, acc_rows, ks) -> Modes:
         return c(X.T.real), c(X.T.imag)
 
     e = np.exp(lam * h)
+    oj = np.full(len(out_rows), -1, dtype=np.int64)
+    for i, row in enumerate(out_rows):
+        hit = np.flatnonzero(row)
+        if len(hit) == 1 and row[hit[0]] == 1.0:
+            where = np.flatnonzero(nl[:m_newton] == hit[0])
+            oj[i] = where[0] if len(where) else -1
+    op = np.flatnonzero(oj < 0).astype(np.int64)
     return Modes(c(lam.real), c(lam.imag), c(e.real), c(e.imag), c(cm.real), c(cm.imag),
                  c(c0.real), c(c0.imag),
                  c(c1.real), c(c1.imag), c(W[keep, :n]), c(W[keep, n:]), c(Bm),
                  *split(BmP), *split(Vb), c(Hu.T), c(Hv.T), *split(Vq), *split(Vv),
-                 *split(out_rows @ Vq), *split(acc_rows @ Vv), c(np.asarray(ks, dtype=float)))
+                 *split(out_rows[op] @ Vq), op, oj, *split(acc_rows @ Vv),
+                 c(np.asarray(ks, dtype=float)))
 
 
 def missing_terms(modes: Modes, D_E: np.ndarray, K_E: np.ndarray, r_E: int) -> np.ndarray:
@@ -238,7 +248,8 @@ class ModalEngine(Engine):
         with _one_thread():
             return tuple(prepare_modes(self.M, self.C + speed_rad_s * self.G,
                                        self._K_jac + self.K_split, self.h / 2**level, self.nl,
-                                       self.out_rows, self.acc_rows, self.ks))
+                                       self.out_rows, self.acc_rows, self.ks,
+                                       int(self.kargs.ed.max()) + 1))
 
     def prepare(self, max_speed_rad_s: float) -> int:
         """Prepare the modes of the speed grid up to ``max_speed_rad_s`` (``Engine.prepare``)."""

@@ -74,8 +74,10 @@ class Modes(NamedTuple):
     Vqi: np.ndarray
     Vvr: np.ndarray  # (r, n) v = Re(z Vv)
     Vvi: np.ndarray
-    Vor: np.ndarray  # (r, n_out) displacement outputs
+    Vor: np.ndarray  # (r, n_proj) the displacement outputs that are projected from the modes
     Voi: np.ndarray
+    op: np.ndarray  # (n_proj,) their places among the n_out displacement outputs
+    oj: np.ndarray  # (n_out,) the contact DOF a displacement output reads (the Newton's), or -1
     Var: np.ndarray  # (r, n_acc) acceleration outputs: Re(z' Va)
     Vai: np.ndarray
     ks: np.ndarray  # (ne,) reference spring of each element the modes hold, N/m
@@ -417,7 +419,7 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
     """
     q, v, a, ang, speed0, speed1, unb_a, unb_b, speed_ref, hist, out, stats = rotor
     (lr, li, er, ei, cmr, cmi, c0r, c0i, c1r, c1i, Wq, Wv, Bm, BPr, BPi, Vbr, Vbi, HuT, HvT,
-     Vqr, Vqi, Vvr, Vvi, Vor, Voi, Var, Vai, ks) = modes
+     Vqr, Vqi, Vvr, Vvi, Vor, Voi, op, oj, Var, Vai, ks) = modes
     E4, F0, F1, cage_ratios, nl = held
     ek, ed, ep, ea, en, cd, cs, cp = tables
     h, _gamma, _beta, _rtol, qtol, qref, max_iter = cfg
@@ -428,7 +430,7 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
     nb = cage_ratios.shape[0]
     ne = ek.shape[0]
     nc = cd.shape[0]
-    n_out = Vor.shape[1]
+    n_out = oj.shape[0]
     n_acc = Var.shape[1]
     accel = (speed1 - speed0) / (n_steps * h)
     rE = E4.shape[1]  # the modes the terms the modes lack act on (0: none)
@@ -477,7 +479,7 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
         for j in range(mN):
             HuN[c, j] = HuT[c, j]
             HvN[c, j] = HvT[c, j]
-    ob = np.empty(n_out)  # a step's outputs (contiguous: the projection vectorises)
+    ob = np.empty(Vor.shape[1])  # a step's projected outputs (contiguous: it vectorises)
     oa = np.empty(n_acc)
     HuC = np.empty((mN, mN))  # and with the open cracks condensed in
     HvC = np.empty((mN, mN))
@@ -674,9 +676,15 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
         stats[2] += refactored
         refactored = 0
         # phase: outputs
+        # the contact DOFs' displacements are the Newton's (the last iterate's, corrected by its
+        # increment: exactly what the modes give); the others projected from the modes
         _project(Vor, Voi, zr, zi, ob)
+        for c in range(ob.shape[0]):
+            out[step, op[c]] = ob[c]
         for c in range(n_out):
-            out[step, c] = ob[c]
+            j = oj[c]
+            if j >= 0:
+                out[step, c] = un[j] - g[j]
         if n_acc > 0:
             _derivative(zr, zi, lr, li, p0r, p0i, pEr, pEi, s0r, s0i, hr, hi)
             _project(Var, Vai, hr, hi, oa)
