@@ -343,6 +343,17 @@ def _crack_forces(mN, cd, Bc, Sinv, BtH, btu, f):
             f[cd[ca, i]] -= Bc[ca, i, ka] * y
 
 
+@njit(inline=True)
+def _wrap(x):
+    """Return ``x % 2 pi`` for an angle a step past [0, 2 pi) (exact: Sterbenz), else by fmod."""
+    if x >= TWO_PI:
+        x -= TWO_PI
+        return x if x < TWO_PI else x % TWO_PI
+    if x < 0.0:
+        return x % TWO_PI
+    return x
+
+
 @njit
 def _project(Tr, Ti, zr, zi, out):
     """Set out = Re(z T) = zr Tr - zi Ti (T: (r, rows), by rows of T: the loop vectorises)."""
@@ -655,20 +666,16 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
         for k in range(r):
             zr[k] = hr[k] - (c1r[k] * sfr[k] - c1i[k] * sfi[k])
             zi[k] = hi[k] - (c1r[k] * sfi[k] + c1i[k] * sfr[k])
-            pmr[k] = p0r[k]
-            pmi[k] = p0i[k]
-            p0r[k] = p1r[k]
-            p0i[k] = p1i[k]
-            smr[k] = s0r[k]
-            smi[k] = s0i[k]
-            s0r[k] = sfr[k]
-            s0i[k] = sfi[k]
-        for j in range(m):
-            fm[j] = f0[j]
-            f0[j] = f[j]
-        ang[0] = psi % TWO_PI
+        # the histories move on a step: the arrays are renamed, not copied (the oldest becomes
+        # the next step's scratch)
+        pmr, p0r, p1r = p0r, p1r, pmr
+        pmi, p0i, p1i = p0i, p1i, pmi
+        smr, s0r, sfr = s0r, sfr, smr
+        smi, s0i, sfi = s0i, sfi, smi
+        fm, f0, f = f0, f, fm
+        ang[0] = _wrap(psi)
         for k in range(nb):
-            ang[1 + k] = cages[k] % TWO_PI
+            ang[1 + k] = _wrap(cages[k])
         speed_prev = speed
         stats[0] += it
         if it > stats[1]:
