@@ -98,7 +98,7 @@ class ModalRotor(NamedTuple):
     hist: np.ndarray  # (2 m + 1,) contact forces a step before the state's and at it, N; their
     #                   spacing, s (0: no history: the call starts from the state's own forces)
     out: np.ndarray  # (n_steps, n_out + n_acc + 2) outputs, speed, angle after each step
-    stats: np.ndarray  # (2,) or (3,) Newton iterations in total, most in one step[, factorings]
+    stats: np.ndarray  # (3,) Newton iterations in total, most in one step, factorings
 
 
 class ModalHeld(NamedTuple):
@@ -587,8 +587,8 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
                      + cmr[k] * ui + cmi[k] * ur + c1r[k] * ti + c1i[k] * tr)
         _project(Vbr, Vbi, hr, hi, ub)
         # phase: cracks
-        # first guess: the forces extrapolated quadratically from the last three steps' (two
-        # known here: linearly)
+        # first guess: the forces extrapolated linearly from the last two steps'; the open cracks
+        # condensed into the elements' Newton
         for j in range(mN):
             f[j] = 2.0 * f0[j] - fm[j]
             uN[j] = ub[j]
@@ -649,8 +649,8 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
                 break
         # phase: update
         # keep the factors for the next step while they converge in two iterations (a
-        # contraction of |I - J_old^-1 J| per iteration); a slower step, a crack's change or a
-        # refactoring inside the step asks for new ones
+        # contraction of |I - J_old^-1 J| per iteration); a slower step or a refactoring inside
+        # the step asks for new ones (an open crack changes the matrix a little: chord iterations)
         fresh = it > 2 or it_factored > 1
         # the cracks' forces from the elements' (_crack_condense), zero where they are closed
         for j in range(mN, m):
