@@ -507,6 +507,7 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
     f = np.empty(m)  # the step's end forces (Newton's iterate)
     f0 = np.empty(m)  # at its start
     fm = np.empty(m)  # a step before
+    fmm = np.empty(m)  # two steps before (the first guess's; at a call's start: on fm's slope)
     g = np.empty(m)
     R = np.empty(mN)
     df = np.empty(mN)
@@ -548,6 +549,8 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
     _external(speed0, psi - speed0 * h, accel, L, pmr, pmi)
     _spread(BPr, BPi, f0, s0r, s0i, 1.0)
     _spread(BPr, BPi, fm, smr, smi, 1.0)
+    for j in range(m):
+        fmm[j] = 2.0 * fm[j] - f0[j]
     fresh = True  # the iteration matrix is to be factored at the next step's first iteration
     crate = 1.0  # the Newton iteration's contraction rate on the current matrix
     du_prev = 1.0
@@ -587,10 +590,10 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
                      + cmr[k] * ui + cmi[k] * ur + c1r[k] * ti + c1i[k] * tr)
         _project(Vbr, Vbi, hr, hi, ub)
         # phase: cracks
-        # first guess: the forces extrapolated linearly from the last two steps'; the open cracks
-        # condensed into the elements' Newton
+        # first guess: the forces extrapolated quadratically from the last three steps'; the open
+        # cracks condensed into the elements' Newton
         for j in range(mN):
-            f[j] = 2.0 * f0[j] - fm[j]
+            f[j] = 3.0 * (f0[j] - fm[j]) + fmm[j]
             uN[j] = ub[j]
             vN[j] = ub[m + j]
         pc = 0  # the condensed cracks' rank this step (0: none open)
@@ -672,7 +675,7 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
         pmi, p0i, p1i = p0i, p1i, pmi
         smr, s0r, sfr = s0r, sfr, smr
         smi, s0i, sfi = s0i, sfi, smi
-        fm, f0, f = f0, f, fm
+        fmm, fm, f0, f = fm, f0, f, fmm
         ang[0] = _wrap(psi)
         for k in range(nb):
             ang[1 + k] = _wrap(cages[k])
