@@ -238,3 +238,11 @@ def test_the_modal_step_fits_the_output_rate():
     sensors = parse_sensors({'rate_hz': 25600.0, 'channels': channels}, 'test', paper)
     sim = Simulation(paper, lambda t: Inputs(0.0), 51200.0, 2e-5, sensors=sensors)
     assert sim.engine_kind == 'reduced' and sim.h == pytest.approx(1 / 51200.0)
+
+
+def test_a_batch_refuses_the_modal_engine(paper):
+    """Batched stepping is the Newmark kernel's: a modal engine is refused by name, not misread."""
+    from rotor_vib_node.solver.engine import Batch
+
+    with pytest.raises(ValueError, match='ModalEngine has none'):
+        Batch(ModalEngine(paper, 2e-5), [1000.0])

@@ -336,6 +336,12 @@ class Engine(Stepper):
             tuple(self.kargs),
             tuple(kernel_settings(s, h)),
         )
+        return self._after_call(st, ang, code, n_steps, h, speed0, speed1)
+
+    @staticmethod
+    def _after_call(st: RotorState, ang, code: int, n_steps: int, h: float, speed0: float,
+                    speed1: float) -> int:
+        """Move ``st``'s time, angles and speed on by the steps a kernel call did; return code."""
         done = n_steps if code == 0 else code - 1
         st.spin_angle_rad = float(ang[0])
         st.cage_angles_rad = ang[1:].copy()
@@ -422,6 +428,9 @@ class Batch:
     def __init__(self, engine: Engine, speeds_rad_s, maneuver=None):
         from ..model.maneuver import ManeuverState
 
+        if type(engine).factors_at is not Engine.factors_at:
+            raise ValueError('batched stepping runs the Newmark kernel; a '
+                             f'{type(engine).__name__} has none (solver.engine: reduced)')
         e = self.engine = engine
         self.speeds = np.asarray(speeds_rad_s, dtype=float)
         m = maneuver or ManeuverState()

@@ -271,12 +271,7 @@ class ModalEngine(Engine):
             tuple(self.kargs),
             tuple(kernel_settings(self.settings, h)),
         )
-        done = n_steps if code == 0 else code - 1
-        st.spin_angle_rad = float(ang[0])
-        st.cage_angles_rad = ang[1:].copy()
-        st.t += done * h
-        st.speed_rad_s = speed0 + (speed1 - speed0) * done / n_steps
-        return code
+        return self._after_call(st, ang, code, n_steps, h, speed0, speed1)
 
     def _missing(self, modes: Modes, speed0, speed1, speed_ref, duration_s) -> np.ndarray:
         """Return the call's ``E4`` (:func:`missing_terms`; NO_TERMS where they are all zero).
