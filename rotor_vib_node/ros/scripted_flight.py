@@ -71,7 +71,9 @@ def play(
     """Fly ``phases`` into the node; returns what it published.
 
     ``real_time_factor``: None for real time (no /clock), else simulated seconds per wall second on
-    a /clock published here (starting at 1 s).
+    a /clock published here (starting at 1 s). ``subscribers``: how many subscribe to the twist
+    before the flight starts (a recorder beside: 2), and as many to the node's bearing output
+    (this player's and theirs: a subscription discovered late would miss the flight's start).
     """
     player = _Player(context, rate_hz, real_time_factor)
     rec = player.rec
@@ -142,6 +144,7 @@ class _Player:
                 node_name in self.node.get_node_names()
                 and self.rec.statuses
                 and self.twist.get_subscription_count() >= subscribers
+                and self.node.count_subscribers('rotor/bearing_displacement') >= subscribers
             )
 
         while time.monotonic() < deadline and not ready():
@@ -152,7 +155,8 @@ class _Player:
         if not ready():
             raise RuntimeError(
                 f'{node_name} did not join the ROS graph and publish its status, or '
-                f'aircraft/twist has fewer than {subscribers} subscribers, within {wait_s:g} s'
+                f'aircraft/twist or rotor/bearing_displacement has fewer than {subscribers} '
+                f'subscribers, within {wait_s:g} s'
             )
         self.wall0 = time.monotonic()
 
