@@ -48,8 +48,8 @@ from .kernel import (
     add_crack_force,
     crack_factor,
     element_forces,
-    element_trig,
     phase_table,
+    step_angles,
     trig_table,
 )
 from ..jit import njit, parallel_njit, prange
@@ -549,11 +549,7 @@ def run_steps(
         # phase: predictor
         speed = speed0 + (speed1 - speed0) * (step + 1) / n_steps
         ds = speed - speed_ref
-        dpsi = 0.5 * (speed_prev + speed) * h
-        psi = ang[0] + dpsi
-        for k in range(nb):
-            cages[k] = ang[1 + k] + cage_ratios[k] * dpsi
-        element_trig(psi, dpsi, cages, cage_ratios, ea, en, trig, eph)
+        psi, dpsi = step_angles(ang, speed_prev, speed, h, cage_ratios, cages, ea, en, trig, eph)
         cracked = nc > 0 and crack_factor(psi, cs, cp, Bc, Wc) > 0
         cps, sps = math.cos(psi), math.sin(psi)
         for i in range(n):

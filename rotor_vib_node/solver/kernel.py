@@ -93,6 +93,22 @@ def element_trig(psi, dpsi, angles, ratios, ea, en, trig, eph):
             c, s = c * step_c - s * step_s, s * step_c + c * step_s
 
 
+@njit(inline=True)
+def step_angles(ang, speed_prev, speed, h, ratios, angles, ea, en, trig, eph):
+    """Return the shaft's angle at a step's end and its increment; tabulate the rolling elements.
+
+    ``ang`` = [shaft angle, rotating angles...] at the step's start, the speed linear over the
+    step (``speed_prev`` to ``speed``: the trapezoid); ``angles`` (out) the rotating angles at its
+    end (``ratios``: their speeds per shaft speed), and the tables of :func:`element_trig`.
+    """
+    dpsi = 0.5 * (speed_prev + speed) * h
+    psi = ang[0] + dpsi
+    for k in range(angles.shape[0]):
+        angles[k] = ang[1 + k] + ratios[k] * dpsi
+    element_trig(psi, dpsi, angles, ratios, ea, en, trig, eph)
+    return psi, dpsi
+
+
 @njit
 def crack_weights(psi, cp, W):
     """Fill W (nc, 2) with sqrt(r b(theta)) (cos theta, sin theta) per crack; return the active.

@@ -36,7 +36,10 @@ from typing import NamedTuple
 import numpy as np
 
 from .fastkernel import _lu_factor, _lu_solve, CHORD_ITERATIONS, TWO_PI
-from .kernel import crack_factor, element_force, element_trig, phase_table, trig_table
+from .kernel import (
+    add_crack_force, crack_factor, element_force, element_trig, phase_table, step_angles,
+    trig_table,
+)
 from ..jit import njit
 
 
@@ -151,14 +154,7 @@ def contact_forces(qn, vn, trig, eph, ek, ed, ep, ks, cd, Bc, cracked, f, tk, tc
             f[b0] += fx
             f[b1] += fy
     if cracked:
-        for c in range(cd.shape[0]):
-            b_0 = 0.0
-            b_1 = 0.0
-            for j in range(8):
-                b_0 += Bc[c, j, 0] * qn[cd[c, j]]
-                b_1 += Bc[c, j, 1] * qn[cd[c, j]]
-            for i in range(8):
-                f[cd[c, i]] -= Bc[c, i, 0] * b_0 + Bc[c, i, 1] * b_1
+        add_crack_force(Bc, cd, qn, f)
 
 
 @njit
@@ -559,11 +555,7 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
     for step in range(n_steps):
         # phase: predictor
         speed = speed0 + (speed1 - speed0) * (step + 1) / n_steps
-        dpsi = 0.5 * (speed_prev + speed) * h
-        psi = ang[0] + dpsi
-        for k in range(nb):
-            cages[k] = ang[1 + k] + cage_ratios[k] * dpsi
-        element_trig(psi, dpsi, cages, cage_ratios, ea, en, trig, eph)
+        psi, dpsi = step_angles(ang, speed_prev, speed, h, cage_ratios, cages, ea, en, trig, eph)
         cracked = nc > 0 and crack_factor(psi, cs, cp, Bc, Wc) > 0
         _external(speed, psi, accel, L, p1r, p1i)
         # phase: missing terms
