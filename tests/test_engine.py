@@ -131,14 +131,23 @@ def test_reduced_model_matches_the_full_order_model(paper, case):
     # the modified Newton iteration (grid Jacobians, no film position derivative) stays fast: about
     # 2 per step in steady operation, up to 3.6 in these start-up transients
     assert sim.iterations / sim.state.steps < 4.0
-    half = len(full) // 2
-    for k in range(full.shape[1]):
-        f, r = full[half:, k], red[half:, k]
+    assert_orbits_agree(full, red, 25000.0)
+
+
+def assert_orbits_agree(ref, got, rate_hz=None):
+    """Assert peak-to-peak and RMS of every column within 1 % over the second half.
+
+    With ``rate_hz``, the dominant spectral peak in the same bin too.
+    """
+    half = len(ref) // 2
+    for k in range(ref.shape[1]):
+        f, r = ref[half:, k], got[half:, k]
         assert np.ptp(r) == pytest.approx(np.ptp(f), rel=0.01), k
         assert np.std(r) == pytest.approx(np.std(f), rel=0.01), k
-        assert spectrum_peak(r, 25000.0) == pytest.approx(
-            spectrum_peak(f, 25000.0), abs=25000.0 / (len(f) - half)
-        )
+        if rate_hz is not None:
+            assert spectrum_peak(r, rate_hz) == pytest.approx(
+                spectrum_peak(f, rate_hz), abs=rate_hz / (len(f) - half)
+            )
 
 
 def test_reduced_model_size_and_cutoff(paper):

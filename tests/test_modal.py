@@ -20,7 +20,7 @@ from rotor_vib_node.solver.modal import (
 from rotor_vib_node.solver.newmark import Inputs
 from rotor_vib_node.solver.simulation import Simulation
 import scipy.integrate
-from test_engine import CASES, histories, spectrum_peak
+from test_engine import assert_orbits_agree, CASES, histories
 
 RPM = 2 * math.pi / 60
 
@@ -127,13 +127,7 @@ def test_the_modal_engine_matches_the_newmark_reference(paper, case):
     ref, _ = histories(paper, inputs, duration, 'full', dt=5e-6)
     got, sim = histories(paper, inputs, duration, 'modal', dt=2e-5)
     assert sim.iterations / sim.state.steps < 4.0
-    half = len(ref) // 2
-    for k in range(ref.shape[1]):
-        f, r = ref[half:, k], got[half:, k]
-        assert np.ptp(r) == pytest.approx(np.ptp(f), rel=0.01), k
-        assert np.std(r) == pytest.approx(np.std(f), rel=0.01), k
-        assert spectrum_peak(r, 25000.0) == pytest.approx(
-            spectrum_peak(f, 25000.0), abs=25000.0 / (len(f) - half))
+    assert_orbits_agree(ref, got, 25000.0)
 
 
 DURATION_S = 0.2
@@ -205,11 +199,10 @@ def test_the_modal_engine_steps_the_faults_as_the_newmark_reference(healthy_27k,
     assert isinstance(sim.engine, ModalEngine)
     if case == 'crack':
         assert sim.engine.kargs.cd.shape[0] == 1  # the crack is in the model, condensed
+    assert_orbits_agree(ref, got)
     half = len(ref) // 2
     for k in range(ref.shape[1]):
         f, r = ref[half:, k], got[half:, k]
-        assert np.ptp(r) == pytest.approx(np.ptp(f), rel=0.01), k
-        assert np.std(r) == pytest.approx(np.std(f), rel=0.01), k
         effect_ref = f - healthy['full'][half:, k]
         effect = r - healthy['modal'][half:, k]
         assert np.std(effect) == pytest.approx(np.std(effect_ref), rel=0.1), k
