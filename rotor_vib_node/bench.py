@@ -485,16 +485,19 @@ def _refine_nodes(defn, base, factor):
     return replace(defn, stations={**defn.stations, **extra})
 
 
-def batched(model, h: float, n_rotors: int, n_steps: int, threads: int, blocks: int = 3) -> dict:
-    """Rotor-steps per second stepping ``n_rotors`` reduced rotors at spread speeds together.
+def batched(model, h: float, n_rotors: int, n_steps: int, threads: int, blocks: int = 3,
+            engine: str = 'reduced') -> dict:
+    """Rotor-steps per second stepping ``n_rotors`` rotors at spread speeds together.
 
-    Timed in ``blocks`` blocks of ``n_steps`` steps after a warm-up: ``rotor_steps_per_s`` of the
-    median block, ``rotor_steps_per_s_best`` of the best (this machine's speed drifts).
+    ``engine``: ``reduced`` (the Newmark kernel's batch) or ``modal``
+    (:class:`~rotor_vib_node.solver.modal.ModalBatch`). Timed in ``blocks`` blocks of ``n_steps``
+    steps after a warm-up: ``rotor_steps_per_s`` of the median block, ``rotor_steps_per_s_best``
+    of the best (this machine's speed drifts).
     """
     from .solver.engine import Batch
 
     batch = Batch(
-        Engine(model, h, reduced=True, output_index=np.arange(8)),
+        make_stepper(engine, model, h, output_index=np.arange(8)),
         np.linspace(10000, 45000, n_rotors) * RPM,
     )
     batch.advance(10, threads)  # compile / warm up
@@ -504,6 +507,7 @@ def batched(model, h: float, n_rotors: int, n_steps: int, threads: int, blocks: 
         batch.advance(n_steps, threads)
         rates.append(n_rotors * n_steps / (time.perf_counter() - t0))
     return {
+        'engine': engine,
         'threads': threads,
         'rotors': n_rotors,
         'rotor_steps_per_s': float(np.median(rates)),
@@ -606,7 +610,8 @@ def run_bench(
     out['recorder'] = recorder_throughput()
     out['scaling'] = scaling(defn, speed, h, n_steps // 4)
     try:
-        out['batched'] = [batched(model, h, 16, max(200, n_steps // 10), t) for t in (1, 2)]
+        out['batched'] = [batched(model, h, 16, max(200, n_steps // 10), t, engine=name)
+                          for name in ('reduced', 'modal') for t in (1, 2)]
     except ImportError:
         out['batched'] = 'numba not available'
     if profile:
@@ -676,14 +681,15 @@ def table(result: dict) -> str:
     if result.get('profile'):
         lines.append(profile_table(result['profile']))
     if isinstance(result['batched'], list):
-        lines.append(
-            'batched, 16 reduced rotors (median of 3 blocks, best in brackets): '
-            + ', '.join(
-                f'{b["threads"]} thread(s) {b["rotor_steps_per_s"]:.0f} '
-                f'({b["rotor_steps_per_s_best"]:.0f}) rotor-steps/s'
-                for b in result['batched']
+        for name in dict.fromkeys(b.get('engine', 'reduced') for b in result['batched']):
+            lines.append(
+                f'batched, 16 {name} rotors (median of 3 blocks, best in brackets): '
+                + ', '.join(
+                    f'{b["threads"]} thread(s) {b["rotor_steps_per_s"]:.0f} '
+                    f'({b["rotor_steps_per_s_best"]:.0f}) rotor-steps/s'
+                    for b in result['batched'] if b.get('engine', 'reduced') == name
+                )
             )
-        )
     lines.append(targets_table(result))
     return '\n'.join(lines)
 

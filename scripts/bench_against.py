@@ -8,7 +8,8 @@ Python, its own package and its own rotor YAML; this tree the same way. The two 
 ``--rounds`` rounds (default 2; the machine's speed drifts by up to 1.7x from minute to minute,
 so one of each is not enough) and each figure is the best of its rounds. Printed: the figures
 both benchmarks have (engine steps per second, the ramp's frame costs, batched rotor-steps per
-second per thread count) with the ratio this tree / REV, then this tree's rows REV lacks.
+second per engine and thread count) with the ratio this tree / REV, then this tree's rows REV
+lacks (the exponential engine's against REV's Newmark row of the same configuration).
 """
 
 from __future__ import annotations
@@ -48,7 +49,8 @@ def figures(result: dict) -> dict[str, tuple[float, bool]]:
     out['ramp frames, p99 ms'] = (f['p99_ms'], False)
     if isinstance(result.get('batched'), list):
         for b in result['batched']:
-            out[f'batched, {b["threads"]} thread(s), rotor-steps/s'] = (
+            engine = b.get('engine', 'reduced')  # (benches before issue 31: Newmark's only)
+            out[f'{engine} batched, {b["threads"]} thread(s), rotor-steps/s'] = (
                 b['rotor_steps_per_s'], True)
     for r in result.get('faults') or []:
         out[f'reduced+faults {r["faults"]}, RTF'] = (r['rtf'], True)
@@ -57,6 +59,11 @@ def figures(result: dict) -> dict[str, tuple[float, bool]]:
         out[f'{engine}+casings+sensors {r["sensor_rate_hz"] / 1e3:g} kHz faults {r["faults"]}, '
             'RTF'] = (r['rtf'], True)
     return out
+
+
+def against(key: str) -> str:
+    """Return the old bench's row a new row is held against: a modal row against Newmark's."""
+    return key.replace('modal', 'reduced', 1)
 
 
 def best(runs: list[dict]) -> dict[str, tuple[float, bool]]:
@@ -107,9 +114,16 @@ def main(argv=None) -> int:
                   f'{"" if abs(better - 1) < 0.05 else (" better" if better > 1 else " worse")}')
     extra = [k for k in b if k not in a]
     if extra:
-        print('only in the new bench:')
+        print('only in the new bench (the modal engine against the old Newmark one where it has '
+              'the row):')
         for k in extra:
-            print(f'  {k}: {b[k][0]:.4g}')
+            x = b[k][0]
+            old_row = against(k)
+            if old_row in a:
+                ratios[k] = x / a[old_row][0]
+                print(f'  {k:<56}{a[old_row][0]:>12.4g}{x:>12.4g}{ratios[k]:>9.2f}')
+            else:
+                print(f'  {k}: {x:.4g}')
     if args.json:
         Path(args.json).write_text(json.dumps({'rev': args.rev, 'runs': runs, 'ratios': ratios},
                                               indent=1))

@@ -309,7 +309,8 @@ def test_bench_command_prints_the_documented_json():
     for r in ing[1:]:
         assert r['increment_us'] == pytest.approx(r['us_per_step'] - ing[r['base']]['us_per_step'])
     assert ing[1]['internal_step_s'] == pytest.approx(0.5 / 51200)
-    assert [b['threads'] for b in data['batched']] == [1, 2]
+    assert [(b['engine'], b['threads']) for b in data['batched']] == [
+        ('reduced', 1), ('reduced', 2), ('modal', 1), ('modal', 2)]
     for b in data['batched']:
         assert b['rotor_steps_per_s_best'] >= b['rotor_steps_per_s'] > 0 and b['rotors'] == 16
     # the targets are printed against this run's figures

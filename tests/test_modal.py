@@ -233,9 +233,36 @@ def test_the_modal_step_fits_the_output_rate():
     assert sim.engine_kind == 'reduced' and sim.h == pytest.approx(1 / 51200.0)
 
 
-def test_a_batch_refuses_the_modal_engine(paper):
-    """Batched stepping is the Newmark kernel's: a modal engine is refused by name, not misread."""
-    from rotor_vib_node.solver.engine import Batch
+def test_a_modal_batch_steps_each_rotor_as_the_engine_does(paper):
+    """A batch of modal rotors (threads, zero-padded modes) is each rotor's own run.
 
-    with pytest.raises(ValueError, match='ModalEngine has none'):
-        Batch(ModalEngine(paper, 2e-5), [1000.0])
+    Three speeds through a pitch maneuver (the terms the modes lack, per rotor): each row equals
+    a batch of that rotor alone (to round-off: padding and threads change nothing), and the
+    engine's own 1 ms frames at that steady speed within 2e-4 of the amplitude with a tight
+    Newton (measured 2e-7 to 7e-5: its first frame steps the speed grid's modes; at the default
+    tolerance the two differ by the Newton's error, up to 3e-3 from rest, doc/realtime.md).
+    """
+    from rotor_vib_node.model.maneuver import ManeuverState
+    from rotor_vib_node.solver.engine import Batch
+    from rotor_vib_node.solver.modal import ModalBatch
+
+    from rotor_vib_node.solver.newmark import SolverSettings
+
+    m = ManeuverState.from_body([0, -5.0, 0], [50.0, 0, 0])
+    tight = {'output_index': np.arange(8), 'settings': SolverSettings(rtol=1e-9, qtol=1e-10)}
+    e = ModalEngine(paper, 2e-5, **tight)
+    speeds = np.array([12000.0, 27000.0, 45000.0]) * RPM
+    batch = Batch(e, speeds, m)
+    assert isinstance(batch, ModalBatch) and batch.E4.shape[2] > 0
+    out = np.concatenate([batch.advance(500, threads=2), batch.advance(500, threads=2)], axis=1)
+    for k, s in enumerate(speeds):
+        one = Batch(e, [s], m)
+        alone = np.concatenate([one.advance(500, threads=1), one.advance(500, threads=1)],
+                               axis=1)[0]
+        np.testing.assert_allclose(out[k], alone, rtol=0, atol=1e-12 * np.abs(alone).max())
+        own = ModalEngine(paper, 2e-5, **tight)
+        st = own.initial_state(Inputs(s, 0.0, m))
+        got = np.concatenate([own.advance(st, 50, lambda t: Inputs(s, 0.0, m))
+                              for _ in range(20)])
+        scale = np.abs(got[:, :8]).max()
+        np.testing.assert_allclose(out[k, :, :8], got[:, :8], rtol=0, atol=2e-4 * scale)

@@ -93,6 +93,7 @@ class Engine(Stepper):
         self._exact: tuple | None = None  # (speed, factors) at a steady speed (_reference)
         self._last_steady: float | None = None  # the last call's speed, if it was steady
         self._maneuver_key = None
+        self._maneuver_zero = True  # the last maneuver was none: _DB and _KB are zero
         self._DB = np.zeros((self.n, self.n))
         self._KB = np.zeros((self.n, self.n))
         # the constant loads (static loads, a ground-fixed machine's weight) ride in F0, with the
@@ -210,17 +211,14 @@ class Engine(Stepper):
     # ---------------------------------------------------------------- maneuver operators
     def _maneuver(self, inp: Inputs) -> None:
         m = inp.maneuver
-        key = (
-            tuple(m.omega_rad_s),
-            tuple(m.omega_dot_rad_s2),
-            tuple(m.velocity_m_s),
-            tuple(m.accel_m_s2),
-            tuple(m.gravity_m_s2),
-        )
+        # its values as bytes (a tuple of numpy scalars cost 4 us a frame)
+        key = b''.join(np.asarray(x, dtype=float).tobytes() for x in (
+            m.omega_rad_s, m.omega_dot_rad_s2, m.velocity_m_s, m.accel_m_s2, m.gravity_m_s2))
         if key == self._maneuver_key:
             return
         self._maneuver_key = key
-        if m.is_zero:
+        self._maneuver_zero = m.is_zero
+        if self._maneuver_zero:
             self._DB[:] = 0.0
             self._KB[:] = 0.0
             self._F0[:] = self._F_static
@@ -422,35 +420,49 @@ class Batch:
 
     Stepped together at steady speeds (:func:`rotor_vib_node.solver.fastkernel.run_batch`, numba
     threads): same operators and maneuver, a state, an unbalance and a Jacobian per rotor, factored
-    at exactly its speed (``Engine.factors_at``: no speed offset for the kernel to check).
+    at exactly its speed (``Engine.factors_at``: no speed offset for the kernel to check). An
+    engine with a ``batch_class`` gets that instead (the modal engine's
+    :class:`~rotor_vib_node.solver.modal.ModalBatch`).
     """
 
-    def __init__(self, engine: Engine, speeds_rad_s, maneuver=None):
-        from ..model.maneuver import ManeuverState
+    def __new__(cls, engine, *args, **kwargs):
+        """Return a batch of ``engine``'s own kind (its ``batch_class``, else this class)."""
+        own = getattr(engine, 'batch_class', None)
+        return super().__new__(own if cls is Batch and own is not None else cls)
 
+    def __init__(self, engine: Engine, speeds_rad_s, maneuver=None):
         if type(engine).factors_at is not Engine.factors_at:
             raise ValueError('batched stepping runs the Newmark kernel; a '
                              f'{type(engine).__name__} has none (solver.engine: reduced)')
+        facs = self._start(engine, speeds_rad_s, maneuver)
+        self.AINV = np.array([f[0] for f in facs])
+        self.SPEED_REF = self.speeds.copy()
+        self.Z = np.array([f[1] for f in facs])
+        self.ZP = np.array([f[2] for f in facs])
+        self.STATS = np.zeros((len(self.speeds), 2), dtype=np.int64)
+
+    def _start(self, engine: Engine, speeds_rad_s, maneuver) -> list:
+        """Set the rotors' states at rest, unbalances and codes; return each one's factors.
+
+        The factors (``engine.factors_at``) at exactly each rotor's speed: they are steady.
+        """
+        from ..model.maneuver import ManeuverState
+
         e = self.engine = engine
         self.speeds = np.asarray(speeds_rad_s, dtype=float)
         m = maneuver or ManeuverState()
         states = [
             e.initial_state(Inputs(s, 0.0, m)) for s in self.speeds
         ]  # also sets the maneuver terms
-        facs = [e.factors_at(s) for s in self.speeds]  # steady: each at exactly its speed
         n = len(self.speeds)
         self.Q = np.array([s.q for s in states])
         self.V = np.array([s.v for s in states])
         self.A = np.array([s.a for s in states])
         self.ANG = np.zeros((n, 1 + len(e.cage_ratios)))
-        self.AINV = np.array([f[0] for f in facs])
-        self.SPEED_REF = self.speeds.copy()
-        self.Z = np.array([f[1] for f in facs])
-        self.ZP = np.array([f[2] for f in facs])
         self.UA = np.tile(e.unb_a, (n, 1))
         self.UB = np.tile(e.unb_b, (n, 1))
-        self.STATS = np.zeros((n, 2), dtype=np.int64)
         self.CODES = np.zeros(n, dtype=np.int64)
+        return [e.factors_at(s) for s in self.speeds]
 
     def advance(self, n_steps: int, threads: int | None = None) -> np.ndarray:
         """Advance every rotor ``n_steps``.
@@ -460,31 +472,35 @@ class Batch:
         """
         import numba
 
-        from .fastkernel import run_batch
-
-        e, s = self.engine, self.engine.settings
-        out = np.empty((len(self.speeds), n_steps, e.n_outputs + 2))
+        out = np.empty((len(self.speeds), n_steps, self.engine.n_outputs + 2))
         old = numba.get_num_threads()
         if threads:
             numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
         try:
-            run_batch(
-                n_steps,
-                tuple(Rotor(self.Q, self.V, self.A, self.ANG, self.speeds, self.speeds, self.UA,
-                            self.UB, self.AINV, self.SPEED_REF, self.Z, self.ZP, out,
-                            self.STATS)),
-                e.operators(e.K),
-                tuple(Held(e._DB, e._KB, e._F0, e._F1)),
-                tuple(e.kargs),
-                tuple(kernel_settings(s, e.h)),
-                self.CODES,
-            )
+            self._run(n_steps, out)
         finally:
             numba.set_num_threads(old)
         if np.any(self.CODES):
             bad = ', '.join(f'{x * RPM_PER_RAD_S:.0f}' for x in self.speeds[self.CODES != 0])
             raise SolverFailure(f'batched stepping did not converge for speeds {bad} rpm')
         return out
+
+    def _run(self, n_steps: int, out: np.ndarray) -> None:
+        """Call the batched kernel for ``n_steps``, into ``out``; codes in ``CODES``."""
+        from .fastkernel import run_batch
+
+        e = self.engine
+        run_batch(
+            n_steps,
+            tuple(Rotor(self.Q, self.V, self.A, self.ANG, self.speeds, self.speeds, self.UA,
+                        self.UB, self.AINV, self.SPEED_REF, self.Z, self.ZP, out,
+                        self.STATS)),
+            e.operators(e.K),
+            tuple(Held(e._DB, e._KB, e._F0, e._F1)),
+            tuple(e.kargs),
+            tuple(kernel_settings(e.settings, e.h)),
+            self.CODES,
+        )
 
 
 def kernel_settings(s: SolverSettings, h: float) -> Settings:

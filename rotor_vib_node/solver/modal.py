@@ -72,15 +72,21 @@ try:  # scikit-learn's dependency; where it is missing the modes are prepared on
 except ImportError:  # pragma: no cover
     threadpool_limits = None
 
-from .engine import Engine, kernel_settings
-from .modalkernel import ModalHeld, ModalRotor, Modes, run_modal_steps
-from .newmark import RotorState
+from .engine import Batch, Engine, kernel_settings
+from .modalkernel import (HISTORY_MATRIX, history_size, ModalHeld, ModalRotor, Modes,
+                          run_modal_batch, run_modal_steps)
+from .newmark import RotorState, SolverSettings
 
 # the longest internal step with sensors: measured (rotor_vib_node.accuracy, tests/test_modal.py),
 # envelope lines at 1-3 x BPFO within 1.1 % of the converged reference at 9.77 us (51.2 kHz) and
 # 2.6 % at 13.0 us (25.6 kHz, three steps a sample; at two, 19.5 us, the casing's 3 x BPFO is 5.4 %
 # low)
 MODAL_SENSOR_STEP_S = 13.1e-6
+# the contacts' Newton stops when its error estimate (CVODE's) is below this, relative to the
+# contact DOFs' displacement (Engine's default 1e-7): measured, it moves the envelope lines at
+# 3 x BPFO by 0.2 % (51.2 kHz: -1.1 -> -1.3 %, 25.6 kHz: -2.6 -> -2.8 %), the orbit metrics by
+# less than 0.01 %, and takes 1.08 iterations a step instead of 1.5 at 20 us
+MODAL_QTOL = 1e-6
 E_CUTOFF_HZ = 8000.0  # the missing linear terms act on the modes up to here (missing_terms)
 PHI_SERIES = 0.5  # |lambda h| below which the phi functions are summed as series
 MAX_CONDITION = 1e10  # of the eigenvector matrix: above, the modes are refused
@@ -236,6 +242,11 @@ class ModalEngine(Engine):
     def __init__(self, model, h, options=None, max_speed_rad_s=None, **fields_):
         """Build the engine (``Engine``'s arguments; always reduced)."""
         super().__init__(model, h, options, reduced=True, **fields_)
+        if self.options.settings is None:
+            self.settings = SolverSettings(rtol=1e-6, qtol=MODAL_QTOL)
+        self._newton_modes = None  # the modes whose Newton matrix the last call left
+        self._history_size = history_size(len(self.nl), int(self.kargs.ed.max()) + 1)
+        self._settings = {}  # the kernel's settings tuple by step
         ed = self.kargs.ed
         self.ks = np.array([el.kind.linear_stiffness_N_m(el.params)
                             for el in self.system.elements], dtype=float)
@@ -259,9 +270,15 @@ class ModalEngine(Engine):
     def _kernel(self, st: RotorState, n_steps, h, level, speed0, speed1, out, stats) -> int:
         modes, speed_ref = self._reference(speed0, speed1, level)
         ang = np.concatenate([[st.spin_angle_rad], st.cage_angles_rad])
-        E4 = self._missing(Modes(*modes), speed0, speed1, speed_ref, n_steps * h)
-        if st.history is None or len(st.history) != 2 * len(self.nl) + 1:
-            st.history = np.zeros(2 * len(self.nl) + 1)
+        E4 = self._missing(modes, speed0, speed1, speed_ref, n_steps * h)
+        if st.history is None or len(st.history) != self._history_size:
+            st.history = np.zeros(self._history_size)
+        elif modes is not self._newton_modes:  # its Newton matrix is of other modes
+            st.history[2 * len(self.nl) + HISTORY_MATRIX] = 0.0
+        self._newton_modes = modes
+        cfg = self._settings.get(h)
+        if cfg is None:
+            cfg = self._settings[h] = tuple(kernel_settings(self.settings, h))
         code = run_modal_steps(
             n_steps,
             tuple(ModalRotor(st.q, st.v, st.a, ang, speed0, speed1, self.unb_a, self.unb_b,
@@ -269,19 +286,82 @@ class ModalEngine(Engine):
             modes,
             tuple(ModalHeld(E4, self._F0, self._F1, self.cage_ratios, self.nl)),
             tuple(self.kargs),
-            tuple(kernel_settings(self.settings, h)),
+            cfg,
         )
         return self._after_call(st, ang, code, n_steps, h, speed0, speed1)
 
-    def _missing(self, modes: Modes, speed0, speed1, speed_ref, duration_s) -> np.ndarray:
+    def _missing(self, modes: tuple, speed0, speed1, speed_ref, duration_s) -> np.ndarray:
         """Return the call's ``E4`` (:func:`missing_terms`; NO_TERMS where they are all zero).
 
         The speed's offset at the call's middle (a frame's speed change is a small part of it).
         """
         accel = (speed1 - speed0) / duration_s
         ds = 0.5 * (speed0 + speed1) - speed_ref
-        K_E = self._KB if self._dKF is None else self._KB + self._dKF
-        if ds == 0.0 and accel == 0.0 and not self._DB.any() and not K_E.any():
+        if ds == 0.0 and accel == 0.0 and self._dKF is None and self._maneuver_zero:
             return NO_TERMS
+        K_E = self._KB if self._dKF is None else self._KB + self._dKF
+        modes = Modes(*modes)
         r_E = int(np.sum(np.abs(modes.li) <= 2 * np.pi * self.e_cutoff_hz))
         return missing_terms(modes, self._DB + ds * self.G, K_E + accel * self.Kst, r_E)
+
+
+# the axis of each field of Modes along which it runs over the modes (None: not per mode)
+MODE_AXIS = {name: (1 if name in ('BPr', 'BPi') else None
+                    if name in ('HuT', 'HvT', 'op', 'oj', 'ks') else 0) for name in Modes._fields}
+
+
+def stack_modes(modes: list[Modes]) -> tuple:
+    """Return the fields of ``modes`` stacked along a leading rotor axis, as a plain tuple.
+
+    Each padded with zero modes to the most any has (a zero mode: no eigenvalue, propagator,
+    weight, load or projection; its coordinate stays zero and adds nothing).
+    """
+    r = max(len(x.lr) for x in modes)
+    out = []
+    for name in Modes._fields:
+        axis = MODE_AXIS[name]
+        fields = [getattr(x, name) for x in modes]
+        if axis is not None:
+            fields = [np.pad(f, [(0, r - f.shape[axis]) if k == axis else (0, 0)
+                                 for k in range(f.ndim)]) for f in fields]
+        out.append(np.ascontiguousarray(np.stack(fields)))
+    return tuple(out)
+
+
+class ModalBatch(Batch):
+    """Many independent rotors of a :class:`ModalEngine` at steady speeds, stepped together.
+
+    :func:`~.modalkernel.run_modal_batch` (numba threads): as :class:`~.engine.Batch`, with each
+    rotor's modes prepared at exactly its speed (so only a maneuver leaves terms they lack), its
+    contact forces' and Newton's history.
+    """
+
+    def __init__(self, engine: ModalEngine, speeds_rad_s, maneuver=None):
+        modes = [Modes(*f) for f in self._start(engine, speeds_rad_s, maneuver)]
+        n = len(self.speeds)
+        self.SPEED_REF = self.speeds.copy()
+        self.MODES = stack_modes(modes)
+        terms = [engine._missing(x, s, s, s, 1.0) for x, s in zip(modes, self.speeds)]
+        r_E = max(t.shape[1] for t in terms)
+        self.E4 = np.zeros((n, 4, r_E, r_E))
+        for k, t in enumerate(terms):
+            self.E4[k, :, :t.shape[1], :t.shape[1]] = t
+        self.HIST = np.zeros((n, engine._history_size))
+        self.STATS = np.zeros((n, 3), dtype=np.int64)
+
+    def _run(self, n_steps: int, out: np.ndarray) -> None:
+        """Call :func:`~.modalkernel.run_modal_batch` (``Batch._run``)."""
+        e = self.engine
+        run_modal_batch(
+            n_steps,
+            tuple(ModalRotor(self.Q, self.V, self.A, self.ANG, self.speeds, self.speeds, self.UA,
+                             self.UB, self.SPEED_REF, self.HIST, out, self.STATS)),
+            self.MODES,
+            tuple(ModalHeld(self.E4, e._F0, e._F1, e.cage_ratios, e.nl)),
+            tuple(e.kargs),
+            tuple(kernel_settings(e.settings, e.h)),
+            self.CODES,
+        )
+
+
+ModalEngine.batch_class = ModalBatch

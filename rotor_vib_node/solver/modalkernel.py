@@ -40,7 +40,7 @@ from .kernel import (
     add_crack_force, crack_factor, element_force, element_trig, phase_table, step_angles,
     trig_table,
 )
-from ..jit import njit
+from ..jit import njit, parallel_njit, prange
 
 
 class Modes(NamedTuple):
@@ -98,10 +98,24 @@ class ModalRotor(NamedTuple):
     unb_a: np.ndarray  # (n,) unbalance force per unit speed^2 along cos(psi), N s^2
     unb_b: np.ndarray  # (n,) and along sin(psi)
     speed_ref: float  # the speed the modes were prepared at, rad/s
-    hist: np.ndarray  # (2 m + 1,) contact forces a step before the state's and at it, N; their
-    #                   spacing, s (0: no history: the call starts from the state's own forces)
+    hist: np.ndarray  # (history_size(m, mN),) contact forces a step before the state's and at
+    #                   it, N; their spacing, s (0: no history: the call starts from the state's
+    #                   own forces); the Newton's matrix and its contraction rate (HISTORY_* below)
     out: np.ndarray  # (n_steps, n_out + n_acc + 2) outputs, speed, angle after each step
     stats: np.ndarray  # (3,) Newton iterations in total, most in one step, factorings
+
+
+# the Newton's matrix carried from call to call in the history, after the forces and their spacing:
+# whether it holds one (1.0; 0.0: factor at the first iteration), the contraction rate measured on
+# it and the last increment, then its LU factors (mN x mN) and pivots; without them each call (a
+# 1 ms frame) began with a factoring and about 15 more iterations (while its contraction rate was
+# unknown): 0.15 iterations a step in 100-step calls at 20 us
+HISTORY_MATRIX, HISTORY_RATE, HISTORY_INCREMENT, HISTORY_LU = 1, 2, 3, 4
+
+
+def history_size(m: int, mN: int) -> int:
+    """Return the length of a rotor's history for ``m`` compact and ``mN`` elements' DOFs."""
+    return 2 * m + HISTORY_LU + mN * mN + mN
 
 
 class ModalHeld(NamedTuple):
@@ -547,9 +561,19 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
     _spread(BPr, BPi, fm, smr, smi, 1.0)
     for j in range(m):
         fmm[j] = 2.0 * fm[j] - f0[j]
-    fresh = True  # the iteration matrix is to be factored at the next step's first iteration
-    crate = 1.0  # the Newton iteration's contraction rate on the current matrix
+    # the iteration matrix (to be factored at the next step's first iteration while fresh) and
+    # the Newton's contraction rate on it: the last call's, if it left them
+    fresh = hist[2 * m + HISTORY_MATRIX] != 1.0
+    crate = 1.0
     du_prev = 1.0
+    if not fresh:
+        crate = hist[2 * m + HISTORY_RATE]
+        du_prev = hist[2 * m + HISTORY_INCREMENT]
+        base = 2 * m + HISTORY_LU
+        for i in range(mN):
+            for j in range(mN):
+                J[i, j] = hist[base + i * mN + j]
+            piv[i] = np.int64(hist[base + mN * mN + i])
     refactored = 0
     speed_prev = speed0
     for step in range(n_steps):
@@ -656,6 +680,7 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
             _derivative(zr, zi, lr, li, p0r, p0i, pEr, pEi, s0r, s0i, hr, hi)
             _physical(Vqr, Vqi, Vvr, Vvi, zr, zi, hr, hi, q, v, a)
             _keep_history(fm, f0, h, hist)
+            hist[2 * m + HISTORY_MATRIX] = 0.0
             return step + 1
         _spread(BPr, BPi, f, sfr, sfi, 0.0)
         for k in range(r):
@@ -698,7 +723,35 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
     _derivative(zr, zi, lr, li, p0r, p0i, pEr, pEi, s0r, s0i, hr, hi)
     _physical(Vqr, Vqi, Vvr, Vvi, zr, zi, hr, hi, q, v, a)
     _keep_history(fm, f0, h, hist)
+    _keep_matrix(J, piv, fresh, crate, du_prev, m, hist)
     return 0
+
+
+@parallel_njit
+def run_modal_batch(n_steps, R, MODES, HELD, tables, cfg, CODES):
+    """Run :func:`run_modal_steps` for many independent rotors of one model in parallel threads.
+
+    ``R``, ``MODES`` and ``HELD``: a :class:`ModalRotor`, :class:`Modes` and :class:`ModalHeld`
+    whose array fields carry a leading rotor axis (row r is rotor r's; the modes zero-padded to
+    the most any rotor has: a zero mode stays zero and adds nothing); of ``HELD`` only ``E4`` is
+    per rotor (zero-padded so too), the rest of it and ``tables``, ``cfg`` shared.
+    """
+    Q, V, A, ANG, S0, S1, UA, UB, SREF, HIST, OUT, STATS = R
+    (lr, li, er, ei, cmr, cmi, c0r, c0i, c1r, c1i, Wq, Wv, Bm, BPr, BPi, Vbr, Vbi, HuT, HvT,
+     Vqr, Vqi, Vvr, Vvi, Vor, Voi, op, oj, Var, Vai, ks) = MODES
+    E4, F0, F1, cage_ratios, nl = HELD
+    for r in prange(Q.shape[0]):
+        CODES[r] = run_modal_steps(
+            n_steps,
+            (Q[r], V[r], A[r], ANG[r], S0[r], S1[r], UA[r], UB[r], SREF[r], HIST[r], OUT[r],
+             STATS[r]),
+            (lr[r], li[r], er[r], ei[r], cmr[r], cmi[r], c0r[r], c0i[r], c1r[r], c1i[r], Wq[r],
+             Wv[r], Bm[r], BPr[r], BPi[r], Vbr[r], Vbi[r], HuT[r], HvT[r], Vqr[r], Vqi[r],
+             Vvr[r], Vvi[r], Vor[r], Voi[r], op[r], oj[r], Var[r], Vai[r], ks[r]),
+            (E4[r], F0, F1, cage_ratios, nl),
+            tables,
+            cfg,
+        )
 
 
 @njit
@@ -709,6 +762,20 @@ def _keep_history(fm, f0, h, hist):
         hist[j] = fm[j]
         hist[m + j] = f0[j]
     hist[2 * m] = h
+
+
+@njit
+def _keep_matrix(J, piv, fresh, crate, du_prev, m, hist):
+    """Store the Newton's matrix (LU factors, pivots) and its contraction rate in ``hist``."""
+    mN = piv.shape[0]
+    hist[2 * m + HISTORY_MATRIX] = 0.0 if fresh else 1.0
+    hist[2 * m + HISTORY_RATE] = crate
+    hist[2 * m + HISTORY_INCREMENT] = du_prev
+    base = 2 * m + HISTORY_LU
+    for i in range(mN):
+        for j in range(mN):
+            hist[base + i * mN + j] = J[i, j]
+        hist[base + mN * mN + i] = piv[i]
 
 
 @njit
