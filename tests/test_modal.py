@@ -208,6 +208,31 @@ def test_the_modal_engine_steps_the_faults_as_the_newmark_reference(healthy_27k,
         assert np.std(effect) == pytest.approx(np.std(effect_ref), rel=0.1), k
 
 
+def test_a_fault_stiffness_that_holds_leaves_the_modes_no_terms(paper):
+    """A spring crack's stiffness is in the modes; while it holds the kernel gets no E terms.
+
+    (A zero matrix of terms once cost every step of the health-monitoring configuration 20 %.)
+    At a steady speed without a maneuver: none; a maneuver brings them.
+    """
+    from rotor_vib_node.bench import sensor_simulation
+    from rotor_vib_node.model.definition import load_rotor
+    from rotor_vib_node.model.maneuver import ManeuverState
+
+    defn = load_rotor(REPO / 'config' / 'gas_generator.yaml')
+    sim = sensor_simulation(defn, 27000 * RPM, None, [{'type': 'spring_crack',
+                                                       'location': 'right'}],
+                            casing_model='rigid', step_s=2e-5, engine='modal')
+    list(sim.run(0.003))
+    e = sim.engine
+    assert e._KF_jac is not None and np.abs(e._KF_jac).max() > 0  # the fault is in the modes
+    s = sim.state.speed_rad_s
+    modes, speed_ref = e._reference(s, s, 0)
+    assert speed_ref == s
+    assert e._missing(modes, s, s, s, 1e-3).shape == (4, 0, 0)
+    e._maneuver(Inputs(s, 0.0, ManeuverState.from_body([0, -5.0, 0], [50.0, 0, 0])))
+    assert e._missing(modes, s, s, s, 1e-3).shape[1] > 0
+
+
 def test_the_modal_step_fits_the_output_rate():
     """25.6 kHz sensors: 13.0 us (three a sample) with 25.6 kHz outputs; 9.77 us with 51.2 kHz.
 

@@ -270,7 +270,8 @@ class Engine(Stepper):
                 # speed, only when it moves
                 self._KF_jac, self._K_jac = KF, self.K + KF
                 self._clear_factors()
-            self._dKF = KF - self._KF_jac
+            dKF = KF - self._KF_jac
+            self._dKF = dKF if dKF.any() else None  # None: nothing moved (no term to carry)
         a, b = self._healthy
         if frame.unbalance is not None:
             a, b = a + T.T @ frame.unbalance[0], b + T.T @ frame.unbalance[1]
