@@ -233,6 +233,31 @@ def test_a_fault_stiffness_that_holds_leaves_the_modes_no_terms(paper):
     assert e._missing(modes, s, s, s, 1e-3).shape[1] > 0
 
 
+def test_frames_cost_no_more_newton_work_than_one_call(paper):
+    """The Newton's matrix and contraction rate go from one call (frame) to the next.
+
+    At 45000 rpm, 20 us: 1 ms frames take as many iterations a step as one call of the same
+    steps (without the carried matrix: a factoring and ~15 more iterations a frame, 1.23 against
+    1.08 a step), no factoring; other modes (a speed on another grid point) are factored anew.
+    """
+    s = 45000 * RPM
+    inputs = lambda t: Inputs(s)  # noqa: E731
+    per_step = []
+    for frame in (1000, 50):
+        e = ModalEngine(paper, 2e-5, output_index=np.arange(8))
+        st = e.initial_state(Inputs(s))
+        e.advance(st, 1000, inputs)  # on the grid's modes, then at exactly the speed
+        e.advance(st, 1000, inputs)
+        i0, f0 = e.iterations, e.factorings
+        for _ in range(1000 // frame):
+            e.advance(st, frame, inputs)
+        per_step.append((e.iterations - i0) / 1000)
+        assert e.factorings == f0
+    assert per_step[1] <= per_step[0] * 1.02 + 1e-9 and per_step[0] < 1.1
+    e.advance(st, 50, lambda t: Inputs(0.9 * s))  # a ramp: the grid's modes
+    assert e.factorings > f0
+
+
 def test_the_modal_step_fits_the_output_rate():
     """25.6 kHz sensors: 13.0 us (three a sample) with 25.6 kHz outputs; 9.77 us with 51.2 kHz.
 
