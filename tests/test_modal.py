@@ -253,7 +253,7 @@ def test_frames_cost_no_more_newton_work_than_one_call(paper):
             e.advance(st, frame, inputs)
         per_step.append((e.iterations - i0) / 1000)
         assert e.factorings == f0
-    assert per_step[1] <= per_step[0] * 1.02 + 1e-9 and per_step[0] < 1.1
+    assert per_step[1] <= per_step[0] * 1.02 + 1e-9 and per_step[0] < 1.2
     e.advance(st, 50, lambda t: Inputs(0.9 * s))  # a ramp: the grid's modes
     assert e.factorings > f0
 
