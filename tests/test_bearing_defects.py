@@ -143,3 +143,52 @@ def test_reachable_depth_of_a_narrow_spall():
         r - math.sqrt(r * r - half_chord**2)
     )
     assert 17e-6 < PAPER_LEFT.reachable_depth_m('outer', hw) < 19e-6
+
+
+def kernel_call_ex(params, d, phase, dd=(0.0, 0.0)):
+    """``kernel.element_force_ex`` on one bearing's tables (the displacement's change ``dd``)."""
+    row = bb.BallBearingKind().pack(params)
+    ep = np.zeros((1, 16))
+    ep[0, : len(row)] = row
+    trig = np.empty((1, 2, params.n_balls))
+    th = phase[CAGE] + 2 * math.pi * np.arange(params.n_balls) / params.n_balls
+    trig[0, 0], trig[0, 1] = np.cos(th), np.sin(th)
+    eph = np.asarray(phase, dtype=float).reshape(1, N_PHASE)
+    return kernel.element_force_ex(bb.CODE, ep, trig, eph, 0, d[0], d[1], 0.0, 0.0, dd[0], dd[1])
+
+
+@pytest.mark.parametrize('edge', [0.0, 0.5])
+@pytest.mark.parametrize('dd', [(0.0, 0.0), (-3e-6, 1e-6)])
+def test_the_crossing_force_s_mean_and_first_moment_inside_the_step(edge, dd):
+    """The excess over the ball's defect-free force and its first moment, by brute force.
+
+    Ball 0 crosses an outer-race spall (sharp: the exact fraction and its moment; smoothed:
+    sub-sampled) at seven positions of the step, the journal still or moving by ``dd`` over the
+    step (its deflection at time s: ``d_end - (1 - s) dd``); 20000 sub-times integrate the ball's
+    Hertz force with and without the loss. The first ten values are ``element_force``'s.
+    """
+    params = replace(PAPER_LEFT, defects=(spall('outer', center_rad=0.0, edge=edge),))
+    hw, depth = params.defects[0].half_width_rad, params.defects[0].depth_m
+    d = np.array([40e-6, 0.0])
+    cb = PAPER_LEFT.contact_stiffness
+    s = (np.arange(20000) + 0.5) / 20000
+    for end in np.linspace(-1.5, 1.5, 7) * hw:
+        phase = np.zeros(N_PHASE)
+        phase[CAGE], phase[CAGE_STEP] = end, 1.2 * hw
+        out = kernel_call_ex(params, d, phase, dd)
+        if dd == (0.0, 0.0):  # held at the end's displacement: element_force's values
+            assert out[:10] == pytest.approx(kernel_call(params, d, phase), rel=1e-13, abs=1e-9)
+        rel = end - (1 - s) * phase[CAGE_STEP]  # ball 0's angle from the spall's centre
+        prof = np.array([bb.defect_profile(x / hw, edge) for x in rel])
+        n = np.array([math.cos(end), math.sin(end)])  # ball 0's direction (held at the end's)
+        d_s = d @ n - 20e-6 - (1 - s) * (np.asarray(dd) @ n)
+        excess = cb * np.maximum(d_s - prof * depth, 0) ** 1.5 - cb * np.maximum(d_s, 0) ** 1.5
+        want_mean = -excess.mean() * n  # the force on the journal: minus along the ball
+        want_moment = -np.mean((s - 0.5) * excess) * n
+        scale = cb * (20e-6) ** 1.5
+        np.testing.assert_allclose(out[10:12], want_mean, rtol=0, atol=2e-3 * scale)
+        np.testing.assert_allclose(out[12:14], want_moment, rtol=0, atol=1e-3 * scale)
+        # the total force is the defect-free one at the end plus the excess
+        free = kernel_call(PAPER_LEFT, d, phase)
+        np.testing.assert_allclose(np.array(out[:2]) - free[:2], out[10:12], rtol=1e-12,
+                                   atol=1e-9)

@@ -30,6 +30,33 @@ def paper():
     return load_model(REPO / 'config' / 'gas_generator.yaml')
 
 
+@pytest.mark.parametrize('x', [1e-7, 0.3 + 0.1j, 2.0j, -3.0 + 4.0j])
+def test_moment_weights_integrate_a_load_of_that_mean_and_moment(x):
+    """``wa m0 + wb m1 = int_0^h e^(lambda (h - s)) p(s) ds`` for p of mean m0, moment m1.
+
+    By 80-point Gauss-Legendre quadrature: exact for a constant and a linear load; for a
+    quadratic, the integral of the linear load with its mean and moment.
+    """
+    from rotor_vib_node.solver.modal import moment_weights
+
+    h = 2e-5
+    lam = x / h
+    t, w = np.polynomial.legendre.leggauss(80)
+    s = 0.5 * (t + 1.0) * h
+    loads = [(lambda s: 3.0 + 0 * s, True), (lambda s: 2.0 - 5.0 * s / h, True),
+             (lambda s: (s / h) ** 2, False)]
+    for p, linear_load in loads:
+        ps = p(s)
+        m0 = 0.5 * np.sum(w * ps)
+        m1 = 0.5 * np.sum(w * (s / h - 0.5) * ps)
+        exact = 0.5 * h * np.sum(w * np.exp(lam * (h - s)) * ps)
+        wa, wb = moment_weights(np.array([lam]), h)
+        linear = 0.5 * h * np.sum(w * np.exp(lam * (h - s)) * (m0 + 12 * m1 * (s / h - 0.5)))
+        assert wa[0] * m0 + wb[0] * m1 == pytest.approx(linear, rel=1e-12, abs=1e-18)
+        if linear_load:  # exact
+            assert wa[0] * m0 + wb[0] * m1 == pytest.approx(exact, rel=1e-12, abs=1e-18)
+
+
 @pytest.mark.parametrize('x', [1e-7, 0.2, 0.45 + 0.2j, 0.6j, 3.0j, -2.0 + 5.0j, -40.0])
 def test_phi_functions_are_the_integrals_they_stand_for(x):
     """``int_0^1 e^(x (1 - t)) t^j dt = j! phi_(j+1)(x)``, by 80-point Gauss-Legendre quadrature.
@@ -144,8 +171,10 @@ def references():
 def test_envelope_lines_at_the_real_time_step(references, rate, tol):
     """Casing accelerometer and journal: 1-3 x BPFO within 3 % (51.2 kHz) and 5 % (25.6 kHz).
 
-    The modal engine at its sensor step (9.77 us and 13.0 us), the Newmark engine at the same
-    step failing the same check (it warps the band: -4 to -8 % at 51.2 kHz).
+    The modal engine at its sensor step (19.5 us: one step a sample at 51.2 kHz, two at 25.6 kHz;
+    measured +2.2 / +2.0 / +1.4 % and +2.9 / +2.5 / +1.7 % at 51.2 kHz, +1.4 / +1.3 / +1.0 and
+    +2.8 / +2.5 / +1.7 % at 25.6 kHz), the Newmark engine at the same step failing the same check
+    (it warps the band).
     """
     ref = references[rate]
     steps = math.ceil(1.0 / (rate * MODAL_SENSOR_STEP_S) - 1e-9)
@@ -259,9 +288,11 @@ def test_frames_cost_no_more_newton_work_than_one_call(paper):
 
 
 def test_the_modal_step_fits_the_output_rate():
-    """25.6 kHz sensors: 13.0 us (three a sample) with 25.6 kHz outputs; 9.77 us with 51.2 kHz.
+    """One step a sample at 51.2 kHz, two at 25.6 kHz (19.5 us); shorter where outputs need it.
 
-    Both at most MODAL_SENSOR_STEP_S; with the Newmark engine 51.2 kHz outputs fit its 19.5 us.
+    25.6 kHz sensors: two steps a sample with 25.6 or 51.2 kHz outputs, four (9.77 us) with
+    102.4 kHz; all at most MODAL_SENSOR_STEP_S; a scenario's ``steps_per_sample`` is a floor; the
+    Newmark engine takes its two a sample.
     """
     from dataclasses import replace
 
@@ -272,12 +303,15 @@ def test_the_modal_step_fits_the_output_rate():
     paper = assemble(replace(load_rotor(REPO / 'config' / 'gas_generator.yaml'),
                              casing_model='flexible'))
     channels = [{'type': 'accelerometer', 'name': 'a', 'support': 'left', 'angle_deg': 90}]
-    for out_hz, steps in ((25600.0, 3), (51200.0, 4)):
-        sensors = parse_sensors({'rate_hz': 25600.0, 'channels': channels}, 'test', paper)
+    cases = ((25600.0, 25600.0, None, 2), (25600.0, 51200.0, None, 2),
+             (25600.0, 102400.0, None, 4), (51200.0, 51200.0, None, 1), (51200.0, 51200.0, 2, 2))
+    for rate, out_hz, floor, steps in cases:
+        given = {} if floor is None else {'steps_per_sample': floor}
+        sensors = parse_sensors({'rate_hz': rate, 'channels': channels, **given}, 'test', paper)
         sim = Simulation(paper, lambda t: Inputs(0.0), out_hz, 2e-5, sensors=sensors,
                          engine='auto')
-        assert sim.engine_kind == 'modal' and sim.sensor_factor == steps
-        assert sim.h == pytest.approx(1 / (25600.0 * steps)) and sim.h <= MODAL_SENSOR_STEP_S
+        assert sim.engine_kind == 'modal' and sim.sensor_factor == steps, (rate, out_hz)
+        assert sim.h == pytest.approx(1 / (rate * steps)) and sim.h <= MODAL_SENSOR_STEP_S
     sensors = parse_sensors({'rate_hz': 25600.0, 'channels': channels}, 'test', paper)
     sim = Simulation(paper, lambda t: Inputs(0.0), 51200.0, 2e-5, sensors=sensors)
     assert sim.engine_kind == 'reduced' and sim.h == pytest.approx(1 / 51200.0)

@@ -1,6 +1,6 @@
 """The reduced model keeps the sensors' band (issue 31, item 2).
 
-With sensors, the Craig-Bampton cut-off is their Nyquist frequency (at least the 10 kHz default):
+With sensors, the Craig-Bampton cut-off is their Nyquist frequency (at least 18 kHz):
 then the reduced engine's envelope lines of an outer-race spall at 1-3 x BPFO (the journal's
 acceleration, where the reduction's bias showed) agree with the full-order engine's at the same
 step, so the reduced engine converges to the reference as the full-order one does; with the old
@@ -10,7 +10,7 @@ reference).
 
 import pytest
 from rotor_vib_node.accuracy import envelope_study, spall_scenario
-from rotor_vib_node.solver.reduced import DEFAULT_CUTOFF_HZ, sensor_band_cutoff_hz
+from rotor_vib_node.solver.reduced import BAND_CUTOFF_HZ, DEFAULT_CUTOFF_HZ, sensor_band_cutoff_hz
 
 RATE_HZ = 51200.0
 SPEED_RPM = 20000.0
@@ -19,7 +19,9 @@ DURATION_S = 0.3
 
 def test_the_cut_off_follows_the_sensor_rate():
     assert sensor_band_cutoff_hz(None) == DEFAULT_CUTOFF_HZ
-    assert sensor_band_cutoff_hz(12000.0) == DEFAULT_CUTOFF_HZ  # 6 kHz Nyquist: the default
+    # with sensors at least the analyses' band's 18 kHz (a 25.6 kHz set's 12.8 kHz Nyquist left
+    # the journal's lines 4-5 % high), else their Nyquist
+    assert sensor_band_cutoff_hz(12000.0) == sensor_band_cutoff_hz(25600.0) == BAND_CUTOFF_HZ
     assert sensor_band_cutoff_hz(51200.0) == 25600.0
 
 

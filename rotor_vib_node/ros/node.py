@@ -577,11 +577,12 @@ class RotorVibNode(Node):
                 'try again when rotor/status no longer says "preparing"',
             )
         if restart and self.sensors is not None:
-            from ..solver.simulation import whole_steps
+            from ..solver.engines import resolve_engine
+            from ..solver.simulation import sensor_steps
 
-            h, _ = self.sensors.internal_step(new.internal_step_s)
             try:  # the sensors' internal step must fit the new rate (else the rebuild would fail)
-                whole_steps(new.output_sample_rate_hz, h, self.sensors.rate_hz)
+                sensor_steps(self.sensors, new.output_sample_rate_hz, new.internal_step_s,
+                             resolve_engine(new.engine, self.sensors))
             except ValueError as err:
                 return SetParametersResult(successful=False, reason=str(err))
         self.params = new

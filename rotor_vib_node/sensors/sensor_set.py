@@ -31,12 +31,17 @@ class SensorSet:
     seed: int
     sensors: list[tuple[SensorKind, Any, str]]  # (kind, params, YAML path)
     config: dict = field(default_factory=dict)  # as given (for a bag's custom_data)
-    steps_per_sample: int = 2
+    steps_per_sample: int | None = None  # at least; None: the engine's own (internal_step)
     noise_scale: float = 1.0
 
-    def internal_step(self, requested_step_s: float) -> tuple[float, int]:
-        """Return the internal step (s) and the steps a sensor sample (module docstring)."""
-        return internal_step(self.rate_hz, requested_step_s, self.steps_per_sample)
+    def internal_step(self, requested_step_s: float, engine_steps: int = 2) -> tuple[float, int]:
+        """Return the internal step (s) and the steps a sensor sample (module docstring).
+
+        At least ``steps_per_sample`` steps a sample if given, else ``engine_steps`` (the Newmark
+        engines' 2; the exponential engine's 1, ``simulation.sensor_steps``).
+        """
+        least = engine_steps if self.steps_per_sample is None else self.steps_per_sample
+        return internal_step(self.rate_hz, requested_step_s, least)
 
     @property
     def channels(self) -> list[Channel]:
@@ -72,7 +77,8 @@ def parse_sensors(data: Any, source: str, model) -> SensorSet | None:
     top = Fields(data, source, 'sensors')
     rate = top.number('rate_hz', 25600.0, positive=True, maximum=1e6)
     seed = top.integer('seed', 1, minimum=0)
-    steps = top.integer('steps_per_sample', 2, minimum=1, maximum=64)
+    steps = (top.integer('steps_per_sample', minimum=1, maximum=64)
+             if 'steps_per_sample' in data else None)
     noise_scale = top.number('noise_scale', 1.0, nonnegative=True, maximum=1e6)
     sensors = []
     names: set[str] = set()

@@ -51,6 +51,22 @@ def element_force(kind, par, trig, eph, e, dx, dy, vx, vy):
     return NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN
 
 
+@njit(inline=True)
+def element_force_ex(kind, par, trig, eph, e, dx, dy, vx, vy, ddx, ddy):
+    """Return :func:`element_force`'s values, then a defect's excess force and its moment.
+
+    ``ball_bearing.kernel_force_ex``'s last four (the part of the force that varies within the
+    step: its excess over the force without the defects, x, y, and its first moment about the
+    step's middle; ``ddx, ddy``: the relative displacement's change over the step); zero for
+    the kinds without defects.
+    """
+    if kind == ball_bearing.CODE:
+        return ball_bearing.kernel_force_ex(par, trig, eph, e, dx, dy, vx, vy, ddx, ddy)
+    fx, fy, kxx, kxy, kyx, kyy, cxx, cxy, cyx, cyy = element_force(
+        kind, par, trig, eph, e, dx, dy, vx, vy)
+    return fx, fy, kxx, kxy, kyx, kyy, cxx, cxy, cyx, cyy, 0.0, 0.0, 0.0, 0.0
+
+
 DISPATCHED_CODES = (ball_bearing.CODE, squeeze_film_damper.CODE, rub.CODE)
 
 

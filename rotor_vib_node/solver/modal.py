@@ -42,13 +42,34 @@ vary at the ball passes and the defects' impacts, not at the structure's resonan
 hold, first tried, left the envelope lines of a spall 1.5-3.5 % low at 9.77 us: a linear
 interpolation of samples attenuates their content as ``sinc^2``; the quadratic, 0.5-1.1 %.)
 
+**The part of the contact forces inside the step.** A ball crossing a spall loses its load for
+a few microseconds, less than a step: no sample of a smooth function. Its force's excess over
+the defect-free ball's (``ball_bearing.kernel_force_ex``, at the deflection of each instant,
+``d(s) = d_(n+1) - (1 - s/h) (d_(n+1) - d_n)``) is not held through the samples but taken by its
+mean ``m0`` and first moment about the step's middle ``m1 = mean((s/h - 1/2) x)`` and integrated
+as the linear load with both, ``x(s) = m0 + 12 m1 (s/h - 1/2)``: weights ``wa = h phi_1``,
+``wb = 12 h (phi_2 - phi_1 / 2)`` (:func:`moment_weights`; the samples carry the defect-free
+force). Why (measured, ``rotor_vib_node.accuracy`` at 19.5 us, one step a 51.2 kHz sample): the
+crossing's average as a sample at the step's end, as first built, band-limits it as a box of the
+step's width does, ``sinc(f h)``: -6 % at 10 kHz, the casing's envelope line at 3 x BPFO 5 % low;
+its mean alone, placed in the step, +2-3 % at every frequency with the deflection held at the
+step's end (the loss acts earlier than the displacement it is evaluated with, an error of first
+order in h), -1.3 to -6 % with the deflection of its instant; with the moment too, +1.4 to +2.9 %
+(and +0.3 to +0.9 % at 9.77 us). A mode's response to a pulse of width ``w`` inside the step is
+then right to second order in ``w`` and the step (a single-mode model of 15 us pulses: 0.75 % at
+10 kHz, against -7 % as a sample).
+
 **The contacts.** ``p_(n+1)`` holds ``-P f'_(n+1)``, unknown (weight ``c1 = h (phi_2 / 2 +
 phi_3)``). The contact DOFs' displacement and velocity at the step's end are affine in it:
 ``u = u_hat - Hu f``, ``v = v_hat - Hv f`` with ``Hu = Re(sum w V_u c1 b_P^T)``, so Newton runs
 on the support elements' forces only (:mod:`rotor_vib_node.solver.modalkernel`), with the
-elements' position and velocity tangents; a breathing crack, linear in the displacement, is
-condensed into it exactly; the modes then take the converged forces. Per step: the modal update
-(``r`` complex multiplications), one ``2m x r`` projection, one ``r x m``, the outputs' rows.
+elements' position and velocity tangents (the part inside the step adds ``- Ga m0 - Gb m1``
+to ``u``, ``Ga = Re(sum w V_u (wa - c1) b_P^T)``, ``Gb`` with ``wb``, taken at the last iterate:
+a fixed point inside the Newton, its influence a ball's stiffness against the bearing's); a
+breathing crack, linear in the displacement, is condensed into it exactly (the part inside the
+step's influence on the crack's DOFs is left out of the condensation: a ball's loss acts on the
+bearing's DOFs); the modes then take the converged forces. Per step: the modal update (``r``
+complex multiplications), one ``2m x r`` projection, one ``r x m``, the outputs' rows.
 
 **On the speed grid.** The modes depend on the spin speed (``Omega G``): they are prepared on a
 geometric grid of 1 % steps (``ModalEngine.grid_step_rel``; at a steady speed at exactly it), and
@@ -77,11 +98,12 @@ from .modalkernel import (HISTORY_MATRIX, history_size, ModalHeld, ModalRotor, M
                           run_modal_batch, run_modal_steps)
 from .newmark import RotorState, SolverSettings
 
-# the longest internal step with sensors: measured (rotor_vib_node.accuracy, tests/test_modal.py),
-# envelope lines at 1-3 x BPFO within 1.1 % of the converged reference at 9.77 us (51.2 kHz) and
-# 2.6 % at 13.0 us (25.6 kHz, three steps a sample; at two, 19.5 us, the casing's 3 x BPFO is 5.4 %
-# low)
-MODAL_SENSOR_STEP_S = 13.1e-6
+# the longest internal step with sensors: one sample at 51.2 kHz, two at 25.6 kHz; measured
+# (rotor_vib_node.accuracy, tests/test_modal.py), the envelope lines at 1-3 x BPFO within 2.2 %
+# (casing accelerometer) and 2.9 % (journal) of the converged reference at 19.53 us, with the
+# contact forces' part inside the step carried by its mean and first moment (module docstring;
+# held as a sample at the step's end, as first built, the casing's 3 x BPFO was 5 % low there)
+MODAL_SENSOR_STEP_S = 19.6e-6
 # the contacts' Newton stops when its error estimate (CVODE's) is below this, relative to the
 # contact DOFs' displacement (Engine's default 1e-7): measured, it moves the envelope lines at
 # 3 x BPFO by 0.2 % (51.2 kHz: -1.1 -> -1.3 %, 25.6 kHz: -2.6 -> -2.8 %), the orbit metrics by
@@ -120,6 +142,18 @@ def load_weights(lam: np.ndarray, h: float) -> tuple[np.ndarray, np.ndarray, np.
     """
     p1, p2, p3 = phi_functions(lam * h)
     return h * (p3 - p2 / 2), h * (p1 - 2 * p3), h * (p2 / 2 + p3)
+
+
+def moment_weights(lam: np.ndarray, h: float) -> tuple[np.ndarray, np.ndarray]:
+    """Return the weights (wa, wb) of a load's mean and first moment over a step (s).
+
+    A load inside the step given by its mean ``m0`` and its first moment about the step's
+    middle ``m1 = mean((s / h - 1/2) p)``, held as the linear function with both, ``p(s) = m0 +
+    12 m1 (s / h - 1/2)``: ``int_0^h e^(lambda (h - s)) p(s) ds = wa m0 + wb m1`` with ``wa = h
+    phi_1``, ``wb = 12 h (phi_2 - phi_1 / 2)`` (``int_0^1 e^(x (1 - t)) t dt = phi_2(x)``).
+    """
+    p1, p2, _ = phi_functions(lam * h)
+    return h * p1, 12.0 * h * (p2 - p1 / 2)
 
 
 def split_stiffness(n: int, nl: np.ndarray, ed: np.ndarray, ks: np.ndarray) -> np.ndarray:
@@ -170,6 +204,11 @@ def prepare_modes(M, D, K, h, nl, out_rows, acc_rows, ks, m_newton=0) -> Modes:
     BmP = Bm[:, nl]
     Hu = np.real(Vq[nl] @ (c1[:, None] * BmP))
     Hv = np.real(Vv[nl] @ (c1[:, None] * BmP))
+    wa, wb = moment_weights(lam, h)
+    Ga = np.real(Vq[nl] @ ((wa - c1)[:, None] * BmP))  # a load's mean, less the end load's Hu
+    Gva = np.real(Vv[nl] @ ((wa - c1)[:, None] * BmP))
+    Gb = np.real(Vq[nl] @ (wb[:, None] * BmP))
+    Gvb = np.real(Vv[nl] @ (wb[:, None] * BmP))
     Vb = np.vstack([Vq[nl], Vv[nl]])
 
     def c(x):
@@ -188,8 +227,10 @@ def prepare_modes(M, D, K, h, nl, out_rows, acc_rows, ks, m_newton=0) -> Modes:
     op = np.flatnonzero(oj < 0).astype(np.int64)
     return Modes(c(lam.real), c(lam.imag), c(e.real), c(e.imag), c(cm.real), c(cm.imag),
                  c(c0.real), c(c0.imag),
-                 c(c1.real), c(c1.imag), c(W[keep, :n]), c(W[keep, n:]), c(Bm),
-                 *split(BmP), *split(Vb), c(Hu.T), c(Hv.T), *split(Vq), *split(Vv),
+                 c(c1.real), c(c1.imag), c(wa.real), c(wa.imag), c(wb.real), c(wb.imag),
+                 c(W[keep, :n]), c(W[keep, n:]), c(Bm),
+                 *split(BmP), *split(Vb), c(Hu.T), c(Hv.T), c(Ga.T), c(Gva.T), c(Gb.T),
+                 c(Gvb.T), *split(Vq), *split(Vv),
                  *split(out_rows[op] @ Vq), op, oj, *split(acc_rows @ Vv),
                  c(np.asarray(ks, dtype=float)))
 
@@ -307,7 +348,8 @@ class ModalEngine(Engine):
 
 # the axis of each field of Modes along which it runs over the modes (None: not per mode)
 MODE_AXIS = {name: (1 if name in ('BPr', 'BPi') else None
-                    if name in ('HuT', 'HvT', 'op', 'oj', 'ks') else 0) for name in Modes._fields}
+                    if name in ('HuT', 'HvT', 'GaT', 'GvaT', 'GbT', 'GvbT', 'op', 'oj', 'ks')
+                    else 0) for name in Modes._fields}
 
 
 def stack_modes(modes: list[Modes]) -> tuple:

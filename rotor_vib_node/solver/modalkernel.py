@@ -37,7 +37,7 @@ import numpy as np
 
 from .fastkernel import _lu_factor, _lu_solve, CHORD_ITERATIONS, TWO_PI
 from .kernel import (
-    add_crack_force, crack_factor, element_force, element_trig, phase_table, step_angles,
+    add_crack_force, crack_factor, element_force_ex, element_trig, phase_table, step_angles,
     trig_table,
 )
 from ..jit import njit, parallel_njit, prange
@@ -64,6 +64,10 @@ class Modes(NamedTuple):
     c0i: np.ndarray
     c1r: np.ndarray  # (r,) and at its end, s (modal.load_weights)
     c1i: np.ndarray
+    war: np.ndarray  # (r,) weight of a load's mean over the step, s (modal.moment_weights)
+    wai: np.ndarray
+    wbr: np.ndarray  # (r,) and of its first moment about the step's middle, s
+    wbi: np.ndarray
     Wq: np.ndarray  # (r, n) complex: z = Wq q + Wv v
     Wv: np.ndarray  # (r, n) complex
     Bm: np.ndarray  # (r, n) complex: modal load per unit force, 1/kg
@@ -73,6 +77,10 @@ class Modes(NamedTuple):
     Vbi: np.ndarray
     HuT: np.ndarray  # (m, m) compact displacement at the step's end per unit end force, m/N (T)
     HvT: np.ndarray  # (m, m) and velocity, m/(N s)
+    GaT: np.ndarray  # (m, m) the same per unit of a load's mean over the step, less HuT, m/N (T)
+    GvaT: np.ndarray  # (m, m) and velocity, m/(N s)
+    GbT: np.ndarray  # (m, m) per unit of its first moment, m/N (T)
+    GvbT: np.ndarray  # (m, m) and velocity, m/(N s)
     Vqr: np.ndarray  # (r, n) q = Re(z Vq) (the pair's weight 2 folded in)
     Vqi: np.ndarray
     Vvr: np.ndarray  # (r, n) v = Re(z Vv)
@@ -132,26 +140,47 @@ class ModalHeld(NamedTuple):
 
 
 @njit
-def contact_forces(qn, vn, trig, eph, ek, ed, ep, ks, cd, Bc, cracked, f, tk, tc):
+def contact_forces(qn, vn, trig, eph, ek, ed, ep, ks, cd, Bc, cracked, f, tk, tc, xa, xb, q0):
     """Set f (m) to the compact internal force less the reference springs; tk, tc: tangents.
 
-    Element e's force on its point a (``kernel.element_force``) plus ``ks[e] d`` (the spring the
-    modes hold, taken out again); ``tk[e] = dF/dd + ks I``, ``tc[e] = dF/dd'``. The cracks'
-    ``-B B^T q`` on their compact positions where ``cracked``.
+    Element e's force on its point a (``kernel.element_force_ex``) plus ``ks[e] d`` (the spring
+    the modes hold, taken out again); ``tk[e] = dF/dd + ks I``, ``tc[e] = dF/dd'``. The cracks'
+    ``-B B^T q`` on their compact positions where ``cracked``. ``xa``, ``xb``: the part of f that
+    varies within the step (a ball crossing a spall), its mean's excess over the force at the
+    step's end and its first moment (``ball_bearing.kernel_force_ex``, with the displacement's
+    change over the step from ``q0``, the compact positions at its start); returns whether any
+    is not zero.
     """
     for i in range(f.shape[0]):
         f[i] = 0.0
+        xa[i] = 0.0
+        xb[i] = 0.0
+    varying = False
     for e in range(ek.shape[0]):
         a0, a1, b0, b1 = ed[e, 0], ed[e, 1], ed[e, 2], ed[e, 3]
         dx, dy, vx, vy = qn[a0], qn[a1], vn[a0], vn[a1]
+        ddx, ddy = dx - q0[a0], dy - q0[a1]
         if b0 >= 0:
             dx -= qn[b0]
             dy -= qn[b1]
             vx -= vn[b0]
             vy -= vn[b1]
-        fx, fy, kxx, kxy, kyx, kyy, cxx, cxy, cyx, cyy = element_force(
-            ek[e], ep, trig, eph, e, dx, dy, vx, vy
+            ddx -= qn[b0] - q0[b0]
+            ddy -= qn[b1] - q0[b1]
+        fx, fy, kxx, kxy, kyx, kyy, cxx, cxy, cyx, cyy, ax, ay, bx, by = element_force_ex(
+            ek[e], ep, trig, eph, e, dx, dy, vx, vy, ddx, ddy
         )
+        if ax != 0.0 or ay != 0.0 or bx != 0.0 or by != 0.0:
+            varying = True
+            xa[a0] -= ax
+            xa[a1] -= ay
+            xb[a0] -= bx
+            xb[a1] -= by
+            if b0 >= 0:
+                xa[b0] += ax
+                xa[b1] += ay
+                xb[b0] += bx
+                xb[b1] += by
         fx += ks[e] * dx
         fy += ks[e] * dy
         tk[e, 0, 0] = kxx + ks[e]
@@ -169,6 +198,7 @@ def contact_forces(qn, vn, trig, eph, ek, ed, ep, ks, cd, Bc, cracked, f, tk, tc
             f[b1] += fy
     if cracked:
         add_crack_force(Bc, cd, qn, f)
+    return varying
 
 
 @njit
@@ -439,8 +469,9 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
     :class:`~rotor_vib_node.solver.fastkernel.Settings` (``gamma``, ``beta``, ``rtol`` unused).
     """
     q, v, a, ang, speed0, speed1, unb_a, unb_b, speed_ref, hist, out, stats = rotor
-    (lr, li, er, ei, cmr, cmi, c0r, c0i, c1r, c1i, Wq, Wv, Bm, BPr, BPi, Vbr, Vbi, HuT, HvT,
-     Vqr, Vqi, Vvr, Vvi, Vor, Voi, op, oj, Var, Vai, ks) = modes
+    (lr, li, er, ei, cmr, cmi, c0r, c0i, c1r, c1i, war, wai, wbr, wbi, Wq, Wv, Bm, BPr, BPi,
+     Vbr, Vbi, HuT, HvT, GaT, GvaT, GbT, GvbT, Vqr, Vqi, Vvr, Vvi, Vor, Voi, op, oj, Var, Vai,
+     ks) = modes
     E4, F0, F1, cage_ratios, nl = held
     ek, ed, ep, ea, en, cd, cs, cp = tables
     h, _gamma, _beta, _rtol, qtol, qref, max_iter = cfg
@@ -496,10 +527,18 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
     p = 2 * nc
     HuN = np.empty((mN, mN))  # Hu and Hv on the elements' DOFs (transposed), crack-free
     HvN = np.empty((mN, mN))
+    GaN = np.empty((mN, mN))  # and the influences of the forces' part inside the step
+    GvaN = np.empty((mN, mN))
+    GbN = np.empty((mN, mN))
+    GvbN = np.empty((mN, mN))
     for c in range(mN):
         for j in range(mN):
             HuN[c, j] = HuT[c, j]
             HvN[c, j] = HvT[c, j]
+            GaN[c, j] = GaT[c, j]
+            GvaN[c, j] = GvaT[c, j]
+            GbN[c, j] = GbT[c, j]
+            GvbN[c, j] = GvbT[c, j]
     ob = np.empty(Vor.shape[1])  # a step's projected outputs (contiguous: it vectorises)
     oa = np.empty(n_acc)
     HuC = np.empty((mN, mN))  # and with the open cracks condensed in
@@ -515,6 +554,14 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
     col_p = np.empty(p)
     UH, HU, HV, UU = _crack_projections(HuT, HvT, cd, cs, mN)
     f = np.empty(m)  # the step's end forces (Newton's iterate)
+    xa = np.zeros(m)  # their part inside the step (a ball crossing a spall): mean's excess
+    xb = np.zeros(m)  # and first moment (contact_forces), at the iterate's displacement
+    xa2 = np.zeros(m)  # the same at the next
+    xb2 = np.zeros(m)
+    txr = np.empty(r)  # their modal loads
+    txi = np.empty(r)
+    sdr = np.empty(r)  # the contacts' load at the step's end for the derivative
+    sdi = np.empty(r)
     f0 = np.empty(m)  # at its start
     fm = np.empty(m)  # a step before
     fmm = np.empty(m)  # two steps before (the first guess's; at a call's start: on fm's slope)
@@ -524,6 +571,7 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
     ub = np.empty(2 * m)
     un = np.empty(m)
     vn = np.empty(m)
+    u0 = np.empty(mN)  # the elements' DOFs' displacement at the step's start
     uN = np.empty(mN)  # the free end displacement and velocity of the elements' DOFs
     vN = np.empty(mN)
     tk = np.zeros((ne, 2, 2))
@@ -552,9 +600,13 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
         for j in range(m):
             un[j] = q[nl[j]]
             vn[j] = v[nl[j]]
-        contact_forces(un, vn, trig, eph, ek, ed, ep, ks, cd, Bc, cracked, f0, tk, tc)
+        contact_forces(un, vn, trig, eph, ek, ed, ep, ks, cd, Bc, cracked, f0, tk, tc, xa2,
+                       xb2, un)
         for j in range(m):
+            f0[j] -= xa2[j]  # the forces at the state's instant, not over a step before it
             fm[j] = f0[j]
+    for j in range(mN):
+        u0[j] = q[nl[j]]
     _external(speed0, psi, accel, L, p0r, p0i)
     _external(speed0, psi - speed0 * h, accel, L, pmr, pmi)
     _spread(BPr, BPi, f0, s0r, s0i, 1.0)
@@ -620,6 +672,10 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
         converged = False
         it = 0
         it_factored = -1 if fresh else 0  # the last step's factors while they converge
+        varying = False  # whether the iterate's forces vary inside the step (xa, xb not 0)
+        for j in range(mN):
+            xa[j] = 0.0
+            xb[j] = 0.0
         while it < max_iter:
             it += 1
             # phase: condensed solve
@@ -628,9 +684,14 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
                 vn[j] = vN[j]
             _influence(HuN, Xu, BtH, pc, f, un[:mN], -1.0)
             _influence(HvN, Xv, BtH, pc, f, vn[:mN], -1.0)
+            if varying:  # the part inside the step acts by its own weights (modal.py)
+                _influence(GaN, Xu, BtH, 0, xa, un[:mN], -1.0)
+                _influence(GbN, Xu, BtH, 0, xb, un[:mN], -1.0)
+                _influence(GvaN, Xv, BtH, 0, xa, vn[:mN], -1.0)
+                _influence(GvbN, Xv, BtH, 0, xb, vn[:mN], -1.0)
             # phase: forces
-            contact_forces(un[:mN], vn[:mN], trig, eph, ek, ed, ep, ks, cd, Bc, False, g[:mN],
-                           tk, tc)
+            varying_next = contact_forces(un[:mN], vn[:mN], trig, eph, ek, ed, ep, ks, cd, Bc,
+                                          False, g[:mN], tk, tc, xa2[:mN], xb2[:mN], u0)
             # phase: condensed solve
             for j in range(mN):
                 R[j] = g[j] - f[j]
@@ -648,6 +709,19 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
                 f[j] += df[j]
                 g[j] = 0.0  # the displacement increment Hu df
             _influence(HuN, Xu, BtH, pc, df, g[:mN], 1.0)
+            if varying or varying_next:
+                # and of the part inside the step, taken at this iterate's displacement (a fixed
+                # point: its influence is a small part of the Newton's, a ball's stiffness
+                # against the bearing's)
+                for j in range(mN):
+                    xa[j] = xa2[j] - xa[j]
+                    xb[j] = xb2[j] - xb[j]
+                _influence(GaN, Xu, BtH, 0, xa, g[:mN], 1.0)
+                _influence(GbN, Xu, BtH, 0, xb, g[:mN], 1.0)
+                for j in range(mN):
+                    xa[j] = xa2[j]
+                    xb[j] = xb2[j]
+                varying = varying_next
             dumax = 0.0
             umax = 0.0
             for j in range(mN):
@@ -682,10 +756,26 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
             _keep_history(fm, f0, h, hist)
             hist[2 * m + HISTORY_MATRIX] = 0.0
             return step + 1
+        if varying:
+            for j in range(mN):
+                f[j] -= xa[j]  # the end forces, less the part inside the step
         _spread(BPr, BPi, f, sfr, sfi, 0.0)
         for k in range(r):
             zr[k] = hr[k] - (c1r[k] * sfr[k] - c1i[k] * sfi[k])
             zi[k] = hi[k] - (c1r[k] * sfi[k] + c1i[k] * sfr[k])
+        if varying:  # that part by its mean and first moment (modal.moment_weights)
+            _spread(BPr, BPi, xa, txr, txi, 0.0)
+            for k in range(r):
+                zr[k] -= war[k] * txr[k] - wai[k] * txi[k]
+                zi[k] -= war[k] * txi[k] + wai[k] * txr[k]
+                sdr[k] = sfr[k] + txr[k]  # its value at the step's end: mean + 6 x moment
+                sdi[k] = sfi[k] + txi[k]
+            _spread(BPr, BPi, xb, txr, txi, 0.0)
+            for k in range(r):
+                zr[k] -= wbr[k] * txr[k] - wbi[k] * txi[k]
+                zi[k] -= wbr[k] * txi[k] + wbi[k] * txr[k]
+                sdr[k] += 6.0 * txr[k]
+                sdi[k] += 6.0 * txi[k]
         # the histories move on a step: the arrays are renamed, not copied (the oldest becomes
         # the next step's scratch)
         pmr, p0r, p1r = p0r, p1r, pmr
@@ -702,6 +792,8 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
             stats[1] = it
         stats[2] += refactored
         refactored = 0
+        for j in range(mN):
+            u0[j] = un[j] - g[j]  # the next step's start
         # phase: outputs
         # the contact DOFs' displacements are the Newton's (the last iterate's, corrected by its
         # increment: exactly what the modes give); the others projected from the modes
@@ -713,7 +805,10 @@ def run_modal_steps(n_steps, rotor, modes, held, tables, cfg):
             if j >= 0:
                 out[step, c] = un[j] - g[j]
         if n_acc > 0:
-            _derivative(zr, zi, lr, li, p0r, p0i, pEr, pEi, s0r, s0i, hr, hi)
+            if varying:
+                _derivative(zr, zi, lr, li, p0r, p0i, pEr, pEi, sdr, sdi, hr, hi)
+            else:
+                _derivative(zr, zi, lr, li, p0r, p0i, pEr, pEi, s0r, s0i, hr, hi)
             _project(Var, Vai, hr, hi, oa)
             for c in range(n_acc):
                 out[step, n_out + c] = oa[c]
@@ -737,17 +832,19 @@ def run_modal_batch(n_steps, R, MODES, HELD, tables, cfg, CODES):
     per rotor (zero-padded so too), the rest of it and ``tables``, ``cfg`` shared.
     """
     Q, V, A, ANG, S0, S1, UA, UB, SREF, HIST, OUT, STATS = R
-    (lr, li, er, ei, cmr, cmi, c0r, c0i, c1r, c1i, Wq, Wv, Bm, BPr, BPi, Vbr, Vbi, HuT, HvT,
-     Vqr, Vqi, Vvr, Vvi, Vor, Voi, op, oj, Var, Vai, ks) = MODES
+    (lr, li, er, ei, cmr, cmi, c0r, c0i, c1r, c1i, war, wai, wbr, wbi, Wq, Wv, Bm, BPr, BPi,
+     Vbr, Vbi, HuT, HvT, GaT, GvaT, GbT, GvbT, Vqr, Vqi, Vvr, Vvi, Vor, Voi, op, oj, Var, Vai,
+     ks) = MODES
     E4, F0, F1, cage_ratios, nl = HELD
     for r in prange(Q.shape[0]):
         CODES[r] = run_modal_steps(
             n_steps,
             (Q[r], V[r], A[r], ANG[r], S0[r], S1[r], UA[r], UB[r], SREF[r], HIST[r], OUT[r],
              STATS[r]),
-            (lr[r], li[r], er[r], ei[r], cmr[r], cmi[r], c0r[r], c0i[r], c1r[r], c1i[r], Wq[r],
-             Wv[r], Bm[r], BPr[r], BPi[r], Vbr[r], Vbi[r], HuT[r], HvT[r], Vqr[r], Vqi[r],
-             Vvr[r], Vvi[r], Vor[r], Voi[r], op[r], oj[r], Var[r], Vai[r], ks[r]),
+            (lr[r], li[r], er[r], ei[r], cmr[r], cmi[r], c0r[r], c0i[r], c1r[r], c1i[r], war[r],
+             wai[r], wbr[r], wbi[r], Wq[r], Wv[r], Bm[r], BPr[r], BPi[r], Vbr[r], Vbi[r], HuT[r],
+             HvT[r], GaT[r], GvaT[r], GbT[r], GvbT[r], Vqr[r], Vqi[r], Vvr[r], Vvi[r], Vor[r],
+             Voi[r], op[r], oj[r], Var[r], Vai[r], ks[r]),
             (E4[r], F0, F1, cage_ratios, nl),
             tables,
             cfg,

@@ -16,7 +16,7 @@ free-interface modal basis: the boundary forces are large, local and nonlinear (
 keeping those DOFs physical makes the reduction exact for any boundary motion in the quasi-static
 range, and the modes above the cut-off only matter dynamically above it. The cut-off is stated by
 the caller (default 10 kHz: above the highest bearing frequency, about 5.5 kHz at 45000 rpm, and
-twice the 25 kHz output's pass band; with sensors, their Nyquist frequency when higher:
+twice the 25 kHz output's pass band; with sensors, their Nyquist frequency, at least 18 kHz:
 :func:`sensor_band_cutoff_hz`).
 """
 
@@ -30,22 +30,27 @@ import scipy.linalg
 from ..model.assembly import RotorModel
 
 DEFAULT_CUTOFF_HZ = 10000.0
+# with sensors at least this: 1.8 x the top of the envelope analyses' band (accuracy.BAND_HZ),
+# measured (sensor_band_cutoff_hz)
+BAND_CUTOFF_HZ = 18000.0
 
 
 def sensor_band_cutoff_hz(sensor_rate_hz: float | None) -> float:
-    """Return the cut-off that keeps a sensor set's band: its Nyquist, at least the default.
+    """Return the cut-off that keeps a sensor set's band: its Nyquist, at least ``BAND_CUTOFF_HZ``.
 
-    Measured (scripts/accuracy_study.py, 51.2 kHz casing accelerometer, an outer-race spall at
-    20000 rpm, against a converged full-order run): with the 10 kHz cut-off the reduced model's
-    envelope lines at 1-3 x BPFO of the journal's acceleration sit 4-5 % above the full-order
-    model's at the same step and level off there as the step shrinks (+2.3 / +3.3 / +4.0 % at
-    4.9 us); with the cut-off at the sensor Nyquist (25.6 kHz: 50 DOF instead of 30) they are
+    Measured (scripts/accuracy_study.py, a casing accelerometer, an outer-race spall at 20000 rpm,
+    against a converged full-order run): with the 10 kHz cut-off the reduced model's envelope
+    lines at 1-3 x BPFO of the journal's acceleration sit 4-5 % above the full-order model's at
+    the same step and level off there as the step shrinks (+2.3 / +3.3 / +4.0 % at 4.9 us); with
+    the cut-off at the sensor Nyquist (25.6 kHz at 51.2 kHz: 50 DOF instead of 30) they are
     within 0.5 % of the full order's at every step, so the reduced engine converges to the
-    reference as the full-order one does.
+    reference as the full-order one does. At 25.6 kHz sensors their Nyquist, 12.8 kHz (32 DOF),
+    is not enough: +3.9 / +4.2 / +4.9 % at 2.44 us (the modes just above the analyses' 10 kHz
+    band still carry the journal's response); 18 kHz (42 DOF) +0.5 %, as 25.6 kHz.
     """
     if not sensor_rate_hz:
         return DEFAULT_CUTOFF_HZ
-    return max(DEFAULT_CUTOFF_HZ, 0.5 * float(sensor_rate_hz))
+    return max(BAND_CUTOFF_HZ, 0.5 * float(sensor_rate_hz))
 
 
 @dataclass

@@ -347,13 +347,15 @@ def sensor_steps(sensors, output_rate_hz: float, requested_step_s: float,
 
     The step divides the sensors' period (``sensors.internal_step``), at most the requested one
     and, for the modal engine, at most ``MODAL_SENSOR_STEP_S`` (its accuracy in the sensors'
-    band). There, if the output rate is not a whole number of those steps (51.2 kHz outputs with
-    25.6 kHz sensors: three steps a sample, 13.0 us), the next shorter steps that fit are taken
-    (four: 9.77 us), up to twice as many; else the output rate is refused (``whole_steps``).
+    band; one step a sample unless the sensors ask for more). There, if the output rate is not a
+    whole number of those steps (102.4 kHz outputs with 51.2 kHz sensors: one step a sample,
+    19.5 us), the next shorter steps that fit are taken (two: 9.77 us), up to twice as many; else
+    the output rate is refused (``whole_steps``).
     """
-    cap = min(requested_step_s, MODAL_SENSOR_STEP_S) if engine == 'modal' else requested_step_s
-    h, k = sensors.internal_step(cap)
-    if engine == 'modal':
+    modal = engine == 'modal'
+    cap = min(requested_step_s, MODAL_SENSOR_STEP_S) if modal else requested_step_s
+    h, k = sensors.internal_step(cap, 1 if modal else 2)
+    if modal:
         for more in range(k, 2 * k + 1):
             step = 1.0 / (sensors.rate_hz * more)
             try:

@@ -304,15 +304,17 @@ def _wrap(a):
 
 @njit(inline=True)
 def _inside(r_end, sweep, hw):
-    """Fraction of a step an angle spent in [-hw, hw] (mod 2 pi); -1 if it never got there.
+    """Fraction of a step an angle spent in [-hw, hw] (mod 2 pi), and its first moment.
 
     The angle ends at ``r_end`` (wrapped) after moving by ``sweep`` (|sweep| < pi) at a constant
-    rate; with no sweep, 1 inside and -1 outside.
+    rate; returns (fraction, ``int (s - 1/2) ds`` over the step's times ``s`` in [0, 1] spent
+    inside), the fraction -1 if it never got there; with no sweep, (1, 0) inside.
     """
     lo = min(r_end - sweep, r_end)
     hi = max(r_end - sweep, r_end)
     span = hi - lo
     total = 0.0
+    moment = 0.0
     met = False
     for k in (-1, 0, 1):
         c = 2.0 * math.pi * k
@@ -321,11 +323,16 @@ def _inside(r_end, sweep, hw):
         if b >= a:
             met = True
             total += b - a
+            if span > 0.0:  # the angle at time s is r_end - (1 - s) sweep
+                ua = (a - r_end) / sweep + 0.5  # the centred times s - 1/2 at a and b
+                ub = (b - r_end) / sweep + 0.5
+                u1, u2 = min(ua, ub), max(ua, ub)
+                moment += 0.5 * (u2 * u2 - u1 * u1)
     if not met:
-        return -1.0
+        return -1.0, 0.0
     if span <= 0.0:
-        return 1.0
-    return min(1.0, total / span)
+        return 1.0, 0.0
+    return min(1.0, total / span), moment
 
 
 @njit(inline=True)
@@ -363,6 +370,17 @@ def _hertz(cb, d):
 
 @njit(inline=True)
 def kernel_force(par, trig, eph, e, dx, dy, vx, vy):
+    """Eq. (15) in scalar form with localized defects: :func:`kernel_force_ex` less its moments.
+
+    The contract of ``base.kernel_force_signature``.
+    """
+    fx, fy, kxx, kxy, kyx, kyy, cxx, cxy, cyx, cyy, _, _, _, _ = kernel_force_ex(
+        par, trig, eph, e, dx, dy, vx, vy, 0.0, 0.0)
+    return fx, fy, kxx, kxy, kyx, kyy, cxx, cxy, cyx, cyy
+
+
+@njit(inline=True)
+def kernel_force_ex(par, trig, eph, e, dx, dy, vx, vy, ddx, ddy):
     """Eq. (15) in scalar form over the tabulated ball angles, with localized defects.
 
     Exact tangent, no velocity dependence. A spall (Sawalhi & Randall, MSSP 22 (2008) 1924) is a
@@ -380,12 +398,21 @@ def kernel_force(par, trig, eph, e, dx, dy, vx, vy):
     average's, exact). For one sharp-edged defect the average is exact, from the fraction of the
     step spent over it; otherwise the angle is sub-sampled at midpoints (16 samples per
     half-width swept, at most 256). Balls away from any defect cost one evaluation as before.
+
+    Returns ``kernel_force_signature``'s ten values, then the defects' part of the force as the
+    time-varying load it is within the step: the excess of the averaged force over the balls'
+    force without the defects at the step's end (x, y; N), and its first moment about the step's
+    middle, ``mean over the step of (s - 1/2) x excess(s)`` (s in [0, 1]; x, y; N), which place
+    the crossings' impulses inside the step (the exponential engine integrates a load of that
+    mean and moment exactly, :mod:`rotor_vib_node.solver.modal`; the Newmark kernels use the
+    average alone).
     """
     gap, cb, nballs = par[e, CLEARANCE], par[e, CONTACT_STIFFNESS], int(par[e, N_BALLS])
     has_race = par[e, OUTER + DEPTH] > 0.0 or par[e, INNER + DEPTH] > 0.0
     has_ball = par[e, BALL + DEPTH] > 0.0
     fx = fy = 0.0
     kxx = kxy = kyy = 0.0
+    ex = ey = mx = my = 0.0  # the defects' excess force and its first moment
     cage, dcage = eph[e, CAGE], eph[e, CAGE_STEP]
     shaft, dshaft = eph[e, SHAFT], eph[e, SHAFT_STEP]
     pitch = 2.0 * math.pi / nballs
@@ -424,37 +451,48 @@ def kernel_force(par, trig, eph, e, dx, dy, vx, vy):
             r_i = _wrap(th - shaft - par[e, INNER + CENTER])
             n_met = 0
             frac = -1.0
+            fmom = 0.0
             col = 0
             rate = 0.0  # most half-widths swept in the step by a met defect
             if par[e, OUTER + DEPTH] > 0.0:
-                f = _inside(r_o, dcage, par[e, OUTER + HALF_WIDTH])
+                f, fm = _inside(r_o, dcage, par[e, OUTER + HALF_WIDTH])
                 if f >= 0.0:
                     n_met += 1
-                    frac, col = f, OUTER
+                    frac, fmom, col = f, fm, OUTER
                     rate = max(rate, abs(dcage) / par[e, OUTER + HALF_WIDTH])
             if par[e, INNER + DEPTH] > 0.0:
-                f = _inside(r_i, sw_i, par[e, INNER + HALF_WIDTH])
+                f, fm = _inside(r_i, sw_i, par[e, INNER + HALF_WIDTH])
                 if f >= 0.0:
                     n_met += 1
-                    frac, col = f, INNER
+                    frac, fmom, col = f, fm, INNER
                     rate = max(rate, abs(sw_i) / par[e, INNER + HALF_WIDTH])
             if has_ball and i == bidx:
                 hw = par[e, BALL + HALF_WIDTH]
                 for r in (r_b, r_b2):
-                    f = _inside(r, sw_b, hw)
+                    f, fm = _inside(r, sw_b, hw)
                     if f >= 0.0:
                         n_met += 1
-                        frac, col = f, BALL
+                        frac, fmom, col = f, fm, BALL
                         rate = max(rate, abs(sw_b) / hw)
+            # the defects' excess over the ball's force without them, taken at the deflection of
+            # its time in the step: d(s) = d0 - (1 - s) dd (dd: its change over the step, 0 for
+            # the Newmark kernels, which hold the end's)
+            dd = ddx * c + ddy * s
+            excess = 0.0
+            moment = 0.0
             if n_met == 1 and par[e, col + EDGE] == 0.0:
-                m_in, k_in = _hertz(cb, d0 - par[e, col + DEPTH])
-                mag = frac * m_in + (1.0 - frac) * mag
-                kd = frac * k_in + (1.0 - frac) * kd
+                # inside for a fraction of the step, at its centred mean time fmom / frac; the
+                # excess linear in the deflection about it (tangent k_in - k_h), whose moment
+                # over an interval of length frac adds (k_in - k_h) dd frac^3 / 12
+                d_in = d0 - (0.5 - fmom / frac) * dd if frac > 0.0 else d0
+                m_in, k_in = _hertz(cb, d_in - par[e, col + DEPTH])
+                m_h, k_h = _hertz(cb, d_in)
+                excess = frac * (m_in - m_h)
+                moment = fmom * (m_in - m_h) + (k_in - k_h) * dd * frac * frac * frac / 12.0
+                kd += frac * (k_in - k_h)
             elif n_met > 0:
                 n_sub = int(math.ceil(rate * SUBSAMPLES_PER_HALF_WIDTH))
                 n_sub = min(MAX_SUBSAMPLES, max(1, n_sub))
-                mag = 0.0
-                kd = 0.0
                 for k in range(n_sub):
                     sk = (k + 0.5) / n_sub
                     loss = _loss(par, e, OUTER, r_o, dcage, sk)
@@ -462,15 +500,25 @@ def kernel_force(par, trig, eph, e, dx, dy, vx, vy):
                     if i == bidx:
                         loss += _loss(par, e, BALL, r_b, sw_b, sk)
                         loss += _loss(par, e, BALL, r_b2, sw_b, sk)
-                    m_k, k_k = _hertz(cb, d0 - loss)
-                    mag += m_k / n_sub
-                    kd += k_k / n_sub
+                    if loss == 0.0:
+                        continue
+                    d_k = d0 - (1.0 - sk) * dd
+                    m_k, k_k = _hertz(cb, d_k - loss)
+                    m_h, k_h = _hertz(cb, d_k)
+                    excess += (m_k - m_h) / n_sub
+                    moment += (sk - 0.5) * (m_k - m_h) / n_sub
+                    kd += (k_k - k_h) / n_sub
+            mag += excess
+            ex -= excess * c
+            ey -= excess * s
+            mx -= moment * c
+            my -= moment * s
         fx -= mag * c
         fy -= mag * s
         kxx += kd * c * c
         kxy += kd * c * s
         kyy += kd * s * s
-    return fx, fy, -kxx, -kxy, -kxy, -kyy, 0.0, 0.0, 0.0, 0.0
+    return fx, fy, -kxx, -kxy, -kxy, -kyy, 0.0, 0.0, 0.0, 0.0, ex, ey, mx, my
 
 
 def defect_force(params: 'BallBearing', d, phase) -> tuple[np.ndarray, np.ndarray]:
