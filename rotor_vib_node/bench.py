@@ -275,7 +275,7 @@ def sensor_rows(defn: RotorDefinition, speed_rad_s: float, seconds: float = 0.05
     :func:`sensor_simulation` at 25.6 and 51.2 kHz, healthy, with every fault of
     :data:`BENCH_FAULTS` (the health-monitoring configuration) and with its first alone, by each
     engine of :data:`SENSOR_ENGINES` at its own step with these sensors (the modal engine's at
-    most ``MODAL_SENSOR_STEP_S``: 13.0 us at 25.6 kHz); 1 ms frames; timed in five blocks of
+    most ``MODAL_SENSOR_STEP_S``: one step a sample, 19.5 us); 1 ms frames; timed in five blocks of
     ``seconds`` after 0.1 s from rest (:func:`timed_simulation`; median, best).
     """
     rows = []

@@ -32,8 +32,9 @@ class NodeParams:
     # the time-step convergence test; bearing-defect envelope amplitudes to 5 % need 2.5-5 us
     # (doc/faults.md "Faults": what the 20 us step resolves), at a few times the cost
     internal_step_s: float = 2e-5
-    # the stepping engine (solver/engines.py): auto = the exponential engine with sensors (at most
-    # 13.1 us: their band within 3-5 %, doc/realtime.md), the reduced Newmark one without
+    # the stepping engine (solver/engines.py): auto = the exponential engine with sensors (one step
+    # a sample, at most 19.6 us: their band within 3-5 %, doc/realtime.md), the reduced Newmark
+    # one without
     engine: str = 'auto'
     publish_period_s: float = 0.02  # one batch message per topic per period
     status_rate_hz: float = 2.0  # RotorStatus rate

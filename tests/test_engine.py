@@ -288,7 +288,8 @@ def test_bench_command_prints_the_documented_json():
     for r in data['faults']:
         assert r['rtf_best'] >= r['rtf'] > 0 and r['iterations_per_step'] >= 1
     # the casings with the full sensor set, healthy, with every fault and with one, at 25.6 and
-    # 51.2 kHz, by the Newmark engine and the exponential one (its step at most 13.1 us)
+    # 51.2 kHz, by the Newmark engine (two steps a sample) and the exponential one (one a sample,
+    # at most 19.6 us: two at 25.6 kHz)
     rows = data['sensors']
     cases = [(25600.0, 'none'), (51200.0, 'none'), (25600.0, 'every type'),
              (51200.0, 'every type'), (51200.0, 'outer_race_spall')]
@@ -296,7 +297,7 @@ def test_bench_command_prints_the_documented_json():
         (e, *c) for e in ('reduced', 'modal') for c in cases]
     for r in rows:
         assert r['rtf_best'] >= r['rtf'] > 0 and r['channels'] == 8
-        steps = 2 if r['engine'] == 'reduced' or r['sensor_rate_hz'] == 51200.0 else 3
+        steps = 2 if r['engine'] == 'reduced' or r['sensor_rate_hz'] == 25600.0 else 1
         assert r['internal_step_s'] == pytest.approx(1 / steps / r['sensor_rate_hz'])
     # the health-monitoring configuration built up ingredient by ingredient (the casings add
     # DOFs, and the sensors the modes up to their Nyquist; the crack's boundary DOFs take the

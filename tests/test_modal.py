@@ -172,9 +172,8 @@ def test_envelope_lines_at_the_real_time_step(references, rate, tol):
     """Casing accelerometer and journal: 1-3 x BPFO within 3 % (51.2 kHz) and 5 % (25.6 kHz).
 
     The modal engine at its sensor step (19.5 us: one step a sample at 51.2 kHz, two at 25.6 kHz;
-    measured +2.2 / +2.0 / +1.4 % and +2.9 / +2.5 / +1.7 % at 51.2 kHz, +1.4 / +1.3 / +1.0 and
-    +2.8 / +2.5 / +1.7 % at 25.6 kHz), the Newmark engine at the same step failing the same check
-    (it warps the band).
+    measured +2.2 / +2.0 / +1.4 % and +2.9 / +2.5 / +1.7 % at both rates), the Newmark engine at
+    the same step failing the same check (it warps the band).
     """
     ref = references[rate]
     steps = math.ceil(1.0 / (rate * MODAL_SENSOR_STEP_S) - 1e-9)
