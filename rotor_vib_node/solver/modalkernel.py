@@ -17,11 +17,14 @@ physical ``q, v, a`` go in and come out at the call's ends. A step:
    modes hold), its matrix ``I + g_u Hu + g_v Hv`` from the elements' 2 x 2 tangents, factored
    when stale and kept across steps while it converges (chord iterations); a breathing crack,
    linear in the displacement, condensed into ``Hu`` and ``u_hat`` exactly
-   (:func:`_crack_condense`). It stops when the displacement increment ``Hu df`` times the
-   iteration's contraction rate (measured on the current matrix, kept across steps, 1 on a fresh
-   one: CVODE's Newton test) is below ``qtol`` (relative);
-4. ``z = z_hat - c1 B_P f`` (the contacts' modal load ``B_P f``, kept for the next two steps);
-   the outputs.
+   (:func:`_crack_condense`). The part of ``g`` that varies inside the step (a ball crossing a
+   spall: its mean's excess ``xa`` and first moment ``xb``, :func:`contact_forces`) moves ``u``
+   by ``- Ga xa - Gb xb``, taken at the last iterate. It stops when the displacement increment
+   (``Hu df`` and that part's change) times the iteration's contraction rate (measured on the
+   current matrix, kept across steps and calls, 1 on a fresh one: CVODE's Newton test) is below
+   ``qtol`` (relative);
+4. ``z = z_hat - c1 B_P (f - xa) - wa B_P xa - wb B_P xb`` (the samples' part kept for the next
+   two steps; :func:`~.modal.moment_weights`); the outputs.
 
 It returns 0, or the 1-based number of the step that did not converge (the state arrays then hold
 the last converged step, as :func:`rotor_vib_node.solver.fastkernel.run_steps`). Run without numba
