@@ -25,8 +25,8 @@ def spall(where, width_mm=1.0, depth_um=10.0, **kw):
     return bb.RaceDefect(where, depth_um * 1e-6, 0.5 * width_mm * 1e-3 / r, **kw)
 
 
-def kernel_call(params, d, phase):
-    """Evaluate the compiled force of one bearing on its own one-row tables."""
+def one_row_tables(params, phase):
+    """Return the kernel's parameter, cos/sin and phase tables of one bearing (ep, trig, eph)."""
     row = bb.BallBearingKind().pack(params)
     ep = np.zeros((1, 16))
     ep[0, : len(row)] = row
@@ -34,6 +34,12 @@ def kernel_call(params, d, phase):
     th = phase[CAGE] + 2 * math.pi * np.arange(params.n_balls) / params.n_balls
     trig[0, 0], trig[0, 1] = np.cos(th), np.sin(th)
     eph = np.asarray(phase, dtype=float).reshape(1, N_PHASE)
+    return ep, trig, eph
+
+
+def kernel_call(params, d, phase):
+    """Evaluate the compiled force of one bearing on its own one-row tables."""
+    ep, trig, eph = one_row_tables(params, phase)
     return kernel.element_force(bb.CODE, ep, trig, eph, 0, d[0], d[1], 0.0, 0.0)
 
 
@@ -147,13 +153,7 @@ def test_reachable_depth_of_a_narrow_spall():
 
 def kernel_call_ex(params, d, phase, dd=(0.0, 0.0)):
     """``kernel.element_force_ex`` on one bearing's tables (the displacement's change ``dd``)."""
-    row = bb.BallBearingKind().pack(params)
-    ep = np.zeros((1, 16))
-    ep[0, : len(row)] = row
-    trig = np.empty((1, 2, params.n_balls))
-    th = phase[CAGE] + 2 * math.pi * np.arange(params.n_balls) / params.n_balls
-    trig[0, 0], trig[0, 1] = np.cos(th), np.sin(th)
-    eph = np.asarray(phase, dtype=float).reshape(1, N_PHASE)
+    ep, trig, eph = one_row_tables(params, phase)
     return kernel.element_force_ex(bb.CODE, ep, trig, eph, 0, d[0], d[1], 0.0, 0.0, dd[0], dd[1])
 
 

@@ -107,7 +107,7 @@ MODAL_SENSOR_STEP_S = 19.6e-6
 # the contacts' Newton stops when its error estimate (CVODE's) is below this, relative to the
 # contact DOFs' displacement (Engine's default 1e-7): measured, it moves the envelope lines at
 # 3 x BPFO by 0.2 % (51.2 kHz: -1.1 -> -1.3 %, 25.6 kHz: -2.6 -> -2.8 %), the orbit metrics by
-# less than 0.01 %, and takes 1.08 iterations a step instead of 1.5 at 20 us
+# less than 0.01 %, and takes 1.0 iterations a step at 20 us instead of 2.1 (1.2 at 3e-7)
 MODAL_QTOL = 1e-6
 E_CUTOFF_HZ = 8000.0  # the missing linear terms act on the modes up to here (missing_terms)
 PHI_SERIES = 0.5  # |lambda h| below which the phi functions are summed as series
@@ -285,10 +285,11 @@ class ModalEngine(Engine):
         super().__init__(model, h, options, reduced=True, **fields_)
         if self.options.settings is None:
             self.settings = SolverSettings(rtol=1e-6, qtol=MODAL_QTOL)
-        self._newton_modes = None  # the modes whose Newton matrix the last call left
-        self._history_size = history_size(len(self.nl), int(self.kargs.ed.max()) + 1)
-        self._settings = {}  # the kernel's settings tuple by step
         ed = self.kargs.ed
+        self._m_newton = int(ed.max()) + 1  # the elements' compact DOFs (the Newton's)
+        self._newton_modes = None  # the modes whose Newton matrix the last call left
+        self._history_size = history_size(len(self.nl), self._m_newton)
+        self._settings = {}  # the kernel's settings tuple by step
         self.ks = np.array([el.kind.linear_stiffness_N_m(el.params)
                             for el in self.system.elements], dtype=float)
         self.K_split = split_stiffness(self.n, self.nl, ed, self.ks)
@@ -301,7 +302,7 @@ class ModalEngine(Engine):
             return tuple(prepare_modes(self.M, self.C + speed_rad_s * self.G,
                                        self._K_jac + self.K_split, self.h / 2**level, self.nl,
                                        self.out_rows, self.acc_rows, self.ks,
-                                       int(self.kargs.ed.max()) + 1))
+                                       self._m_newton))
 
     def prepare(self, max_speed_rad_s: float) -> int:
         """Prepare the modes of the speed grid up to ``max_speed_rad_s`` (``Engine.prepare``)."""

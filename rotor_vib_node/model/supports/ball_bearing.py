@@ -400,9 +400,11 @@ def kernel_force_ex(par, trig, eph, e, dx, dy, vx, vy, ddx, ddy):
     half-width swept, at most 256). Balls away from any defect cost one evaluation as before.
 
     Returns ``kernel_force_signature``'s ten values, then the defects' part of the force as the
-    time-varying load it is within the step: the excess of the averaged force over the balls'
-    force without the defects at the step's end (x, y; N), and its first moment about the step's
-    middle, ``mean over the step of (s - 1/2) x excess(s)`` (s in [0, 1]; x, y; N), which place
+    time-varying load it is within the step: the step's mean of its excess over the balls' force
+    without the defects, each instant at its own deflection ``d(s) = d - (1 - s) dd`` (``ddx,
+    ddy``: the relative displacement's change over the step; 0 holds the end's; x, y; N), and its
+    first moment about the step's middle, ``mean over the step of (s - 1/2) x excess(s)`` (s in
+    [0, 1]; x, y; N); the ten values hold that mean too (the force's step average). They place
     the crossings' impulses inside the step (the exponential engine integrates a load of that
     mean and moment exactly, :mod:`rotor_vib_node.solver.modal`; the Newmark kernels use the
     average alone).
