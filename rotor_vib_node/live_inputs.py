@@ -2,9 +2,9 @@
 
 Policy (documented in doc/node.md):
 
-* Between messages the node holds the latest value (zero-order hold); the engine ramps the spool
-  speed linearly from one frame to the next, so a step in the commanded speed becomes a ramp over
-  one publish period.
+* Between messages the node holds the latest value (zero-order hold); the spool speed goes from
+  where the simulation stands to the latest value evenly across the next tick (:class:`TickRamp`),
+  so a step in the commanded speed becomes a ramp over one publish period.
 * A value that is not finite, a negative spool speed, or one above ``MAX_SPEED_FACTOR`` x the rated
   speed is rejected (the previous value is kept) and counted; so is a message stamped before the
   previous one (out of order) while that stream is live; once a stream has gone stale the order
@@ -240,3 +240,40 @@ class LiveInputs:
             gravity = np.array([0.0, 0.0, -GRAVITY_M_S2]) if self.gravity else np.zeros(3)
             m = ManeuverState.from_body(omega, self.velocity_body, gravity_body=gravity)
         return Inputs(self.speed_rad_s, 0.0, m)
+
+
+@dataclass
+class TickRamp:
+    """The spool speed across one tick of the node: a ramp, not a step at the tick's start.
+
+    The node steps the simulation once per ``publish_period_s`` (a tick) from where it stands
+    (``t_start_s``, ``start_speed_rad_s``) to the tick's due time (``t_end_s``, simulated s), and
+    the executor delivers the messages between ticks. Held for the whole tick and ramped by the
+    engine across its first 1 ms frame, a new speed made the spool a staircase with one step a
+    tick (a 20 ms tick, a 100 Hz simulator: 20-45 ms plateaus joined by 1 ms ramps, the angular
+    acceleration 20-40x the flight's in bursts, and order tracks whose sweeps broke at the
+    plateaus). :meth:`inputs` spreads the change over the tick instead: the speed is continuous
+    and piecewise linear, one segment a tick, and reaches the latest accepted value at the tick's
+    end (about one publish period after it arrived, as before the simulation saw it at the tick's
+    start but only its first frame reached it).
+    """
+
+    start_speed_rad_s: float | None = None  # None: no tick begun (inputs pass through)
+    t_start_s: float = 0.0
+    t_end_s: float = 0.0
+
+    def begin(self, speed_rad_s: float, t_start_s: float, t_end_s: float) -> None:
+        """Start a tick: the simulation stands at ``t_start_s`` and ``speed_rad_s``."""
+        self.start_speed_rad_s = float(speed_rad_s)
+        self.t_start_s, self.t_end_s = float(t_start_s), float(t_end_s)
+
+    def inputs(self, latest: Inputs, t_s: float) -> Inputs:
+        """Return ``latest`` with the speed on the tick's ramp at simulated time ``t_s``.
+
+        Outside the tick (or before any) the latest speed itself.
+        """
+        s0, span = self.start_speed_rad_s, self.t_end_s - self.t_start_s
+        if s0 is None or span <= 0.0 or t_s >= self.t_end_s:
+            return latest
+        x = max(0.0, (t_s - self.t_start_s) / span)
+        return Inputs(s0 + (latest.speed_rad_s - s0) * x, latest.accel_rad_s2, latest.maneuver)

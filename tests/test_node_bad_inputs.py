@@ -60,6 +60,24 @@ class Probe:
             TwistStamped, 'aircraft/twist', qos_profile_sensor_data
         )
         self.clock = self.node.create_publisher(Clock, '/clock', 10)
+        self.sim_t = 100.0  # the simulator's clock (s) for a node with use_sim_time
+        self.sim_rpm = 12000.0  # the spool speed sent with it
+
+    def advance(self, until, timeout_s=30.0, step=0.005):
+        """Run the simulator's clock on (``step`` per round) until ``until()`` holds.
+
+        Each round publishes /clock and the spool speed ``sim_rpm``; False at the deadline.
+        """
+        end = time.monotonic() + timeout_s
+        while time.monotonic() < end:
+            if until():
+                return True
+            self.sim_t += step
+            sec = int(self.sim_t)
+            self.clock.publish(Clock(clock=Time(sec=sec, nanosec=int((self.sim_t - sec) * 1e9))))
+            self.speed.publish(Float64(data=self.sim_rpm))
+            self.spin(step)
+        return until()
 
     def spin(self, seconds):
         end = time.monotonic() + seconds
@@ -199,32 +217,14 @@ def test_stale_inputs_are_reported(ros_context):
 def test_clock_jumping_back_resets_the_state(ros_context):
     proc = start_process(node_cmd('-p', 'use_sim_time:=true'))
     probe = Probe(ros_context)
-    t = [100.0]
-
-    def advance(until, timeout_s=30.0, step=0.005):
-        """Run the simulator's clock on (``step`` per round) until ``until()`` holds.
-
-        False at the deadline.
-        """
-        end = time.monotonic() + timeout_s
-        while time.monotonic() < end:
-            if until():
-                return True
-            t[0] += step
-            sec = int(t[0])
-            probe.clock.publish(Clock(clock=Time(sec=sec, nanosec=int((t[0] - sec) * 1e9))))
-            probe.speed.publish(Float64(data=12000.0))
-            probe.spin(step)
-        return until()
-
     try:
         assert spin_until(probe.ex, lambda: 'rotor_vib_node' in probe.node.get_node_names(), 30.0)
-        assert advance(lambda: len(probe.batches) >= 3), 'no output under sim time'
+        assert probe.advance(lambda: len(probe.batches) >= 3), 'no output under sim time'
         stamp = probe.batches[-1].start_time_s
-        assert 100.0 < stamp < t[0]  # stamps follow /clock
-        t[0] -= 1.0  # the simulator rewinds
+        assert 100.0 < stamp < probe.sim_t  # stamps follow /clock
+        probe.sim_t -= 1.0  # the simulator rewinds
         probe.statuses.clear()
-        assert advance(
+        assert probe.advance(
             lambda: (
                 any(s.state_resets >= 1 for s in probe.statuses)
                 and 'clock jumped back' in probe.messages()
@@ -233,10 +233,11 @@ def test_clock_jumping_back_resets_the_state(ros_context):
         # a simulator that runs far ahead (2 s in one /clock step): the node computes at most 0.5 s
         # of backlog, skips the rest, counts it and leaves a gap in first_sample_index
         n = len(probe.batches)
-        assert advance(lambda: len(probe.batches) >= n + 3 and probe.statuses)  # running again
+        # running again
+        assert probe.advance(lambda: len(probe.batches) >= n + 3 and probe.statuses)
         before = last_index(probe)
         dropped_before = probe.statuses[-1].dropped_steps
-        t[0] += 2.0
+        probe.sim_t += 2.0
         probe.statuses.clear()
 
         def gap_marked():
@@ -246,16 +247,56 @@ def test_clock_jumping_back_resets_the_state(ros_context):
             ends = [b.first_sample_index + b.n_samples for b in probe.batches]
             return any(s0 not in ends for s0 in starts)
 
-        assert advance(
+        assert probe.advance(
             lambda: (
                 probe.statuses
                 and probe.statuses[-1].dropped_steps > dropped_before
                 and 'fell behind' in probe.messages()
             )
         ), probe.messages()
-        assert advance(gap_marked), 'no gap marked in first_sample_index'
+        assert probe.advance(gap_marked), 'no gap marked in first_sample_index'
         assert_finite_and_flowing(probe, before)
     finally:
         probe.close()
         code, _, err = stop_process(proc)
     assert code == 0 and 'Traceback' not in err, err
+
+
+def test_a_new_spool_speed_is_ramped_across_the_tick(ros_context):
+    """Over DDS, on /clock: a speed step reaches the rotor as a ramp over one publish period.
+
+    The node holds the latest speed between messages and steps a tick (20 ms) at a time; the
+    tick's speed goes from where the simulation stood to the new value evenly across the tick
+    (``live_inputs.TickRamp``), not within its first 1 ms frame (20x steeper: the spool a
+    staircase).
+    """
+    proc = start_process(node_cmd('-p', 'use_sim_time:=true'))
+    probe = Probe(ros_context)
+    try:
+        assert spin_until(probe.ex, lambda: 'rotor_vib_node' in probe.node.get_node_names(), 30.0)
+        at = 12000.0 * 2 * math.pi / 60
+
+        def settled():
+            b = probe.batches[-3:]
+            return len(b) == 3 and all(np.allclose(x.spool_speed_rad_s, at) for x in b)
+
+        assert probe.advance(settled, timeout_s=60.0), 'no steady output at 12000 rpm'
+        since = last_index(probe)
+        probe.sim_rpm = 13000.0
+        to = 13000.0 * 2 * math.pi / 60
+        assert probe.advance(
+            lambda: probe.batches[-1].spool_speed_rad_s[-1] == pytest.approx(to, rel=1e-9)
+        ), 'the new speed was not reached'
+        new = [b for b in probe.batches if b.first_sample_index >= since]
+        speeds = np.concatenate([b.spool_speed_rad_s for b in new]) * 60 / (2 * math.pi)
+        rate = 1.0 / new[0].sample_period_s
+        rise = np.diff(speeds)
+        assert rise.sum() == pytest.approx(1000.0, rel=1e-4)
+        # a 20 ms tick at 25 kHz: 2 rpm a sample; the step within a 1 ms frame: 40. A tick that
+        # comes late on a busy machine makes the next one shorter (steeper): a quarter of the
+        # frame's slope still tells the two apart
+        assert rise.max() < 0.25 * 1000.0 / (1e-3 * rate), rise.max()
+    finally:
+        probe.close()
+        code, _, err = stop_process(proc)
+    assert code == 0, err

@@ -8,6 +8,7 @@ import subprocess
 import sys
 
 from conftest import REPO
+import numpy as np
 import pytest
 from rotor_vib_node.errors import ConfigError
 from rotor_vib_node.node_setup import node_setup, node_simulation
@@ -58,3 +59,34 @@ def test_building_what_the_node_simulates_loads_no_rclpy():
                          timeout=300)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip().splitlines()[-1] == '[]'
+
+
+def test_a_new_speed_is_spread_over_the_tick_not_stepped_in_its_first_frame():
+    """``live_inputs.TickRamp`` with the node's simulation: the spool speed across one tick.
+
+    The node steps a publish period (20 ms) at a time with the latest speed; the engine ramps the
+    speed across each 1 ms frame towards what its input function returns at the frame's end.
+    Through the tick's ramp the output speed rises evenly across the tick (the whole step in its
+    first frame, as before, would be 20x steeper there) and ends on the new value.
+    """
+    from rotor_vib_node.live_inputs import TickRamp
+
+    rpm = 2 * 3.141592653589793 / 60
+    p = params()
+    ramp = TickRamp()
+    latest = [Inputs(12000 * rpm)]
+    sim = node_simulation(node_setup(p), p, lambda t: ramp.inputs(latest[0], t))
+    n = int(round(p.publish_period_s / sim.h))
+    speeds = [sim.run_steps(n)[0].spool_speed_rad_s]  # a first tick at 12000 rpm
+    latest[0] = Inputs(13000 * rpm)  # then a new speed arrives
+    t0 = sim.state.t
+    ramp.begin(sim.state.speed_rad_s, t0, t0 + n * sim.h)
+    speeds.append(sim.run_steps(n)[0].spool_speed_rad_s)
+    assert sim.state.speed_rad_s == pytest.approx(13000 * rpm, rel=1e-12)
+    ramp.begin(sim.state.speed_rad_s, sim.state.t, sim.state.t + n * sim.h)
+    speeds.append(sim.run_steps(n)[0].spool_speed_rad_s)  # held (and the filter's delay out)
+    rise = np.diff(np.concatenate(speeds)) / rpm  # rpm per output sample (filtered: delayed)
+    even = 1000.0 / (p.publish_period_s * sim.output_rate_hz)  # the tick's slope
+    assert rise.min() > -0.1 * even and rise.sum() == pytest.approx(1000.0, rel=1e-6)
+    assert rise.max() < 1.25 * even  # the filter's ripple at the corners on top at most
+    assert np.sum(rise > 0.5 * even) > 0.8 * p.publish_period_s * sim.output_rate_hz

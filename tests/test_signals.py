@@ -198,3 +198,33 @@ def test_peak_labels_do_not_overlap():
                 ax.texts[j].get_text(),
             )
     plt.close(fig)
+
+
+def test_a_sweep_that_arrives_in_steps_is_one_sweep():
+    """A live simulator's speed: each new value held for a block or two (the node's ticks).
+
+    The run-down through the resonance is still one sweep with its maximum there (it used to break
+    at every pause into pieces too short to count, the demo then finding no sweep in one flight of
+    five); a pause longer than ``pause_blocks`` ends the sweep.
+    """
+    fn, zeta = 15000.0, 0.05
+
+    def response(rpm):
+        r = rpm / fn
+        return 1.0 / np.sqrt((1 - r**2) ** 2 + (2 * zeta * r) ** 2)
+
+    rng = np.random.default_rng(3)
+    levels = np.linspace(30000, 12000, 90)
+    holds = rng.integers(1, 4, size=len(levels))  # each level for 1-3 blocks (pauses of 0-2)
+    speed = np.concatenate([np.full(50, 30000.0), np.repeat(levels, holds), np.full(50, 12000.0)])
+    found = sweep_maxima(speed, response(speed))
+    assert [m['direction'] for m in found] == ['run-down']
+    assert found[0]['speed_rpm'] == pytest.approx(fn, rel=0.02)
+    # the same levels held one block each, but for 10 blocks at the one nearest the resonance:
+    # that pause ends the sweep, which leaves the maximum at the end of one and the start of the
+    # next (neither counts); told that such a pause is part of a sweep, it is found again
+    at = int(np.argmin(np.abs(levels - fn)))
+    speed = np.repeat(levels, np.where(np.arange(len(levels)) == at, 10, 1))
+    assert sweep_maxima(speed, response(speed)) == []
+    found = sweep_maxima(speed, response(speed), pause_blocks=20)
+    assert len(found) == 1 and found[0]['speed_rpm'] == pytest.approx(fn, rel=0.02)

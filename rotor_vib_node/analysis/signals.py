@@ -204,26 +204,44 @@ def order_track(
     return np.array(speeds), {o: np.array(v) for o, v in amps.items()}
 
 
+def _bridge_pauses(sign: np.ndarray, max_len: int) -> np.ndarray:
+    """Return ``sign`` (-1, 0, 1 per step) with short pauses inside a sweep filled in.
+
+    A run of at most ``max_len`` zeros between two steps of the same sign takes that sign.
+    """
+    out = sign.copy()
+    nz = np.flatnonzero(sign)
+    for a, b in zip(nz[:-1], nz[1:]):
+        if 1 < b - a <= max_len + 1 and sign[a] == sign[b]:
+            out[a + 1: b] = sign[a]
+    return out
+
+
 def sweep_maxima(
     speed_rpm: np.ndarray,
     amplitude: np.ndarray,
     min_span_rpm: float = 1000.0,
     plateau_rpm: float = 1.0,
     prominence: float = 1.5,
+    pause_blocks: int = 3,
 ) -> list[dict]:
     """Return the largest amplitude inside each monotonic speed sweep of an order track.
 
     A sweep is a run-up or a run-down, in time order; the result is a list of {speed_rpm,
     amplitude, direction}. Sweeps are split where the speed turns or stays within ``plateau_rpm``
-    between blocks; a sweep counts if it spans ``min_span_rpm``, and its maximum if it is inside
-    the sweep (not at an end) and ``prominence`` x the sweep's median. Through a critical speed
-    that maximum is the resonance; with a nonlinear support it can also be the speed where the
-    response jumps down from a large-orbit branch.
+    between blocks for more than ``pause_blocks`` blocks (a shorter pause between two steps the
+    same way is part of the sweep: a speed that arrives in steps, as a live simulator's does, holds
+    for a block or two between them); a sweep counts if it spans ``min_span_rpm``, and its maximum
+    if it is inside the sweep (not at an end) and ``prominence`` x the sweep's median. Through a
+    critical speed that maximum is the resonance; with a nonlinear support it can also be the
+    speed where the response jumps down from a large-orbit branch.
     """
     speed_rpm = np.asarray(speed_rpm, dtype=float)
     amplitude = np.asarray(amplitude, dtype=float)
     step = np.diff(speed_rpm)
-    sign = np.where(step > plateau_rpm, 1, np.where(step < -plateau_rpm, -1, 0))
+    sign = _bridge_pauses(
+        np.where(step > plateau_rpm, 1, np.where(step < -plateau_rpm, -1, 0)), pause_blocks
+    )
     out, start = [], 0
     for i in range(1, len(sign) + 1):
         if i == len(sign) or sign[i] != sign[start]:

@@ -70,7 +70,7 @@ from std_msgs.msg import Float64, String
 from .diagnostics import DiagnosticsPublisher, node_health, WARN
 from ..errors import RotorVibError
 from ..formats import conversions as conv
-from ..live_inputs import LiveInputs
+from ..live_inputs import LiveInputs, TickRamp
 from ..node_setup import node_setup, node_simulation
 from ..params import DEFAULTS, NodeParams, validate_node_params
 from ..solver.preparation import Preparation
@@ -125,6 +125,7 @@ class RotorVibNode(Node):
             p.stale_timeout_s,
             speed_rad_s=spool_speed_rad_s(p.initial_speed_rpm, 'rpm', p.rated_speed_rad_s),
         )
+        self._ramp = TickRamp()  # the speed across a tick (live_inputs.TickRamp)
         self.counters = {
             'late_steps': 0,
             'dropped_steps': 0,
@@ -262,7 +263,7 @@ class RotorVibNode(Node):
             self.sim.faults = faults
 
     def _engine_inputs(self, t_sim: float):
-        return self.inputs.at(self._now_s())
+        return self._ramp.inputs(self.inputs.at(self._now_s()), t_sim)
 
     def _now_s(self) -> float:
         return self.get_clock().now().nanoseconds * 1e-9
@@ -282,6 +283,7 @@ class RotorVibNode(Node):
         else:
             self.sim.reset()
         self._origin = None
+        self._ramp = TickRamp()
         self._period = StatusPeriod(self.sim, time.monotonic())
 
     def _tick(self) -> None:
@@ -316,6 +318,7 @@ class RotorVibNode(Node):
         self.counters['late_steps'] += late_step_count(
             backlog, n, sim.h, self.params.publish_period_s
         )
+        self._ramp.begin(sim.state.speed_rad_s, sim.state.t, sim.state.t + n * sim.h)
         try:
             bb, db = sim.run_steps(n)
         except RotorVibError as err:
