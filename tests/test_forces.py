@@ -134,6 +134,48 @@ def test_sfd_is_finite_and_smooth_up_to_and_beyond_the_clearance():
     assert np.all(radial[es <= C] == 0.0) and np.all(radial[es > C] < 0.0)  # contact pushes back
 
 
+@pytest.mark.parametrize('cavitation', ['pi', 'full'])
+def test_the_kernels_damper_tangent_is_the_forces_derivative_at_any_eccentricity(cavitation):
+    """``kernel_force``'s position and velocity derivatives against central differences.
+
+    Of the documented :func:`sfd.sfd_force`, from near the centre through the knee (0.85) to the
+    ring in contact with the housing (``e > C``), at every direction of the eccentricity and of
+    the velocity. The position derivative used to be only the contact penalty's: on the
+    large-orbit branch the exponential engine's Newton then converged linearly.
+    """
+    params = sfd.SqueezeFilmDamper(C, 2 * R, L, MU, cavitation)
+    par = np.array([sfd.SqueezeFilmDamperKind().pack(params)])
+    none = np.zeros((1, 1))
+    k_c = params.contact_stiffness_N_m1_5
+    rng = np.random.default_rng(11)
+    for eps in [0.01, 0.3, 0.7, 0.84, 0.9, 0.99, 1.02, 1.1]:
+        for _ in range(6):
+            phi, chi = rng.uniform(0, 2 * math.pi, 2)
+            x, y = eps * C * math.cos(phi), eps * C * math.sin(phi)
+            speed = rng.uniform(0.02, 0.5)  # m/s: whirl of 100-2500 rad/s at C
+            vx, vy = speed * math.cos(chi), speed * math.sin(chi)
+            out = sfd.kernel_force(par, none, none, 0, x, y, vx, vy)
+            args = (R, L, C, MU, cavitation, k_c)
+            assert out[:2] == pytest.approx(sfd.sfd_force(x, y, vx, vy, *args), rel=1e-12)
+            K = np.array(out[2:6]).reshape(2, 2)
+            Cv = np.array(out[6:]).reshape(2, 2)
+            K_fd, C_fd = np.zeros((2, 2)), np.zeros((2, 2))
+            hq, hv = 1e-7 * C, 1e-7 * speed
+            for col in range(2):
+                dq = np.eye(2)[col]
+                plus = sfd.sfd_force(x + hq * dq[0], y + hq * dq[1], vx, vy, *args)
+                minus = sfd.sfd_force(x - hq * dq[0], y - hq * dq[1], vx, vy, *args)
+                K_fd[:, col] = (np.array(plus) - np.array(minus)) / (2 * hq)
+                plus = sfd.sfd_force(x, y, vx + hv * dq[0], vy + hv * dq[1], *args)
+                minus = sfd.sfd_force(x, y, vx - hv * dq[0], vy - hv * dq[1], *args)
+                C_fd[:, col] = (np.array(plus) - np.array(minus)) / (2 * hv)
+            where = f'eps {eps}, phi {phi:.2f}, velocity at {chi:.2f}'
+            np.testing.assert_allclose(K, K_fd, rtol=1e-5, atol=1e-5 * np.abs(K_fd).max(),
+                                       err_msg=where)
+            np.testing.assert_allclose(Cv, C_fd, rtol=1e-5, atol=1e-5 * np.abs(C_fd).max(),
+                                       err_msg=where)
+
+
 def test_hertz_sphere_on_flat_limit():
     """R_y -> R_x (alpha = 1): W = 4/3 E* sqrt(R_eq) delta^1.5 with 1/E* = 2 (1 - nu^2) / E."""
     E, nu, r = 2.06e11, 0.3, 0.005

@@ -45,12 +45,8 @@ def test_every_kind_is_dispatched_and_its_kernel_matches_its_reference():
             out = kernel.element_force(ek[i], ep, trig, eph, i, d[0], d[1], d_dot[0], d_dot[1])
             phase = system.phase_row(e, angles, psi, dpsi)
             np.testing.assert_allclose(eph[i], phase, rtol=1e-15)
-            F, t_pos = e.kind.reference_force(
-                e.params, d, d_dot, phase, 0.0, position_tangent=False
-            )
-            _, t_vel = e.kind.reference_force(
-                e.params, d, d_dot, phase, 1.0, position_tangent=False
-            )
+            F, t_pos = e.kind.reference_force(e.params, d, d_dot, phase, 0.0)
+            _, t_vel = e.kind.reference_force(e.params, d, d_dot, phase, 1.0)
             np.testing.assert_allclose(out[:2], F, rtol=1e-12, atol=1e-12 * np.abs(F).max())
             K = np.array(out[2:6]).reshape(2, 2)
             C = np.array(out[6:]).reshape(2, 2)

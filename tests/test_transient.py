@@ -33,9 +33,9 @@ def test_kernel_matches_the_documented_force_functions():
         v = rng.normal(size=model.n_dof) * 0.05
         cages = rng.uniform(0, 6.3, len(system.angle_ratios()))
         f1, t1 = system.nonlinear(q, v, cages, 3e4)
-        # the kernel's damper tangent is analytic in velocity and leaves out the film's position
-        # derivative
-        f2, t2 = system.nonlinear_reference(q, v, cages, 3e4, damper_position_tangent=False)
+        # the kernel's tangents (the damper's too, position and velocity) against central
+        # differences of the documented forces
+        f2, t2 = system.nonlinear_reference(q, v, cages, 3e4)
         np.testing.assert_allclose(f1, f2, rtol=1e-12, atol=1e-12 * np.abs(f2).max())
         np.testing.assert_allclose(t1, t2, rtol=1e-5, atol=1e-5 * np.abs(t2).max())
 

@@ -243,14 +243,12 @@ class RotorSystem:
         v: np.ndarray,
         cage_angles: np.ndarray,
         velocity_weight: float,
-        damper_position_tangent: bool = True,
         psi: float = 0.0,
         dpsi: float = 0.0,
     ):
         """Return the same as :meth:`nonlinear`, from each kind's documented ``reference_force``.
 
-        The reference the compiled kernel is tested against. ``damper_position_tangent=False``
-        leaves out the position derivatives the kernel leaves out (the film's).
+        The reference the compiled kernel is tested against.
         """
         f = np.zeros(self.n_dof)
         T = np.zeros((len(self.nl_dofs),) * 2)
@@ -262,9 +260,7 @@ class RotorSystem:
                 d -= q[list(e.b)]
                 d_dot -= v[list(e.b)]
             phase = self.phase_row(e, cage_angles, psi, dpsi)
-            F, t = e.kind.reference_force(
-                e.params, d, d_dot, phase, velocity_weight, damper_position_tangent
-            )
+            F, t = e.kind.reference_force(e.params, d, d_dot, phase, velocity_weight)
             ia = [pos[i] for i in e.a]
             f[a] -= F
             T[np.ix_(ia, ia)] -= t

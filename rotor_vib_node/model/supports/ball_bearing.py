@@ -650,9 +650,7 @@ class BallBearingKind(ElementKind):
         """Return the number of balls."""
         return params.n_balls
 
-    def reference_force(
-        self, params: BallBearing, d, d_dot, phase, velocity_weight, position_tangent=True
-    ):
+    def reference_force(self, params: BallBearing, d, d_dot, phase, velocity_weight):
         """Return :func:`hertz_force` (:func:`defect_force` with defects) and its exact tangent."""
         if params.defects:
             return defect_force(params, d, phase)

@@ -99,15 +99,11 @@ class ElementKind:
         d_dot: np.ndarray,
         phase: np.ndarray,
         velocity_weight: float,
-        position_tangent: bool = True,
     ) -> tuple[np.ndarray, np.ndarray]:
         """Return the force on a, ``F`` (2,), and its tangent (required).
 
         The tangent is ``dF/dd + velocity_weight dF/dd'`` (2, 2); ``phase`` is the element's row
         of the phase table (module docstring).
-
-        ``position_tangent=False`` leaves out the position derivatives the compiled kernel leaves
-        out (a kind whose kernel tangent is exact ignores it).
         """
         raise NotImplementedError
 

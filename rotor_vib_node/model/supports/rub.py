@@ -106,9 +106,7 @@ class RubKind(ElementKind):
         """Refuse: a rub is declared as a fault (``model.faults.rub``), not in a support."""
         raise NotImplementedError('a rub is declared as a fault, not in a support')
 
-    def reference_force(
-        self, params: Rub, d, d_dot, phase, velocity_weight, position_tangent=True
-    ):
+    def reference_force(self, params: Rub, d, d_dot, phase, velocity_weight):
         """Return :func:`rub_force` and its tangent by central differences (independent)."""
         F = rub_force(params, d, d_dot)
         T = np.zeros((2, 2))

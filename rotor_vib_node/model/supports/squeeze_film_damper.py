@@ -60,6 +60,7 @@ from ...validation import Fields
 EPS_KNEE = 0.85
 EPS_CAP = 0.95
 DEFAULT_CONTACT_STIFFNESS = 5.0e10  # N/m^1.5, ring-to-housing steel contact penalty
+FD_EPS = 1e-7  # the step in epsilon of the integrals' derivative (kernel_force): ~1e-7 relative
 
 
 def _psi(theta: float, eps: float) -> float:
@@ -250,18 +251,46 @@ def _film_integrals(vr, vt, eps, full):
 
 
 @njit(inline=True)
+def _film_i(vr, vt, eps, full):
+    """Return the integrals I1, I2, I3 of eq. (16) (:func:`_film_integrals` with their w powers)."""
+    j1, j2, j3 = _film_integrals(vr, vt, eps, full)
+    inv_sw = 1.0 / math.sqrt(1.0 - eps * eps)  # one division for w^-1.5, w^-2 and w^-2.5
+    inv_w = inv_sw * inv_sw
+    return j1 * inv_w * inv_w * inv_sw, j2 * inv_w * inv_w, j3 * inv_w * inv_sw
+
+
+@njit(inline=True)
 def kernel_force(par, trig, eph, e, x, y, vx, vy):
     """:func:`sfd_force` in scalar form with its derivatives.
 
-    The contract of ``base.kernel_force_signature``.
+    The contract of ``base.kernel_force_signature``. Both derivatives exact (to the rounding of
+    one finite difference in epsilon):
 
-    Velocity derivative, exact: in the frame along the eccentricity F = -s [[I1, I2], [I2, I3]] v,
-    and the film's ends move with v but the pressure vanishes there (the integrand carries the
-    factor ``v_r cos + v_t sin``, zero at the ends), so by Leibniz' rule dF/dv = -s U [[I1, I2],
-    [I2, I3]] U^T (U = [u_r u_t]). Position derivative: only the contact penalty's, ``-1.5 k_c
-    sqrt(e - C) u_r u_r^T``; the film's (about s I' v / C, 1e-3 of the mass term of the ring's
-    Newton matrix at whirl speeds of this rotor) is left out of the tangent, which only slows
-    Newton a little: the residual is exact.
+    Velocity: in the frame along the eccentricity ``F = -s [[I1, I2], [I2, I3]] (v_r, v_t)``
+    (``s = mu R L^3 / C^3``), and the film's ends move with v but the pressure vanishes there (the
+    integrand carries the factor ``v_r cos + v_t sin``, zero at the ends), so by Leibniz' rule
+    ``dF/dv = -s U [[I1, I2], [I2, I3]] U^T`` (``U = [u_r u_t]``).
+
+    Position, in polar coordinates: ``F = f_r u_r + f_t u_t`` with ``f_r, f_t`` functions of
+    ``e`` and of ``v_r = v.u_r``, ``v_t = v.u_t``, so with ``dx = u_r de + u_t e dphi``,
+    ``dF/dx = (dF/de) u_r^T + (dF/dphi) u_t^T / e``:
+
+    * ``dF/de = (df_r/de) u_r + (df_t/de) u_t``: the integrals' epsilon derivative at fixed film
+      ends (the ends are set by the velocity's direction in the eccentricity's frame, not by
+      epsilon), by a forward difference of :func:`_film_integrals` (with the knee's slope
+      ``d eps~/d eps = sech^2``), and the contact penalty's ``-1.5 k_c sqrt(e - C)`` on ``f_r``;
+    * ``dF/dphi`` at fixed Cartesian v: ``u_r' = u_t``, ``u_t' = -u_r``, ``v_r' = v_t``, ``v_t' =
+      -v_r``; the ends move with the frame, but (as above) the integrand vanishes there, so
+      ``dF/dphi = (-s (I1 v_t - I2 v_r) - f_t) u_r + (f_r - s (I2 v_t - I3 v_r)) u_t`` (``f_r``
+      with the penalty: it turns with the frame too). It vanishes at the centre (a centred
+      film's force does not depend on the direction of a zero eccentricity), so ``/ e`` is finite;
+      below ``1e-9 C`` it is left out.
+
+    The tangent used to leave the film's position derivative out (estimated at 1e-3 of the mass
+    term of a Newmark Newton matrix); on the large-orbit branch where the ring reaches the
+    housing (``e > C``: the demo's spool at 45000 rpm after the slam to full throttle) the
+    exponential engine's force Newton then converged linearly at a rate of 0.1-0.2, 7.5
+    iterations a step instead of 1-2, and the node fell behind real time.
     """
     R, L, C, mu, full, kc = (
         par[e, RADIUS],
@@ -282,26 +311,36 @@ def kernel_force(par, trig, eph, e, x, y, vx, vy):
     vt = vx * utx + vy * uty
     inv_c = 1.0 / C
     eps = e * inv_c
+    slope = 1.0  # d eps~ / d eps (the knee)
     if eps > EPS_KNEE:
         span = EPS_CAP - EPS_KNEE
-        eps = EPS_KNEE + span * math.tanh((eps - EPS_KNEE) / span)
-    j1, j2, j3 = _film_integrals(vr, vt, eps, full)
-    w = 1.0 - eps * eps
-    inv_sw = 1.0 / math.sqrt(w)  # one division for w^-1.5, w^-2 and w^-2.5
-    inv_w = inv_sw * inv_sw
-    i3 = j3 * inv_w * inv_sw
-    i2 = j2 * inv_w * inv_w
-    i1 = j1 * inv_w * inv_w * inv_sw
+        th = math.tanh((eps - EPS_KNEE) / span)
+        eps = EPS_KNEE + span * th
+        slope = 1.0 - th * th
+    i1, i2, i3 = _film_i(vr, vt, eps, full)
+    deps = FD_EPS
+    j1, j2, j3 = _film_i(vr, vt, eps + deps, full)
+    ds = slope * inv_c / deps  # d/de of the integrals, per their difference
     lc = L * inv_c
     scale = mu * R * lc * lc * lc
     fr = -scale * (i1 * vr + i2 * vt)
     ft = -scale * (i2 * vr + i3 * vt)
-    kp = 0.0
+    dfr = -scale * ((j1 - i1) * vr + (j2 - i2) * vt) * ds  # d f_r / de
+    dft = -scale * ((j2 - i2) * vr + (j3 - i3) * vt) * ds
     if e > C:
         d = e - C
         sd = math.sqrt(d)
         fr -= kc * d * sd
-        kp = 1.5 * kc * sd
+        dfr -= 1.5 * kc * sd
+    # dF/dphi / e (module doc); zero at the centre
+    gr = gt = 0.0
+    if e > 1e-9 * C:
+        r = 1.0 / e
+        gr = (-scale * (i1 * vt - i2 * vr) - ft) * r
+        gt = (fr - scale * (i2 * vt - i3 * vr)) * r
+    # dF/dx = (dfr u_r + dft u_t) u_r^T + (gr u_r + gt u_t) u_t^T
+    ax, ay = dfr * urx + dft * utx, dfr * ury + dft * uty
+    bx, by = gr * urx + gt * utx, gr * ury + gt * uty
     # dF/dv = -scale U I U^T, U = [[urx, utx], [ury, uty]]
     m11 = i1 * urx + i2 * utx
     m12 = i1 * ury + i2 * uty
@@ -311,14 +350,13 @@ def kernel_force(par, trig, eph, e, x, y, vx, vy):
     cxy = -scale * (urx * m12 + utx * m22)
     cyx = -scale * (ury * m11 + uty * m21)
     cyy = -scale * (ury * m12 + uty * m22)
-    kxy = -kp * urx * ury
     return (
         fr * urx + ft * utx,
         fr * ury + ft * uty,
-        -kp * urx * urx,
-        kxy,
-        kxy,
-        -kp * ury * ury,
+        ax * urx + bx * utx,
+        ax * ury + bx * uty,
+        ay * urx + by * utx,
+        ay * ury + by * uty,
         cxx,
         cxy,
         cyx,
@@ -354,7 +392,6 @@ class SqueezeFilmDamperKind(ElementKind):
         d_dot,
         phase,
         velocity_weight,
-        position_tangent=True,
     ):
         """:func:`sfd_force`; tangent by central differences.
 
@@ -374,8 +411,9 @@ class SqueezeFilmDamperKind(ElementKind):
         hq = 1e-7 * params.radial_clearance_m
         hv = max(1e-7 * params.radial_clearance_m * 1000.0, 1e-7 * (abs(vx) + abs(vy)))
         T = np.zeros((2, 2))
-        steps = [(0, hq, 1.0, False), (1, hq, 1.0, False)] if position_tangent else []
-        for col, h, w, velocity in steps + [
+        for col, h, w, velocity in [
+            (0, hq, 1.0, False),
+            (1, hq, 1.0, False),
             (0, hv, velocity_weight, True),
             (1, hv, velocity_weight, True),
         ]:
