@@ -344,8 +344,79 @@ def test_a_modal_batch_steps_each_rotor_as_the_engine_does(paper):
                                axis=1)[0]
         np.testing.assert_allclose(out[k], alone, rtol=0, atol=1e-12 * np.abs(alone).max())
         own = ModalEngine(paper, 2e-5, **tight)
+        # a batch steps at h throughout; from rest the rings come near their housings, where the
+        # engine's frames go to h / 2 (frame_level)
+        own.substep_near = math.inf
         st = own.initial_state(Inputs(s, 0.0, m))
         got = np.concatenate([own.advance(st, 50, lambda t: Inputs(s, 0.0, m))
                               for _ in range(20)])
         scale = np.abs(got[:, :8]).max()
         np.testing.assert_allclose(out[k, :, :8], got[:, :8], rtol=0, atol=2e-4 * scale)
+
+
+def _run_up_ring_radius(engine, step_s):
+    """Return the rings' largest radius (m) over the last 0.1 s of a fast run-up.
+
+    The flexible casings, from rest at 30000 rpm (the start's transient puts the rings on their
+    housings), held 0.3 s, then 15000 rpm/s to 45000 rpm and held to 1.4 s: the converged
+    solution leaves the housings at about 43000 rpm (the jump down of the damper's bistable
+    response) and runs at 164 / 134 um at 45000 rpm.
+    """
+    model = load_model(REPO / 'config' / 'gas_generator.yaml', 'flexible')
+
+    def inputs(t):
+        ramp = min(max(t - 0.3, 0.0), 1.0)
+        return Inputs((30000 + 15000 * ramp) * RPM, 15000 * RPM if 0.0 < ramp < 1.0 else 0.0)
+
+    sim = Simulation(model, inputs, 51200.0, step_s, engine=engine)
+    sim.run_steps(sim.steps_for(1.3))
+    b, _ = sim.run_steps(sim.steps_for(0.1))
+    return np.hypot(b.ring_xy_m[..., 0], b.ring_xy_m[..., 1]).max(axis=0), sim
+
+
+def test_the_modal_engine_takes_the_dampers_jump_where_the_converged_solution_does():
+    """Sub-stepped near the housing contact, the real-time step lands on the right branch.
+
+    At 19.53 us through the rings' contact with their housings (a penalty spring of a few
+    microseconds' dynamics) the exponential engine stayed on the housings, 236 um at 45000 rpm,
+    where the Newmark reference at 4.88 us (and at 9.77 and 2.44 us, and the exponential engine
+    at 9.77 and 4.88 us) jumps down to 164 um at 43000 rpm. Frames near a hard contact at h / 2
+    (``ModalEngine.frame_level``): within 1 % of the reference, and away from it at h again.
+    """
+    ref, _ = _run_up_ring_radius('reduced', 4.8828125e-6)
+    got, sim = _run_up_ring_radius('modal', MODAL_SENSOR_STEP_S)
+    assert sim.h == pytest.approx(1 / 51200)
+    assert ref.max() < 0.9e-3 * 0.2  # the reference is off the housings (0.2 mm clearance)
+    np.testing.assert_allclose(got, ref, rtol=0.01)
+    assert sim.engine.substepped_frames > 0  # it was sub-stepped on the housings
+    assert sim.engine.frame_level(sim.state) == 0  # and off them, 0.2 s after the jump, not
+
+
+def test_frames_near_a_hard_contact_go_to_half_the_step_and_stay_there_a_while(paper):
+    """``frame_level``: 1 from a frame starting beyond 0.9 of a damper's clearance, for 20 ms.
+
+    Each damper ring's displacement relative to ground (the paper's rigid casing) is what it
+    reads; a state earlier than the last trigger (a reset) does not inherit the hold.
+    """
+    from rotor_vib_node.solver.modal import SUBSTEP_HOLD_S, SUBSTEP_NEAR
+
+    e = ModalEngine(paper, 2e-5, output_index=np.arange(8))
+    st = e.initial_state(Inputs(20000 * RPM))
+    ring = [e.nl[i] for i in e.kargs.ed[[el.kind.key == 'squeeze_film_damper'
+                                         for el in e.system.elements], :2].ravel()]
+    clearance = paper.definition.supports[0].element('squeeze_film_damper').radial_clearance_m
+    assert e.frame_level(st) == 0
+    st.q[ring[2]], st.q[ring[3]] = 0.6 * clearance, -0.6 * clearance  # the right ring: 0.85 C
+    assert SUBSTEP_NEAR > math.hypot(0.6, 0.6) and e.frame_level(st) == 0
+    st.q[ring[3]] = -0.7 * clearance  # 0.92 C
+    assert e.frame_level(st) == 1
+    st.q[:] = 0.0
+    st.t += 0.5 * SUBSTEP_HOLD_S
+    assert e.frame_level(st) == 1  # held
+    st.t += 0.6 * SUBSTEP_HOLD_S
+    assert e.frame_level(st) == 0
+    st.q[ring[0]] = 0.95 * clearance  # the left ring
+    assert e.frame_level(st) == 1
+    st.q[:] = 0.0
+    st.t -= 0.01
+    assert e.frame_level(st) == 0  # went back in time

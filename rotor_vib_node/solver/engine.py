@@ -103,6 +103,7 @@ class Engine(Stepper):
         self._F1 = np.zeros(self.n)
         self.iterations = 0
         self.halvings = 0
+        self.substepped_frames = 0  # frames stepped at h / 2 (frame_level)
         self.factorings = 0  # the modal kernel's iteration matrices (the Newmark one: not counted)
         if max_speed_rad_s:
             self.prepare(max_speed_rad_s)
@@ -348,20 +349,35 @@ class Engine(Stepper):
         st.speed_rad_s = speed0 + (speed1 - speed0) * done / n_steps
         return code
 
+    def frame_level(self, st: RotorState) -> int:
+        """Return the level a frame starting at ``st`` is stepped at: ``h / 2^level`` (0: ``h``).
+
+        The Newmark engines step every frame at ``h``; the exponential engine sub-steps frames
+        near a hard contact (:meth:`~rotor_vib_node.solver.modal.ModalEngine.frame_level`).
+        """
+        return 0
+
     def advance(self, st: RotorState, n_steps: int, inputs: InputFn) -> np.ndarray:
         """Advance ``st`` (in place) by ``n_steps`` steps; returns (n_steps, n_out + 2).
 
-        Columns: the outputs, the speed, the spin angle.
+        Columns: the outputs, the speed, the spin angle. A frame :meth:`frame_level` puts at
+        level ``L`` runs ``2^L n_steps`` steps of ``h / 2^L`` and returns every ``2^L``-th row
+        (the same instants); a step that fails is retried halved further, up to
+        ``max_halvings`` more levels.
         """
         t_end = st.t + n_steps * self.h
         end = inputs(t_end)
         self._maneuver(end)
+        base = self.frame_level(st)
+        per = 2**base  # kernel steps per output row
+        n_kernel, h = n_steps * per, self.h / per
         out = np.empty((n_steps, self.n_outputs + 2))
+        rows = out if base == 0 else np.empty((n_kernel, out.shape[1]))
         stats = np.zeros(3, dtype=np.int64)  # iterations, most in a step, factorings
         speed_start = st.speed_rad_s
         done = 0
-        while done < n_steps:
-            s0 = speed_start + (end.speed_rad_s - speed_start) * done / n_steps
+        while done < n_kernel:
+            s0 = speed_start + (end.speed_rad_s - speed_start) * done / n_kernel
             s1 = end.speed_rad_s
             backup = (
                 st.q.copy(),
@@ -373,22 +389,19 @@ class Engine(Stepper):
                 st.speed_rad_s,
                 None if st.history is None else st.history.copy(),
             )
-            code = self._kernel(st, n_steps - done, self.h, 0, s0, s1, out[done:], stats)
+            code = self._kernel(st, n_kernel - done, h, base, s0, s1, rows[done:], stats)
             if code == 0:
-                done = n_steps
                 break
             done += code - 1
             # retry the failed step with halved steps
-            s_a = speed_start + (end.speed_rad_s - speed_start) * done / n_steps
-            s_b = speed_start + (end.speed_rad_s - speed_start) * (done + 1) / n_steps
+            s_a = speed_start + (end.speed_rad_s - speed_start) * done / n_kernel
+            s_b = speed_start + (end.speed_rad_s - speed_start) * (done + 1) / n_kernel
             ok = False
-            for level in range(1, self.settings.max_halvings + 1):
+            for level in range(base + 1, base + self.settings.max_halvings + 1):
                 trial = st.copy()
-                sub = np.empty((2**level, out.shape[1]))
-                if (
-                    self._kernel(trial, 2**level, self.h / 2**level, level, s_a, s_b, sub, stats)
-                    == 0
-                ):
+                k = 2**(level - base)
+                sub = np.empty((k, out.shape[1]))
+                if self._kernel(trial, k, self.h / 2**level, level, s_a, s_b, sub, stats) == 0:
                     st.q, st.v, st.a, st.history = trial.q, trial.v, trial.a, trial.history
                     st.spin_angle_rad, st.cage_angles_rad, st.t, st.speed_rad_s = (
                         trial.spin_angle_rad,
@@ -396,8 +409,8 @@ class Engine(Stepper):
                         trial.t,
                         trial.speed_rad_s,
                     )
-                    out[done] = sub[-1]
-                    self.halvings += level
+                    rows[done] = sub[-1]
+                    self.halvings += level - base
                     done += 1
                     ok = True
                     break
@@ -409,6 +422,9 @@ class Engine(Stepper):
                     f'the compiled step did not converge at t = {st.t:.6f} s even with the step '
                     f'halved {self.settings.max_halvings} times'
                 )
+        if base:
+            out[:] = rows[per - 1::per]
+            self.substepped_frames += 1
         st.steps += n_steps
         st.iterations_last = int(stats[1])
         self.iterations += int(stats[0])

@@ -71,6 +71,25 @@ step's influence on the crack's DOFs is left out of the condensation: a ball's l
 bearing's DOFs); the modes then take the converged forces. Per step: the modal update (``r``
 complex multiplications), one ``2m x r`` projection, one ``r x m``, the outputs' rows.
 
+**Hard contacts.** A damper ring on its housing (and a rub on its stator) is a penalty spring of
+``k_c = 5e10 N/m^1.5`` (``squeeze_film_damper``): a contact whose dynamics take a few
+microseconds (about 7 kHz against the ring's mass at the demo's 20-30 um penetration). The held
+loads' quadratic is third order in ``h`` only while the force is smooth on the step's scale; at
+19.53 us through such a contact the Newton needs 7-8 iterations a step and, measured on a
+run-up from 30000 to 45000 rpm on the flexible casings, the engine drifts off the converged
+solution from 35000 rpm and stays on the housings at 45000 rpm (236 um) where the Newmark
+reference at 9.77, 4.88 and 2.44 us and this engine at 9.77 and 4.88 us all jump down to 164
+um at about 43000 rpm: a wrong branch of the damper's bistable response, not a few per cent. At
+h / 2 it follows the reference (the jump within 0.1 um, 1.2-1.7 iterations a step, faster than
+at h there). So a frame that starts with any element's relative displacement beyond
+``SUBSTEP_NEAR`` (0.9) of the clearance its kind reports (``ElementKind.contact_clearance``) runs
+at h / 2, and so does every frame for ``SUBSTEP_HOLD_S`` (20 ms) after: an orbit off the centre
+shows its far side at some frame start within a few frames (a 1 ms frame is 0.75 of a
+revolution at 45000 rpm), and the hold keeps the frames between (``Engine.advance``: ``2 n``
+steps of h / 2, every second row returned: the same instants). The modes at h / 2 are those at
+h with the step's weights and influence matrices (:func:`modes_at_step`), prepared with them. A
+:class:`ModalBatch` steps at h throughout.
+
 **On the speed grid.** The modes depend on the spin speed (``Omega G``): they are prepared on a
 geometric grid of 1 % steps (``ModalEngine.grid_step_rel``; at a steady speed at exactly it), and
 what the prepared modes lack (the speed's offset from the grid point times ``G``, at most 0.5 % of
@@ -109,6 +128,11 @@ MODAL_SENSOR_STEP_S = 19.6e-6
 # 3 x BPFO by 0.2 % (51.2 kHz: -1.1 -> -1.3 %, 25.6 kHz: -2.6 -> -2.8 %), the orbit metrics by
 # less than 0.01 %, and takes 1.0 iterations a step at 20 us instead of 2.1 (1.2 at 3e-7)
 MODAL_QTOL = 1e-6
+# a frame that starts with a hard contact (a damper ring on its housing, a rub) beyond this part
+# of its clearance runs at h / 2, and so does every frame for SUBSTEP_HOLD_S after (module
+# docstring, "Hard contacts")
+SUBSTEP_NEAR = 0.9
+SUBSTEP_HOLD_S = 0.02
 E_CUTOFF_HZ = 8000.0  # the missing linear terms act on the modes up to here (missing_terms)
 PHI_SERIES = 0.5  # |lambda h| below which the phi functions are summed as series
 MAX_CONDITION = 1e10  # of the eigenvector matrix: above, the modes are refused
@@ -171,13 +195,13 @@ def split_stiffness(n: int, nl: np.ndarray, ed: np.ndarray, ks: np.ndarray) -> n
     return Ks
 
 
-def prepare_modes(M, D, K, h, nl, out_rows, acc_rows, ks, m_newton=0) -> Modes:
-    """Return the :class:`~.modalkernel.Modes` of ``M q'' + D q' + K q`` at step ``h``.
+def modal_basis(M, D, K) -> tuple:
+    """Return the modes of ``M q'' + D q' + K q``: ``(lam, V, W, keep, w, Minv)`` (module doc).
 
-    ``K`` includes the split springs (module docstring); a displacement output that reads one of
-    the first ``m_newton`` compact DOFs (``nl``: the Newton's) is taken from the Newton, the others
-    are projected from the modes. Raises ValueError if the eigenvectors
-    are too ill-conditioned to carry the state (a near-defective system).
+    ``lam, V`` the state matrix's eigenvalues and eigenvectors, ``W = V^-1``, ``keep`` one of
+    each conjugate pair (slowest first), ``w`` their weights (2 for a pair, 1 for a real one).
+    What :func:`prepare_modes` needs at any step. Raises ValueError if the eigenvectors are too
+    ill-conditioned to carry the state (a near-defective system).
     """
     n = M.shape[0]
     Minv = scipy.linalg.inv(M)
@@ -196,28 +220,25 @@ def prepare_modes(M, D, K, h, nl, out_rows, acc_rows, ks, m_newton=0) -> Modes:
     w = np.where(lam[keep].imag > 0.0, 2.0, 1.0)
     if int(round(w.sum())) != 2 * n:
         raise ValueError('the modes do not come in conjugate pairs')
-    lam = lam[keep]
-    cm, c0, c1 = load_weights(lam, h)
+    return lam[keep], V, W, keep, w, Minv
+
+
+def prepare_modes(M, D, K, h, nl, out_rows, acc_rows, ks, m_newton=0) -> Modes:
+    """Return the :class:`~.modalkernel.Modes` of ``M q'' + D q' + K q`` at step ``h``.
+
+    ``K`` includes the split springs (module docstring); a displacement output that reads one of
+    the first ``m_newton`` compact DOFs (``nl``: the Newton's) is taken from the Newton, the others
+    are projected from the modes (the step enters only :func:`_step_fields`: the same modes at
+    another step, :func:`modes_at_step`). Raises ValueError if the eigenvectors are too
+    ill-conditioned to carry the state.
+    """
+    n = M.shape[0]
+    lam, V, W, keep, w, Minv = modal_basis(M, D, K)
     Bm = W[keep, n:] @ Minv
     Vq = V[:n, keep] * w  # (n, r): q = Re(Vq z)
     Vv = V[n:, keep] * w
     BmP = Bm[:, nl]
-    Hu = np.real(Vq[nl] @ (c1[:, None] * BmP))
-    Hv = np.real(Vv[nl] @ (c1[:, None] * BmP))
-    wa, wb = moment_weights(lam, h)
-    Ga = np.real(Vq[nl] @ ((wa - c1)[:, None] * BmP))  # a load's mean, less the end load's Hu
-    Gva = np.real(Vv[nl] @ ((wa - c1)[:, None] * BmP))
-    Gb = np.real(Vq[nl] @ (wb[:, None] * BmP))
-    Gvb = np.real(Vv[nl] @ (wb[:, None] * BmP))
     Vb = np.vstack([Vq[nl], Vv[nl]])
-
-    def c(x):
-        return np.ascontiguousarray(x)
-
-    def split(X):  # (rows, r) -> its transpose's real and imaginary parts
-        return c(X.T.real), c(X.T.imag)
-
-    e = np.exp(lam * h)
     oj = np.full(len(out_rows), -1, dtype=np.int64)
     for i, row in enumerate(out_rows):
         hit = np.flatnonzero(row)
@@ -225,14 +246,57 @@ def prepare_modes(M, D, K, h, nl, out_rows, acc_rows, ks, m_newton=0) -> Modes:
             where = np.flatnonzero(nl[:m_newton] == hit[0])
             oj[i] = where[0] if len(where) else -1
     op = np.flatnonzero(oj < 0).astype(np.int64)
-    return Modes(c(lam.real), c(lam.imag), c(e.real), c(e.imag), c(cm.real), c(cm.imag),
-                 c(c0.real), c(c0.imag),
-                 c(c1.real), c(c1.imag), c(wa.real), c(wa.imag), c(wb.real), c(wb.imag),
-                 c(W[keep, :n]), c(W[keep, n:]), c(Bm),
-                 *split(BmP), *split(Vb), c(Hu.T), c(Hv.T), c(Ga.T), c(Gva.T), c(Gb.T),
-                 c(Gvb.T), *split(Vq), *split(Vv),
-                 *split(out_rows[op] @ Vq), op, oj, *split(acc_rows @ Vv),
-                 c(np.asarray(ks, dtype=float)))
+    z = np.zeros(0)
+    steps = _step_fields(lam, BmP, Vq[nl], Vv[nl], h)
+    return Modes(_c(lam.real), _c(lam.imag), *([z] * 12),
+                 _c(W[keep, :n]), _c(W[keep, n:]), _c(Bm),
+                 *_split(BmP), *_split(Vb), *([z] * 6), *_split(Vq), *_split(Vv),
+                 *_split(out_rows[op] @ Vq), op, oj, *_split(acc_rows @ Vv),
+                 _c(np.asarray(ks, dtype=float)))._replace(**steps)
+
+
+def _c(x: np.ndarray) -> np.ndarray:
+    """Return ``x`` C-contiguous (the kernel's layout)."""
+    return np.ascontiguousarray(x)
+
+
+def _split(X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Return the real and imaginary parts of ``X.T``: (rows, r) -> (r, rows), mode by mode."""
+    return _c(X.T.real), _c(X.T.imag)
+
+
+def _step_fields(lam, BmP, VqP, VvP, h: float) -> dict:
+    """Return the fields of :class:`~.modalkernel.Modes` that depend on the step ``h``.
+
+    ``lam`` (r,) the kept eigenvalues, ``BmP`` (r, m) their loads per unit force on the compact
+    DOFs, ``VqP``, ``VvP`` (m, r) the compact DOFs' displacement and velocity per mode: the
+    propagator ``exp(lambda h)``, the load weights (:func:`load_weights`,
+    :func:`moment_weights`) and the contact DOFs' influence matrices (module docstring).
+    """
+    cm, c0, c1 = load_weights(lam, h)
+    wa, wb = moment_weights(lam, h)
+    e = np.exp(lam * h)
+
+    def influence(V, weight):  # (m, m), transposed
+        return _c(np.real(V @ (weight[:, None] * BmP)).T)
+
+    out = {}
+    for name, x in (('e', e), ('cm', cm), ('c0', c0), ('c1', c1), ('wa', wa), ('wb', wb)):
+        out[name + 'r'], out[name + 'i'] = _c(x.real), _c(x.imag)
+    out.update(HuT=influence(VqP, c1), HvT=influence(VvP, c1),
+               # a load's mean, less the end load's Hu
+               GaT=influence(VqP, wa - c1), GvaT=influence(VvP, wa - c1),
+               GbT=influence(VqP, wb), GvbT=influence(VvP, wb))
+    return out
+
+
+def modes_at_step(modes: Modes, h: float) -> Modes:
+    """Return ``modes`` (of any step) at the step ``h``: the same modes, their step's fields."""
+    m = modes.BPr.shape[0]
+    Vb = (modes.Vbr + 1j * modes.Vbi).T  # (2 m, r)
+    steps = _step_fields(modes.lr + 1j * modes.li, (modes.BPr + 1j * modes.BPi).T, Vb[:m],
+                         Vb[m:], h)
+    return modes._replace(**steps)
 
 
 def missing_terms(modes: Modes, D_E: np.ndarray, K_E: np.ndarray, r_E: int) -> np.ndarray:
@@ -278,6 +342,7 @@ class ModalEngine(Engine):
     """
 
     grid_step_rel = 0.01  # the modes' speed grid: the offset (0.5 % at most) is a missing term
+    substep_near = SUBSTEP_NEAR  # frame_level's threshold (math.inf: never sub-step)
     e_cutoff_hz = E_CUTOFF_HZ  # the modes the missing terms act on (missing_terms)
 
     def __init__(self, model, h, options=None, max_speed_rad_s=None, **fields_):
@@ -293,6 +358,8 @@ class ModalEngine(Engine):
         self.ks = np.array([el.kind.linear_stiffness_N_m(el.params)
                             for el in self.system.elements], dtype=float)
         self.K_split = split_stiffness(self.n, self.nl, ed, self.ks)
+        self._contact_table = None  # (element revision, _contacts())
+        self._near_t = -math.inf  # when a frame last started near a hard contact (frame_level)
         if max_speed_rad_s:
             self.prepare(max_speed_rad_s)
 
@@ -303,6 +370,64 @@ class ModalEngine(Engine):
                                        self._K_jac + self.K_split, self.h / 2**level, self.nl,
                                        self.out_rows, self.acc_rows, self.ks,
                                        self._m_newton))
+
+    def factors(self, speed_rad_s: float, level: int = 0):
+        """Return the modes at the grid speed nearest ``speed_rad_s``, step h / 2^level (cached).
+
+        ``Engine.factors``; where the rotor has a hard contact the modes at ``h / 2``
+        (:meth:`frame_level`) are prepared with those at ``h``: the same modes, the step's
+        weights and influence matrices (:func:`modes_at_step`; 1 ms against 5 for the modes).
+        """
+        index = self.grid_index(speed_rad_s)
+        f = self._factors.get((index, level))
+        if f is None:
+            base = self._factors.get((index, 0))
+            if base is None:
+                base = self._factors[index, 0] = self.factors_at(self.grid_speed(index))
+            for k in {level} | ({1} if self._contacts()[3].size else set()):
+                if (index, k) not in self._factors:
+                    self._factors[index, k] = tuple(modes_at_step(Modes(*base), self.h / 2**k))
+            f = self._factors[index, level]
+        return f
+
+    def _contacts(self) -> tuple:
+        """Return the hard contacts' (a DOFs, b DOFs, offsets, clearances) in the stepped vector.
+
+        a, b (k, 2) int indices of ``q`` (b: ``-1`` for ground, which reads the zero appended
+        by :meth:`frame_level`), offsets (k, 2) and clearances (k,) m: of every element whose
+        kind reports a ``contact_clearance`` (``ElementKind``), rebuilt when a fault changed an
+        element's parameters.
+        """
+        revision = self.system.element_revision
+        if self._contact_table is None or self._contact_table[0] != revision:
+            ed, nl = self.kargs.ed, self.nl
+            rows = []
+            for e, el in enumerate(self.system.elements):
+                c = el.kind.contact_clearance(el.params)
+                if c is not None:
+                    b = [nl[ed[e, 2]], nl[ed[e, 3]]] if ed[e, 2] >= 0 else [-1, -1]
+                    rows.append(([nl[ed[e, 0]], nl[ed[e, 1]]], b, c[1:], c[0]))
+            a, b, off, gap = (np.array([r[i] for r in rows], dtype=t).reshape(shape)
+                              for i, t, shape in ((0, int, (-1, 2)), (1, int, (-1, 2)),
+                                                  (2, float, (-1, 2)), (3, float, (-1,))))
+            self._contact_table = (revision, (a, b, off, gap))
+        return self._contact_table[1]
+
+    def frame_level(self, st: RotorState) -> int:
+        """Return 1 (the frame at ``h / 2``) near a hard contact, else 0 (``Engine``'s).
+
+        Near: a frame that starts with a contact's relative displacement beyond
+        ``substep_near`` (``SUBSTEP_NEAR``) of its clearance, and every frame for
+        ``SUBSTEP_HOLD_S`` after (module docstring, "Hard contacts").
+        """
+        a, b, off, gap = self._contacts()
+        if gap.size:
+            q = np.append(st.q, 0.0)
+            d = q[a] - q[b] - off
+            if float(np.max(np.hypot(d[:, 0], d[:, 1]) / gap)) > self.substep_near:
+                self._near_t = st.t
+        # (a state that went back in time, a reset, does not inherit the hold)
+        return 1 if 0.0 <= st.t - self._near_t <= SUBSTEP_HOLD_S else 0
 
     def prepare(self, max_speed_rad_s: float) -> int:
         """Prepare the modes of the speed grid up to ``max_speed_rad_s`` (``Engine.prepare``)."""
@@ -376,7 +501,8 @@ class ModalBatch(Batch):
 
     :func:`~.modalkernel.run_modal_batch` (numba threads): as :class:`~.engine.Batch`, with each
     rotor's modes prepared at exactly its speed (so only a maneuver leaves terms they lack), its
-    contact forces' and Newton's history.
+    contact forces' and Newton's history; at h throughout (no sub-stepping near a hard contact,
+    module docstring).
     """
 
     def __init__(self, engine: ModalEngine, speeds_rad_s, maneuver=None):

@@ -66,6 +66,7 @@ class RotorSystem:
             PlacedElement(kind, params, -1, tuple(int(i) for i in dofs), None, None)
             for kind, params, dofs in fault_elements
         ]
+        self.element_revision = 0  # counts set_element_params (an engine's tables of elements)
         C_lin_support = np.zeros_like(model.M)
         for k, sup in enumerate(model.definition.supports):
             if not any(e.kind.replaces_support_damping for e in sup.elements):
@@ -157,6 +158,7 @@ class RotorSystem:
         """
         e = self.elements[index]
         self.elements[index] = replace(e, params=params)
+        self.element_revision += 1
         ep = self.kernel_args.ep
         row = e.kind.pack(params)
         ep[index, :] = 0.0

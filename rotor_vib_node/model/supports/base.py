@@ -15,6 +15,8 @@ in ``KINDS`` of ``__init__.py``. The subclass owns:
 * the linearisation the linear analyses use: ``linear_stiffness_N_m(params)``, and whether the
   element takes over the support's linear ring damping in the transient model
   (``replaces_support_damping``);
+* ``contact_clearance(params)``: the hard one-sided contact it closes, if any (where the
+  exponential engine sub-steps);
 * ``reference_force(params, d, d_dot, phase, velocity_weight)``: the documented force and its
   tangent, the reference the compiled kernel is tested against (``phase``: the element's row of
   the phase table below);
@@ -91,6 +93,17 @@ class ElementKind:
     def rolling_elements(self, params) -> int:
         """How many equally spaced rolling elements share the rotating angle (0: none)."""
         return 0
+
+    def contact_clearance(self, params) -> tuple[float, float, float] | None:
+        """Return the hard one-sided contact the element closes, or None (the default: none).
+
+        ``(clearance_m, offset_x_m, offset_y_m)``: the contact closes where the relative
+        displacement's distance from the offset reaches the clearance (a damper ring on its
+        housing, a rotor on its stator). Such a contact's force rises over a few microseconds;
+        the exponential engine steps frames near it at half its step
+        (:meth:`rotor_vib_node.solver.modal.ModalEngine.frame_level`).
+        """
+        return None
 
     def reference_force(
         self,

@@ -252,7 +252,7 @@ def _film_integrals(vr, vt, eps, full):
 
 @njit(inline=True)
 def _film_i(vr, vt, eps, full):
-    """Return the integrals I1, I2, I3 of eq. (16) (:func:`_film_integrals` with their w powers)."""
+    """Return the integrals I1, I2, I3 of eq. (16): :func:`_film_integrals` with their w powers."""
     j1, j2, j3 = _film_integrals(vr, vt, eps, full)
     inv_sw = 1.0 / math.sqrt(1.0 - eps * eps)  # one division for w^-1.5, w^-2 and w^-2.5
     inv_w = inv_sw * inv_sw
@@ -384,6 +384,10 @@ class SqueezeFilmDamperKind(ElementKind):
         )
         f.done()
         return out
+
+    def contact_clearance(self, params: SqueezeFilmDamper) -> tuple[float, float, float]:
+        """Return the ring's housing: the film's radial clearance about the centre."""
+        return params.radial_clearance_m, 0.0, 0.0
 
     def reference_force(
         self,
