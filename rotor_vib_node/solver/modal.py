@@ -71,7 +71,7 @@ step's influence on the crack's DOFs is left out of the condensation: a ball's l
 bearing's DOFs); the modes then take the converged forces. Per step: the modal update (``r``
 complex multiplications), one ``2m x r`` projection, one ``r x m``, the outputs' rows.
 
-**Hard contacts.** A damper ring on its housing (and a rub on its stator) is a penalty spring of
+**Hard contacts.** A damper ring on its housing is a penalty spring of
 ``k_c = 5e10 N/m^1.5`` (``squeeze_film_damper``): a contact whose dynamics take a few
 microseconds (about 7 kHz against the ring's mass at the demo's 20-30 um penetration). The held
 loads' quadratic is third order in ``h`` only while the force is smooth on the step's scale; at
@@ -128,7 +128,7 @@ MODAL_SENSOR_STEP_S = 19.6e-6
 # 3 x BPFO by 0.2 % (51.2 kHz: -1.1 -> -1.3 %, 25.6 kHz: -2.6 -> -2.8 %), the orbit metrics by
 # less than 0.01 %, and takes 1.0 iterations a step at 20 us instead of 2.1 (1.2 at 3e-7)
 MODAL_QTOL = 1e-6
-# a frame that starts with a hard contact (a damper ring on its housing, a rub) beyond this part
+# a frame that starts with a hard contact (a damper ring on its housing) beyond this part
 # of its clearance runs at h / 2, and so does every frame for SUBSTEP_HOLD_S after (module
 # docstring, "Hard contacts")
 SUBSTEP_NEAR = 0.9

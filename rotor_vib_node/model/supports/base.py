@@ -16,7 +16,7 @@ in ``KINDS`` of ``__init__.py``. The subclass owns:
   element takes over the support's linear ring damping in the transient model
   (``replaces_support_damping``);
 * ``contact_clearance(params)``: the hard one-sided contact it closes, if any (where the
-  exponential engine sub-steps);
+  exponential engine steps at half its step);
 * ``reference_force(params, d, d_dot, phase, velocity_weight)``: the documented force and its
   tangent, the reference the compiled kernel is tested against (``phase``: the element's row of
   the phase table below);
@@ -98,10 +98,13 @@ class ElementKind:
         """Return the hard one-sided contact the element closes, or None (the default: none).
 
         ``(clearance_m, offset_x_m, offset_y_m)``: the contact closes where the relative
-        displacement's distance from the offset reaches the clearance (a damper ring on its
-        housing, a rotor on its stator). Such a contact's force rises over a few microseconds;
-        the exponential engine steps frames near it at half its step
-        (:meth:`rotor_vib_node.solver.modal.ModalEngine.frame_level`).
+        displacement's distance from the offset reaches the clearance. Hard: its force rises over
+        a few microseconds, faster than the exponential engine's step resolves (a damper ring on
+        its housing: ``5e10 N/m^1.5`` against 0.2 kg, about 7 kHz), so that engine steps frames
+        near it at half its step (:meth:`rotor_vib_node.solver.modal.ModalEngine.frame_level`).
+        Not a rub: its ``5e7 N/m`` against a shaft station's kilograms rings at well under
+        1 kHz, resolved at the step (the rub's fault case against the Newmark reference,
+        ``tests/test_modal.py``).
         """
         return None
 

@@ -106,12 +106,6 @@ class RubKind(ElementKind):
         """Refuse: a rub is declared as a fault (``model.faults.rub``), not in a support."""
         raise NotImplementedError('a rub is declared as a fault, not in a support')
 
-    def contact_clearance(self, params: Rub) -> tuple[float, float, float] | None:
-        """Return the stator about its offset, where the rub touches; None: inactive."""
-        if params.stiffness_N_m <= 0.0:
-            return None
-        return params.clearance_m, params.offset_m[0], params.offset_m[1]
-
     def reference_force(self, params: Rub, d, d_dot, phase, velocity_weight):
         """Return :func:`rub_force` and its tangent by central differences (independent)."""
         F = rub_force(params, d, d_dot)
