@@ -384,19 +384,19 @@ class ModalEngine(Engine):
             base = self._factors.get((index, 0))
             if base is None:
                 base = self._factors[index, 0] = self.factors_at(self.grid_speed(index))
-            for k in {level} | ({1} if self._contacts()[3].size else set()):
+            for k in {level} | ({1} if self._contacts() else set()):
                 if (index, k) not in self._factors:
                     self._factors[index, k] = tuple(modes_at_step(Modes(*base), self.h / 2**k))
             f = self._factors[index, level]
         return f
 
-    def _contacts(self) -> tuple:
-        """Return the hard contacts' (a DOFs, b DOFs, offsets, clearances) in the stepped vector.
+    def _contacts(self) -> list:
+        """Return the hard contacts: ``(ax, ay, bx, by, offset_x_m, offset_y_m, 1 / clearance)``.
 
-        a, b (k, 2) int indices of ``q`` (b: ``-1`` for ground, which reads the zero appended
-        by :meth:`frame_level`), offsets (k, 2) and clearances (k,) m: of every element whose
-        kind reports a ``contact_clearance`` (``ElementKind``), rebuilt when a fault changed an
-        element's parameters.
+        ``ax .. by``: indices in the stepped ``q`` of the element's two points (``b``: ``-1`` for
+        ground), of every element whose kind reports a ``contact_clearance`` (``ElementKind``);
+        rebuilt when a fault changed an element's parameters. Plain Python numbers: read once a
+        frame for two dampers, a loop over them costs 2 us where numpy's fancy indexing cost 17.
         """
         revision = self.system.element_revision
         if self._contact_table is None or self._contact_table[0] != revision:
@@ -405,12 +405,10 @@ class ModalEngine(Engine):
             for e, el in enumerate(self.system.elements):
                 c = el.kind.contact_clearance(el.params)
                 if c is not None:
-                    b = [nl[ed[e, 2]], nl[ed[e, 3]]] if ed[e, 2] >= 0 else [-1, -1]
-                    rows.append(([nl[ed[e, 0]], nl[ed[e, 1]]], b, c[1:], c[0]))
-            a, b, off, gap = (np.array([r[i] for r in rows], dtype=t).reshape(shape)
-                              for i, t, shape in ((0, int, (-1, 2)), (1, int, (-1, 2)),
-                                                  (2, float, (-1, 2)), (3, float, (-1,))))
-            self._contact_table = (revision, (a, b, off, gap))
+                    b = (int(nl[ed[e, 2]]), int(nl[ed[e, 3]])) if ed[e, 2] >= 0 else (-1, -1)
+                    rows.append((int(nl[ed[e, 0]]), int(nl[ed[e, 1]])) + b
+                                + (float(c[1]), float(c[2]), 1.0 / c[0]))
+            self._contact_table = (revision, rows)
         return self._contact_table[1]
 
     def frame_level(self, st: RotorState) -> int:
@@ -420,11 +418,12 @@ class ModalEngine(Engine):
         ``substep_near`` (``SUBSTEP_NEAR``) of its clearance, and every frame for
         ``SUBSTEP_HOLD_S`` after (module docstring, "Hard contacts").
         """
-        a, b, off, gap = self._contacts()
-        if gap.size:
-            q = np.append(st.q, 0.0)
-            d = q[a] - q[b] - off
-            if float(np.max(np.hypot(d[:, 0], d[:, 1]) / gap)) > self.substep_near:
+        q = st.q
+        for ax, ay, bx, by, ox, oy, inv in self._contacts():
+            dx, dy = q.item(ax) - ox, q.item(ay) - oy
+            if bx >= 0:
+                dx, dy = dx - q.item(bx), dy - q.item(by)
+            if math.hypot(dx, dy) * inv > self.substep_near:
                 self._near_t = st.t
         # (a state that went back in time, a reset, does not inherit the hold)
         return 1 if 0.0 <= st.t - self._near_t <= SUBSTEP_HOLD_S else 0
