@@ -15,8 +15,9 @@ import pytest
 from rotor_vib_node.accuracy import envelope_study, relative_errors, spall_scenario
 from rotor_vib_node.model.assembly import load_model
 from rotor_vib_node.solver.modal import (
-    load_weights, MODAL_SENSOR_STEP_S, ModalEngine, phi_functions, prepare_modes,
+    load_weights, MODAL_SENSOR_STEP_S, ModalEngine, modes_at_step, phi_functions, prepare_modes,
 )
+from rotor_vib_node.solver.modalkernel import Modes
 from rotor_vib_node.solver.newmark import Inputs
 from rotor_vib_node.solver.simulation import Simulation
 import scipy.integrate
@@ -420,3 +421,18 @@ def test_frames_near_a_hard_contact_go_to_half_the_step_and_stay_there_a_while(p
     st.q[:] = 0.0
     st.t -= 0.01
     assert e.frame_level(st) == 0  # went back in time
+
+
+def test_the_modes_at_another_step_are_the_modes_prepared_at_it(paper):
+    """``modes_at_step``: the modes at h moved to h / 2 are those prepared at h / 2, by field.
+
+    And the engine's h / 2 modes of a grid speed are those (``ModalEngine.factors``).
+    """
+    e = ModalEngine(paper, 2e-5, output_index=np.arange(8))
+    s = e.grid_speed(e.grid_index(30000 * RPM))
+    moved = modes_at_step(Modes(*e.factors_at(s)), 1e-5)
+    prepared = Modes(*e.factors_at(s, 1))
+    for name in Modes._fields:
+        np.testing.assert_array_equal(getattr(moved, name), getattr(prepared, name), err_msg=name)
+    for got, want in zip(e.factors(s, 1), prepared):
+        np.testing.assert_array_equal(got, want)

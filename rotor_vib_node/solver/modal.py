@@ -246,13 +246,13 @@ def prepare_modes(M, D, K, h, nl, out_rows, acc_rows, ks, m_newton=0) -> Modes:
             where = np.flatnonzero(nl[:m_newton] == hit[0])
             oj[i] = where[0] if len(where) else -1
     op = np.flatnonzero(oj < 0).astype(np.int64)
-    z = np.zeros(0)
-    steps = _step_fields(lam, BmP, Vq[nl], Vv[nl], h)
-    return Modes(_c(lam.real), _c(lam.imag), *([z] * 12),
-                 _c(W[keep, :n]), _c(W[keep, n:]), _c(Bm),
-                 *_split(BmP), *_split(Vb), *([z] * 6), *_split(Vq), *_split(Vv),
-                 *_split(out_rows[op] @ Vq), op, oj, *_split(acc_rows @ Vv),
-                 _c(np.asarray(ks, dtype=float)))._replace(**steps)
+    fields = {'lr': _c(lam.real), 'li': _c(lam.imag), 'Wq': _c(W[keep, :n]),
+              'Wv': _c(W[keep, n:]), 'Bm': _c(Bm), 'op': op, 'oj': oj,
+              'ks': _c(np.asarray(ks, dtype=float))}
+    for name, X in (('BP', BmP), ('Vb', Vb), ('Vq', Vq), ('Vv', Vv), ('Vo', out_rows[op] @ Vq),
+                    ('Va', acc_rows @ Vv)):
+        fields[name + 'r'], fields[name + 'i'] = _split(X)
+    return Modes(**fields, **_step_fields(lam, BmP, Vq[nl], Vv[nl], h))
 
 
 def _c(x: np.ndarray) -> np.ndarray:
@@ -376,7 +376,8 @@ class ModalEngine(Engine):
 
         ``Engine.factors``; where the rotor has a hard contact the modes at ``h / 2``
         (:meth:`frame_level`) are prepared with those at ``h``: the same modes, the step's
-        weights and influence matrices (:func:`modes_at_step`; 1 ms against 5 for the modes).
+        weights and influence matrices (:func:`modes_at_step`: 1 ms against 12 for the modes at
+        50 DOF, 2026-12-25).
         """
         index = self.grid_index(speed_rad_s)
         f = self._factors.get((index, level))
