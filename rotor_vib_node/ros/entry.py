@@ -14,6 +14,13 @@ stdout and stderr flushed, the interpreter's finalization skipped. Everything th
 (collect the rest, join daemon threads such as a kernel compilation still under way, run C++
 static destructors) is where an exit could hang after its work was done, and there is nothing left
 for it to do. ``runner.EXIT_WATCHDOG_S`` bounds the orderly part.
+
+BLAS on one thread (:func:`one_blas_thread`, before numpy is imported). The executables share the
+machine's cores with each other and with the simulator; their numpy products are small (the
+node's per-frame modal terms, tens of DOF), and OpenBLAS, by default one thread per core, woke its
+worker for them, which then spun waiting for the next: 0.65 of a core of the two here, taken from
+the recorder, JSBSim and the node's own stepping. ``make demo`` had 33-93 gaps in its flight
+with it, none without (2026-12-25, the same hour). A value already in the environment is kept.
 """
 
 from __future__ import annotations
@@ -30,7 +37,22 @@ def _stop_during_start_up(signum, frame) -> None:
     os._exit(0)
 
 
+# OpenBLAS (numpy's wheels, Ubuntu's libopenblas, whose OpenMP build reads it before OMP_NUM_THREADS)
+# and MKL; OMP_NUM_THREADS itself is left alone (numba's threading layer)
+BLAS_THREAD_VARIABLES = ('OPENBLAS_NUM_THREADS', 'MKL_NUM_THREADS')
+
+
+def one_blas_thread(environ=os.environ) -> None:
+    """Keep numpy's BLAS on one thread unless ``environ`` already says otherwise (docstring).
+
+    Read when the BLAS library loads (numpy's first import): call it before that.
+    """
+    for name in BLAS_THREAD_VARIABLES:
+        environ.setdefault(name, '1')
+
+
 def _run(module: str) -> None:
+    one_blas_thread()
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, _stop_during_start_up)
     code = importlib.import_module(module).main()
