@@ -1,25 +1,25 @@
-"""The executables' entry points (``ros/entry.py``): what they set before the executable imports."""
+"""The executables' entry points (``ros/entry.py``): what they set before the executable loads."""
 
 import os
 import subprocess
 import sys
 import textwrap
 
-PROBE = textwrap.dedent('''
+PROBE = textwrap.dedent("""
     def main():
         import numpy  # noqa: F401 - loads OpenBLAS, which reads its thread count now
         import threadpoolctl
         blas = [i for i in threadpoolctl.threadpool_info() if i['user_api'] == 'blas']
         print(' '.join(str(i['num_threads']) for i in blas))
         return 0
-''')
+""")
 
 
 def blas_threads_in_an_executable(tmp_path, **env) -> list[int]:
     """Return the BLAS thread counts a module run as an executable (``entry._run``) sees."""
     (tmp_path / 'blas_probe.py').write_text(PROBE)
-    environ = {k: v for k, v in os.environ.items() if k not in ('OPENBLAS_NUM_THREADS',
-                                                                   'MKL_NUM_THREADS')}
+    set_here = ('OPENBLAS_NUM_THREADS', 'MKL_NUM_THREADS')
+    environ = {k: v for k, v in os.environ.items() if k not in set_here}
     environ.update(env, PYTHONPATH=os.pathsep.join([str(tmp_path), *sys.path]))
     r = subprocess.run(
         [sys.executable, '-c', 'from rotor_vib_node.ros.entry import _run; _run("blas_probe")'],

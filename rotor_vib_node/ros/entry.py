@@ -37,8 +37,8 @@ def _stop_during_start_up(signum, frame) -> None:
     os._exit(0)
 
 
-# OpenBLAS (numpy's wheels, Ubuntu's libopenblas, whose OpenMP build reads it before OMP_NUM_THREADS)
-# and MKL; OMP_NUM_THREADS itself is left alone (numba's threading layer)
+# OpenBLAS (numpy's wheels; Ubuntu's libopenblas, whose OpenMP build reads it before
+# OMP_NUM_THREADS) and MKL; OMP_NUM_THREADS itself is left alone (numba's threading layer)
 BLAS_THREAD_VARIABLES = ('OPENBLAS_NUM_THREADS', 'MKL_NUM_THREADS')
 
 
