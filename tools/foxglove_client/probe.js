@@ -25,7 +25,8 @@ const out = {
 };
 const readers = new Map();
 const topicOfChannel = new Map();
-const resubscribed = new Set();
+const resubscribed = new Map(); // channel id: how often it was subscribed again
+const RESUBSCRIBE_TRIES = 10;
 const expect = actions.expect || [];
 const pending = new Set(Object.keys(actions).filter((k) => k !== 'expect'));
 
@@ -62,14 +63,17 @@ client.on('status', (s) => {
   out.status.push(s.message);
   // The SDK's server (foxglove-sdk 0.30) sends a channel's advertisement before it registers the
   // channel for the client (rust/foxglove/src/websocket/connected_client.rs, advertise_channels):
-  // a client that subscribes at once can be told the channel is unknown. Subscribe again, once.
+  // a client that subscribes at once can be told the channel is unknown. Subscribe again, a
+  // little later each time, up to RESUBSCRIBE_TRIES times (on a loaded machine one retry came
+  // too early too: a channel that delivered nothing in 90 s, 2026-12-25).
   const unknown = /Unknown channel ID: (\d+)/.exec(s.message);
   if (unknown) {
     const id = Number(unknown[1]);
-    if (topicOfChannel.has(id) && !resubscribed.has(id)) {
-      resubscribed.add(id);
+    const tries = resubscribed.get(id) || 0;
+    if (topicOfChannel.has(id) && tries < RESUBSCRIBE_TRIES) {
+      resubscribed.set(id, tries + 1);
       out.resubscribed.push(topicOfChannel.get(id));
-      client.subscribe(id);
+      setTimeout(() => client.subscribe(id), 100 * (tries + 1));
     }
   }
   // a server without the parameters capability answers parameter requests with a status
