@@ -88,14 +88,18 @@ demo: setup
 
 # pytest exits 5 when it collected no test: an empty suite is a defect, say so instead of passing.
 # PYTEST_ARGS: extra pytest options (the stress script passes --junitxml).
+# PYTEST_WORKERS: pytest-xdist workers (one per core); the tests that start ROS processes run on
+# one of them, one at a time (tests/conftest.py); 0 runs everything in this process.
 PYTEST_ARGS ?=
+PYTEST_WORKERS ?= auto
+XDIST = $(if $(filter 0,$(PYTEST_WORKERS)),,-n $(PYTEST_WORKERS) --dist loadgroup)
 test: setup
-	@$(PY) -m pytest -q tests $(PYTEST_ARGS); status=$$?; \
+	@$(PY) -m pytest -q tests $(XDIST) $(PYTEST_ARGS); status=$$?; \
 	  if [ $$status -eq 5 ]; then echo "make test: pytest collected no tests" >&2; fi; exit $$status
 
 # The markers are declared in setup.cfg: dds, cluster, packaging, linter.
 test-offline: setup
-	$(PY) -m pytest -q tests -m "not dds and not cluster and not packaging" $(PYTEST_ARGS)
+	$(PY) -m pytest -q tests -m "not dds and not cluster and not packaging" $(XDIST) $(PYTEST_ARGS)
 
 # The same checks as tests/test_lint.py (which make test runs), with flake8's own report.
 lint: setup

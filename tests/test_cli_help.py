@@ -42,6 +42,7 @@ def test_every_command_has_examples_and_every_option_a_help():
     assert '``' not in top and 'examples:' in top
 
 
+@pytest.mark.dds  # the fly example starts the node, the bridge and the recorder
 def test_every_example_in_the_help_runs(tmp_path):
     """In order, in one folder: analyze and bag-repair read the bag simulate wrote."""
     for name in ('config', 'tests'):
