@@ -51,13 +51,18 @@ def ros_context():
     context.try_shutdown()
 
 
+APART_MARKERS = ('dds', 'packaging', 'cluster')  # the tests that start processes (setup.cfg)
+
+
 @pytest.hookimpl(tryfirst=True)
 def pytest_collection_modifyitems(config, items):
-    """Under pytest-xdist's ``--dist loadgroup``: the tests that start ROS processes on one worker.
+    """Under pytest-xdist's ``--dist loadgroup``: the tests that start processes on one worker.
 
-    One at a time, as in a sequential run, so that a node on the wall clock shares the machine
-    with at most one offline test on the other worker (what ``make test-stress BUSY=1`` checks);
-    the other tests go to a worker by module, so a module's fixtures are built once.
+    Those that start ROS processes (``dds``, ``packaging``) or a Dask cluster (``cluster``) one
+    at a time, as in a sequential run, so that a node on the wall clock shares the machine with
+    at most one offline test, a single process, on the other worker (what ``make test-stress
+    BUSY=1`` checks); the other tests go to a worker by module, so a module's fixtures are built
+    once.
 
     A test's group is the ``@group`` suffix of its node id, which the controller schedules by.
     pytest-xdist 3.8 appends it to ``item._nodeid`` (from ``xdist_group`` marks), which pytest 9
@@ -69,6 +74,6 @@ def pytest_collection_modifyitems(config, items):
     from _pytest.nodeid import coerce_node_id
 
     for item in items:
-        ros = item.get_closest_marker('dds') or item.get_closest_marker('packaging')
-        group = 'ros' if ros else item.module.__name__
+        apart = any(item.get_closest_marker(m) for m in APART_MARKERS)
+        group = 'apart' if apart else item.module.__name__
         item._id = coerce_node_id(f'{item.nodeid}@{group}')

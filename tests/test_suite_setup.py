@@ -1,7 +1,8 @@
 """The suite's own set-up (``tests/conftest.py``) under ``make test``'s two pytest-xdist workers.
 
-Run on a few probe tests with the real conftest: the tests that start ROS processes (``dds``,
-``packaging``) all on one worker, one at a time; each worker in a DDS domain of its own.
+Run on a few probe tests with the real conftest: the tests that start processes (``dds``,
+``packaging``, ``cluster``) all on one worker, one at a time; each worker in a DDS domain of its
+own.
 """
 
 import json
@@ -26,12 +27,16 @@ def record(kind, tmp_path_factory):
 
 @pytest.mark.dds
 @pytest.mark.parametrize('i', range(4))
-def test_ros(i, tmp_path_factory):
-    record('ros', tmp_path_factory)
+def test_ros_processes(i, tmp_path_factory):
+    record('apart', tmp_path_factory)
 
 @pytest.mark.packaging
 def test_packaging(tmp_path_factory):
-    record('ros', tmp_path_factory)
+    record('apart', tmp_path_factory)
+
+@pytest.mark.cluster
+def test_cluster(tmp_path_factory):
+    record('apart', tmp_path_factory)
 
 @pytest.mark.parametrize('i', range(6))
 def test_offline(i, tmp_path_factory):
@@ -39,7 +44,7 @@ def test_offline(i, tmp_path_factory):
 """
 
 
-def test_the_ros_tests_share_one_worker_and_each_worker_has_its_domain(tmp_path):
+def test_the_tests_that_start_processes_share_one_worker_and_each_worker_has_its_domain(tmp_path):
     pytest.importorskip('xdist')
     suite = tmp_path / 'suite'
     suite.mkdir()
@@ -55,10 +60,10 @@ def test_the_ros_tests_share_one_worker_and_each_worker_has_its_domain(tmp_path)
     )
     assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
     rows = [json.loads(line) for line in (base / 'probes.jsonl').read_text().splitlines()]
-    assert len(rows) == 11
-    ros = [row for row in rows if row[0] == 'ros']
-    assert len({row[1] for row in ros}) == 1, ros  # one worker ...
-    spans = sorted((row[3], row[4]) for row in ros)
+    assert len(rows) == 12
+    apart = [row for row in rows if row[0] == 'apart']
+    assert len({row[1] for row in apart}) == 1, apart  # one worker ...
+    spans = sorted((row[3], row[4]) for row in apart)
     assert all(a[1] <= b[0] for a, b in zip(spans, spans[1:]))  # ... one at a time
     domains = {row[1]: row[2] for row in rows}
     assert len(domains) == 2 and len(set(domains.values())) == 2, domains
