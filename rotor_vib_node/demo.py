@@ -119,7 +119,11 @@ def main(argv: list[str] | None = None) -> int:
         return 1
     print(f'      {flight["recorder_log"]}')
     print(f'[3/3] analysis of the recorded bag -> {out / "report"} ...', flush=True)
-    report = analyze(bag, out / 'report', progress=lambda m: print('      ' + m, flush=True))
+    try:
+        report = analyze(bag, out / 'report', progress=lambda m: print('      ' + m, flush=True))
+    except RotorVibError as err:  # e.g. a bag without rotor data: a node that never stepped
+        print(f'demo: error: {err}', file=sys.stderr)
+        return 1
     _print_report(report)
     summary = {'linear': lin, 'flight': flight, 'report': report}
     (out / 'summary.json').write_text(json.dumps(summary, indent=2))

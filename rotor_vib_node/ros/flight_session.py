@@ -6,7 +6,11 @@ As ``ros2 launch rotor_vib_node rotor_vib.launch.py flight:=true record:=true`` 
 The three executables are started the way ``ros2 run`` starts them
 (``<prefix>/lib/rotor_vib_node/``) with the packaged parameters (the node starting at the spool
 speed of the script's trim point); the bridge holds the flight until the node and the recorder
-subscribe (``wait_for_subscribers: 2``), so the bag has the whole flight. The bridge's maneuver log
+subscribe (``wait_for_subscribers: 2``), so the bag has the whole flight. The bridge starts once
+the node has said that it steps (``STARTED_LOG``): a first start after an install compiles the
+kernels for a minute or more (``prepare_timeout_s``, progress every ``PREPARE_PROGRESS_S``), longer
+than the bridge would wait; its flight then ran past a node that was not there yet, and the bag had
+no rotor data (``make demo`` on a fresh machine, 2026-12-25). The bridge's maneuver log
 is relayed as progress. When the script ends the bridge exits; the node is stopped with SIGINT (it
 waits until the recorder has acknowledged its last batches), then the recorder (it writes what has
 arrived and closes the bag, losing nothing). Off real time (``real_time_factor`` other than 1) node
@@ -21,8 +25,11 @@ import subprocess
 import threading
 import time
 
+from . import STARTED_LOG
 from ..errors import RotorVibError
 from ..packaged import config_path, executable
+
+PREPARE_PROGRESS_S = 15.0  # how often the wait for a node that prepares says so
 
 
 class _Process:
@@ -69,6 +76,7 @@ def record_flight(
     node_args=(),
     progress=print,
     start_timeout_s: float = 60.0,
+    prepare_timeout_s: float = 1800.0,
 ) -> dict:
     """Fly ``script`` into the node and record everything to ``bag``.
 
@@ -103,6 +111,7 @@ def record_flight(
     )
     procs = {'rotor_vib_node': node, 'rotor_vib_recorder': recorder}
     try:
+        _wait_until_stepping(node, recorder, prepare_timeout_s, progress)
         procs['flight_sim_bridge'] = _start_bridge(script, real_time_factor, start_timeout_s,
                                                    progress)
         deadline = time.monotonic() + start_timeout_s + flight.duration_s / real_time_factor + 60.0
@@ -139,6 +148,34 @@ def trim_spool_speed_rpm(flight) -> float:
     trim = Flight(flight)
     trim.start()
     return frames.spool_speed_rpm(trim.sample().n2_percent, BRIDGE_DEFAULTS['rated_speed_rpm'])
+
+
+def _wait_until_stepping(node: _Process, recorder: _Process, timeout_s: float, progress) -> float:
+    """Wait until ``node`` logs ``STARTED_LOG``; return the seconds it took.
+
+    Says every ``PREPARE_PROGRESS_S`` that it is still waiting; raises :class:`RotorVibError` if
+    the node or the recorder exits first, or at ``timeout_s``.
+    """
+    t0 = time.monotonic()
+    said = t0
+    while not any(STARTED_LOG in line for line in node.lines):
+        for name, p in (('rotor_vib_node', node), ('rotor_vib_recorder', recorder)):
+            if p.proc.poll() is not None:
+                p._thread.join(timeout=5.0)  # its last lines, which say why
+                raise RotorVibError(f'{name} exited with code {p.proc.returncode} while the node '
+                                    f'was preparing: {p.log_tail()}')
+        now = time.monotonic()
+        if now - t0 > timeout_s:
+            raise RotorVibError(f'rotor_vib_node did not start stepping in {timeout_s:g} s: '
+                                f'{node.log_tail()}')
+        if now - said >= PREPARE_PROGRESS_S:
+            said = now
+            progress(f'      rotor_vib_node: preparing its simulation ({now - t0:.0f} s; the '
+                     'first start after an install compiles its kernels, a few minutes)')
+        time.sleep(0.1)
+    waited = time.monotonic() - t0
+    progress(f'      rotor_vib_node: stepping after {waited:.1f} s of preparation')
+    return waited
 
 
 def _start_bridge(script, real_time_factor: float, start_timeout_s: float, progress) -> _Process:

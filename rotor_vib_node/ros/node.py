@@ -67,6 +67,7 @@ from rotor_vib_msgs.srv import SetFaults
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64, String
 
+from . import STARTED_LOG
 from .diagnostics import DiagnosticsPublisher, node_health, WARN
 from ..errors import RotorVibError
 from ..formats import conversions as conv
@@ -230,7 +231,7 @@ class RotorVibNode(Node):
                 JointState, p.spool_speed_topic, self._on_joint_state, qos_profile_sensor_data
             )
         self.get_logger().info(
-            f'started: rotor {self.model.definition.name} '
+            f'{STARTED_LOG}{self.model.definition.name} '
             f'({self.sim.engine.n} DOF reduced from {self.model.n_dof}), output '
             f'{p.output_sample_rate_hz:g} Hz in batches of {p.publish_period_s * 1e3:g} ms, '
             f'internal step {self.sim.h * 1e6:g} us; inputs {p.twist_topic} '
