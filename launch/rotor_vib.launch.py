@@ -27,6 +27,8 @@ from launch.substitutions import LaunchConfiguration, PythonExpression
 from launch_ros.actions import Node
 
 PACKAGE = 'rotor_vib_node'
+# how long the flight waits for the node to prepare (a first start compiles for minutes)
+FIRST_START_TIMEOUT_S = 1800.0
 
 
 def generate_launch_description():
@@ -107,7 +109,9 @@ def generate_launch_description():
                 name='flight_sim_bridge',
                 output='screen',
                 # the flight starts when the node (and the recorder, if recording) subscribe: the
-                # bag has it all
+                # bag has it all. The node subscribes once its simulation is prepared: about 6 s,
+                # minutes on its first start after an install (it compiles its kernels), so the
+                # bridge waits that long (its own default, 10 s, flew past such a node)
                 parameters=[
                     {
                         'script': LaunchConfiguration('flight_script'),
@@ -115,6 +119,7 @@ def generate_launch_description():
                         'wait_for_subscribers': PythonExpression(
                             ["2 if '", LaunchConfiguration('record'), "'.lower() == 'true' else 1"]
                         ),
+                        'wait_timeout_s': FIRST_START_TIMEOUT_S,
                     }
                 ],
                 condition=IfCondition(LaunchConfiguration('flight')),

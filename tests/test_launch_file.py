@@ -106,6 +106,9 @@ def test_launch_file_starts_the_packaged_node(description):
     from rotor_vib_node.ros.bridge import BRIDGE_DEFAULTS
 
     assert set(nodes[2].kwargs['parameters'][0]) <= set(BRIDGE_DEFAULTS)
+    # it waits for a node that compiles its kernels on its first start (140 s here), as the
+    # demo's flight_session does (its bridge's own default, 10 s, flew past such a node)
+    assert nodes[2].kwargs['parameters'][0]['wait_timeout_s'] >= 600.0
     float(arguments['real_time_factor']['default_value'])
     # the bridge waits for the node, and for the recorder too when recording: evaluate the
     # expression the way launch does, with the record argument substituted
