@@ -42,17 +42,36 @@ def test_every_command_has_examples_and_every_option_a_help():
     assert '``' not in top and 'examples:' in top
 
 
-@pytest.mark.dds  # the fly example starts the node, the bridge and the recorder
-def test_every_example_in_the_help_runs(tmp_path):
-    """In order, in one folder: analyze and bag-repair read the bag simulate wrote."""
+ROS_COMMANDS = {'fly'}  # their examples start the node, the bridge and the recorder
+
+
+def run_examples(tmp_path, commands) -> int:
+    """Run the examples of ``commands`` in order, in one folder with ``config`` and ``tests``.
+
+    Returns how many ran.
+    """
     for name in ('config', 'tests'):
         os.symlink(REPO / name, tmp_path / name)
+    ran = 0
     for name, lines in EXAMPLES.items():
-        for line in lines:
+        for line in lines if name in commands else ():
             r = subprocess.run(CLI + shlex.split(line), cwd=tmp_path, capture_output=True,
                                text=True, timeout=600)
             assert r.returncode == 0 and 'Traceback' not in r.stderr, (
                 f'rotor-vib {line}: exit {r.returncode}\n{r.stderr[-2000:]}')
+            ran += 1
+    return ran
+
+
+def test_every_offline_example_in_the_help_runs(tmp_path):
+    """In order, in one folder: analyze and bag-repair read the bag simulate wrote."""
+    offline = set(EXAMPLES) - ROS_COMMANDS
+    assert run_examples(tmp_path, offline) == sum(len(EXAMPLES[c]) for c in offline)
+
+
+@pytest.mark.dds
+def test_every_ros_example_in_the_help_runs(tmp_path):
+    assert run_examples(tmp_path, ROS_COMMANDS) == sum(len(EXAMPLES[c]) for c in ROS_COMMANDS) > 0
 
 
 def test_a_typo_of_a_required_key_is_named(tmp_path):
