@@ -20,8 +20,9 @@ if 'ROTOR_VIB_TEST_DOMAIN' not in os.environ:
     _seed = os.getppid() if _WORKER else os.getpid()  # (a worker's parent: the controller)
     os.environ['ROTOR_VIB_TEST_DOMAIN'] = os.environ.get(
         'ROS_DOMAIN_ID', str(random.Random(_seed).randint(1, 90)))
-os.environ['ROS_DOMAIN_ID'] = str(
-    (int(os.environ['ROTOR_VIB_TEST_DOMAIN']) + (int(_WORKER[2:]) if _WORKER else 0)) % 101)
+_domain = int(os.environ['ROTOR_VIB_TEST_DOMAIN']) + (int(_WORKER[2:]) if _WORKER else 0)
+# (past 100, back to 1: never the default domain 0, never past what Fast DDS's ports allow)
+os.environ['ROS_DOMAIN_ID'] = str(_domain - 100 if _domain > 100 else _domain)
 os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
 os.environ.pop('ROS_LOCALHOST_ONLY', None)
 
