@@ -22,6 +22,8 @@ import subprocess
 import sys
 import tempfile
 
+from rotor_vib_node.ros.entry import BLAS_THREAD_VARIABLES
+
 REPO = Path(__file__).resolve().parents[1]
 BASELINE = 'a5369ee'
 
@@ -30,7 +32,7 @@ def bench_json(tree: Path, quick: bool) -> dict:
     """Run ``rotor-vib bench --json`` of the package in ``tree`` on its own paper rotor."""
     # BLAS on one thread, as the executables run (ros/entry.py), for both trees: otherwise
     # OpenBLAS's worker spins on the second core, which the node shares with recorder and JSBSim
-    env = dict(os.environ, PYTHONPATH=str(tree), OPENBLAS_NUM_THREADS='1', MKL_NUM_THREADS='1')
+    env = dict(os.environ, PYTHONPATH=str(tree), **dict.fromkeys(BLAS_THREAD_VARIABLES, '1'))
     cmd = [sys.executable, '-m', 'rotor_vib_node.cli', 'bench', '--json',
            str(tree / 'config' / 'gas_generator.yaml')]
     if quick:

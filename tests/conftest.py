@@ -6,6 +6,7 @@ import random
 import sys
 
 import pytest
+from rotor_vib_node.ros.entry import one_blas_thread
 
 REPO = Path(__file__).resolve().parents[1]
 VENV = Path(sys.prefix)
@@ -30,8 +31,7 @@ os.environ.pop('ROS_LOCALHOST_ONLY', None)
 # (ros/entry.py): OpenBLAS's worker otherwise spins after every product, on the core the node,
 # the recorder and the flight under test need. This process loaded numpy before this file (a
 # plugin imports it), so its BLAS is limited through threadpoolctl; children read the variables.
-for _name in ('OPENBLAS_NUM_THREADS', 'MKL_NUM_THREADS'):
-    os.environ.setdefault(_name, '1')
+one_blas_thread()
 try:
     from threadpoolctl import threadpool_limits
 

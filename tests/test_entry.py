@@ -5,6 +5,8 @@ import subprocess
 import sys
 import textwrap
 
+from rotor_vib_node.ros.entry import BLAS_THREAD_VARIABLES
+
 PROBE = textwrap.dedent("""
     def main():
         import numpy  # noqa: F401 - loads OpenBLAS, which reads its thread count now
@@ -18,8 +20,7 @@ PROBE = textwrap.dedent("""
 def blas_threads_in_an_executable(tmp_path, **env) -> list[int]:
     """Return the BLAS thread counts a module run as an executable (``entry._run``) sees."""
     (tmp_path / 'blas_probe.py').write_text(PROBE)
-    set_here = ('OPENBLAS_NUM_THREADS', 'MKL_NUM_THREADS')
-    environ = {k: v for k, v in os.environ.items() if k not in set_here}
+    environ = {k: v for k, v in os.environ.items() if k not in BLAS_THREAD_VARIABLES}
     environ.update(env, PYTHONPATH=os.pathsep.join([str(tmp_path), *sys.path]))
     r = subprocess.run(
         [sys.executable, '-c', 'from rotor_vib_node.ros.entry import _run; _run("blas_probe")'],

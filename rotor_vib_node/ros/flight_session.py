@@ -66,6 +66,8 @@ class _Process:
         return self.proc.returncode
 
     def log_tail(self, n: int = 3) -> str:
+        if self.proc.poll() is not None:  # exited: its last lines, which say why, read first
+            self._thread.join(timeout=5.0)
         return ' / '.join(self.lines[-n:])
 
 
@@ -159,11 +161,8 @@ def _wait_until_stepping(node: _Process, recorder: _Process, timeout_s: float, p
     t0 = time.monotonic()
     said = t0
     while not any(STARTED_LOG in line for line in node.lines):
-        for name, p in (('rotor_vib_node', node), ('rotor_vib_recorder', recorder)):
-            if p.proc.poll() is not None:
-                p._thread.join(timeout=5.0)  # its last lines, which say why
-                raise RotorVibError(f'{name} exited with code {p.proc.returncode} while the node '
-                                    f'was preparing: {p.log_tail()}')
+        _raise_if_exited({'rotor_vib_node': node, 'rotor_vib_recorder': recorder},
+                         'while the node was preparing')
         now = time.monotonic()
         if now - t0 > timeout_s:
             raise RotorVibError(f'rotor_vib_node did not start stepping in {timeout_s:g} s: '
@@ -206,16 +205,19 @@ def _watch(procs: dict, deadline: float) -> None:
     """Wait for the bridge to finish; raise if another process exits first, or at the deadline."""
     bridge = procs['flight_sim_bridge']
     while bridge.proc.poll() is None and time.monotonic() < deadline:
-        for name in ('rotor_vib_node', 'rotor_vib_recorder'):
-            p = procs[name]
-            if p.proc.poll() is not None:
-                raise RotorVibError(
-                    f'{name} exited with code {p.proc.returncode} during the flight: '
-                    f'{p.log_tail()}'
-                )
+        _raise_if_exited({k: procs[k] for k in ('rotor_vib_node', 'rotor_vib_recorder')},
+                         'during the flight')
         time.sleep(0.1)
     if bridge.proc.poll() is None:
         raise RotorVibError(f'the flight did not finish in time: {bridge.log_tail()}')
+
+
+def _raise_if_exited(procs: dict, when: str) -> None:
+    """Raise :class:`RotorVibError` naming the first of ``procs`` that has exited, and why."""
+    for name, p in procs.items():
+        if p.proc.poll() is not None:
+            raise RotorVibError(f'{name} exited with code {p.proc.returncode} {when}: '
+                                f'{p.log_tail()}')
 
 
 def _stop_all(procs: dict) -> dict:
